@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.21)
+project(hqpctl VERSION 0.1.0 LANGUAGES C CXX ASM)
+
+# ---------------------------------------------------------------------------------------------
+# hqpctl: hierarchical-QP whole-body control for legged robots, host (Linux) and Cortex-M.
+# Host builds: core + hal + host_sim + tests. Cross builds (toolchain/*.cmake): core + the
+# target side of hal + firmware images, run under QEMU by ctest.
+# ---------------------------------------------------------------------------------------------
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# Scalar of the target build: double on the Cortex-M7 (double FPU), float on the Cortex-M4F.
+set(HQPCTL_SCALAR "double" CACHE STRING "Scalar type of the firmware build (double or float)")
+option(HQPCTL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(CMAKE_CROSSCOMPILING)
+  set(HQPCTL_HOST OFF)
+else()
+  set(HQPCTL_HOST ON)
+endif()
+
+# Eigen: the Debian package's config on the host; for the cross build the same headers.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+if(HQPCTL_SANITIZE AND HQPCTL_HOST)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Warnings for our own code (third-party headers come in as SYSTEM and stay quiet).
+add_library(hqpctl_warnings INTERFACE)
+target_compile_options(hqpctl_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Woverloaded-virtual -Wcast-align
+  -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough -Wundef
+  -Wmissing-declarations -Werror)
+if(NOT HQPCTL_HOST)
+  target_compile_options(hqpctl_warnings INTERFACE -Wno-psabi)
+endif()
+
+# Target-side rules made visible to the compiler: no exceptions, no RTTI on core/hal/firmware
+# libraries even in host builds, so a throw or typeid cannot sneak in unnoticed.
+add_library(hqpctl_target_rules INTERFACE)
+target_compile_options(hqpctl_target_rules INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
+target_compile_definitions(hqpctl_target_rules INTERFACE EIGEN_NO_MALLOC EIGEN_NO_DEBUG)
+target_link_libraries(hqpctl_target_rules INTERFACE Eigen3::Eigen hqpctl_warnings)
+
+if(HQPCTL_HOST)
+  enable_testing()
+endif()
+
+# Each layer adds the parts that exist: one CMakeLists.txt per concept folder.
+add_subdirectory(core)
+add_subdirectory(hal)
+add_subdirectory(firmware)
+if(HQPCTL_HOST)
+  add_subdirectory(host_sim)
+  add_subdirectory(tests)
+elseif(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/firmware/tests)
+  enable_testing()
+endif()

@@ -1,0 +1,4 @@
+// One main for every CppUTest executable of the project.
+#include <CppUTest/CommandLineTestRunner.h>
+
+int main(int argc, char** argv) { return CommandLineTestRunner::RunAllTests(argc, argv); }

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Builds and runs every test: host (unit, MuJoCo, vcan-in-UML), then the Cortex-M7 (double)
+# and Cortex-M4F (float) images under QEMU. Exit status is non-zero if anything failed.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+jobs="${HQPCTL_JOBS:-2}"
+status=0
+mkdir -p build
+for preset in host cortex-m7 cortex-m4f; do
+  echo "=== ${preset}: configure, build, test"
+  cmake --preset "${preset}" > "build/${preset}.configure.log" 2>&1 \
+    || { cat "build/${preset}.configure.log"; exit 1; }
+  cmake --build --preset "${preset}" -j "${jobs}"
+  ctest --preset "${preset}" --no-tests=ignore -j "${jobs}" || status=1
+done
+exit "${status}"
