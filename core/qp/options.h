@@ -1,0 +1,46 @@
+#pragma once
+// Solver options. Tolerances are given for double; the solver never uses a tolerance below
+// what the scalar can resolve (see floors in README.md: float raises them to ~1e-5 / 1e-3).
+
+namespace hqpctl::qp {
+
+struct Options {
+  /// Cap on active-set steps (one add or one drop each) per solve, summed over proximal outer
+  /// iterations. 0 = automatic: 4 * (n + m) + 50. Worst case per step: O(n^2 + m n) flops.
+  int max_iterations = 0;
+
+  /// Cap on proximal-point outer iterations (only used when P is singular/ill-conditioned).
+  int max_prox_iterations = 2000;
+
+  /// A row counts as violated when it exceeds its bound by more than
+  /// primal_tol * (1 + |bound|). Also the primal feasibility tolerance of kOptimal.
+  double primal_tol = 1e-9;
+
+  /// Multipliers of inequality rows in the working set below -dual_tol are dropped
+  /// (warm start / proximal re-entry); tiny negative values from rounding are clipped to 0.
+  double dual_tol = 1e-12;
+
+  /// A row is linearly dependent on the working set when the part of its normal outside the
+  /// span of the active normals (in the P^-1 metric) has relative norm below this.
+  double dependence_tol = 1e-10;
+
+  /// Proximal loop stops when rho * |x_k+1 - x_k|_inf <= stationarity_tol * scale, with
+  /// scale = max(1, |q|_inf, |P x|_inf, |A'y|_inf): the original problem's KKT residual.
+  double stationarity_tol = 1e-9;
+
+  /// Cholesky pivot below singular_pivot_tol * max(1, max_i P_ii) => P treated as semidefinite
+  /// and solved by proximal-point iterations on P + rho I.
+  double singular_pivot_tol = 1e-10;
+
+  /// Proximal weight, relative: rho = prox_rho * max(1, max_i P_ii). Smaller = fewer outer
+  /// iterations on LP-like problems but a worse-conditioned factor.
+  double prox_rho = 1e-6;
+
+  /// Reuse the previous working set (and, with Matrices::kUnchanged, the factorization).
+  bool warm_start = true;
+
+  /// Use proximal iterations even if P is positive definite (testing / very ill-conditioned P).
+  bool force_proximal = false;
+};
+
+}  // namespace hqpctl::qp

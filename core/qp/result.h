@@ -1,0 +1,34 @@
+#pragma once
+// What a solve returns. Sign convention of the multipliers (the OSQP / DAQP one):
+//   stationarity   P x + q + A' y = 0
+//   y_i >= 0 when row i is at its upper bound, y_i <= 0 at its lower bound, 0 when inactive,
+//   any sign for equality rows.
+#include "core/qp/status.h"
+
+namespace hqpctl::qp {
+
+/// Infinity norms of the KKT residuals of the ORIGINAL problem at the returned (x, y).
+template <typename T>
+struct KktResiduals {
+  T stationarity = T(0);     ///< |P x + q + A' y|_inf
+  T primal = T(0);           ///< max bound violation of A x (0 if feasible)
+  T dual = T(0);             ///< max wrong-sign part of y (y_i > 0 with u_i infinite, etc.)
+  T complementarity = T(0);  ///< max |y_i| * distance of a_i x to the bound y_i acts on
+};
+
+/// Size-erased read-only view of a result (what core/hqp and tools consume).
+template <typename T>
+struct ResultView {
+  Status status = Status::kNotSolved;
+  int n = 0;
+  int m = 0;
+  int iterations = 0;       ///< active-set steps (adds + drops), summed over outer iterations
+  int prox_iterations = 0;  ///< proximal outer iterations (0 when P was factored directly)
+  T objective = T(0);       ///< 1/2 x'Px + q'x (without any constant r)
+  KktResiduals<T> kkt;
+  const T* x = nullptr;                ///< n
+  const T* y = nullptr;                ///< m
+  const ActiveState* active = nullptr; ///< m
+};
+
+}  // namespace hqpctl::qp

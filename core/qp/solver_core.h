@@ -1,0 +1,63 @@
+#pragma once
+// The algorithm, size-erased: one compiled copy per scalar (explicit instantiation for float
+// and double in solver_core.cpp). Goldfarb-Idnani dual active set with proximal-point outer
+// iterations for semidefinite P; see README.md.
+#include "core/qp/options.h"
+#include "core/qp/problem.h"
+#include "core/qp/result.h"
+#include "core/qp/status.h"
+#include "core/qp/workspace.h"
+
+namespace hqpctl::qp {
+
+/// What changed since the previous solve on the same solver instance.
+enum class Matrices : std::uint8_t {
+  kChanged = 0,    ///< P and/or A may differ: refactor, re-add the previous working set
+  kUnchanged = 1,  ///< caller guarantees P, A, n, m are bit-identical to the previous solve:
+                   ///< reuse the factorization of the previous working set (fast warm start)
+};
+
+template <typename T>
+class SolverCore {
+ public:
+  explicit SolverCore(const Workspace<T>& ws) : w_(ws) {}
+
+  Status solve(const ProblemView<T>& p, const Options& opt, Matrices matrices);
+
+  /// Forget the working set and the factorization (next solve is cold).
+  void reset();
+
+  /// Explicit warm start: the rows marked kLower/kUpper/kEquality form the initial working
+  /// set of the next solve (dependent rows are skipped). active has m entries.
+  void set_working_set(const ActiveState* active, int m);
+
+  /// Working set guessed from a primal point: rows within tol of a finite bound.
+  void set_working_set_from_point(const ProblemView<T>& p, const T* x, T tol);
+
+  ResultView<T> result() const;
+
+ private:
+  Workspace<T> w_;
+  // persistent state between solves
+  int n_ = 0;
+  int m_ = 0;
+  int k_ = 0;                 ///< working-set size
+  bool factor_valid_ = false; ///< J, R valid for (P [+ rho I], A) of the last solve
+  bool prox_ = false;         ///< last factorization was of P + rho I
+  T rho_ = T(0);
+  bool have_x_ = false;       ///< w_.x_out holds the previous solution (proximal centre start)
+  bool pending_ws_ = false;   ///< set_working_set() called: use ws_row list on next solve
+  // last result
+  Status status_ = Status::kNotSolved;
+  int iterations_ = 0;
+  int prox_iterations_ = 0;
+  T objective_ = T(0);
+  KktResiduals<T> kkt_;
+
+  friend struct SolverCoreAccess;
+};
+
+extern template class SolverCore<float>;
+extern template class SolverCore<double>;
+
+}  // namespace hqpctl::qp

@@ -1,0 +1,38 @@
+#pragma once
+// Size-erased workspace of the solver: pointers into storage owned by Solver<T, NMax, MMax>
+// plus the capacities. The algorithm (solver_core.cpp) is compiled once per scalar over this.
+#include <cstdint>
+
+#include "core/qp/status.h"
+
+namespace hqpctl::qp {
+
+template <typename T>
+struct Workspace {
+  int n_max = 0;
+  int m_max = 0;
+  // n_max x n_max, column-major (column j at J + j * n_max).
+  T* J = nullptr;  ///< J = L^-T Q: J'PJ = I (P = LL', or P + rho I in proximal mode)
+  T* R = nullptr;  ///< upper triangular k x k: J'N = [R; 0], N = signed active normals
+  // n_max vectors
+  T* x = nullptr;
+  T* x_prox = nullptr;  ///< proximal centre x_k
+  T* q_eff = nullptr;   ///< q - rho x_k (or q)
+  T* d = nullptr;
+  T* z = nullptr;
+  T* r = nullptr;
+  T* u = nullptr;       ///< multipliers of the working set, >= 0 for inequalities
+  T* tmp = nullptr;
+  int* ws_row = nullptr;            ///< row index of working-set member
+  std::int8_t* ws_sign = nullptr;   ///< +1: a'x >= l side, -1: -a'x >= -u side
+  std::uint8_t* ws_eq = nullptr;    ///< 1 if the member is an equality row (free multiplier)
+  // m_max vectors
+  T* s = nullptr;        ///< A x
+  T* row_norm = nullptr; ///< |a_i|_2
+  int* ws_pos = nullptr; ///< position of row i in the working set, -1 if not in it
+  T* y = nullptr;        ///< result multipliers
+  ActiveState* active = nullptr;
+  T* x_out = nullptr;    ///< result x (n_max)
+};
+
+}  // namespace hqpctl::qp
