@@ -1,0 +1,16 @@
+# core/wbc: whole-body control of the quadruped as a hierarchical QP (task library, controller,
+# reference generator). Compiled for float and double (explicit instantiations in the .cpp files).
+add_library(hqpctl_wbc STATIC
+  stack_config.cpp
+  wbc_status.cpp
+  tasks/contact_tasks.cpp
+  tasks/motion_tasks.cpp
+  wbc_controller.cpp
+  reference_generator.cpp
+)
+target_include_directories(hqpctl_wbc PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hqpctl_wbc PUBLIC hqpctl_target_rules)
+# The HQP (and through it the QP solver): core/hqp is added before core/wbc (alphabetical).
+if(TARGET hqpctl_hqp)
+  target_link_libraries(hqpctl_wbc PUBLIC hqpctl_hqp)
+endif()

@@ -1,0 +1,70 @@
+#include "core/wbc/stack_config.h"
+
+#include <cmath>
+
+namespace hqpctl::wbc {
+
+const char* to_string(TaskKind kind) {
+  switch (kind) {
+    case TaskKind::kDynamics: return "dynamics";
+    case TaskKind::kTorqueLimits: return "torque_limits";
+    case TaskKind::kFriction: return "friction";
+    case TaskKind::kStanceFeet: return "stance_feet";
+    case TaskKind::kSwingFeet: return "swing_feet";
+    case TaskKind::kBasePosition: return "base_position";
+    case TaskKind::kBaseOrientation: return "base_orientation";
+    case TaskKind::kPosture: return "posture";
+    case TaskKind::kRegularization: return "regularization";
+  }
+  return "unknown";
+}
+
+bool StackConfig::add(int level, TaskKind kind, float weight) {
+  if (level < 0 || level >= kMaxLevels) return false;
+  while (num_levels <= level) {
+    levels[num_levels].num_tasks = 0;
+    ++num_levels;
+  }
+  LevelConfig& l = levels[level];
+  if (l.num_tasks >= kMaxTasksPerLevel) return false;
+  l.tasks[l.num_tasks] = TaskEntry{kind, weight};
+  ++l.num_tasks;
+  return true;
+}
+
+bool StackConfig::valid() const {
+  if (num_levels == 0 || num_levels > kMaxLevels) return false;
+  bool seen[kNumTaskKinds] = {};
+  int total = 0;
+  for (int p = 0; p < num_levels; ++p) {
+    const LevelConfig& l = levels[p];
+    if (l.num_tasks > kMaxTasksPerLevel) return false;
+    for (int t = 0; t < l.num_tasks; ++t) {
+      const int k = static_cast<int>(l.tasks[t].kind);
+      if (k < 0 || k >= kNumTaskKinds || seen[k]) return false;
+      const float w = l.tasks[t].weight;
+      if (!std::isfinite(w) || w < 0.0f) return false;
+      seen[k] = true;
+      ++total;
+    }
+  }
+  return total > 0;
+}
+
+StackConfig StackConfig::default_stack() {
+  StackConfig s;
+  s.add(0, TaskKind::kDynamics);
+  s.add(0, TaskKind::kTorqueLimits);
+  s.add(0, TaskKind::kFriction);
+  s.add(1, TaskKind::kStanceFeet);
+  s.add(1, TaskKind::kSwingFeet);
+  s.add(2, TaskKind::kBasePosition);
+  s.add(2, TaskKind::kBaseOrientation);
+  // Posture dominates regularization inside the last level; regularization only has to pick the
+  // internal contact forces (4 stance feet fix u_dot completely at the levels above).
+  s.add(3, TaskKind::kPosture, 1.0f);
+  s.add(3, TaskKind::kRegularization, 1e-4f);
+  return s;
+}
+
+}  // namespace hqpctl::wbc
