@@ -5,3 +5,8 @@ foreach(_child IN LISTS _hqpctl_children)
   get_filename_component(_dir ${_child} DIRECTORY)
   add_subdirectory(${_dir})
 endforeach()
+
+# Everything target-side of hal in one name, for firmware/ and host_sim/.
+add_library(hqpctl_hal INTERFACE)
+target_link_libraries(hqpctl_hal INTERFACE
+  hqpctl_hal_can hqpctl_hal_joint hqpctl_hal_mit hqpctl_hal_odrive hqpctl_hal_supervision)

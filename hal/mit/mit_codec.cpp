@@ -1,0 +1,172 @@
+#include "hal/mit/mit_codec.h"
+
+#include <cmath>
+
+namespace hqpctl::hal {
+namespace {
+
+constexpr std::uint8_t kSpecialLast[] = {0xFC, 0xFD, 0xFE};  // enter, exit, zero
+
+bool finite(const JointCommand& c) {
+  return std::isfinite(c.q_des) && std::isfinite(c.qd_des) && std::isfinite(c.kp) && std::isfinite(c.kd) &&
+         std::isfinite(c.tau_ff);
+}
+
+bool outside(float x, float lo, float hi) { return x < lo || x > hi; }
+
+}  // namespace
+
+std::uint32_t mit_float_to_uint(float x, float min, float max, unsigned bits) {
+  const std::uint32_t top = (1u << bits) - 1u;
+  if (!(x > min)) return 0;  // also catches NaN defensively: lowest code, never garbage
+  if (x >= max) return top;
+  const float scaled = (x - min) * static_cast<float>(top) / (max - min);
+  const std::uint32_t u = static_cast<std::uint32_t>(scaled + 0.5f);
+  return u > top ? top : u;
+}
+
+float mit_uint_to_float(std::uint32_t u, float min, float max, unsigned bits) {
+  const std::uint32_t top = (1u << bits) - 1u;
+  return static_cast<float>(u & top) * (max - min) / static_cast<float>(top) + min;
+}
+
+MitEncodeStatus encode_mit_command(const MitLimits& l, std::uint32_t motor_can_id, const JointCommand& c,
+                                   CanFrame& out) {
+  if (!mit_limits_valid(l)) return MitEncodeStatus::kBadLimits;
+  if (!finite(c)) return MitEncodeStatus::kNonFinite;
+  bool clamped = outside(c.q_des, l.p_min, l.p_max) || outside(c.qd_des, l.v_min, l.v_max) ||
+                 outside(c.kp, l.kp_min, l.kp_max) || outside(c.kd, l.kd_min, l.kd_max) ||
+                 outside(c.tau_ff, l.t_min, l.t_max);
+  const std::uint32_t p = mit_float_to_uint(c.q_des, l.p_min, l.p_max, 16);
+  const std::uint32_t v = mit_float_to_uint(c.qd_des, l.v_min, l.v_max, 12);
+  const std::uint32_t kp = mit_float_to_uint(c.kp, l.kp_min, l.kp_max, 12);
+  const std::uint32_t kd = mit_float_to_uint(c.kd, l.kd_min, l.kd_max, 12);
+  std::uint32_t t = mit_float_to_uint(c.tau_ff, l.t_min, l.t_max, 12);
+  // Never emit a special frame by accident (see header).
+  if (p == 0xFFFFu && v == 0xFFFu && kp == 0xFFFu && kd == 0xFFFu && t >= 0xFFCu && t <= 0xFFEu) {
+    t = 0xFFBu;
+    clamped = true;
+  }
+  CanFrame f;
+  f.id = motor_can_id;
+  f.len = 8;
+  f.data[0] = static_cast<std::uint8_t>(p >> 8);
+  f.data[1] = static_cast<std::uint8_t>(p & 0xFFu);
+  f.data[2] = static_cast<std::uint8_t>(v >> 4);
+  f.data[3] = static_cast<std::uint8_t>(((v & 0xFu) << 4) | (kp >> 8));
+  f.data[4] = static_cast<std::uint8_t>(kp & 0xFFu);
+  f.data[5] = static_cast<std::uint8_t>(kd >> 4);
+  f.data[6] = static_cast<std::uint8_t>(((kd & 0xFu) << 4) | (t >> 8));
+  f.data[7] = static_cast<std::uint8_t>(t & 0xFFu);
+  out = f;
+  return clamped ? MitEncodeStatus::kClamped : MitEncodeStatus::kOk;
+}
+
+MitCommandCodes unpack_mit_command_codes(const CanFrame& f) {
+  MitCommandCodes c;
+  c.p = static_cast<std::uint16_t>((f.data[0] << 8) | f.data[1]);
+  c.v = static_cast<std::uint16_t>((f.data[2] << 4) | (f.data[3] >> 4));
+  c.kp = static_cast<std::uint16_t>(((f.data[3] & 0xFu) << 8) | f.data[4]);
+  c.kd = static_cast<std::uint16_t>((f.data[5] << 4) | (f.data[6] >> 4));
+  c.t = static_cast<std::uint16_t>(((f.data[6] & 0xFu) << 8) | f.data[7]);
+  return c;
+}
+
+MitDecodeStatus decode_mit_command(const MitLimits& l, const CanFrame& f, JointCommand& out) {
+  if (!mit_limits_valid(l)) return MitDecodeStatus::kBadLimits;
+  if (f.extended() || f.remote() || f.error()) return MitDecodeStatus::kMalformed;
+  if (f.len < 8) return MitDecodeStatus::kShort;
+  if (f.len > 8) return MitDecodeStatus::kLong;
+  if (classify_mit_frame(f) != MitFrameKind::kCommand) return MitDecodeStatus::kSpecial;
+  const MitCommandCodes c = unpack_mit_command_codes(f);
+  out.q_des = mit_uint_to_float(c.p, l.p_min, l.p_max, 16);
+  out.qd_des = mit_uint_to_float(c.v, l.v_min, l.v_max, 12);
+  out.kp = mit_uint_to_float(c.kp, l.kp_min, l.kp_max, 12);
+  out.kd = mit_uint_to_float(c.kd, l.kd_min, l.kd_max, 12);
+  out.tau_ff = mit_uint_to_float(c.t, l.t_min, l.t_max, 12);
+  return MitDecodeStatus::kOk;
+}
+
+CanFrame make_mit_special(std::uint32_t motor_can_id, MitFrameKind kind) {
+  CanFrame f;
+  f.id = motor_can_id;
+  f.len = 8;
+  for (int i = 0; i < 7; ++i) f.data[i] = 0xFF;
+  switch (kind) {
+    case MitFrameKind::kEnterMotorMode: f.data[7] = kSpecialLast[0]; break;
+    case MitFrameKind::kExitMotorMode: f.data[7] = kSpecialLast[1]; break;
+    case MitFrameKind::kSetZero: f.data[7] = kSpecialLast[2]; break;
+    case MitFrameKind::kCommand: f.data[7] = kSpecialLast[1]; break;  // no "special command": exit is the safe choice
+  }
+  return f;
+}
+
+MitFrameKind classify_mit_frame(const CanFrame& f) {
+  if (f.len != 8) return MitFrameKind::kCommand;
+  for (int i = 0; i < 7; ++i) {
+    if (f.data[i] != 0xFF) return MitFrameKind::kCommand;
+  }
+  switch (f.data[7]) {
+    case 0xFC: return MitFrameKind::kEnterMotorMode;
+    case 0xFD: return MitFrameKind::kExitMotorMode;
+    case 0xFE: return MitFrameKind::kSetZero;
+    default: return MitFrameKind::kCommand;
+  }
+}
+
+MitEncodeStatus encode_mit_reply(const MitLimits& l, std::uint32_t reply_can_id, const MitReply& r,
+                                 bool with_extras, CanFrame& out) {
+  if (!mit_limits_valid(l)) return MitEncodeStatus::kBadLimits;
+  if (!std::isfinite(r.q) || !std::isfinite(r.qd) || !std::isfinite(r.tau) ||
+      (with_extras && !std::isfinite(r.temperature_c))) {
+    return MitEncodeStatus::kNonFinite;
+  }
+  const bool clamped = outside(r.q, l.p_min, l.p_max) || outside(r.qd, l.v_min, l.v_max) ||
+                       outside(r.tau, l.t_min, l.t_max);
+  const std::uint32_t p = mit_float_to_uint(r.q, l.p_min, l.p_max, 16);
+  const std::uint32_t v = mit_float_to_uint(r.qd, l.v_min, l.v_max, 12);
+  const std::uint32_t t = mit_float_to_uint(r.tau, l.t_min, l.t_max, 12);
+  CanFrame f;
+  f.id = reply_can_id;
+  f.len = with_extras ? 8 : 6;
+  f.data[0] = r.motor_id;
+  f.data[1] = static_cast<std::uint8_t>(p >> 8);
+  f.data[2] = static_cast<std::uint8_t>(p & 0xFFu);
+  f.data[3] = static_cast<std::uint8_t>(v >> 4);
+  f.data[4] = static_cast<std::uint8_t>(((v & 0xFu) << 4) | (t >> 8));
+  f.data[5] = static_cast<std::uint8_t>(t & 0xFFu);
+  if (with_extras) {
+    float temp = r.temperature_c + l.temperature_offset_c;
+    temp = temp < 0.0f ? 0.0f : (temp > 255.0f ? 255.0f : temp);
+    f.data[6] = static_cast<std::uint8_t>(temp + 0.5f);
+    f.data[7] = r.error_code;
+  }
+  out = f;
+  return clamped ? MitEncodeStatus::kClamped : MitEncodeStatus::kOk;
+}
+
+MitDecodeStatus decode_mit_reply(const MitLimits& l, std::uint8_t expected_motor_id, const CanFrame& f,
+                                 MitReply& out) {
+  if (!mit_limits_valid(l)) return MitDecodeStatus::kBadLimits;
+  if (f.extended() || f.remote() || f.error()) return MitDecodeStatus::kMalformed;
+  if (f.len < 6) return MitDecodeStatus::kShort;
+  if (f.len != 6 && f.len != 8) return MitDecodeStatus::kLong;
+  if (f.data[0] != expected_motor_id) return MitDecodeStatus::kWrongId;
+  const std::uint32_t p = (static_cast<std::uint32_t>(f.data[1]) << 8) | f.data[2];
+  const std::uint32_t v = (static_cast<std::uint32_t>(f.data[3]) << 4) | (f.data[4] >> 4);
+  const std::uint32_t t = ((static_cast<std::uint32_t>(f.data[4]) & 0xFu) << 8) | f.data[5];
+  MitReply r;
+  r.motor_id = f.data[0];
+  r.q = mit_uint_to_float(p, l.p_min, l.p_max, 16);
+  r.qd = mit_uint_to_float(v, l.v_min, l.v_max, 12);
+  r.tau = mit_uint_to_float(t, l.t_min, l.t_max, 12);
+  if (f.len == 8) {
+    r.has_temperature = true;
+    r.temperature_c = static_cast<float>(f.data[6]) - l.temperature_offset_c;
+    r.error_code = f.data[7];
+  }
+  out = r;
+  return MitDecodeStatus::kOk;
+}
+
+}  // namespace hqpctl::hal

@@ -1,0 +1,57 @@
+#pragma once
+// JointDriver for an ODrive axis over CAN Simple.
+//
+// The ODrive has no MIT-style impedance frame, so the impedance law is evaluated here, at the
+// controller's rate, from the latest encoder estimate, and sent as a torque setpoint:
+//   tau = kp (q_des - q) + kd (qd_des - qd) + tau_ff, clamped to +-torque_limit,
+// with the axis in TORQUE_CONTROL / PASSTHROUGH. Its stiffness is therefore limited by the
+// encoder-estimate rate and bus latency (one cycle), unlike an MIT drive's 40 kHz inner loop.
+// Joint units: q = sign * pos_turns * 2 pi / gear_ratio, tau_joint = sign * gear_ratio * tau_motor.
+// enable: Set_Controller_Mode(torque, passthrough) + Set_Axis_State(CLOSED_LOOP);
+// disable: Set_Axis_State(IDLE); set_zero: Set_Absolute_Position(0) (firmware 0.6).
+// Accepted frames: heartbeat (state, axis error -> fault kOther), encoder estimates (q, qd:
+// counted as the "reply" for deadlines), torques (tau), temperature (motor temperature).
+#include <cstdint>
+
+#include "hal/can/can_bus.h"
+#include "hal/joint/joint_driver.h"
+#include "hal/odrive/odrive_protocol.h"
+
+namespace hqpctl::hal {
+
+struct OdriveDriverConfig {
+  std::uint8_t node_id = 0;    // 0..63
+  float gear_ratio = 1.0f;     // motor turns per joint turn
+  float direction = 1.0f;      // +1 or -1
+  float torque_limit = 10.0f;  // |motor torque| sent, N*m
+};
+
+class OdriveJointDriver final : public JointDriver {
+ public:
+  OdriveJointDriver(CanBus& bus, const OdriveDriverConfig& config) : bus_(&bus), config_(config) {}
+
+  TxStatus enable() override;
+  TxStatus disable() override;
+  TxStatus set_zero() override;
+  CommandStatus command(const JointCommand& cmd) override;
+  FrameMatch on_frame(const CanFrame& frame) override;
+  const JointState& state() const override { return state_; }
+  const JointDriverCounters& counters() const override { return counters_; }
+  TxStatus last_tx_status() const override { return last_tx_; }
+  /// Clear_Errors frame (the supervisor's recovery step for ODrive axes).
+  TxStatus clear_errors();
+  /// Motor torque (N*m) of the last command() that was sent.
+  float last_motor_torque() const { return last_motor_torque_; }
+
+ private:
+  TxStatus send(const CanFrame& f);
+
+  CanBus* bus_;
+  OdriveDriverConfig config_;
+  JointState state_{};
+  JointDriverCounters counters_{};
+  TxStatus last_tx_ = TxStatus::kOk;
+  float last_motor_torque_ = 0.0f;
+};
+
+}  // namespace hqpctl::hal

@@ -1,0 +1,50 @@
+#pragma once
+// Executes a supervisor action on a joint driver, and builds the observation from it.
+#include <cmath>
+
+#include "hal/joint/joint_driver.h"
+#include "hal/supervision/supervisor.h"
+
+namespace hqpctl::hal {
+
+/// The safe command: no stiffness, no torque, only damping (kd > 0) towards zero velocity.
+inline JointCommand damping_command(float kd) {
+  JointCommand c;
+  c.kd = kd;
+  return c;
+}
+
+inline bool command_finite(const JointCommand& c) {
+  return std::isfinite(c.q_des) && std::isfinite(c.qd_des) && std::isfinite(c.kp) && std::isfinite(c.kd) &&
+         std::isfinite(c.tau_ff);
+}
+
+/// Sends what `action` asks for. Returns the bus status of the frame sent (kOk for kNone).
+inline TxStatus apply_action(JointDriver& d, JointAction action, const JointCommand& cmd, float damping_kd) {
+  switch (action) {
+    case JointAction::kNone: return TxStatus::kOk;
+    case JointAction::kEnable: return d.enable();
+    case JointAction::kCommand:
+      // A non-finite command was already turned into a fault by the supervisor; if one still
+      // arrives here, the driver refuses it and the drive gets damping instead.
+      if (d.command(cmd) == CommandStatus::kNonFinite) d.command(damping_command(damping_kd));
+      return d.last_tx_status();
+    case JointAction::kDamp: d.command(damping_command(damping_kd)); return d.last_tx_status();
+    case JointAction::kDisable:
+    case JointAction::kProbe: return d.disable();
+  }
+  return TxStatus::kOk;
+}
+
+/// Observation of one joint for this cycle. replies_before: state().replies at the last step.
+inline JointObservation observe(const JointDriver& d, std::uint32_t replies_before, BusState bus,
+                                const JointCommand& cmd) {
+  JointObservation o;
+  o.reply = d.state().replies != replies_before;
+  o.fault = d.state().fault;
+  o.bus = bus;
+  o.command_finite = command_finite(cmd);
+  return o;
+}
+
+}  // namespace hqpctl::hal
