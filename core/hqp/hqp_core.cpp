@@ -1,0 +1,632 @@
+#include "core/hqp/hqp_core.h"
+
+#include <cmath>
+
+#include "core/hqp/rank_revealing_lq.h"
+
+namespace hqpctl::hqp {
+namespace {
+
+template <typename T>
+bool finite(T v) {
+  return std::isfinite(v);
+}
+
+template <typename T>
+T dot(const T* a, const T* b, int n) {
+  T s = T(0);
+  for (int i = 0; i < n; ++i) s += a[i] * b[i];
+  return s;
+}
+
+template <typename T>
+T row_norm(const T* a, int n) {
+  T amax = T(0);
+  for (int i = 0; i < n; ++i) {
+    const T v = std::fabs(a[i]);
+    if (v > amax) amax = v;
+  }
+  if (amax == T(0)) return T(0);
+  T s = T(0);
+  for (int i = 0; i < n; ++i) {
+    const T v = a[i] / amax;
+    s += v * v;
+  }
+  return amax * std::sqrt(s);
+}
+
+template <typename T>
+bool is_inf_lo(T v) {
+  return v <= T(-kInfinity);
+}
+template <typename T>
+bool is_inf_hi(T v) {
+  return v >= T(kInfinity);
+}
+
+// out (k) = a' Z, Z row-major n x k (ld): the row a expressed in the null-space coordinates.
+template <typename T>
+void project_row(const T* a, const T* Z, int n, int k, int ld, T* out) {
+  for (int c = 0; c < k; ++c) out[c] = T(0);
+  for (int j = 0; j < n; ++j) {
+    const T aj = a[j];
+    if (aj == T(0)) continue;
+    const T* z = Z + j * ld;
+    for (int c = 0; c < k; ++c) out[c] += aj * z[c];
+  }
+}
+
+// x += Z[:, c0:c0+cnt] v
+template <typename T>
+void add_basis_combination(T* x, const T* Z, int n, int ld, int c0, int cnt, const T* v) {
+  for (int j = 0; j < n; ++j) x[j] += dot(Z + j * ld + c0, v, cnt);
+}
+
+// Z <- Z[:, r:k] (drop the first r columns in place).
+template <typename T>
+void drop_columns(T* Z, int n, int k, int ld, int r) {
+  if (r == 0) return;
+  for (int j = 0; j < n; ++j) {
+    T* z = Z + j * ld;
+    for (int c = 0; c < k - r; ++c) z[c] = z[c + r];
+  }
+}
+
+// Violation of g against [lo, hi] (signed: > 0 above hi, < 0 below lo, 0 inside).
+template <typename T>
+T signed_violation(T g, T lo, T hi) {
+  if (!is_inf_hi(hi) && g > hi) return g - hi;
+  if (!is_inf_lo(lo) && g < lo) return g - lo;
+  return T(0);
+}
+
+template <typename T>
+T shifted(T bound, T g) {
+  if (is_inf_hi(bound)) return T(kInfinity);
+  if (is_inf_lo(bound)) return T(-kInfinity);
+  return bound - g;
+}
+
+template <typename T>
+struct Tolerances {
+  T rank;
+  T feas;
+  T fix;
+};
+
+template <typename T>
+Tolerances<T> tolerances(const Options& opt) {
+  Tolerances<T> t{T(opt.rank_tolerance), T(opt.feasibility_tolerance),
+                  T(opt.slack_fix_tolerance)};
+  if (sizeof(T) < sizeof(double)) {
+    // float resolves ~1e-7 relative; rounding in Z after a few levels is ~1e-5.
+    if (t.rank < T(1e-4)) t.rank = T(1e-4);
+    if (t.feas < T(1e-5)) t.feas = T(1e-5);
+    if (t.fix < T(1e-3)) t.fix = T(1e-3);
+  }
+  return t;
+}
+
+}  // namespace
+
+template <typename T>
+void HqpCore<T>::forget_warm_start() {
+  for (int i = 0; i <= w_.nl_max; ++i) {
+    w_.ws_m[i] = -1;
+    w_.ws_n[i] = -1;
+    w_.ws_path[i] = 0;
+  }
+}
+
+template <typename T>
+int HqpCore<T>::total_iterations() const {
+  int s = 0;
+  for (int p = 0; p < num_levels_; ++p) s += w_.levels[p].iterations;
+  return s;
+}
+
+template <typename T>
+Status HqpCore<T>::validate(const StackView<T>& s) const {
+  if (s.nx < 1 || s.nx > w_.nx_max || s.num_levels < 0 || s.num_levels > w_.nl_max)
+    return Status::kInvalidInput;
+  if (s.num_levels == 0) return Status::kOptimal;
+  if (s.eq_begin == nullptr || s.in_begin == nullptr) return Status::kInvalidInput;
+  if (s.eq_begin[0] != 0 || s.in_begin[0] != 0) return Status::kInvalidInput;
+  for (int p = 0; p < s.num_levels; ++p) {
+    if (s.eq_begin[p + 1] < s.eq_begin[p] || s.in_begin[p + 1] < s.in_begin[p])
+      return Status::kInvalidInput;
+  }
+  const int me = s.total_eq();
+  const int mi = s.total_in();
+  if (me > w_.me_max || mi > w_.mi_max) return Status::kInvalidInput;
+  if ((me > 0 && (s.A == nullptr || s.b == nullptr || s.lda < s.nx)) ||
+      (mi > 0 && (s.C == nullptr || s.lo == nullptr || s.hi == nullptr || s.ldc < s.nx)))
+    return Status::kInvalidInput;
+  for (int i = 0; i < me; ++i) {
+    const T* a = s.A + i * s.lda;
+    for (int j = 0; j < s.nx; ++j)
+      if (!finite(a[j])) return Status::kInvalidInput;
+    if (!finite(s.b[i])) return Status::kInvalidInput;
+    if (s.eq_weight != nullptr && !(finite(s.eq_weight[i]) && s.eq_weight[i] >= T(0)))
+      return Status::kInvalidInput;
+  }
+  for (int i = 0; i < mi; ++i) {
+    const T* c = s.C + i * s.ldc;
+    for (int j = 0; j < s.nx; ++j)
+      if (!finite(c[j])) return Status::kInvalidInput;
+    const T lo = s.lo[i];
+    const T hi = s.hi[i];
+    if (std::isnan(lo) || std::isnan(hi)) return Status::kInvalidInput;
+    if (lo >= T(kInfinity) || hi <= T(-kInfinity) || lo > hi) return Status::kInvalidInput;
+    if (s.in_weight != nullptr && !(finite(s.in_weight[i]) && s.in_weight[i] > T(0)))
+      return Status::kInvalidInput;
+  }
+  return Status::kOptimal;
+}
+
+template <typename T>
+qp::Status HqpCore<T>::run_qp(int slot, int path, const qp::ProblemView<T>& p,
+                              const Options& opt, int* iterations) {
+  qp_->options().max_iterations = opt.max_qp_iterations;
+  qp_->reset();
+  qp::ActiveState* ws = w_.ws + slot * w_.mi_max;
+  if (opt.warm_start && w_.ws_m[slot] == p.m && w_.ws_n[slot] == p.n &&
+      w_.ws_path[slot] == path && p.m > 0) {
+    qp_->set_working_set(ws, p.m);
+  }
+  const qp::Status st = qp_->solve(p);
+  const qp::ResultView<T> r = qp_->result();
+  *iterations += r.iterations;
+  if (st == qp::Status::kOptimal && r.active != nullptr) {
+    for (int i = 0; i < p.m; ++i) ws[i] = r.active[i];
+    w_.ws_m[slot] = p.m;
+    w_.ws_n[slot] = p.n;
+    w_.ws_path[slot] = static_cast<std::uint8_t>(path);
+  } else {
+    w_.ws_m[slot] = -1;
+  }
+  return st;
+}
+
+template <typename T>
+Status HqpCore<T>::solve(const StackView<T>& s, const Options& opt) {
+  num_levels_ = 0;
+  nx_ = 0;
+  for (int i = 0; i < w_.nx_max; ++i) w_.x[i] = T(0);
+  for (int p = 0; p < w_.nl_max; ++p) w_.levels[p] = LevelResult<T>{};
+  status_ = validate(s);
+  if (status_ != Status::kOptimal) {
+    for (int p = 0; p < w_.nl_max; ++p) w_.levels[p].status = Status::kInvalidInput;
+    return status_;
+  }
+  nx_ = s.nx;
+  num_levels_ = s.num_levels;
+  switch (opt.mode) {
+    case Mode::kWeighted:
+      status_ = solve_weighted(s, opt);
+      break;
+    case Mode::kNullspaceProjection:
+      status_ = solve_nullspace(s, opt);
+      break;
+    case Mode::kHierarchical:
+    default:
+      status_ = solve_hierarchical(s, opt);
+      break;
+  }
+  // Never hand out a non-finite x (a QP that failed numerically could leave one).
+  for (int j = 0; j < nx_; ++j) {
+    if (!finite(w_.x[j])) {
+      for (int i = 0; i < nx_; ++i) w_.x[i] = T(0);
+      status_ = Status::kQpFailure;
+      break;
+    }
+  }
+  finish_residuals(s);
+  return status_;
+}
+
+template <typename T>
+void HqpCore<T>::finish_residuals(const StackView<T>& s) {
+  for (int p = 0; p < s.num_levels; ++p) {
+    LevelResult<T>& L = w_.levels[p];
+    T v2 = T(0);
+    for (int i = s.eq_begin[p]; i < s.eq_begin[p + 1]; ++i) {
+      const T wt = s.eq_weight ? s.eq_weight[i] : T(1);
+      const T r = dot(s.A + i * s.lda, w_.x, nx_) - s.b[i];
+      v2 += wt * r * r;
+    }
+    T w2 = T(0);
+    for (int i = s.in_begin[p]; i < s.in_begin[p + 1]; ++i) {
+      const T wt = s.in_weight ? s.in_weight[i] : T(1);
+      const T v = signed_violation(dot(s.C + i * s.ldc, w_.x, nx_), s.lo[i], s.hi[i]);
+      w2 += wt * v * v;
+    }
+    L.eq_residual_sq = v2;
+    L.ineq_violation_sq = w2;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Hierarchical mode. Per level p, with x = x_{p-1} and Z (n x k) an orthonormal basis of the
+// freedom the higher levels left (x_{p-1} + Z z keeps every higher level optimal):
+//  1. Rank-revealing LQ of M = W^1/2 A_p Z: M Q = Pi' [L 0], r = rank. Rotate Z <- Z Q.
+//     Least squares: xc = x + Z[:, :r] y_ls, |v|^2 minimal = e2.
+//  2. Closed form: if xc meets every inequality (this level's hard, higher levels' with their
+//     optimal slacks), it is optimal (|v|^2 = e2 is the lower bound, |w|^2 = 0).
+//  3. Feasibility QP: min 1/2|t|^2 over x = xc + Z[:, r:] t (keeps |v|^2 = e2) with all
+//     inequalities hard. Feasible => optimal for the same reason.
+//  4. Slack QP in (d, s): min 1/2 |L d_y|^2 + 1/2 sum wi s_i^2, x = xc + Z d,
+//     this level's rows lo <= C x - s <= hi, higher rows elo <= C x <= ehi. (The linear term
+//     vanishes: the least-squares residual is orthogonal to range(L).)
+//  5. Z <- Z[:, r:], then rows with slack != 0 become equalities (exact: every optimum of the
+//     level has C_i x = bound + s_i) and leave the QPs of the lower levels.
+// ---------------------------------------------------------------------------------------------
+template <typename T>
+Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt) {
+  const Tolerances<T> tol = tolerances<T>(opt);
+  const int n = nx_;
+  const int ld = w_.nx_max;
+  const int ldq = w_.nq_max;
+  T* Z = w_.Z;
+  T* x = w_.x;
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < n; ++c) Z[i * ld + c] = i == c ? T(1) : T(0);
+  k_ = n;
+  const int mi_total = s.total_in();
+  for (int i = 0; i < mi_total; ++i) {
+    w_.fixed[i] = 0;
+    w_.elo[i] = s.lo[i];
+    w_.ehi[i] = s.hi[i];
+  }
+  Status overall = Status::kOptimal;
+
+  for (int p = 0; p < s.num_levels; ++p) {
+    LevelResult<T>& L = w_.levels[p];
+    L.status = Status::kOptimal;
+    const int e0 = s.eq_begin[p];
+    const int e1 = s.eq_begin[p + 1];
+    const int i0 = s.in_begin[p];
+    const int i1 = s.in_begin[p + 1];
+    const int k = k_;
+
+    // ---- 1. equalities: rank-revealing LQ in the current null space
+    int m = 0;
+    int nonzero_rows = 0;
+    for (int i = e0; i < e1; ++i) {
+      const T wt = s.eq_weight ? s.eq_weight[i] : T(1);
+      const T sw = std::sqrt(wt);
+      const T* a = s.A + i * s.lda;
+      T* row = w_.M + m * ld;
+      project_row(a, Z, n, k, ld, row);
+      for (int c = 0; c < k; ++c) row[c] *= sw;
+      w_.rhs[m] = sw * (s.b[i] - dot(a, x, n));
+      w_.row_scale[m] = sw * row_norm(a, n);
+      if (w_.row_scale[m] > T(0)) ++nonzero_rows;
+      ++m;
+    }
+    int r = 0;
+    T e2 = T(0);
+    for (int j = 0; j < n; ++j) w_.xc[j] = x[j];
+    if (m > 0 && k > 0) {
+      const LqFactor<T> f =
+          lq_factorize(w_.M, m, k, ld, w_.row_scale, tol.rank, w_.tau, w_.perm, w_.lq_work);
+      r = f.rank;
+      if (r > 0) lq_apply_q_right(w_.M, ld, w_.tau, f, Z, n, ld);
+      e2 = lq_least_squares(w_.M, ld, w_.perm, f, w_.rhs, w_.y, w_.lq_work);
+      if (r > 0) add_basis_combination(w_.xc, Z, n, ld, 0, r, w_.y);
+    }
+    L.rank = r;
+    L.rank_deficient = r < nonzero_rows;
+    (void)e2;
+
+    // ---- 2. closed form: does xc meet every inequality?
+    bool all_met = true;
+    for (int i = 0; i < i1; ++i) {
+      if (w_.fixed[i]) continue;
+      const T g = dot(s.C + i * s.ldc, w_.xc, n);
+      w_.g[i] = g;
+      const T lo = i >= i0 ? s.lo[i] : w_.elo[i];
+      const T hi = i >= i0 ? s.hi[i] : w_.ehi[i];
+      if ((!is_inf_hi(hi) && g > hi + tol.feas * (T(1) + std::fabs(hi))) ||
+          (!is_inf_lo(lo) && g < lo - tol.feas * (T(1) + std::fabs(lo)))) {
+        all_met = false;
+      }
+    }
+
+    bool done = false;
+    if (all_met || k == 0) {
+      for (int j = 0; j < n; ++j) x[j] = w_.xc[j];
+      L.path = k == 0 ? LevelPath::kSkipped : LevelPath::kClosedForm;
+      done = true;
+    }
+
+    int nrows = 0;
+    if (!done) {
+      // rows of the level QPs: every inequality row of levels <= p that is not an equality yet
+      for (int i = 0; i < i1; ++i) {
+        if (w_.fixed[i]) continue;
+        w_.qp_row[nrows] = i;
+        project_row(s.C + i * s.ldc, Z, n, k, ld, w_.CZ + nrows * ld);
+        ++nrows;
+      }
+    }
+
+    // ---- 3. feasibility QP in the least-squares solution set
+    const int nt = k - r;
+    if (!done && nt > 0) {
+      for (int a = 0; a < nt; ++a) {
+        T* prow = w_.P + a * ldq;
+        for (int b = 0; b < nt; ++b) prow[b] = a == b ? T(1) : T(0);
+        w_.q[a] = T(0);
+      }
+      for (int qi = 0; qi < nrows; ++qi) {
+        const int i = w_.qp_row[qi];
+        const T* cz = w_.CZ + qi * ld + r;
+        T* arow = w_.A + qi * ldq;
+        for (int a = 0; a < nt; ++a) arow[a] = cz[a];
+        const T lo = i >= i0 ? s.lo[i] : w_.elo[i];
+        const T hi = i >= i0 ? s.hi[i] : w_.ehi[i];
+        w_.l[qi] = shifted(lo, w_.g[i]);
+        w_.u[qi] = shifted(hi, w_.g[i]);
+      }
+      qp::ProblemView<T> pv;
+      pv.n = nt;
+      pv.m = nrows;
+      pv.P = w_.P;
+      pv.ldp = ldq;
+      pv.q = w_.q;
+      pv.A = w_.A;
+      pv.lda = ldq;
+      pv.l = w_.l;
+      pv.u = w_.u;
+      const qp::Status st = run_qp(p, 2, pv, opt, &L.iterations);
+      L.qp_status = st;
+      if (st == qp::Status::kOptimal) {
+        const T* t = qp_->result().x;
+        for (int j = 0; j < n; ++j) x[j] = w_.xc[j];
+        add_basis_combination(x, Z, n, ld, r, nt, t);
+        L.path = LevelPath::kFeasibilityQp;
+        done = true;
+      }
+    }
+
+    // ---- 4. slack QP
+    if (!done) {
+      const int mc = i1 - i0;  // this level's rows (none of them fixed yet)
+      const int nq = k + mc;
+      for (int a = 0; a < nq; ++a) {
+        T* prow = w_.P + a * ldq;
+        for (int b = 0; b < nq; ++b) prow[b] = T(0);
+        w_.q[a] = T(0);
+      }
+      // L' L from the factor rows (row i of [L11; L21] has entries 0..min(i, r-1)).
+      for (int i = 0; i < m; ++i) {
+        const T* lrow = w_.M + i * ld;
+        const int last = i < r ? i : r - 1;
+        for (int a = 0; a <= last; ++a) {
+          const T la = lrow[a];
+          if (la == T(0)) continue;
+          T* prow = w_.P + a * ldq;
+          for (int b = 0; b <= last; ++b) prow[b] += la * lrow[b];
+        }
+      }
+      for (int j = 0; j < mc; ++j) {
+        const T wt = s.in_weight ? s.in_weight[i0 + j] : T(1);
+        w_.P[(k + j) * ldq + (k + j)] = wt;
+      }
+      for (int qi = 0; qi < nrows; ++qi) {
+        const int i = w_.qp_row[qi];
+        const T* cz = w_.CZ + qi * ld;
+        T* arow = w_.A + qi * ldq;
+        for (int a = 0; a < k; ++a) arow[a] = cz[a];
+        for (int a = k; a < nq; ++a) arow[a] = T(0);
+        if (i >= i0) arow[k + (i - i0)] = T(-1);
+        const T lo = i >= i0 ? s.lo[i] : w_.elo[i];
+        const T hi = i >= i0 ? s.hi[i] : w_.ehi[i];
+        w_.l[qi] = shifted(lo, w_.g[i]);
+        w_.u[qi] = shifted(hi, w_.g[i]);
+      }
+      qp::ProblemView<T> pv;
+      pv.n = nq;
+      pv.m = nrows;
+      pv.P = w_.P;
+      pv.ldp = ldq;
+      pv.q = w_.q;
+      pv.A = w_.A;
+      pv.lda = ldq;
+      pv.l = w_.l;
+      pv.u = w_.u;
+      const qp::Status st = run_qp(p, 3, pv, opt, &L.iterations);
+      L.qp_status = st;
+      L.path = LevelPath::kSlackQp;
+      if (st == qp::Status::kOptimal || st == qp::Status::kMaxIterations) {
+        const T* d = qp_->result().x;
+        for (int j = 0; j < n; ++j) x[j] = w_.xc[j];
+        add_basis_combination(x, Z, n, ld, 0, k, d);
+        if (st == qp::Status::kMaxIterations) L.status = Status::kMaxIterations;
+      } else {
+        // keep x_{p-1}: still optimal for every higher level, and finite
+        L.status = Status::kQpFailure;
+      }
+      if (L.status != Status::kOptimal && overall == Status::kOptimal) overall = L.status;
+    }
+
+    // ---- 5a. effective bounds of this level's rows for the lower levels; widen every row's
+    //      bounds to contain x (rounding-level moves) so the lower QPs stay feasible at z = 0.
+    int newly_fixed = 0;
+    for (int i = 0; i < i1; ++i) {
+      if (w_.fixed[i]) continue;
+      const T g = dot(s.C + i * s.ldc, x, n);
+      if (i >= i0) {
+        const T v = signed_violation(g, s.lo[i], s.hi[i]);
+        const T bound = v > T(0) ? s.hi[i] : s.lo[i];
+        if (v != T(0) && std::fabs(v) > tol.fix * (T(1) + std::fabs(bound)) && L.path != LevelPath::kSkipped) {
+          w_.fixed[i] = 2;  // new equality, eliminated below
+          ++newly_fixed;
+        }
+      }
+      if (!is_inf_lo(w_.elo[i]) && g < w_.elo[i]) w_.elo[i] = g;
+      if (!is_inf_hi(w_.ehi[i]) && g > w_.ehi[i]) w_.ehi[i] = g;
+    }
+
+    // ---- 5b. null space of this level's equalities
+    drop_columns(Z, n, k, ld, r);
+    k_ = k - r;
+
+    // ---- 5c. rows whose slack is nonzero: equalities C_i x = C_i x_p for all lower levels
+    if (newly_fixed > 0 && k_ > 0) {
+      int mf = 0;
+      for (int i = i0; i < i1; ++i) {
+        if (w_.fixed[i] != 2) continue;
+        const T* c = s.C + i * s.ldc;
+        project_row(c, Z, n, k_, ld, w_.M + mf * ld);
+        w_.rhs[mf] = T(0);
+        w_.row_scale[mf] = row_norm(c, n);
+        ++mf;
+      }
+      const LqFactor<T> f =
+          lq_factorize(w_.M, mf, k_, ld, w_.row_scale, tol.rank, w_.tau, w_.perm, w_.lq_work);
+      if (f.rank > 0) {
+        lq_apply_q_right(w_.M, ld, w_.tau, f, Z, n, ld);
+        drop_columns(Z, n, k_, ld, f.rank);
+        k_ -= f.rank;
+      }
+    }
+    for (int i = i0; i < i1; ++i)
+      if (w_.fixed[i] == 2) w_.fixed[i] = 1;
+    L.fixed_rows = newly_fixed;
+    L.nullspace_dim = k_;
+  }
+  return overall;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Weighted mode: one QP in (x, s): min sum_p lw^p (1/2 |W^1/2 (A_p x - b_p)|^2 + 1/2 sum wi s^2)
+// subject to lo <= C x - s <= hi for every inequality row.
+// ---------------------------------------------------------------------------------------------
+template <typename T>
+Status HqpCore<T>::solve_weighted(const StackView<T>& s, const Options& opt) {
+  const int n = nx_;
+  const int ns = s.total_in();
+  const int nq = n + ns;
+  const int ldq = w_.nq_max;
+  for (int a = 0; a < nq; ++a) {
+    T* prow = w_.P + a * ldq;
+    for (int b = 0; b < nq; ++b) prow[b] = T(0);
+    w_.q[a] = T(0);
+  }
+  T lw = T(1);
+  for (int p = 0; p < s.num_levels; ++p) {
+    for (int i = s.eq_begin[p]; i < s.eq_begin[p + 1]; ++i) {
+      const T wt = lw * (s.eq_weight ? s.eq_weight[i] : T(1));
+      const T* a = s.A + i * s.lda;
+      for (int r = 0; r < n; ++r) {
+        if (a[r] == T(0)) continue;
+        const T war = wt * a[r];
+        T* prow = w_.P + r * ldq;
+        for (int c = 0; c < n; ++c) prow[c] += war * a[c];
+        w_.q[r] -= war * s.b[i];
+      }
+    }
+    for (int i = s.in_begin[p]; i < s.in_begin[p + 1]; ++i) {
+      const T wt = lw * (s.in_weight ? s.in_weight[i] : T(1));
+      w_.P[(n + i) * ldq + (n + i)] = wt;
+      T* arow = w_.A + i * ldq;
+      const T* c = s.C + i * s.ldc;
+      for (int j = 0; j < n; ++j) arow[j] = c[j];
+      for (int j = n; j < nq; ++j) arow[j] = T(0);
+      arow[n + i] = T(-1);
+      w_.l[i] = is_inf_lo(s.lo[i]) ? T(-kInfinity) : s.lo[i];
+      w_.u[i] = is_inf_hi(s.hi[i]) ? T(kInfinity) : s.hi[i];
+    }
+    lw *= T(opt.level_weight);
+  }
+  qp::ProblemView<T> pv;
+  pv.n = nq;
+  pv.m = ns;
+  pv.P = w_.P;
+  pv.ldp = ldq;
+  pv.q = w_.q;
+  pv.A = w_.A;
+  pv.lda = ldq;
+  pv.l = w_.l;
+  pv.u = w_.u;
+  int iters = 0;
+  const qp::Status st = run_qp(w_.nl_max, 4, pv, opt, &iters);
+  Status result = Status::kOptimal;
+  if (st == qp::Status::kOptimal || st == qp::Status::kMaxIterations) {
+    const T* xq = qp_->result().x;
+    for (int j = 0; j < n; ++j) w_.x[j] = xq[j];
+    if (st == qp::Status::kMaxIterations) result = Status::kMaxIterations;
+  } else {
+    result = Status::kQpFailure;
+  }
+  for (int p = 0; p < s.num_levels; ++p) {
+    LevelResult<T>& L = w_.levels[p];
+    L.status = result;
+    L.path = LevelPath::kWeighted;
+    L.qp_status = st;
+    L.iterations = p == 0 ? iters : 0;
+  }
+  return result;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Null-space projection (equality-only closed form): x_p = x_{p-1} + Z_{p-1} z_p with z_p the
+// minimum-norm least-squares solution of A_p Z_{p-1} z = b_p - A_p x_{p-1}; Z_p = Z_{p-1} N_p.
+// The same rank-revealing step as the hierarchical mode, without any inequality.
+// ---------------------------------------------------------------------------------------------
+template <typename T>
+Status HqpCore<T>::solve_nullspace(const StackView<T>& s, const Options& opt) {
+  const Tolerances<T> tol = tolerances<T>(opt);
+  const int n = nx_;
+  const int ld = w_.nx_max;
+  T* Z = w_.Z;
+  T* x = w_.x;
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < n; ++c) Z[i * ld + c] = i == c ? T(1) : T(0);
+  k_ = n;
+  for (int p = 0; p < s.num_levels; ++p) {
+    LevelResult<T>& L = w_.levels[p];
+    L.status = Status::kOptimal;
+    L.path = LevelPath::kClosedForm;
+    const int k = k_;
+    int m = 0;
+    int nonzero_rows = 0;
+    for (int i = s.eq_begin[p]; i < s.eq_begin[p + 1]; ++i) {
+      const T sw = std::sqrt(s.eq_weight ? s.eq_weight[i] : T(1));
+      const T* a = s.A + i * s.lda;
+      T* row = w_.M + m * ld;
+      project_row(a, Z, n, k, ld, row);
+      for (int c = 0; c < k; ++c) row[c] *= sw;
+      w_.rhs[m] = sw * (s.b[i] - dot(a, x, n));
+      w_.row_scale[m] = sw * row_norm(a, n);
+      if (w_.row_scale[m] > T(0)) ++nonzero_rows;
+      ++m;
+    }
+    int r = 0;
+    if (m > 0 && k > 0) {
+      const LqFactor<T> f =
+          lq_factorize(w_.M, m, k, ld, w_.row_scale, tol.rank, w_.tau, w_.perm, w_.lq_work);
+      r = f.rank;
+      if (r > 0) {
+        lq_apply_q_right(w_.M, ld, w_.tau, f, Z, n, ld);
+        lq_least_squares(w_.M, ld, w_.perm, f, w_.rhs, w_.y, w_.lq_work);
+        add_basis_combination(x, Z, n, ld, 0, r, w_.y);
+        drop_columns(Z, n, k, ld, r);
+      }
+    } else if (k == 0) {
+      L.path = LevelPath::kSkipped;
+    }
+    k_ = k - r;
+    L.rank = r;
+    L.rank_deficient = r < nonzero_rows;
+    L.nullspace_dim = k_;
+  }
+  return s.total_in() > 0 ? Status::kInequalitiesIgnored : Status::kOptimal;
+}
+
+template class HqpCore<float>;
+template class HqpCore<double>;
+
+}  // namespace hqpctl::hqp

@@ -1,0 +1,128 @@
+#pragma once
+// HqpSolver<T, NX, NL, ME, MI>: owns the fixed-size workspace (no heap) and one QP solver
+// instance, and runs the size-erased HqpCore<T> on them. Capacities match Stack<T, NX, NL, ME, MI>.
+// Keep one instance per recurring stack: it keeps each level's QP working set between calls
+// (warm start of a control loop).
+//
+//   hqp::Stack<double, 30, 4, 48, 44> stack;   ... fill ...
+//   hqp::HqpSolver<double, 30, 4, 48, 44> solver;       // large: make it static or a member
+//   hqp::Status st = solver.solve(stack);               // options().mode selects the approach
+//   const double* x = solver.x();
+//   double v2 = solver.level(0).eq_residual_sq;
+#include <cstdint>
+
+#include "core/hqp/hqp_core.h"
+#include "core/hqp/level_result.h"
+#include "core/hqp/options.h"
+#include "core/hqp/qp_backend.h"
+#include "core/hqp/stack.h"
+#include "core/hqp/stack_view.h"
+#include "core/hqp/status.h"
+#include "core/hqp/workspace.h"
+#include "core/qp/qp_solver.h"
+
+namespace hqpctl::hqp {
+
+template <typename T, int NX, int NL, int ME, int MI>
+class HqpSolver {
+  static_assert(NX > 0 && NL > 0 && ME >= 0 && MI >= 0, "bad capacity");
+  static constexpr int kME = ME > 0 ? ME : 1;
+  static constexpr int kMI = MI > 0 ? MI : 1;
+  static constexpr int kNQ = NX + kMI;   // z and one slack per inequality row
+  static constexpr int kMR = kME + kMI;  // rows of one rank-revealing step
+
+ public:
+  using Scalar = T;
+  using StackType = Stack<T, NX, NL, ME, MI>;
+  using QpSolverType = qp::Solver<T, kNQ, kMI>;
+
+  HqpSolver() : core_(make_workspace(), &qp_) {}
+  explicit HqpSolver(const Options& opt) : opt_(opt), core_(make_workspace(), &qp_) {}
+  HqpSolver(const HqpSolver&) = delete;  // the core points into this object's storage
+  HqpSolver& operator=(const HqpSolver&) = delete;
+
+  Options& options() { return opt_; }
+  const Options& options() const { return opt_; }
+  /// Options of the level QPs (tolerances, caps); shared by all levels.
+  qp::Options& qp_options() { return qp_.options(); }
+
+  Status solve(const StackView<T>& s) { return core_.solve(s, opt_); }
+  Status solve(const StackType& s) { return core_.solve(s.view(), opt_); }
+
+  void forget_warm_start() { core_.forget_warm_start(); }
+
+  Status status() const { return core_.status(); }
+  const T* x() const { return core_.x(); }
+  int num_levels() const { return core_.num_levels(); }
+  const LevelResult<T>& level(int p) const { return core_.level(p); }
+  int total_iterations() const { return core_.total_iterations(); }
+
+ private:
+  Workspace<T> make_workspace() {
+    Workspace<T> w;
+    w.nx_max = NX;
+    w.nl_max = NL;
+    w.me_max = kME;
+    w.mi_max = kMI;
+    w.nq_max = kNQ;
+    w.Z = Z_;
+    w.x = x_;
+    w.xc = xc_;
+    w.y = y_;
+    w.M = M_;
+    w.row_scale = row_scale_;
+    w.rhs = rhs_;
+    w.perm = perm_;
+    w.tau = tau_;
+    w.lq_work = lq_work_;
+    w.CZ = CZ_;
+    w.g = g_;
+    w.elo = elo_;
+    w.ehi = ehi_;
+    w.fixed = fixed_;
+    w.qp_row = qp_row_;
+    w.P = P_;
+    w.q = q_;
+    w.A = A_;
+    w.l = l_;
+    w.u = u_;
+    w.ws = ws_;
+    w.ws_m = ws_m_;
+    w.ws_n = ws_n_;
+    w.ws_path = ws_path_;
+    w.levels = levels_;
+    return w;
+  }
+
+  Options opt_{};
+  T Z_[NX * NX];
+  T x_[NX];
+  T xc_[NX];
+  T y_[NX];
+  T M_[kMR * NX];
+  T row_scale_[kMR];
+  T rhs_[kMR];
+  int perm_[kMR];
+  T tau_[NX];
+  T lq_work_[kMR * (NX + 1)];
+  T CZ_[kMI * NX];
+  T g_[kMI];
+  T elo_[kMI];
+  T ehi_[kMI];
+  std::uint8_t fixed_[kMI];
+  int qp_row_[kMI];
+  T P_[kNQ * kNQ];
+  T q_[kNQ];
+  T A_[kMI * kNQ];
+  T l_[kMI];
+  T u_[kMI];
+  qp::ActiveState ws_[(NL + 1) * kMI];
+  int ws_m_[NL + 1];
+  int ws_n_[NL + 1];
+  std::uint8_t ws_path_[NL + 1];
+  LevelResult<T> levels_[NL];
+  QpBackendFor<T, QpSolverType> qp_;
+  HqpCore<T> core_;
+};
+
+}  // namespace hqpctl::hqp

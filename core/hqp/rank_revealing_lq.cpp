@@ -1,0 +1,205 @@
+#include "core/hqp/rank_revealing_lq.h"
+
+#include <cmath>
+
+namespace hqpctl::hqp {
+namespace {
+
+template <typename T>
+T norm2(const T* x, int n) {
+  // Scaled two-pass norm: no overflow/underflow for the magnitudes robots produce.
+  T amax = T(0);
+  for (int i = 0; i < n; ++i) {
+    const T a = std::fabs(x[i]);
+    if (a > amax) amax = a;
+  }
+  if (amax == T(0)) return T(0);
+  T s = T(0);
+  for (int i = 0; i < n; ++i) {
+    const T v = x[i] / amax;
+    s += v * v;
+  }
+  return amax * std::sqrt(s);
+}
+
+// Householder vector for x (n entries, in place): on return x[0] = beta, x[1..] = v tail,
+// returns tau (0 when x is already beta e1).
+template <typename T>
+T make_reflector(T* x, int n) {
+  const T alpha = x[0];
+  T tail = T(0);
+  if (n > 1) tail = norm2(x + 1, n - 1);
+  if (tail == T(0)) return T(0);
+  const T nrm = std::hypot(alpha, tail);
+  const T beta = alpha >= T(0) ? -nrm : nrm;
+  const T tau = (beta - alpha) / beta;
+  const T scale = T(1) / (alpha - beta);
+  for (int i = 1; i < n; ++i) x[i] *= scale;
+  x[0] = beta;
+  return tau;
+}
+
+// a (n entries) <- a (I - tau v v'), v = [1; vt].
+template <typename T>
+inline void apply_reflector_row(T* a, const T* vt, T tau, int n) {
+  T s = a[0];
+  for (int i = 1; i < n; ++i) s += vt[i - 1] * a[i];
+  s *= tau;
+  a[0] -= s;
+  for (int i = 1; i < n; ++i) a[i] -= s * vt[i - 1];
+}
+
+}  // namespace
+
+template <typename T>
+LqFactor<T> lq_factorize(T* M, int m, int k, int ld, const T* row_scale, T tol, T* tau,
+                         int* perm, T* work) {
+  LqFactor<T> f;
+  f.m = m;
+  f.k = k;
+  for (int i = 0; i < m; ++i) {
+    perm[i] = i;
+    work[i] = row_scale[i];
+  }
+  const int steps = m < k ? m : k;
+  int r = 0;
+  for (int j = 0; j < steps; ++j) {
+    // Pivot: largest remaining norm relative to the row's own scale. Remaining norms are
+    // recomputed (not downdated): O(m k) per step, cheap at these sizes and immune to the
+    // cancellation that makes downdated norms lie.
+    int best = -1;
+    T best_rel = T(0);
+    for (int i = j; i < m; ++i) {
+      const T s = work[i];
+      if (!(s > T(0))) continue;
+      const T rel = norm2(M + i * ld + j, k - j) / s;
+      if (rel > best_rel) {
+        best_rel = rel;
+        best = i;
+      }
+    }
+    if (best < 0 || best_rel <= tol) break;
+    if (best != j) {
+      T* a = M + j * ld;
+      T* c = M + best * ld;
+      for (int l = 0; l < k; ++l) {
+        const T t = a[l];
+        a[l] = c[l];
+        c[l] = t;
+      }
+      const int tp = perm[j];
+      perm[j] = perm[best];
+      perm[best] = tp;
+      const T ts = work[j];
+      work[j] = work[best];
+      work[best] = ts;
+    }
+    T* piv = M + j * ld + j;
+    tau[j] = make_reflector(piv, k - j);
+    if (tau[j] != T(0)) {
+      for (int i = j + 1; i < m; ++i) apply_reflector_row(M + i * ld + j, piv + 1, tau[j], k - j);
+    }
+    ++r;
+  }
+  f.rank = r;
+  return f;
+}
+
+template <typename T>
+void lq_apply_q_right(const T* M, int ld, const T* tau, const LqFactor<T>& f, T* Z, int n,
+                      int ldz) {
+  const int k = f.k;
+  for (int j = 0; j < f.rank; ++j) {
+    if (tau[j] == T(0)) continue;
+    const T* vt = M + j * ld + j + 1;
+    for (int i = 0; i < n; ++i) apply_reflector_row(Z + i * ldz + j, vt, tau[j], k - j);
+  }
+}
+
+template <typename T>
+T lq_least_squares(const T* M, int ld, const int* perm, const LqFactor<T>& f, const T* rhs,
+                   T* y, T* work) {
+  const int m = f.m;
+  const int r = f.rank;
+  T* c = work;           // m: permuted right-hand side, then U' c
+  T* G = work + m;       // m x r, row-major (ld r): [L11; L21]
+  for (int i = 0; i < m; ++i) c[i] = rhs[perm[i]];
+  if (r == 0) {
+    T s = T(0);
+    for (int i = 0; i < m; ++i) s += c[i] * c[i];
+    return s;
+  }
+  if (r == m) {
+    // Square lower-triangular, full rank by the pivot test: forward substitution, exact fit.
+    for (int i = 0; i < r; ++i) {
+      T s = c[i];
+      const T* row = M + i * ld;
+      for (int l = 0; l < i; ++l) s -= row[l] * y[l];
+      y[i] = s / row[i];
+    }
+    return T(0);
+  }
+  for (int i = 0; i < m; ++i) {
+    const T* row = M + i * ld;
+    const int last = i < r ? i : r - 1;
+    for (int l = 0; l < r; ++l) G[i * r + l] = l <= last ? row[l] : T(0);
+  }
+  // Unpivoted Householder QR of G (full column rank r), applied to c on the fly.
+  for (int j = 0; j < r; ++j) {
+    // column j, rows j..m-1 (strided by r)
+    const T alpha = G[j * r + j];
+    T amax = T(0);
+    for (int i = j + 1; i < m; ++i) {
+      const T a = std::fabs(G[i * r + j]);
+      if (a > amax) amax = a;
+    }
+    if (amax == T(0)) continue;
+    T ss = T(0);
+    for (int i = j + 1; i < m; ++i) {
+      const T v = G[i * r + j] / amax;
+      ss += v * v;
+    }
+    const T tail = amax * std::sqrt(ss);
+    const T nrm = std::hypot(alpha, tail);
+    const T beta = alpha >= T(0) ? -nrm : nrm;
+    const T tau = (beta - alpha) / beta;
+    const T scale = T(1) / (alpha - beta);
+    for (int i = j + 1; i < m; ++i) G[i * r + j] *= scale;
+    G[j * r + j] = beta;
+    for (int l = j + 1; l < r; ++l) {
+      T s = G[j * r + l];
+      for (int i = j + 1; i < m; ++i) s += G[i * r + j] * G[i * r + l];
+      s *= tau;
+      G[j * r + l] -= s;
+      for (int i = j + 1; i < m; ++i) G[i * r + l] -= s * G[i * r + j];
+    }
+    T s = c[j];
+    for (int i = j + 1; i < m; ++i) s += G[i * r + j] * c[i];
+    s *= tau;
+    c[j] -= s;
+    for (int i = j + 1; i < m; ++i) c[i] -= s * G[i * r + j];
+  }
+  for (int i = r - 1; i >= 0; --i) {
+    T s = c[i];
+    for (int l = i + 1; l < r; ++l) s -= G[i * r + l] * y[l];
+    y[i] = s / G[i * r + i];
+  }
+  T res = T(0);
+  for (int i = r; i < m; ++i) res += c[i] * c[i];
+  return res;
+}
+
+template LqFactor<float> lq_factorize(float*, int, int, int, const float*, float, float*, int*,
+                                      float*);
+template LqFactor<double> lq_factorize(double*, int, int, int, const double*, double, double*,
+                                       int*, double*);
+template void lq_apply_q_right(const float*, int, const float*, const LqFactor<float>&, float*,
+                               int, int);
+template void lq_apply_q_right(const double*, int, const double*, const LqFactor<double>&,
+                               double*, int, int);
+template float lq_least_squares(const float*, int, const int*, const LqFactor<float>&,
+                                const float*, float*, float*);
+template double lq_least_squares(const double*, int, const int*, const LqFactor<double>&,
+                                 const double*, double*, double*);
+
+}  // namespace hqpctl::hqp

@@ -1,0 +1,49 @@
+#pragma once
+// Size-erased workspace of the cascade: pointers into storage owned by HqpSolver<T, ...> plus
+// the capacities. hqp_core.cpp is compiled once per scalar over this.
+#include <cstdint>
+
+#include "core/hqp/level_result.h"
+#include "core/qp/status.h"
+
+namespace hqpctl::hqp {
+
+template <typename T>
+struct Workspace {
+  int nx_max = 0;  ///< variables
+  int nl_max = 0;  ///< levels
+  int me_max = 0;  ///< equality rows (all levels)
+  int mi_max = 0;  ///< inequality rows (all levels)
+  int nq_max = 0;  ///< QP variables = nx_max + mi_max (z and one slack per row)
+
+  T* Z = nullptr;        ///< nx_max x nx_max, row-major: basis of the remaining null space
+  T* x = nullptr;        ///< nx_max: current point x_p
+  T* xc = nullptr;       ///< nx_max: least-squares candidate
+  T* y = nullptr;        ///< nx_max: rotated least-squares coordinates
+  T* M = nullptr;        ///< (me_max + mi_max) x nx_max: rows being factorized
+  T* row_scale = nullptr;///< me_max + mi_max
+  T* rhs = nullptr;      ///< me_max + mi_max
+  int* perm = nullptr;   ///< me_max + mi_max
+  T* tau = nullptr;      ///< nx_max
+  T* lq_work = nullptr;  ///< (me_max + mi_max) * (nx_max + 1)
+  T* CZ = nullptr;       ///< mi_max x nx_max: C_i Z for the rows in the level QP
+  T* g = nullptr;        ///< mi_max: C_i x (candidate)
+  T* elo = nullptr;      ///< mi_max: effective bounds of solved levels' rows (slack-relaxed)
+  T* ehi = nullptr;      ///< mi_max
+  std::uint8_t* fixed = nullptr;  ///< mi_max: row is an equality for lower levels
+  int* qp_row = nullptr;          ///< mi_max: pool row of each QP row
+  // QP problem buffers
+  T* P = nullptr;   ///< nq_max x nq_max
+  T* q = nullptr;   ///< nq_max
+  T* A = nullptr;   ///< mi_max x nq_max
+  T* l = nullptr;   ///< mi_max
+  T* u = nullptr;   ///< mi_max
+  // warm start per level (+1 slot for the weighted QP)
+  qp::ActiveState* ws = nullptr;  ///< (nl_max + 1) x mi_max
+  int* ws_m = nullptr;            ///< nl_max + 1: rows of the stored working set (-1 = none)
+  int* ws_n = nullptr;            ///< nl_max + 1: variables of the QP it belongs to
+  std::uint8_t* ws_path = nullptr;///< nl_max + 1
+  LevelResult<T>* levels = nullptr;  ///< nl_max
+};
+
+}  // namespace hqpctl::hqp
