@@ -1,0 +1,44 @@
+#pragma once
+// What the control step knows about the robot at the start of a cycle: the base state (from an
+// IMU/estimator; in the simulation straight from the simulator) and the joint states (from the
+// drives' replies). Conventions are MuJoCo's and core/wbc's: base linear velocity in the WORLD
+// frame, angular velocity in the BASE frame, quaternion w, x, y, z.
+#include <array>
+#include <cstdint>
+
+namespace hqpctl::firmware {
+
+inline constexpr int kNumJoints = 12;  // 4 legs x (hip abduction, hip flexion, knee)
+inline constexpr int kNumLegs = 4;
+
+template <typename Scalar>
+struct BaseMeasurement {
+  std::array<Scalar, 3> position{};          // world, m
+  std::array<Scalar, 4> quat_wxyz{Scalar(1), Scalar(0), Scalar(0), Scalar(0)};
+  std::array<Scalar, 3> linear_vel_world{};  // m/s
+  std::array<Scalar, 3> angular_vel_body{};  // rad/s
+};
+
+template <typename Scalar>
+struct RobotState {
+  Scalar time = Scalar(0);  // s since start (control cycles x period, never wall clock)
+  BaseMeasurement<Scalar> base{};
+  std::array<Scalar, kNumJoints> q{};    // rad, from the drives' replies
+  std::array<Scalar, kNumJoints> qd{};   // rad/s
+  std::array<Scalar, kNumJoints> tau{};  // N m the drives report
+};
+
+// One MIT-mode setpoint per joint: tau = tau_ff + kp (q_des - q) + kd (qd_des - qd).
+template <typename Scalar>
+struct JointSetpoint {
+  Scalar q_des = Scalar(0);
+  Scalar qd_des = Scalar(0);
+  Scalar kp = Scalar(0);
+  Scalar kd = Scalar(0);
+  Scalar tau_ff = Scalar(0);
+};
+
+template <typename Scalar>
+using JointSetpoints = std::array<JointSetpoint<Scalar>, kNumJoints>;
+
+}  // namespace hqpctl::firmware

@@ -1,0 +1,14 @@
+# hqp_sim: the simulation application (host only) and its library, which the tests and
+# sim_drives share.
+if(NOT TARGET hqpctl_plant)
+  return()  # no MuJoCo: see host_sim/plant
+endif()
+add_library(hqpctl_sim STATIC csv_log.cpp run.cpp scenario.cpp sim_bus.cpp sim_drive.cpp sim_robot.cpp wbc_setup.cpp)
+target_include_directories(hqpctl_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(hqpctl_sim PRIVATE
+  HQPCTL_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/host_sim/models/quadruped.xml"
+  HQPCTL_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/host_sim/scripts/plot_run.gp")
+target_link_libraries(hqpctl_sim PUBLIC hqpctl_plant hqpctl_control_loop hqpctl_hal_mit PRIVATE hqpctl_warnings)
+
+add_executable(hqp_sim main.cpp)
+target_link_libraries(hqp_sim PRIVATE hqpctl_sim hqpctl_warnings)

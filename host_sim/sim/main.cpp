@@ -1,0 +1,129 @@
+// hqp_sim: the quadruped in MuJoCo, MIT-mode drives on CAN, the controller in lockstep.
+//   hqp_sim --scenario stand|push|three-legs|drive-fault [options]   (see --help)
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "host_sim/sim/run.h"
+
+namespace {
+
+void usage(std::FILE* f) {
+  std::fprintf(f,
+               "usage: hqp_sim --scenario NAME [options]\n"
+               "  --scenario NAME     stand | push | three-legs | drive-fault\n"
+               "  --list              list the scenarios and exit\n"
+               "  --controller K      wbc (whole-body controller, default) | pd (joint-PD stand)\n"
+               "  --can IFACE         SocketCAN interface (e.g. vcan0); default: in-process loopback\n"
+               "  --external-drives   the drives and physics run in sim_drives (needs --can)\n"
+               "  --duration S        simulated seconds (default: the scenario's)\n"
+               "  --seed N            sensor-noise seed (default 1): same seed, same log\n"
+               "  --noise-q RAD       position noise std of the drives (default 1e-4)\n"
+               "  --noise-qd RAD_S    velocity noise std of the drives (default 1e-3)\n"
+               "  --realtime          pace the lockstep to the wall clock (1 ms per cycle)\n"
+               "  --out DIR           log and plot folder (default: <build>/out/<scenario>)\n"
+               "  --no-plot           no PNG\n"
+               "  --no-timing         solve_us column 0: the CSV is bit-reproducible\n"
+               "  --model FILE        MJCF (default: the bundled quadruped)\n"
+               "  --timeout-ms N      lockstep wait for the other side (default 2000)\n");
+}
+
+std::string default_out_root() {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+  if (n <= 0) return "out";
+  std::string exe(buf, static_cast<std::size_t>(n));
+  const std::size_t slash = exe.rfind('/');
+  const std::string bin = slash == std::string::npos ? "." : exe.substr(0, slash);
+  return bin + "/../out";
+}
+
+bool parse_double(const char* s, double* v) {
+  char* end = nullptr;
+  *v = std::strtod(s, &end);
+  return end && *end == '\0' && end != s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace hqpctl::sim;
+  RunOptions o;
+  std::string scenario = "stand";
+  std::string out_dir;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&](const char* what) -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "hqp_sim: %s needs a value\n", what);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    double v = 0.0;
+    if (a == "--help" || a == "-h") {
+      usage(stdout);
+      return 0;
+    } else if (a == "--list") {
+      for (const std::string& n : scenario_names()) {
+        Scenario s;
+        find_scenario(n, &s);
+        std::printf("%-12s %s\n", n.c_str(), s.description.c_str());
+      }
+      return 0;
+    } else if (a == "--scenario") {
+      scenario = next("--scenario");
+    } else if (a == "--controller") {
+      const std::string k = next("--controller");
+      if (k == "wbc") o.controller = ControllerKind::wbc;
+      else if (k == "pd") o.controller = ControllerKind::joint_pd;
+      else { std::fprintf(stderr, "hqp_sim: unknown controller '%s'\n", k.c_str()); return 2; }
+    } else if (a == "--can") {
+      o.can_interface = next("--can");
+    } else if (a == "--external-drives") {
+      o.external_drives = true;
+    } else if (a == "--duration") {
+      if (!parse_double(next("--duration"), &o.duration) || o.duration <= 0) { std::fprintf(stderr, "hqp_sim: bad --duration\n"); return 2; }
+    } else if (a == "--seed") {
+      o.seed = std::strtoull(next("--seed"), nullptr, 10);
+    } else if (a == "--noise-q") {
+      if (!parse_double(next("--noise-q"), &o.noise_q) || o.noise_q < 0) { std::fprintf(stderr, "hqp_sim: bad --noise-q\n"); return 2; }
+    } else if (a == "--noise-qd") {
+      if (!parse_double(next("--noise-qd"), &o.noise_qd) || o.noise_qd < 0) { std::fprintf(stderr, "hqp_sim: bad --noise-qd\n"); return 2; }
+    } else if (a == "--realtime") {
+      o.realtime = true;
+    } else if (a == "--out") {
+      out_dir = next("--out");
+    } else if (a == "--no-plot") {
+      o.plot = false;
+    } else if (a == "--no-timing") {
+      o.log_timing = false;
+    } else if (a == "--model") {
+      o.model_path = next("--model");
+    } else if (a == "--timeout-ms") {
+      if (!parse_double(next("--timeout-ms"), &v) || v < 1) { std::fprintf(stderr, "hqp_sim: bad --timeout-ms\n"); return 2; }
+      o.wall_timeout_ms = static_cast<std::uint32_t>(v);
+    } else {
+      std::fprintf(stderr, "hqp_sim: unknown option '%s'\n", a.c_str());
+      usage(stderr);
+      return 2;
+    }
+  }
+  if (!find_scenario(scenario, &o.scenario)) {
+    std::fprintf(stderr, "hqp_sim: unknown scenario '%s' (--list shows them)\n", scenario.c_str());
+    return 2;
+  }
+  if (o.external_drives && o.can_interface.empty()) {
+    std::fprintf(stderr, "hqp_sim: --external-drives needs --can IFACE\n");
+    return 2;
+  }
+  o.out_dir = out_dir.empty() ? default_out_root() + "/" + scenario : out_dir;
+  RunSummary s;
+  const int rc = run_scenario(o, &s);
+  std::fputs(format_summary(s).c_str(), stdout);
+  if (rc != 0 && !s.error.empty()) std::fprintf(stderr, "hqp_sim: %s\n", s.error.c_str());
+  return rc;
+}

@@ -1,0 +1,63 @@
+#pragma once
+// Plays one scenario: the simulated robot (MuJoCo plant, 12 simulated MIT-mode drives, the IMU
+// stand-in) and the controller (firmware/control_loop, the same code the target runs) in
+// lockstep on simulated time, over the loopback bus or SocketCAN. Host only.
+#include <cstdint>
+#include <string>
+
+#include "host_sim/sim/scenario.h"
+
+namespace hqpctl::sim {
+
+enum class ControllerKind : int { wbc = 0, joint_pd = 1 };
+
+struct RunOptions {
+  std::string model_path;           // MJCF; default: the bundled quadruped
+  Scenario scenario;
+  double duration = -1.0;           // s; < 0: the scenario's own
+  std::uint64_t seed = 1;           // sensor noise
+  double noise_q = 1e-4;            // rad, std of the drives' position noise (encoder-like)
+  double noise_qd = 1e-3;           // rad/s, std of the drives' velocity noise
+  std::string can_interface;        // empty: in-process loopback bus; e.g. "vcan0": SocketCAN
+  bool external_drives = false;     // the robot side runs in another process (sim_drives)
+  bool realtime = false;            // pace cycles to the wall clock (1 cycle per ms)
+  bool log_timing = true;           // false: solve_us column is 0, the log is bit-reproducible
+  ControllerKind controller = ControllerKind::wbc;
+  std::string out_dir;              // CSV and PNG land here; empty: no files
+  bool plot = true;                 // run gnuplot on the CSV
+  bool quiet = false;
+  std::uint32_t wall_timeout_ms = 2000;  // a silent peer ends the run (lockstep waits)
+};
+
+struct RunSummary {
+  std::string scenario;
+  std::string controller;
+  std::string bus;
+  double sim_seconds = 0.0;
+  double wall_seconds = 0.0;
+  long long cycles = 0;
+  double max_tilt_deg = 0.0;          // after settle_time
+  double max_height_error_m = 0.0;    // |z - z_stand| after settle_time
+  double final_height_m = 0.0;
+  double stand_height_m = 0.0;        // base height of the stand keyframe resting on the floor
+  double mean_vertical_force_ratio = 0.0;  // sum of foot f_z / (m g), mean after settle_time
+  double max_foot_force_n = 0.0;      // largest single-foot |f| (simulator)
+  double solve_us_median = 0.0;       // controller step, thread CPU time
+  double solve_us_max = 0.0;
+  long long faults_seen = 0;          // supervision events
+  long long fault_cycle = -1;         // cycle the fault was injected
+  long long damping_cycle = -1;       // first cycle with every drive in damping
+  bool fell = false;                  // the trunk touched the floor or tilt > 45 deg
+  bool completed = false;             // ran the whole duration without an error
+  std::string error;
+  std::string csv_path;
+  std::string png_path;
+};
+
+// Runs the scenario; returns 0 on completion, 2 on bad options, 1 on a runtime error.
+int run_scenario(const RunOptions& options, RunSummary* summary);
+std::string format_summary(const RunSummary& s);
+// Path of the bundled quadruped model (compiled in).
+std::string default_model_path();
+
+}  // namespace hqpctl::sim

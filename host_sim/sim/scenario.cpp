@@ -1,0 +1,74 @@
+#include "host_sim/sim/scenario.h"
+
+#include <cmath>
+
+namespace hqpctl::sim {
+
+double Push::impulse() const {
+  return std::sqrt(force[0] * force[0] + force[1] * force[1] + force[2] * force[2]) * duration;
+}
+
+namespace {
+
+std::vector<Scenario> all_scenarios() {
+  std::vector<Scenario> v;
+  {
+    Scenario s;
+    s.name = "stand";
+    s.description = "from the crouch keyframe up to the stand posture in 1 s, then hold";
+    s.duration = 3.0;
+    s.start_crouched = true;
+    s.settle_time = 1.5;
+    v.push_back(s);
+  }
+  {
+    Scenario s;
+    s.name = "push";
+    s.description = "standing; lateral pushes of 40 N for 0.1 s (4 N s) at 1.0 s (+y) and 2.0 s (-y)";
+    s.duration = 3.0;
+    s.settle_time = 0.5;
+    s.pushes.push_back({1.0, 0.1, {0.0, 40.0, 0.0}});
+    s.pushes.push_back({2.0, 0.1, {0.0, -40.0, 0.0}});
+    v.push_back(s);
+  }
+  {
+    Scenario s;
+    s.name = "three-legs";
+    s.description = "standing; at 0.5 s shift the weight and lift the front-left foot, hold";
+    s.duration = 4.0;
+    s.settle_time = 0.5;
+    s.three_legs_at = 0.5;
+    v.push_back(s);
+  }
+  {
+    Scenario s;
+    s.name = "drive-fault";
+    s.description = "standing; at 1.0 s the FR knee drive stops answering: all drives to damping";
+    s.duration = 2.0;
+    s.settle_time = 0.5;
+    s.fault_at = 1.0;
+    s.fault_joint = 5;
+    v.push_back(s);
+  }
+  return v;
+}
+
+}  // namespace
+
+bool find_scenario(const std::string& name, Scenario* out) {
+  for (const Scenario& s : all_scenarios()) {
+    if (s.name == name) {
+      *out = s;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::vector<std::string> scenario_names() {
+  std::vector<std::string> n;
+  for (const Scenario& s : all_scenarios()) n.push_back(s.name);
+  return n;
+}
+
+}  // namespace hqpctl::sim

@@ -1,0 +1,89 @@
+#include "host_sim/sim/sim_robot.h"
+
+#include "firmware/control_loop/can_imu.h"
+
+namespace hqpctl::sim {
+
+hal::MitLimits limits_for_joint(int joint) {
+  hal::MitLimits l = hal::mit_limits_for(hal::MitDriveModel::kAk80_6_V2);
+  if (joint % 3 == 2) {
+    l.t_min = -18.0f;
+    l.t_max = 18.0f;
+  }
+  return l;
+}
+
+SimRobot::SimRobot(MujocoPlant& plant, const SimRobotOptions& options)
+    : plant_(plant),
+      opt_(options),
+      rng_(options.seed),
+      nq_(0.0, 1.0),
+      nqd_(0.0, 1.0) {
+  for (int j = 0; j < plant.num_joints(); ++j) {
+    drives_.emplace_back(static_cast<std::uint8_t>(opt_.first_motor_id + static_cast<std::uint32_t>(j)),
+                         opt_.reply_can_id, limits_for_joint(j));
+  }
+  silent_.assign(drives_.size(), false);
+  tau_.assign(drives_.size(), 0.0);
+}
+
+void SimRobot::set_drive_silent(int joint, bool silent) { silent_[static_cast<std::size_t>(joint)] = silent; }
+
+LockstepStatus SimRobot::serve_cycle(hal::CanBus& bus, std::uint32_t wall_timeout_us) {
+  // 1. Commands until SYNC(k): each drive answers at once with the state it senses now.
+  for (;;) {
+    hal::CanFrame f;
+    const hal::RxStatus s = bus.receive(f, wall_timeout_us);
+    if (s == hal::RxStatus::kTimeout) return LockstepStatus::timeout;
+    if (s != hal::RxStatus::kOk) return LockstepStatus::bus_error;
+    std::uint32_t k = 0;
+    if (is_lockstep_frame(f, kSyncId, &k)) {
+      if (k != cycle_) return LockstepStatus::out_of_step;
+      break;
+    }
+    bool mine = false;
+    for (std::size_t j = 0; j < drives_.size() && !mine; ++j) {
+      if (silent_[j]) {
+        mine = !f.extended() && f.id == opt_.first_motor_id + j;
+        continue;
+      }
+      const int ji = static_cast<int>(j);
+      // Noise draws happen only for frames a drive answers, in bus order: deterministic.
+      const double q = plant_.joint_q(ji) + (opt_.noise_q > 0.0 ? opt_.noise_q * noise(nq_) : 0.0);
+      const double qd = plant_.joint_qd(ji) + (opt_.noise_qd > 0.0 ? opt_.noise_qd * noise(nqd_) : 0.0);
+      hal::CanFrame reply;
+      if (drives_[j].on_frame(f, q, qd, &reply)) {
+        mine = true;
+        if (bus.send(reply) != hal::TxStatus::kOk) return LockstepStatus::bus_error;
+      }
+    }
+    if (!mine) ++foreign_;
+  }
+  // 2. The base state, as an IMU/estimator node would send it (read from the simulator).
+  const BaseState b = plant_.base();
+  firmware::BaseMeasurement<double> m;
+  m.position = b.position;
+  m.quat_wxyz = b.quat_wxyz;
+  m.linear_vel_world = b.linear_vel_world;
+  m.angular_vel_body = b.angular_vel_body;
+  hal::CanFrame imu[firmware::kImuFrames];
+  firmware::encode_imu(m, imu_counter_++, opt_.imu_base_id, imu);
+  for (const hal::CanFrame& f : imu) {
+    if (bus.send(f) != hal::TxStatus::kOk) return LockstepStatus::bus_error;
+  }
+  // 3. One physics period under the drives' torque laws.
+  for (std::size_t j = 0; j < drives_.size(); ++j) {
+    const int ji = static_cast<int>(j);
+    tau_[j] = drives_[j].torque(plant_.joint_q(ji), plant_.joint_qd(ji));
+    plant_.set_joint_torque(ji, tau_[j]);
+  }
+  plant_status_ = plant_.step();
+  // 4. Done: the controller may read this cycle's frames.
+  if (bus.send(make_lockstep_frame(kStepDoneId, cycle_)) != hal::TxStatus::kOk) return LockstepStatus::bus_error;
+  ++cycle_;
+  return plant_status_ == PlantStatus::ok ? LockstepStatus::ok : LockstepStatus::plant_failed;
+}
+
+double SimRobot::noise(std::normal_distribution<double>& d) { return d(rng_); }
+
+}  // namespace hqpctl::sim

@@ -1,0 +1,69 @@
+#pragma once
+// The robot side of the simulation: the MuJoCo plant, one simulated MIT-mode drive per joint,
+// and the IMU/estimator stand-in, all speaking CAN. It serves one lockstep cycle at a time
+// (lockstep.h): answer every command with a reply, send the base state, step the physics with
+// the drives' torques, send STEP_DONE. Used in-process by hqp_sim and as its own process by
+// sim_drives. Host only.
+#include <array>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "hal/can/can_bus.h"
+#include "hal/mit/mit_limits.h"
+#include "host_sim/plant/mujoco_plant.h"
+#include "host_sim/sim/lockstep.h"
+#include "host_sim/sim/sim_drive.h"
+
+namespace hqpctl::sim {
+
+struct SimRobotOptions {
+  std::uint64_t seed = 1;
+  double noise_q = 0.0;   // rad, std of the reported position (encoder noise)
+  double noise_qd = 0.0;  // rad/s, std of the reported velocity
+  std::uint32_t reply_can_id = 0;   // MIT master id
+  std::uint32_t first_motor_id = 1; // joint i has motor id first_motor_id + i
+  std::uint32_t imu_base_id = 0x090;
+};
+
+// Drive limits for the bundled quadruped: AK80-6-class drives; the knee's 1.5:1 belt gives
+// +-18 N m at the joint (the Mini Cheetah actuator's table has the same torque range).
+hal::MitLimits limits_for_joint(int joint);
+
+class SimRobot {
+ public:
+  SimRobot(MujocoPlant& plant, const SimRobotOptions& options);
+
+  // Serves cycle k (see lockstep.h). wall_timeout_us bounds each wait for a frame.
+  LockstepStatus serve_cycle(hal::CanBus& bus, std::uint32_t wall_timeout_us);
+
+  // Fault injection: a silent drive ignores every frame from now on (it "stops answering");
+  // its motor keeps applying its last torque law, as a drive whose CAN transceiver died would.
+  void set_drive_silent(int joint, bool silent);
+  void set_push(const std::array<double, 3>& force_world) { plant_.set_base_push(force_world); }
+
+  double applied_torque(int joint) const { return tau_[static_cast<std::size_t>(joint)]; }
+  const SimDrive& drive(int joint) const { return drives_[static_cast<std::size_t>(joint)]; }
+  std::uint32_t cycle() const { return cycle_; }
+  PlantStatus plant_status() const { return plant_status_; }
+  // Frames the robot side received that were neither commands, specials nor SYNC.
+  std::uint32_t foreign_frames() const { return foreign_; }
+
+ private:
+  double noise(std::normal_distribution<double>& d);
+
+  MujocoPlant& plant_;
+  SimRobotOptions opt_;
+  std::vector<SimDrive> drives_;
+  std::vector<bool> silent_;
+  std::vector<double> tau_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> nq_;
+  std::normal_distribution<double> nqd_;
+  std::uint32_t cycle_ = 0;
+  std::uint32_t imu_counter_ = 0;
+  std::uint32_t foreign_ = 0;
+  PlantStatus plant_status_ = PlantStatus::ok;
+};
+
+}  // namespace hqpctl::sim
