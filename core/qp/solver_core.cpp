@@ -1,14 +1,751 @@
-// STUB (API commit): the algorithm follows.
+// Goldfarb-Idnani dual active-set QP (Math. Programming 27, 1983), size-erased, no heap.
+//
+// Notation. Working set W: k rows, each used as one signed inequality n_j'x >= b_j with
+// n_j = sign * a_row, b_j = sign * bound (sign +1: lower bound l, -1: upper bound u).
+// Factor: J = L^-T Q with P = L L' (or P + rho I), so J'PJ = I, and J'N = [R; 0] with R upper
+// triangular k x k. J1 = first k columns of J, J2 = the rest (a P-orthonormal basis of the
+// null space of N'). The iterate (x, u) always solves the equality-constrained problem on W
+// with u_j >= 0 for inequality members (dual feasible); each step adds the most violated row
+// (full step) or drops a blocking member (partial step); the dual objective never decreases.
+//
+// Storage: J and R column-major with leading dimension n_max; during factorization R's
+// storage holds L row-major. A is read row-major from the problem view.
 #include "core/qp/solver_core.h"
 
+#include <cmath>
+
 namespace hqpctl::qp {
+namespace {
 
 template <typename T>
+inline T tabs(T v) {
+  return v < T(0) ? -v : v;
+}
+
+template <typename T>
+inline bool finite(T v) {
+  return std::isfinite(v);
+}
+
+template <typename T>
+inline T tmax(T a, T b) {
+  return a > b ? a : b;
+}
+
+/// Dot product with four accumulators (lets the compiler overlap the adds without
+/// -ffast-math; the summation order is fixed, so results are reproducible).
+template <typename T>
+inline T dot(const T* a, const T* b, int n) {
+  T s0 = T(0), s1 = T(0), s2 = T(0), s3 = T(0);
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += a[i] * b[i];
+    s1 += a[i + 1] * b[i + 1];
+    s2 += a[i + 2] * b[i + 2];
+    s3 += a[i + 3] * b[i + 3];
+  }
+  for (; i < n; ++i) s0 += a[i] * b[i];
+  return (s0 + s1) + (s2 + s3);
+}
+
+template <typename T>
+inline void axpy(T alpha, const T* x, T* y, int n) {
+  for (int i = 0; i < n; ++i) y[i] += alpha * x[i];
+}
+
+/// Smallest tolerances a scalar can honour (an Options value below them is raised).
+template <typename T>
+struct Floor;
+template <>
+struct Floor<double> {
+  static constexpr double primal = 1e-13;
+  static constexpr double dual = 1e-15;
+  static constexpr double dep = 1e-13;
+  static constexpr double stat = 1e-14;
+  static constexpr double pivot = 1e-14;
+  static constexpr double rho = 1e-12;
+  static constexpr double r_tiny = 1e-14;
+};
+template <>
+struct Floor<float> {
+  static constexpr double primal = 1e-5;
+  static constexpr double dual = 1e-6;
+  static constexpr double dep = 1e-5;
+  static constexpr double stat = 1e-5;
+  static constexpr double pivot = 1e-5;
+  static constexpr double rho = 1e-3;
+  static constexpr double r_tiny = 1e-6;
+};
+
+inline double dmax(double a, double b) { return a > b ? a : b; }
+
+template <typename T>
+inline bool lower_finite(T l) {
+  return l > T(-kInfinity);
+}
+template <typename T>
+inline bool upper_finite(T u) {
+  return u < T(kInfinity);
+}
+
+}  // namespace
+
+template <typename T>
+struct SolverCore<T>::Tols {
+  T primal;
+  T dual;
+  T dep;
+  T stat;
+  T r_tiny;
+};
+
+// ------------------------------------------------------------------------------------------
+// Input validation
+// ------------------------------------------------------------------------------------------
+template <typename T>
+Status SolverCore<T>::validate(const ProblemView<T>& p, bool check_matrices) const {
+  if (p.n <= 0 || p.n > w_.n_max || p.m < 0 || p.m > w_.m_max) return Status::kInvalidInput;
+  if (p.P == nullptr || p.q == nullptr || p.ldp < p.n) return Status::kInvalidInput;
+  if (p.m > 0 && (p.A == nullptr || p.l == nullptr || p.u == nullptr || p.lda < p.n)) {
+    return Status::kInvalidInput;
+  }
+  for (int i = 0; i < p.n; ++i) {
+    if (!finite(p.q[i])) return Status::kInvalidInput;
+  }
+  for (int i = 0; i < p.m; ++i) {
+    const T l = p.l[i];
+    const T u = p.u[i];
+    if (std::isnan(l) || std::isnan(u)) return Status::kInvalidInput;
+    if (l >= T(kInfinity) || u <= T(-kInfinity)) return Status::kInvalidInput;  // empty row
+    if (l > u) return Status::kInvalidInput;
+  }
+  if (check_matrices) {
+    for (int i = 0; i < p.n; ++i) {
+      const T* row = p.P + static_cast<long>(i) * p.ldp;
+      for (int j = 0; j < p.n; ++j) {
+        if (!finite(row[j])) return Status::kInvalidInput;
+      }
+    }
+    for (int i = 0; i < p.m; ++i) {
+      const T* row = p.A + static_cast<long>(i) * p.lda;
+      for (int j = 0; j < p.n; ++j) {
+        if (!finite(row[j])) return Status::kInvalidInput;
+      }
+    }
+  }
+  return Status::kOptimal;
+}
+
+template <typename T>
+void SolverCore<T>::compute_row_norms(const ProblemView<T>& p) {
+  for (int i = 0; i < p.m; ++i) {
+    const T* a = p.A + static_cast<long>(i) * p.lda;
+    w_.row_norm[i] = std::sqrt(dot(a, a, p.n));
+  }
+}
+
+// ------------------------------------------------------------------------------------------
+// Factorization: P (+ rho I) = L L', J = L^-T. Chooses direct or proximal mode.
+// ------------------------------------------------------------------------------------------
+template <typename T>
+Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt) {
+  const int n = p.n;
+  const int ld = w_.n_max;
+  T* L = w_.R;  // row-major lower triangle: L(i, j) = L[i * ld + j], j <= i
+  T scale_p = T(0);
+  for (int i = 0; i < n; ++i) scale_p = tmax(scale_p, tabs(p.P[static_cast<long>(i) * p.ldp + i]));
+
+  // Cholesky of sym(P) + shift I. Returns the smallest pivot / failure index.
+  auto cholesky = [&](T shift, T min_pivot) -> bool {
+    for (int j = 0; j < n; ++j) {
+      T* Lj = L + static_cast<long>(j) * ld;
+      for (int i = j; i < n; ++i) {
+        T* Li = L + static_cast<long>(i) * ld;
+        // symmetrized entry (P is read as (P + P') / 2)
+        T v = T(0.5) * (p.P[static_cast<long>(i) * p.ldp + j] + p.P[static_cast<long>(j) * p.ldp + i]);
+        if (i == j) v += shift;
+        v -= dot(Li, Lj, j);
+        if (i == j) {
+          if (!(v > min_pivot)) return false;
+          Lj[j] = std::sqrt(v);
+        } else {
+          Li[j] = v / Lj[j];
+        }
+      }
+    }
+    return true;
+  };
+
+  bool direct = false;
+  if (!opt.force_proximal && scale_p > T(0)) {
+    const T tol = T(dmax(opt.singular_pivot_tol, Floor<T>::pivot)) * scale_p;
+    direct = cholesky(T(0), tol);
+  }
+  if (direct) {
+    prox_ = false;
+    rho_ = T(0);
+  } else {
+    rho_ = T(dmax(opt.prox_rho, Floor<T>::rho)) * tmax(scale_p, T(1));
+    // A PSD matrix + rho I has every Cholesky pivot >= rho (pivots are bounded below by the
+    // smallest eigenvalue); a pivot below rho / 2 proves an eigenvalue of P below -rho / 2.
+    if (!cholesky(rho_, T(0.5) * rho_)) {
+      factor_valid_ = false;
+      return Status::kNonconvex;
+    }
+    prox_ = true;
+  }
+  // J = L^-T, column by column: L' J_j = e_j (upper-triangular back substitution, using
+  // rows of L, which are contiguous).
+  for (int j = 0; j < n; ++j) {
+    T* y = w_.J + static_cast<long>(j) * ld;
+    for (int i = 0; i < n; ++i) y[i] = T(0);
+    y[j] = T(1);
+    for (int pp = j; pp >= 0; --pp) {
+      const T* Lp = L + static_cast<long>(pp) * ld;
+      y[pp] /= Lp[pp];
+      axpy(-y[pp], Lp, y, pp);
+    }
+  }
+  factor_valid_ = true;
+  return Status::kOptimal;
+}
+
+// ------------------------------------------------------------------------------------------
+// Working-set updates (Givens rotations)
+// ------------------------------------------------------------------------------------------
+template <typename T>
+T SolverCore<T>::bound_of(const ProblemView<T>& p, int row, int sign) const {
+  return sign > 0 ? p.l[row] : -p.u[row];
+}
+
+template <typename T>
+void SolverCore<T>::normal_times_J(const ProblemView<T>& p, int row, int sign) {
+  const int n = p.n;
+  const int ld = w_.n_max;
+  const T* a = p.A + static_cast<long>(row) * p.lda;
+  const T sg = sign > 0 ? T(1) : T(-1);
+  for (int j = 0; j < n; ++j) w_.d[j] = sg * dot(w_.J + static_cast<long>(j) * ld, a, n);
+}
+
+template <typename T>
+bool SolverCore<T>::add_to_working_set(int row, int sign, bool eq, const T* d_in) {
+  const int n = n_;
+  const int ld = w_.n_max;
+  if (k_ >= n) return false;
+  T* d = w_.d;
+  if (d != d_in) {
+    for (int j = 0; j < n; ++j) d[j] = d_in[j];
+  }
+  // Rotate columns k..n-1 of J so that d(k+1..n-1) = 0.
+  for (int j = n - 1; j > k_; --j) {
+    const T a = d[j - 1];
+    const T b = d[j];
+    if (b == T(0)) continue;
+    const T h = std::hypot(a, b);
+    const T c = a / h;
+    const T s = b / h;
+    d[j - 1] = h;
+    d[j] = T(0);
+    T* c0 = w_.J + static_cast<long>(j - 1) * ld;
+    T* c1 = w_.J + static_cast<long>(j) * ld;
+    for (int i = 0; i < n; ++i) {
+      const T x0 = c0[i];
+      const T x1 = c1[i];
+      c0[i] = c * x0 + s * x1;
+      c1[i] = c * x1 - s * x0;
+    }
+  }
+  if (d[k_] < T(0)) {  // keep diag(R) positive
+    d[k_] = -d[k_];
+    T* ck = w_.J + static_cast<long>(k_) * ld;
+    for (int i = 0; i < n; ++i) ck[i] = -ck[i];
+  }
+  T* Rk = w_.R + static_cast<long>(k_) * ld;
+  for (int i = 0; i <= k_; ++i) Rk[i] = d[i];
+  w_.ws_row[k_] = row;
+  w_.ws_sign[k_] = static_cast<std::int8_t>(sign);
+  w_.ws_eq[k_] = eq ? 1 : 0;
+  w_.ws_pos[row] = k_;
+  ++k_;
+  return true;
+}
+
+template <typename T>
+void SolverCore<T>::drop_from_working_set(int pos) {
+  const int n = n_;
+  const int ld = w_.n_max;
+  T* R = w_.R;
+  w_.ws_pos[w_.ws_row[pos]] = -1;
+  // Remove column pos: shift the later columns (and members) left.
+  for (int j = pos; j < k_ - 1; ++j) {
+    T* dst = R + static_cast<long>(j) * ld;
+    const T* src = R + static_cast<long>(j + 1) * ld;
+    for (int i = 0; i <= j + 1; ++i) dst[i] = src[i];
+    w_.ws_row[j] = w_.ws_row[j + 1];
+    w_.ws_sign[j] = w_.ws_sign[j + 1];
+    w_.ws_eq[j] = w_.ws_eq[j + 1];
+    w_.u[j] = w_.u[j + 1];
+    w_.ws_pos[w_.ws_row[j]] = j;
+  }
+  // R is now upper Hessenberg in columns pos..k-2: rotate rows (j, j+1) back to triangular,
+  // applying the same rotation to columns j, j+1 of J.
+  for (int j = pos; j < k_ - 1; ++j) {
+    T* Rj = R + static_cast<long>(j) * ld;
+    const T a = Rj[j];
+    const T b = Rj[j + 1];
+    if (b == T(0)) continue;
+    const T h = std::hypot(a, b);
+    const T c = a / h;
+    const T s = b / h;
+    Rj[j] = h;
+    Rj[j + 1] = T(0);
+    for (int col = j + 1; col < k_ - 1; ++col) {
+      T* Rc = R + static_cast<long>(col) * ld;
+      const T x0 = Rc[j];
+      const T x1 = Rc[j + 1];
+      Rc[j] = c * x0 + s * x1;
+      Rc[j + 1] = c * x1 - s * x0;
+    }
+    T* c0 = w_.J + static_cast<long>(j) * ld;
+    T* c1 = w_.J + static_cast<long>(j + 1) * ld;
+    for (int i = 0; i < n; ++i) {
+      const T x0 = c0[i];
+      const T x1 = c1[i];
+      c0[i] = c * x0 + s * x1;
+      c1[i] = c * x1 - s * x0;
+    }
+  }
+  --k_;
+}
+
+// x = J1 R^-T b - J2 J2' q,  u = R^-1 (R^-T b + J1' q): the minimizer with W active.
+template <typename T>
+void SolverCore<T>::recompute_primal_dual(const ProblemView<T>& p, const T* q_eff) {
+  const int n = n_;
+  const int k = k_;
+  const int ld = w_.n_max;
+  T* c = w_.tmp;
+  T* v = w_.r;
+  for (int j = 0; j < n; ++j) c[j] = dot(w_.J + static_cast<long>(j) * ld, q_eff, n);
+  for (int i = 0; i < k; ++i) {  // R' v = b (forward substitution, columns of R contiguous)
+    const T* Ri = w_.R + static_cast<long>(i) * ld;
+    const T b = bound_of(p, w_.ws_row[i], w_.ws_sign[i]);
+    v[i] = (b - dot(Ri, v, i)) / Ri[i];
+  }
+  T* x = w_.x;
+  for (int i = 0; i < n; ++i) x[i] = T(0);
+  for (int j = 0; j < k; ++j) axpy(v[j], w_.J + static_cast<long>(j) * ld, x, n);
+  for (int j = k; j < n; ++j) axpy(-c[j], w_.J + static_cast<long>(j) * ld, x, n);
+  T* u = w_.u;
+  for (int i = 0; i < k; ++i) u[i] = v[i] + c[i];
+  for (int j = k - 1; j >= 0; --j) {  // R u = v + c1 (column-oriented back substitution)
+    const T* Rj = w_.R + static_cast<long>(j) * ld;
+    u[j] /= Rj[j];
+    axpy(-u[j], Rj, u, j);
+  }
+}
+
+template <typename T>
+bool SolverCore<T>::drop_negative_multipliers(const ProblemView<T>& p, const T* q_eff, T tol) {
+  bool dropped = false;
+  // Each round drops the most negative inequality multiplier and recomputes: at most k rounds.
+  for (;;) {
+    T umax = T(0);
+    for (int j = 0; j < k_; ++j) umax = tmax(umax, tabs(w_.u[j]));
+    const T thr = -tol * (T(1) + umax);
+    int worst = -1;
+    T wv = thr;
+    for (int j = 0; j < k_; ++j) {
+      if (!w_.ws_eq[j] && w_.u[j] < wv) {
+        wv = w_.u[j];
+        worst = j;
+      }
+    }
+    if (worst < 0) break;
+    drop_from_working_set(worst);
+    recompute_primal_dual(p, q_eff);
+    dropped = true;
+  }
+  for (int j = 0; j < k_; ++j) {
+    if (!w_.ws_eq[j] && w_.u[j] < T(0)) w_.u[j] = T(0);
+  }
+  return dropped;
+}
+
+// ------------------------------------------------------------------------------------------
+// The dual active-set iterations from a dual-feasible (x, u, W).
+// ------------------------------------------------------------------------------------------
+template <typename T>
+Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, const Tols& t,
+                                     int budget) {
+  (void)q_eff;
+  const int n = n_;
+  const int m = m_;
+  const int ld = w_.n_max;
+  T* x = w_.x;
+  T* s = w_.s;
+  T* d = w_.d;
+  T* z = w_.z;
+  T* r = w_.r;
+  T* u = w_.u;
+  const T inf = T(kInfinity);
+  for (;;) {
+    // --- select the row to add -----------------------------------------------------------
+    for (int i = 0; i < m; ++i) s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
+    int pr = -1;
+    int sign = 0;
+    for (int i = 0; i < m; ++i) {  // equality rows first (as quadprog): they never leave W
+      if (w_.ws_pos[i] == -1 && p.l[i] == p.u[i] && w_.row_norm[i] > T(0)) {
+        pr = i;
+        sign = s[i] > p.l[i] ? -1 : 1;
+        break;
+      }
+    }
+    if (pr < 0) {
+      T best = T(0);
+      for (int i = 0; i < m; ++i) {
+        if (w_.ws_pos[i] >= 0 || w_.row_norm[i] == T(0)) continue;
+        const T l = p.l[i];
+        const T uu = p.u[i];
+        if (lower_finite(l)) {
+          const T v = l - s[i];
+          if (v > t.primal * (T(1) + tabs(l))) {
+            const T score = v / w_.row_norm[i];
+            if (score > best) {
+              best = score;
+              pr = i;
+              sign = 1;
+            }
+          }
+        }
+        if (upper_finite(uu)) {
+          const T v = s[i] - uu;
+          if (v > t.primal * (T(1) + tabs(uu))) {
+            const T score = v / w_.row_norm[i];
+            if (score > best) {
+              best = score;
+              pr = i;
+              sign = -1;
+            }
+          }
+        }
+      }
+    }
+    if (pr < 0) return Status::kOptimal;
+
+    const bool eq = p.l[pr] == p.u[pr];
+    const T b = bound_of(p, pr, sign);
+    T sv = (sign > 0 ? s[pr] : -s[pr]) - b;  // <= 0: violation of n'x >= b
+    T up = T(0);                              // multiplier being built for row pr
+    const T norm_p = w_.row_norm[pr];
+    // --- add it, dropping blocking members on the way (partial steps) ----------------------
+    for (;;) {
+      normal_times_J(p, pr, sign);
+      T nd = T(0);
+      T nd2 = T(0);
+      for (int j = 0; j < k_; ++j) nd += d[j] * d[j];
+      for (int j = k_; j < n; ++j) nd2 += d[j] * d[j];
+      nd += nd2;
+      const bool dependent = nd2 <= t.dep * t.dep * nd;
+      if (eq && dependent && tabs(sv) <= t.primal * (T(1) + tabs(b))) {
+        w_.ws_pos[pr] = -2;  // redundant equality (implied by W); re-checked as a normal row
+        break;
+      }
+      // r = R^-1 d1: the active normals' combination that reproduces n_p.
+      for (int j = 0; j < k_; ++j) r[j] = d[j];
+      for (int j = k_ - 1; j >= 0; --j) {
+        const T* Rj = w_.R + static_cast<long>(j) * ld;
+        r[j] /= Rj[j];
+        axpy(-r[j], Rj, r, j);
+      }
+      T t1 = inf;
+      int drop = -1;
+      for (int j = 0; j < k_; ++j) {
+        if (w_.ws_eq[j]) continue;
+        const int row = w_.ws_row[j];
+        if (r[j] * w_.row_norm[row] > t.r_tiny * norm_p) {
+          const T ratio = u[j] / r[j];
+          // ties: the smaller row index leaves (a Bland-like rule against cycling)
+          if (ratio < t1 || (ratio == t1 && drop >= 0 && row < w_.ws_row[drop])) {
+            t1 = ratio;
+            drop = j;
+          }
+        }
+      }
+      const T t2 = dependent ? inf : -sv / nd2;
+      if (drop < 0 && dependent) return Status::kInfeasible;
+      if (iterations_ >= budget) return Status::kMaxIterations;
+      ++iterations_;
+      const bool full = !dependent && t2 <= t1;
+      const T step = full ? t2 : t1;
+      if (!dependent) {
+        for (int i = 0; i < n; ++i) z[i] = T(0);
+        for (int j = k_; j < n; ++j) axpy(d[j], w_.J + static_cast<long>(j) * ld, z, n);
+        axpy(step, z, x, n);
+        sv += step * nd2;
+      }
+      for (int j = 0; j < k_; ++j) {
+        u[j] -= step * r[j];
+        if (!w_.ws_eq[j] && u[j] < T(0)) u[j] = T(0);
+      }
+      up += step;
+      if (full) {
+        add_to_working_set(pr, sign, eq, d);
+        u[k_ - 1] = up;
+        break;
+      }
+      u[drop] = T(0);
+      drop_from_working_set(drop);
+    }
+  }
+}
+
+// ------------------------------------------------------------------------------------------
+// Unboundedness certificate: P d ~ 0, q'd < 0, A d inside the recession cone of the bounds.
+// ------------------------------------------------------------------------------------------
+template <typename T>
+bool SolverCore<T>::unbounded_direction(const ProblemView<T>& p, const T* dir, const Tols& t) const {
+  (void)t;
+  const int n = p.n;
+  const T dn = std::sqrt(dot(dir, dir, n));
+  if (!(dn > T(0))) return false;
+  const T tol = T(1e-8);
+  T qn = T(0);
+  T scale_p = T(0);
+  for (int i = 0; i < n; ++i) {
+    qn = tmax(qn, tabs(p.q[i]));
+    scale_p = tmax(scale_p, tabs(p.P[static_cast<long>(i) * p.ldp + i]));
+  }
+  const T qd = dot(p.q, dir, n) / dn;
+  if (!(qd < -tol * qn)) return false;
+  for (int i = 0; i < n; ++i) {
+    const T pd = dot(p.P + static_cast<long>(i) * p.ldp, dir, n) / dn;
+    if (tabs(pd) > tol * scale_p) return false;
+  }
+  for (int i = 0; i < p.m; ++i) {
+    const T ad = dot(p.A + static_cast<long>(i) * p.lda, dir, n) / dn;
+    const T lim = tol * w_.row_norm[i];
+    if (lower_finite(p.l[i]) && ad < -lim) return false;
+    if (upper_finite(p.u[i]) && ad > lim) return false;
+  }
+  return true;
+}
+
+// ------------------------------------------------------------------------------------------
+// Results
+// ------------------------------------------------------------------------------------------
+template <typename T>
+void SolverCore<T>::write_zero_result(int n, int m, Status st) {
+  n = n < 0 ? 0 : (n > w_.n_max ? w_.n_max : n);
+  m = m < 0 ? 0 : (m > w_.m_max ? w_.m_max : m);
+  n_ = n;
+  m_ = m;
+  for (int i = 0; i < n; ++i) w_.x_out[i] = T(0);
+  for (int i = 0; i < m; ++i) {
+    w_.y[i] = T(0);
+    w_.active[i] = ActiveState::kInactive;
+  }
+  objective_ = T(0);
+  kkt_ = KktResiduals<T>{};
+  status_ = st;
+}
+
+template <typename T>
+void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
+  const int n = p.n;
+  const int m = p.m;
+  const T* x = w_.x;
+  for (int i = 0; i < n; ++i) w_.x_out[i] = x[i];
+  for (int i = 0; i < m; ++i) {
+    w_.y[i] = T(0);
+    w_.active[i] = p.l[i] == p.u[i] ? ActiveState::kEquality : ActiveState::kInactive;
+  }
+  for (int j = 0; j < k_; ++j) {
+    const int row = w_.ws_row[j];
+    w_.y[row] = w_.ws_sign[j] > 0 ? -w_.u[j] : w_.u[j];
+    if (!w_.ws_eq[j] && p.l[row] != p.u[row]) {
+      w_.active[row] = w_.ws_sign[j] > 0 ? ActiveState::kLower : ActiveState::kUpper;
+    }
+  }
+  // Residuals of the original problem. g = P x (symmetrized), then stationarity.
+  T* g = w_.tmp;
+  T obj = T(0);
+  for (int i = 0; i < n; ++i) {
+    T v = T(0);
+    for (int j = 0; j < n; ++j) {
+      v += T(0.5) * (p.P[static_cast<long>(i) * p.ldp + j] + p.P[static_cast<long>(j) * p.ldp + i]) * x[j];
+    }
+    obj += x[i] * (T(0.5) * v + p.q[i]);
+    g[i] = v + p.q[i];
+  }
+  for (int j = 0; j < k_; ++j) {
+    const int row = w_.ws_row[j];
+    axpy(w_.y[row], p.A + static_cast<long>(row) * p.lda, g, n);
+  }
+  KktResiduals<T> kkt;
+  for (int i = 0; i < n; ++i) kkt.stationarity = tmax(kkt.stationarity, tabs(g[i]));
+  for (int i = 0; i < m; ++i) {
+    const T si = dot(p.A + static_cast<long>(i) * p.lda, x, n);
+    const T yi = w_.y[i];
+    if (lower_finite(p.l[i])) kkt.primal = tmax(kkt.primal, p.l[i] - si);
+    if (upper_finite(p.u[i])) kkt.primal = tmax(kkt.primal, si - p.u[i]);
+    if (yi > T(0)) {
+      if (!upper_finite(p.u[i])) kkt.dual = tmax(kkt.dual, yi);
+      else kkt.complementarity = tmax(kkt.complementarity, yi * tabs(si - p.u[i]));
+    } else if (yi < T(0)) {
+      if (!lower_finite(p.l[i])) kkt.dual = tmax(kkt.dual, -yi);
+      else kkt.complementarity = tmax(kkt.complementarity, -yi * tabs(si - p.l[i]));
+    }
+  }
+  n_ = n;
+  m_ = m;
+  objective_ = obj;
+  kkt_ = kkt;
+  status_ = st;
+  bool ok = finite(obj) && finite(kkt.stationarity) && finite(kkt.primal);
+  for (int i = 0; ok && i < n; ++i) ok = finite(w_.x_out[i]);
+  for (int i = 0; ok && i < m; ++i) ok = finite(w_.y[i]);
+  if (!ok) {
+    const int it = iterations_;
+    write_zero_result(n, m, Status::kNumericalError);
+    iterations_ = it;
+    factor_valid_ = false;
+    k_ = 0;
+    have_x_ = false;
+  }
+}
+
+// ------------------------------------------------------------------------------------------
+// solve
+// ------------------------------------------------------------------------------------------
+template <typename T>
 Status SolverCore<T>::solve(const ProblemView<T>& p, const Options& opt, Matrices matrices) {
-  (void)p;
-  (void)opt;
-  (void)matrices;
-  status_ = Status::kNotSolved;
+  iterations_ = 0;
+  prox_iterations_ = 0;
+  const bool reuse = opt.warm_start && !pending_ws_ && matrices == Matrices::kUnchanged &&
+                     factor_valid_ && p.n == n_ && p.m == m_;
+  const Status valid = validate(p, !reuse);
+  if (valid != Status::kOptimal) {
+    factor_valid_ = false;
+    k_ = 0;
+    have_x_ = false;
+    pending_ws_ = false;
+    write_zero_result(p.n, p.m, Status::kInvalidInput);
+    return status_;
+  }
+  Tols t;
+  t.primal = T(dmax(opt.primal_tol, Floor<T>::primal));
+  t.dual = T(dmax(opt.dual_tol, Floor<T>::dual));
+  t.dep = T(dmax(opt.dependence_tol, Floor<T>::dep));
+  t.stat = T(dmax(opt.stationarity_tol, Floor<T>::stat));
+  t.r_tiny = T(Floor<T>::r_tiny);
+  const int n = p.n;
+  const int m = p.m;
+  const int budget = opt.max_iterations > 0 ? opt.max_iterations : 4 * (n + m) + 50;
+  const bool start_from_x = have_x_ && opt.warm_start && n == n_;
+
+  for (int i = 0; i < m; ++i) w_.ws_pos[i] = -1;
+  if (reuse) {
+    for (int j = 0; j < k_; ++j) w_.ws_pos[w_.ws_row[j]] = j;
+    // Bounds moved: a member whose bound became infinite leaves; equality flags follow l == u.
+    for (int j = k_ - 1; j >= 0; --j) {
+      const int row = w_.ws_row[j];
+      const bool eq = p.l[row] == p.u[row];
+      const bool fin = w_.ws_sign[j] > 0 ? lower_finite(p.l[row]) : upper_finite(p.u[row]);
+      if (!fin) {
+        drop_from_working_set(j);
+      } else {
+        w_.ws_eq[j] = eq ? 1 : 0;
+      }
+    }
+  } else {
+    const int old_k = (opt.warm_start || pending_ws_) ? k_ : 0;
+    n_ = n;
+    m_ = m;
+    compute_row_norms(p);
+    const Status fs = factorize(p, opt);
+    k_ = 0;
+    pending_ws_ = false;
+    if (fs != Status::kOptimal) {
+      have_x_ = false;
+      write_zero_result(n, m, fs);
+      return status_;
+    }
+    // Re-add the previous working set (in order; dependent or now-unbounded rows skipped).
+    for (int idx = 0; idx < old_k && k_ < n; ++idx) {
+      const int row = w_.ws_row[idx];
+      const int sign = w_.ws_sign[idx];
+      if (row < 0 || row >= m || w_.ws_pos[row] != -1 || w_.row_norm[row] == T(0)) continue;
+      if (!(sign > 0 ? lower_finite(p.l[row]) : upper_finite(p.u[row]))) continue;
+      normal_times_J(p, row, sign);
+      T nd = T(0);
+      T nd2 = T(0);
+      for (int j = 0; j < n; ++j) (j < k_ ? nd : nd2) += w_.d[j] * w_.d[j];
+      if (nd2 <= t.dep * t.dep * (nd + nd2)) continue;
+      add_to_working_set(row, sign, p.l[row] == p.u[row], w_.d);
+    }
+  }
+  n_ = n;
+  m_ = m;
+
+  // Zero rows: feasible iff 0 is within the bounds.
+  for (int i = 0; i < m; ++i) {
+    if (w_.row_norm[i] == T(0) &&
+        (p.l[i] > t.primal * (T(1) + tabs(p.l[i])) || p.u[i] < -t.primal * (T(1) + tabs(p.u[i])))) {
+      for (int j = 0; j < n; ++j) w_.x[j] = T(0);
+      k_ = 0;
+      have_x_ = false;
+      finalize(p, Status::kInfeasible);
+      return status_;
+    }
+  }
+
+  Status st = Status::kOptimal;
+  if (!prox_) {
+    recompute_primal_dual(p, p.q);
+    drop_negative_multipliers(p, p.q, t.dual);
+    st = run_active_set(p, p.q, t, budget);
+  } else {
+    T* xc = w_.x_prox;
+    T* qe = w_.q_eff;
+    for (int i = 0; i < n; ++i) xc[i] = start_from_x ? w_.x_out[i] : T(0);
+    const int max_outer = opt.max_prox_iterations > 0 ? opt.max_prox_iterations : 1;
+    T qn = T(0);
+    for (int i = 0; i < n; ++i) qn = tmax(qn, tabs(p.q[i]));
+    st = Status::kMaxIterations;
+    for (int outer = 0; outer < max_outer; ++outer) {
+      ++prox_iterations_;
+      for (int i = 0; i < n; ++i) qe[i] = p.q[i] - rho_ * xc[i];
+      recompute_primal_dual(p, qe);
+      drop_negative_multipliers(p, qe, t.dual);
+      const Status inner = run_active_set(p, qe, t, budget);
+      if (inner != Status::kOptimal) {
+        st = inner;
+        break;
+      }
+      // Original stationarity residual is rho * (x - x_c); scale by the size of its terms.
+      T dx = T(0);
+      T px = T(0);
+      for (int i = 0; i < n; ++i) {
+        dx = tmax(dx, tabs(w_.x[i] - xc[i]));
+        const T v = dot(p.P + static_cast<long>(i) * p.ldp, w_.x, n);
+        px = tmax(px, tabs(v));
+      }
+      const T scale = tmax(T(1), tmax(qn, px));
+      if (rho_ * dx <= t.stat * scale) {
+        st = Status::kOptimal;
+        break;
+      }
+      for (int i = 0; i < n; ++i) w_.z[i] = w_.x[i] - xc[i];
+      if (unbounded_direction(p, w_.z, t)) {
+        st = Status::kUnbounded;
+        break;
+      }
+      for (int i = 0; i < n; ++i) xc[i] = w_.x[i];
+    }
+  }
+  have_x_ = true;
+  finalize(p, st);
   return status_;
 }
 
@@ -22,15 +759,43 @@ void SolverCore<T>::reset() {
 
 template <typename T>
 void SolverCore<T>::set_working_set(const ActiveState* active, int m) {
-  (void)active;
-  (void)m;
+  int k = 0;
+  for (int i = 0; active != nullptr && i < m && k < w_.n_max; ++i) {
+    if (active[i] == ActiveState::kInactive) continue;
+    w_.ws_row[k] = i;
+    w_.ws_sign[k] = static_cast<std::int8_t>(active[i] == ActiveState::kUpper ? -1 : 1);
+    w_.ws_eq[k] = active[i] == ActiveState::kEquality ? 1 : 0;
+    ++k;
+  }
+  k_ = k;
+  pending_ws_ = true;
+  factor_valid_ = false;
 }
 
 template <typename T>
 void SolverCore<T>::set_working_set_from_point(const ProblemView<T>& p, const T* x, T tol) {
-  (void)p;
-  (void)x;
-  (void)tol;
+  if (validate(p, false) != Status::kOptimal || x == nullptr) {
+    reset();
+    return;
+  }
+  int k = 0;
+  for (int i = 0; i < p.m && k < w_.n_max; ++i) {
+    const T si = dot(p.A + static_cast<long>(i) * p.lda, x, p.n);
+    int sign = 0;
+    if (lower_finite(p.l[i]) && tabs(si - p.l[i]) <= tol * (T(1) + tabs(p.l[i]))) sign = 1;
+    else if (upper_finite(p.u[i]) && tabs(si - p.u[i]) <= tol * (T(1) + tabs(p.u[i]))) sign = -1;
+    if (sign == 0) continue;
+    w_.ws_row[k] = i;
+    w_.ws_sign[k] = static_cast<std::int8_t>(sign);
+    w_.ws_eq[k] = p.l[i] == p.u[i] ? 1 : 0;
+    ++k;
+  }
+  k_ = k;
+  pending_ws_ = true;
+  factor_valid_ = false;
+  for (int i = 0; i < p.n; ++i) w_.x_out[i] = finite(x[i]) ? x[i] : T(0);
+  n_ = p.n;
+  have_x_ = true;
 }
 
 template <typename T>

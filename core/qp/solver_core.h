@@ -54,7 +54,21 @@ class SolverCore {
   T objective_ = T(0);
   KktResiduals<T> kkt_;
 
-  friend struct SolverCoreAccess;
+  // --- algorithm pieces (solver_core.cpp) ---
+  struct Tols;
+  Status validate(const ProblemView<T>& p, bool check_matrices) const;
+  Status factorize(const ProblemView<T>& p, const Options& opt);
+  void compute_row_norms(const ProblemView<T>& p);
+  bool add_to_working_set(int row, int sign, bool eq, const T* d_full);
+  void drop_from_working_set(int pos);
+  void normal_times_J(const ProblemView<T>& p, int row, int sign);  // d = J' n
+  void recompute_primal_dual(const ProblemView<T>& p, const T* q_eff);
+  bool drop_negative_multipliers(const ProblemView<T>& p, const T* q_eff, T tol);
+  Status run_active_set(const ProblemView<T>& p, const T* q_eff, const Tols& t, int budget);
+  bool unbounded_direction(const ProblemView<T>& p, const T* dir, const Tols& t) const;
+  void finalize(const ProblemView<T>& p, Status st);
+  void write_zero_result(int n, int m, Status st);
+  T bound_of(const ProblemView<T>& p, int row, int sign) const;
 };
 
 extern template class SolverCore<float>;

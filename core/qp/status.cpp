@@ -11,6 +11,7 @@ const char* to_string(Status s) {
     case Status::kNonconvex: return "nonconvex";
     case Status::kInvalidInput: return "invalid_input";
     case Status::kNotSolved: return "not_solved";
+    case Status::kNumericalError: return "numerical_error";
   }
   return "unknown";
 }

@@ -13,6 +13,7 @@ enum class Status : std::int8_t {
   kNonconvex = 4,      ///< P has a clearly negative eigenvalue (Cholesky of P + rho I fails).
   kInvalidInput = 5,   ///< NaN/Inf in data, l > u, sizes <= 0 or above capacity, null pointers.
   kNotSolved = 6,      ///< No solve has run yet.
+  kNumericalError = 7, ///< Safety net: a non-finite intermediate appeared; outputs zeroed.
 };
 
 /// State of one constraint row in the result / working set.

@@ -1,0 +1,25 @@
+#pragma once
+// Extension point of hqp_solve for hierarchical problems. A JSON document with a top-level
+// "levels" key is handed to run_hqp_file() instead of the single-QP path. main.cpp provides a
+// weak default that reports "not supported"; the HQP support defines the real one in its own
+// .cpp file in this folder (picked up automatically by CMakeLists.txt).
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace hqpctl::tools {
+
+struct ToolOptions {
+  std::string path;        ///< the FILE.json argument (or the --sequence file)
+  int repeat = 0;          ///< --repeat N (0: not given)
+  bool sequence = false;   ///< true when called per line of --sequence FILE.jsonl
+};
+
+/// Thread CPU time in microseconds (what every *_time_us field reports).
+double thread_cpu_time_us();
+
+/// Solves the hierarchical problem in `doc`, prints its JSON result line to stdout.
+/// Returns the process exit code: 0 ok, 2 malformed input (after a one-line stderr message).
+int run_hqp_file(const nlohmann::json& doc, const ToolOptions& opts);
+
+}  // namespace hqpctl::tools
