@@ -1,0 +1,38 @@
+# core/model against MuJoCo (the oracle). Host only; needs libmujoco-dev.
+find_path(HQPCTL_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(HQPCTL_MUJOCO_LIBRARY mujoco)
+if(NOT HQPCTL_MUJOCO_INCLUDE_DIR OR NOT HQPCTL_MUJOCO_LIBRARY)
+  message(WARNING "MuJoCo not found: tests/model skipped")
+  return()
+endif()
+if(NOT TARGET hqpctl_mujoco)
+  add_library(hqpctl_mujoco INTERFACE IMPORTED GLOBAL)
+  target_include_directories(hqpctl_mujoco SYSTEM INTERFACE ${HQPCTL_MUJOCO_INCLUDE_DIR})
+  target_link_libraries(hqpctl_mujoco INTERFACE ${HQPCTL_MUJOCO_LIBRARY})
+endif()
+
+add_library(hqpctl_mujoco_oracle STATIC mujoco_oracle.cpp)
+target_link_libraries(hqpctl_mujoco_oracle PUBLIC hqpctl_mujoco hqpctl_test_support hqpctl_warnings)
+target_include_directories(hqpctl_mujoco_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+set(_models_dir ${PROJECT_SOURCE_DIR}/host_sim/models)
+hqpctl_add_test(NAME test_model_quadruped SOURCES test_quadruped.cpp
+  LIBS hqpctl_model hqpctl_mujoco_oracle LABELS mujoco TIMEOUT 120)
+target_compile_definitions(test_model_quadruped PRIVATE HQPCTL_MODELS_DIR="${_models_dir}")
+
+hqpctl_add_test(NAME test_model_errors SOURCES test_errors.cpp LIBS hqpctl_model TIMEOUT 60)
+
+# Generated headers are up to date: regenerate into the build tree and compare.
+if(TARGET mjcf2model)
+  foreach(_robot quadruped:Quadruped)
+    string(REPLACE ":" ";" _pair ${_robot})
+    list(GET _pair 0 _file)
+    list(GET _pair 1 _struct)
+    add_test(NAME model.generated_header_${_file}
+      COMMAND ${CMAKE_COMMAND} -DGEN=$<TARGET_FILE:mjcf2model> -DXML=${_models_dir}/${_file}.xml
+              -DSTRUCT=${_struct} -DDISPLAY=host_sim/models/${_file}.xml
+              -DCOMMITTED=${PROJECT_SOURCE_DIR}/core/model/robots/${_file}.h
+              -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${_file}.h -P ${CMAKE_CURRENT_SOURCE_DIR}/check_header.cmake)
+    set_tests_properties(model.generated_header_${_file} PROPERTIES LABELS mujoco TIMEOUT 60)
+  endforeach()
+endif()

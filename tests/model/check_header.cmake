@@ -1,0 +1,10 @@
+# Regenerates a robot header with mjcf2model and fails if it differs from the committed one.
+execute_process(COMMAND ${GEN} ${XML} ${OUT} ${STRUCT} ${DISPLAY} RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "mjcf2model failed (${rc}) on ${XML}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT} ${COMMITTED} RESULT_VARIABLE diff)
+if(NOT diff EQUAL 0)
+  message(FATAL_ERROR "${COMMITTED} is out of date with ${XML}: run the regenerate_robot_headers target")
+endif()
+message(STATUS "${COMMITTED} is up to date")
