@@ -13,6 +13,7 @@
 #include "core/qp/solver_core.h"
 
 #include <cmath>
+#include <limits>
 
 namespace hqpctl::qp {
 namespace {
@@ -78,6 +79,15 @@ struct Floor<float> {
 };
 
 inline double dmax(double a, double b) { return a > b ? a : b; }
+
+/// sqrt(a^2 + b^2) without std::hypot's cost (it was 15% of a cold solve); falls back to
+/// std::hypot only when the squares over- or underflow.
+template <typename T>
+inline T fast_hypot(T a, T b) {
+  const T h2 = a * a + b * b;
+  if (h2 > std::numeric_limits<T>::min() && h2 < std::numeric_limits<T>::max()) return std::sqrt(h2);
+  return std::hypot(a, b);
+}
 
 template <typename T>
 inline bool lower_finite(T l) {
@@ -227,41 +237,56 @@ void SolverCore<T>::normal_times_J(const ProblemView<T>& p, int row, int sign) {
   for (int j = 0; j < n; ++j) w_.d[j] = sg * dot(w_.J + static_cast<long>(j) * ld, a, n);
 }
 
+// One Householder reflection of columns k..n-1 of J makes d(k+1..n-1) = 0 and d(k) >= 0
+// (J stays P-orthonormal, J1 and R are untouched). Afterwards the primal step direction
+// J2 d2 is simply d(k) * J(:, k). Only columns with d(j) != 0 are touched: after a drop, d2
+// has two nonzeros and this costs O(n). Returns d(k) = |d2|.
 template <typename T>
-bool SolverCore<T>::add_to_working_set(int row, int sign, bool eq, const T* d_in) {
+T SolverCore<T>::collapse_d2() {
   const int n = n_;
+  const int k = k_;
   const int ld = w_.n_max;
-  if (k_ >= n) return false;
   T* d = w_.d;
-  if (d != d_in) {
-    for (int j = 0; j < n; ++j) d[j] = d_in[j];
+  if (k >= n) return T(0);
+  T nrm2 = T(0);
+  bool only_first = true;
+  for (int j = k; j < n; ++j) {
+    nrm2 += d[j] * d[j];
+    if (j > k && d[j] != T(0)) only_first = false;
   }
-  // Rotate columns k..n-1 of J so that d(k+1..n-1) = 0.
-  for (int j = n - 1; j > k_; --j) {
-    const T a = d[j - 1];
-    const T b = d[j];
-    if (b == T(0)) continue;
-    const T h = std::hypot(a, b);
-    const T c = a / h;
-    const T s = b / h;
-    d[j - 1] = h;
-    d[j] = T(0);
-    T* c0 = w_.J + static_cast<long>(j - 1) * ld;
-    T* c1 = w_.J + static_cast<long>(j) * ld;
-    for (int i = 0; i < n; ++i) {
-      const T x0 = c0[i];
-      const T x1 = c1[i];
-      c0[i] = c * x0 + s * x1;
-      c1[i] = c * x1 - s * x0;
+  if (!only_first && nrm2 > T(0)) {
+    const T nrm = std::sqrt(nrm2);
+    const T alpha = d[k] >= T(0) ? nrm : -nrm;  // v = d2 + alpha e1: no cancellation
+    T* v = w_.tmp;
+    T* wv = w_.z;
+    v[k] = d[k] + alpha;
+    for (int j = k + 1; j < n; ++j) v[j] = d[j];
+    const T vtv = v[k] * v[k] + (nrm2 - d[k] * d[k]);
+    const T beta = T(2) / vtv;
+    for (int i = 0; i < n; ++i) wv[i] = T(0);
+    for (int j = k; j < n; ++j) {
+      if (v[j] != T(0)) axpy(v[j], w_.J + static_cast<long>(j) * ld, wv, n);
     }
+    for (int j = k; j < n; ++j) {
+      if (v[j] != T(0)) axpy(-beta * v[j], wv, w_.J + static_cast<long>(j) * ld, n);
+    }
+    d[k] = -alpha;
+    for (int j = k + 1; j < n; ++j) d[j] = T(0);
   }
-  if (d[k_] < T(0)) {  // keep diag(R) positive
-    d[k_] = -d[k_];
-    T* ck = w_.J + static_cast<long>(k_) * ld;
+  if (d[k] < T(0)) {  // keep diag(R) positive
+    d[k] = -d[k];
+    T* ck = w_.J + static_cast<long>(k) * ld;
     for (int i = 0; i < n; ++i) ck[i] = -ck[i];
   }
-  T* Rk = w_.R + static_cast<long>(k_) * ld;
-  for (int i = 0; i <= k_; ++i) Rk[i] = d[i];
+  return d[k];
+}
+
+// Appends a row after collapse_d2(): R's new column is d(0..k).
+template <typename T>
+bool SolverCore<T>::add_to_working_set(int row, int sign, bool eq) {
+  if (k_ >= n_) return false;
+  T* Rk = w_.R + static_cast<long>(k_) * w_.n_max;
+  for (int i = 0; i <= k_; ++i) Rk[i] = w_.d[i];
   w_.ws_row[k_] = row;
   w_.ws_sign[k_] = static_cast<std::int8_t>(sign);
   w_.ws_eq[k_] = eq ? 1 : 0;
@@ -294,7 +319,7 @@ void SolverCore<T>::drop_from_working_set(int pos) {
     const T a = Rj[j];
     const T b = Rj[j + 1];
     if (b == T(0)) continue;
-    const T h = std::hypot(a, b);
+    const T h = fast_hypot(a, b);
     const T c = a / h;
     const T s = b / h;
     Rj[j] = h;
@@ -314,6 +339,11 @@ void SolverCore<T>::drop_from_working_set(int pos) {
       c0[i] = c * x0 + s * x1;
       c1[i] = c * x1 - s * x0;
     }
+    // keep d = J' n_p of a row being added valid through the drop (J' rotated the same way)
+    const T d0 = w_.d[j];
+    const T d1 = w_.d[j + 1];
+    w_.d[j] = c * d0 + s * d1;
+    w_.d[j + 1] = c * d1 - s * d0;
   }
   --k_;
 }
@@ -385,10 +415,10 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
   T* x = w_.x;
   T* s = w_.s;
   T* d = w_.d;
-  T* z = w_.z;
   T* r = w_.r;
   T* u = w_.u;
   const T inf = T(kInfinity);
+  s_fresh_ = false;
   for (;;) {
     // --- select the row to add -----------------------------------------------------------
     for (int i = 0; i < m; ++i) s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
@@ -431,7 +461,10 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
         }
       }
     }
-    if (pr < 0) return Status::kOptimal;
+    if (pr < 0) {
+      s_fresh_ = true;
+      return Status::kOptimal;
+    }
 
     const bool eq = p.l[pr] == p.u[pr];
     const T b = bound_of(p, pr, sign);
@@ -439,8 +472,8 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
     T up = T(0);                              // multiplier being built for row pr
     const T norm_p = w_.row_norm[pr];
     // --- add it, dropping blocking members on the way (partial steps) ----------------------
+    normal_times_J(p, pr, sign);  // d = J' n_p; kept valid through drops (rotated along)
     for (;;) {
-      normal_times_J(p, pr, sign);
       T nd = T(0);
       T nd2 = T(0);
       for (int j = 0; j < k_; ++j) nd += d[j] * d[j];
@@ -479,9 +512,8 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
       const bool full = !dependent && t2 <= t1;
       const T step = full ? t2 : t1;
       if (!dependent) {
-        for (int i = 0; i < n; ++i) z[i] = T(0);
-        for (int j = k_; j < n; ++j) axpy(d[j], w_.J + static_cast<long>(j) * ld, z, n);
-        axpy(step, z, x, n);
+        const T dk = collapse_d2();  // J2 d2 = dk * J(:, k)
+        axpy(step * dk, w_.J + static_cast<long>(k_) * ld, x, n);
         sv += step * nd2;
       }
       for (int j = 0; j < k_; ++j) {
@@ -490,7 +522,7 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
       }
       up += step;
       if (full) {
-        add_to_working_set(pr, sign, eq, d);
+        add_to_working_set(pr, sign, eq);
         u[k_ - 1] = up;
         break;
       }
@@ -567,16 +599,17 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
       w_.active[row] = w_.ws_sign[j] > 0 ? ActiveState::kLower : ActiveState::kUpper;
     }
   }
-  // Residuals of the original problem. g = P x (symmetrized), then stationarity.
+  // Residuals of the original problem: g = P x + q + A'y (rows of P as given; x'Px, hence
+  // the objective, is the same for P and (P + P')/2), then the bounds.
   T* g = w_.tmp;
   T obj = T(0);
   for (int i = 0; i < n; ++i) {
-    T v = T(0);
-    for (int j = 0; j < n; ++j) {
-      v += T(0.5) * (p.P[static_cast<long>(i) * p.ldp + j] + p.P[static_cast<long>(j) * p.ldp + i]) * x[j];
-    }
+    const T v = dot(p.P + static_cast<long>(i) * p.ldp, x, n);
     obj += x[i] * (T(0.5) * v + p.q[i]);
     g[i] = v + p.q[i];
+  }
+  if (!s_fresh_) {
+    for (int i = 0; i < m; ++i) w_.s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
   }
   for (int j = 0; j < k_; ++j) {
     const int row = w_.ws_row[j];
@@ -585,7 +618,7 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
   KktResiduals<T> kkt;
   for (int i = 0; i < n; ++i) kkt.stationarity = tmax(kkt.stationarity, tabs(g[i]));
   for (int i = 0; i < m; ++i) {
-    const T si = dot(p.A + static_cast<long>(i) * p.lda, x, n);
+    const T si = w_.s[i];
     const T yi = w_.y[i];
     if (lower_finite(p.l[i])) kkt.primal = tmax(kkt.primal, p.l[i] - si);
     if (upper_finite(p.u[i])) kkt.primal = tmax(kkt.primal, si - p.u[i]);
@@ -621,6 +654,7 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
 template <typename T>
 Status SolverCore<T>::solve(const ProblemView<T>& p, const Options& opt, Matrices matrices) {
   iterations_ = 0;
+  s_fresh_ = false;
   prox_iterations_ = 0;
   const bool reuse = opt.warm_start && !pending_ws_ && matrices == Matrices::kUnchanged &&
                      factor_valid_ && p.n == n_ && p.m == m_;
@@ -682,7 +716,8 @@ Status SolverCore<T>::solve(const ProblemView<T>& p, const Options& opt, Matrice
       T nd2 = T(0);
       for (int j = 0; j < n; ++j) (j < k_ ? nd : nd2) += w_.d[j] * w_.d[j];
       if (nd2 <= t.dep * t.dep * (nd + nd2)) continue;
-      add_to_working_set(row, sign, p.l[row] == p.u[row], w_.d);
+      collapse_d2();
+      add_to_working_set(row, sign, p.l[row] == p.u[row]);
     }
   }
   n_ = n;

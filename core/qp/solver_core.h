@@ -47,6 +47,7 @@ class SolverCore {
   T rho_ = T(0);
   bool have_x_ = false;       ///< w_.x_out holds the previous solution (proximal centre start)
   bool pending_ws_ = false;   ///< set_working_set() called: use ws_row list on next solve
+  bool s_fresh_ = false;      ///< w_.s == A x for the current x (skip recomputing it)
   // last result
   Status status_ = Status::kNotSolved;
   int iterations_ = 0;
@@ -59,7 +60,8 @@ class SolverCore {
   Status validate(const ProblemView<T>& p, bool check_matrices) const;
   Status factorize(const ProblemView<T>& p, const Options& opt);
   void compute_row_norms(const ProblemView<T>& p);
-  bool add_to_working_set(int row, int sign, bool eq, const T* d_full);
+  T collapse_d2();
+  bool add_to_working_set(int row, int sign, bool eq);
   void drop_from_working_set(int pos);
   void normal_times_J(const ProblemView<T>& p, int row, int sign);  // d = J' n
   void recompute_primal_dual(const ProblemView<T>& p, const T* q_eff);

@@ -1,0 +1,140 @@
+// qp_bench: solve times of core/qp (thread CPU time, microseconds) on the reproducible random
+// family of tests/qp/random_qp.h at (variables, inequalities, equalities) = (12,24,6),
+// (30,60,6), (60,120,12):
+//   cold          solver.reset() before each solve (factorization + full active-set run)
+//   warm          a drifting sequence (q and bounds move slowly, P and A fixed), solved in order
+//                 with Matrices::kUnchanged: the factorization of the last working set is reused
+//   warm-refactor the same sequence with Matrices::kChanged: refactor, re-add the working set
+// and heap allocations per solve (counted by hqpctl_alloc_counter's malloc hooks).
+//
+//   qp_bench [--problems N] [--steps S]
+#include <time.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+#include "alloc_counter.h"
+#include "core/qp/qp_solver.h"
+#include "random_qp.h"
+
+namespace {
+
+double now_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+}
+
+struct Stats {
+  double median = 0, max = 0;
+  double it_median = 0, it_max = 0;
+  double allocs_per_solve = 0;
+  int failures = 0;
+};
+
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t k = v.size() / 2;
+  return v.size() % 2 ? v[k] : 0.5 * (v[k - 1] + v[k]);
+}
+
+Stats summarize(const std::vector<double>& t, const std::vector<double>& it, long allocs, int fails) {
+  Stats s;
+  s.median = median_of(t);
+  s.max = *std::max_element(t.begin(), t.end());
+  s.it_median = median_of(it);
+  s.it_max = *std::max_element(it.begin(), it.end());
+  s.allocs_per_solve = static_cast<double>(allocs) / static_cast<double>(t.size());
+  s.failures = fails;
+  return s;
+}
+
+template <int N, int MI, int ME>
+void bench(int problems, int steps) {
+  constexpr int M = MI + ME;
+  static hqpctl::test::RandomQp<N, M> gen;
+  static hqpctl::qp::Problem<double, N, M> prob;
+  static hqpctl::qp::Solver<double, N, M> solver;
+  std::vector<double> t, it;
+  t.reserve(static_cast<size_t>(std::max(problems, steps)));
+  it.reserve(t.capacity());
+
+  // Cold.
+  long allocs = 0;
+  int fails = 0;
+  for (int p = 0; p < problems; ++p) {
+    gen.generate(1000 + static_cast<std::uint64_t>(p), N, MI, ME);
+    gen.write(prob, 0);
+    solver.reset();
+    solver.solve(prob);  // warm the caches / page in, untimed
+    solver.reset();
+    hqpctl::test::AllocationCounter c;
+    const double t0 = now_us();
+    const auto st = solver.solve(prob);
+    const double dt = now_us() - t0;
+    allocs += c.allocations();
+    if (st != hqpctl::qp::Status::kOptimal) ++fails;
+    t.push_back(dt);
+    it.push_back(solver.iterations());
+  }
+  const Stats cold = summarize(t, it, allocs, fails);
+
+  // Warm, drifting sequence, matrices unchanged; and the same with refactorization.
+  Stats warm[2];
+  for (int mode = 0; mode < 2; ++mode) {
+    t.clear();
+    it.clear();
+    allocs = 0;
+    fails = 0;
+    const int seqs = std::max(1, problems / 20);
+    for (int sq = 0; sq < seqs; ++sq) {
+      gen.generate(5000 + static_cast<std::uint64_t>(sq), N, MI, ME);
+      gen.write(prob, 0);
+      solver.reset();
+      solver.solve(prob);
+      for (int s = 1; s <= steps; ++s) {
+        gen.write(prob, s, false);
+        hqpctl::test::AllocationCounter c;
+        const double t0 = now_us();
+        const auto st = solver.solve(prob, mode == 0 ? hqpctl::qp::Matrices::kUnchanged
+                                                     : hqpctl::qp::Matrices::kChanged);
+        const double dt = now_us() - t0;
+        allocs += c.allocations();
+        if (st != hqpctl::qp::Status::kOptimal) ++fails;
+        t.push_back(dt);
+        it.push_back(solver.iterations());
+      }
+    }
+    warm[mode] = summarize(t, it, allocs, fails);
+  }
+  const Stats* rows[3] = {&cold, &warm[0], &warm[1]};
+  const char* names[3] = {"cold", "warm", "warm-refactor"};
+  for (int r = 0; r < 3; ++r) {
+    const Stats& s = *rows[r];
+    std::printf("| (%d,%d,%d) | %-13s | %9.2f | %9.2f | %5.0f | %5.0f | %6.2f | %4d |\n", N, MI, ME,
+                names[r], s.median, s.max, s.it_median, s.it_max, s.allocs_per_solve, s.failures);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int problems = 200;
+  int steps = 1000;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (std::strcmp(argv[i], "--problems") == 0) problems = std::max(1, std::atoi(argv[i + 1]));
+    if (std::strcmp(argv[i], "--steps") == 0) steps = std::max(1, std::atoi(argv[i + 1]));
+  }
+  if (!hqpctl::test::heap_counting_active()) std::printf("warning: heap counting inactive in this build\n");
+  std::printf("qp_bench: %d cold problems per size; warm: %d sequences x %d steps (thread CPU time, us)\n",
+              problems, std::max(1, problems / 20), steps);
+  std::printf("| size | mode | median us | max us | it med | it max | allocs/solve | not optimal |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  bench<12, 24, 6>(problems, steps);
+  bench<30, 60, 6>(problems, steps);
+  bench<60, 120, 12>(problems, steps);
+  return 0;
+}
