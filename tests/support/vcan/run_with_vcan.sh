@@ -19,6 +19,8 @@
 #   HQPCTL_VCAN_ROUTE=native|uml|auto (default auto)  force a route (for testing the runner)
 #   HQPCTL_VCAN_TIMEOUT=seconds (default 120)         wall-clock limit for the UML guest
 #   HQPCTL_UML_MEM (default 256M)                      guest memory
+#   HQPCTL_UML_MODULES="net/sched/sch_netem.ko ..."    extra modules (paths under the UML kernel's
+#                                                      module dir) to load in the guest, best effort
 # Inside CMD, HQPCTL_VCAN_ROUTE tells which route was taken (native or uml).
 # Cost: a UML boot takes ~4-5 s; syscalls inside cost ~100x native (ptrace), so CMD should do
 # all its checks in one run and in lockstep, not in wall-clock loops.
@@ -88,6 +90,7 @@ step insmod ${moddir}/net/can/can.ko
 step insmod ${moddir}/net/can/can-raw.ko
 step insmod ${moddir}/drivers/net/can/dev/can-dev.ko
 step insmod ${moddir}/drivers/net/can/vcan.ko
+for m in ${HQPCTL_UML_MODULES:-}; do insmod ${moddir}/\${m} >> "${work}/setup.log" 2>&1; done
 step ip link add dev ${iface} type vcan
 step ip link set up ${iface}
 cd $(printf '%q' "${PWD}")

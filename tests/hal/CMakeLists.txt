@@ -1,0 +1,22 @@
+# tests/hal: unit tests of every hal part (fast, in-process) and the vcan0 checks (one binary
+# run once inside the vcan runner: natively or in User-Mode Linux; see tests/support/vcan).
+find_package(Threads REQUIRED)
+hqpctl_add_test(NAME test_hal
+  SOURCES test_can_buses.cpp test_mit.cpp test_odrive.cpp test_supervision.cpp test_sim_drive.cpp
+  LIBS hqpctl_hal hqpctl_hal_sim Threads::Threads
+  TIMEOUT 60)
+
+if(TARGET hqpctl_hal_linux)
+  # Not hqpctl_add_test: every ctest entry would boot its own UML (~5 s each). One binary does
+  # every vcan check in one boot and prints a line per check.
+  add_executable(hal_vcan_checks vcan_checks.cpp)
+  target_link_libraries(hal_vcan_checks PRIVATE hqpctl_hal hqpctl_hal_linux hqpctl_hal_sim hqpctl_warnings)
+  set(_runner ${PROJECT_SOURCE_DIR}/tests/support/vcan/run_with_vcan.sh)
+  add_test(NAME hal.vcan COMMAND ${_runner} $<TARGET_FILE:hal_vcan_checks>)
+  set_tests_properties(hal.vcan PROPERTIES LABELS vcan TIMEOUT 150 SKIP_RETURN_CODE 77
+    ENVIRONMENT "HQPCTL_UML_MODULES=net/sched/sch_netem.ko")
+  # The runner's own contract: exit codes come back out of the guest, skips are 77.
+  add_test(NAME hal.vcan_runner_exit_code
+    COMMAND ${CMAKE_COMMAND} -DRUNNER=${_runner} -P ${CMAKE_CURRENT_SOURCE_DIR}/runner_exit_code.cmake)
+  set_tests_properties(hal.vcan_runner_exit_code PROPERTIES LABELS vcan TIMEOUT 60 SKIP_RETURN_CODE 77)
+endif()
