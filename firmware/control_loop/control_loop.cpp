@@ -1,6 +1,6 @@
 #include "firmware/control_loop/control_loop.h"
 
-#include <cmath>
+#include "hal/supervision/supervised_action.h"
 
 namespace hqpctl::firmware {
 
@@ -8,8 +8,14 @@ template <typename Scalar>
 ControlLoop<Scalar>::ControlLoop(hal::CanBus& bus, hal::JointDriver* const (&drives)[kNumJoints],
                                  Controller<Scalar>& controller, CanImuReceiver<Scalar>& imu,
                                  const ControlLoopOptions<Scalar>& options, CpuClock cpu_clock)
-    : bus_(bus), controller_(controller), imu_(imu), opt_(options), cpu_clock_(cpu_clock) {
+    : bus_(bus),
+      controller_(controller),
+      imu_(imu),
+      opt_(options),
+      cpu_clock_(cpu_clock),
+      sup_(kNumJoints, options.supervision) {
   for (int i = 0; i < kNumJoints; ++i) drives_[i] = drives[i];
+  sup_.request_enable();
 }
 
 template <typename Scalar>
@@ -26,7 +32,7 @@ void ControlLoop<Scalar>::read_bus() {
 }
 
 template <typename Scalar>
-void ControlLoop<Scalar>::assemble_state(std::int64_t /*now_ns*/) {
+void ControlLoop<Scalar>::assemble_state() {
   state_.time = static_cast<Scalar>(cycle_) * opt_.period;
   for (int i = 0; i < kNumJoints; ++i) {
     const hal::JointState& js = drives_[i]->state();
@@ -39,106 +45,96 @@ void ControlLoop<Scalar>::assemble_state(std::int64_t /*now_ns*/) {
 }
 
 template <typename Scalar>
-void ControlLoop<Scalar>::enter_damping(std::uint32_t why, int joint) {
-  if (report_.phase == LoopPhase::running || report_.phase == LoopPhase::enabling) {
-    report_.phase = LoopPhase::damping;
-    fault_cycle_ = cycle_;
-    damping_cycles_ = 0;
-    if (report_.faulted_joint < 0) report_.faulted_joint = joint;
-  }
-  report_.faults |= why;
-}
-
-template <typename Scalar>
-void ControlLoop<Scalar>::supervise(std::int64_t now_ns) {
-  if (!hal::can_transmit(bus_.state())) enter_damping(kFaultBus, -1);
-  if (report_.phase == LoopPhase::enabling) {
-    bool all = true;
-    for (int i = 0; i < kNumJoints; ++i) all = all && drives_[i]->state().replies > 0;
-    const bool imu_ok = imu_.samples() > 0;
-    if (all && imu_ok) {
-      report_.phase = LoopPhase::running;
-      imu_samples_seen_ = imu_.samples();
-      controller_.start(state_);
-    } else if (cycle_ >= static_cast<std::uint64_t>(opt_.max_enable_cycles)) {
-      int missing = -1;
-      for (int i = 0; i < kNumJoints && missing < 0; ++i) missing = drives_[i]->state().replies == 0 ? i : -1;
-      enter_damping(imu_ok ? kFaultEnable : kFaultImu, missing);
-    }
-    return;
-  }
-  if (report_.phase != LoopPhase::running) return;
-  for (int i = 0; i < kNumJoints; ++i) {
-    const hal::JointState& js = drives_[i]->state();
-    if (hal::reply_age_ns(js, now_ns) > opt_.reply_deadline_ns) {
-      enter_damping(kFaultReplyDeadline, i);
-    } else if (js.fault != hal::DriveFault::kNone) {
-      enter_damping(kFaultDriveError, i);
-    }
-  }
-  if (imu_.samples() == imu_samples_seen_) enter_damping(kFaultImu, -1);
-  imu_samples_seen_ = imu_.samples();
-}
-
-template <typename Scalar>
-void ControlLoop<Scalar>::write_drives() {
-  switch (report_.phase) {
-    case LoopPhase::enabling:
-      for (int i = 0; i < kNumJoints; ++i) drives_[i]->enable();
-      return;
-    case LoopPhase::running:
-      for (int i = 0; i < kNumJoints; ++i) {
-        const JointSetpoint<Scalar>& s = sent_[static_cast<std::size_t>(i)];
-        hal::JointCommand c;
-        c.q_des = static_cast<float>(s.q_des);
-        c.qd_des = static_cast<float>(s.qd_des);
-        c.kp = static_cast<float>(s.kp);
-        c.kd = static_cast<float>(s.kd);
-        c.tau_ff = static_cast<float>(s.tau_ff);
-        // A NaN the controller let through is refused by the driver (kNonFinite): damping next.
-        if (drives_[i]->command(c) == hal::CommandStatus::kNonFinite) enter_damping(kFaultController, i);
-      }
-      return;
-    case LoopPhase::damping:
-      for (int i = 0; i < kNumJoints; ++i) {
-        hal::JointCommand c;
-        c.kd = static_cast<float>(opt_.damping_kd);
-        drives_[i]->command(c);
-      }
-      return;
-    case LoopPhase::disabled:
-      for (int i = 0; i < kNumJoints; ++i) drives_[i]->disable();
-      return;
-  }
-}
-
-template <typename Scalar>
-const CycleReport<Scalar>& ControlLoop<Scalar>::step(std::int64_t now_ns, Mode mode) {
+const CycleReport<Scalar>& ControlLoop<Scalar>::step(Mode mode) {
+  // read drives → state
   read_bus();
-  assemble_state(now_ns);
-  supervise(now_ns);
+  assemble_state();
+  if (imu_.samples() != imu_samples_seen_) {
+    imu_samples_seen_ = imu_.samples();
+    cycles_without_imu_ = 0;
+  } else if (cycles_without_imu_ < 0xFFFFFFFFu) {
+    ++cycles_without_imu_;
+  }
+
+  // WBC step (only while every drive is active and the base state is fresh)
   report_.controller_ns = 0;
   report_.solver_iterations = 0;
-  if (report_.phase == LoopPhase::running) {
+  const bool running = sup_.status().mode == hal::RobotMode::kRunning && !stop_requested_;
+  bool have_command = false;
+  if (running && imu_.samples() > 0 && cycles_without_imu_ == 0) {
+    if (!started_) {
+      controller_.start(state_);
+      started_ = true;
+    }
     const std::int64_t t0 = cpu_clock_ ? cpu_clock_() : 0;
     controller_.step(state_, mode, out_);
     report_.controller_ns = cpu_clock_ ? cpu_clock_() - t0 : 0;
     report_.controller_status = out_.status;
     report_.solver_iterations = out_.solver_iterations;
-    if (out_.status != ControllerStatus::ok) enter_damping(kFaultController, -1);
+    have_command = out_.status == ControllerStatus::ok;
+    if (!have_command) report_.faults |= kLoopFaultController;
   }
+  if (running && started_ && cycles_without_imu_ >= opt_.imu_deadline_cycles) report_.faults |= kLoopFaultImu;
+  if (running && (report_.faults & (kLoopFaultController | kLoopFaultImu)) != 0) {
+    sup_.request_disable();  // damping, then disable frames: the same bounded path as a fault
+    stop_requested_ = true;
+  }
+
+  // supervise: one observation per joint, one action back
+  hal::JointObservation obs[kNumJoints];
+  hal::JointCommand cmd[kNumJoints];
+  const hal::BusState bus_state = bus_.state();
   for (int i = 0; i < kNumJoints; ++i) {
-    JointSetpoint<Scalar>& s = sent_[static_cast<std::size_t>(i)];
-    if (report_.phase == LoopPhase::running) {
-      s = out_.setpoints[static_cast<std::size_t>(i)];
+    const JointSetpoint<Scalar>& s = out_.setpoints[static_cast<std::size_t>(i)];
+    if (have_command) {
+      cmd[i].q_des = static_cast<float>(s.q_des);
+      cmd[i].qd_des = static_cast<float>(s.qd_des);
+      cmd[i].kp = static_cast<float>(s.kp);
+      cmd[i].kd = static_cast<float>(s.kd);
+      cmd[i].tau_ff = static_cast<float>(s.tau_ff);
     } else {
-      s = JointSetpoint<Scalar>{};
-      if (report_.phase == LoopPhase::damping) s.kd = opt_.damping_kd;
+      // Before the controller's first step (or without a fresh state): damping, never a
+      // stale setpoint.
+      cmd[i] = hal::damping_command(static_cast<float>(opt_.damping_kd));
     }
+    obs[i] = hal::observe(*drives_[i], replies_before_[i], bus_state, cmd[i]);
+    replies_before_[i] = drives_[i]->state().replies;
   }
-  write_drives();
-  if (report_.phase == LoopPhase::damping && ++damping_cycles_ >= opt_.damping_cycles_before_disable) {
+  hal::JointAction act[kNumJoints];
+  sup_.step(obs, act);
+
+  // write drives
+  bool any_damp = false;
+  bool all_disabled = true;
+  for (int i = 0; i < kNumJoints; ++i) {
+    hal::apply_action(*drives_[i], act[i], cmd[i], static_cast<float>(opt_.damping_kd));
+    JointSetpoint<Scalar>& s = sent_[static_cast<std::size_t>(i)];
+    s = JointSetpoint<Scalar>{};
+    if (act[i] == hal::JointAction::kCommand) {
+      s.q_des = static_cast<Scalar>(cmd[i].q_des);
+      s.qd_des = static_cast<Scalar>(cmd[i].qd_des);
+      s.kp = static_cast<Scalar>(cmd[i].kp);
+      s.kd = static_cast<Scalar>(cmd[i].kd);
+      s.tau_ff = static_cast<Scalar>(cmd[i].tau_ff);
+    } else if (act[i] == hal::JointAction::kDamp) {
+      s.kd = opt_.damping_kd;
+    }
+    const hal::JointMode jm = sup_.joint(static_cast<std::size_t>(i)).mode;
+    any_damp = any_damp || jm == hal::JointMode::kDamping || jm == hal::JointMode::kDisabling;
+    all_disabled = all_disabled && (jm == hal::JointMode::kFaulted || jm == hal::JointMode::kDisabled);
+  }
+
+  const hal::RobotStatus& rs = sup_.status();
+  report_.faults = (report_.faults & 0xFF00u) | rs.faults;
+  report_.faulted_joint = rs.first_faulted_joint;
+  if (rs.mode == hal::RobotMode::kRunning && !stop_requested_) {
+    report_.phase = LoopPhase::running;
+  } else if (any_damp || rs.mode == hal::RobotMode::kStopping) {
+    report_.phase = LoopPhase::damping;
+  } else if (stop_requested_ || rs.mode == hal::RobotMode::kFaulted || (started_ && all_disabled)) {
     report_.phase = LoopPhase::disabled;
+  } else {
+    report_.phase = LoopPhase::enabling;
   }
   ++cycle_;
   return report_;

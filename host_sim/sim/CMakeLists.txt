@@ -8,7 +8,7 @@ target_include_directories(hqpctl_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(hqpctl_sim PRIVATE
   HQPCTL_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/host_sim/models/quadruped.xml"
   HQPCTL_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/host_sim/scripts/plot_run.gp")
-target_link_libraries(hqpctl_sim PUBLIC hqpctl_plant hqpctl_control_loop hqpctl_hal_mit PRIVATE hqpctl_warnings)
+target_link_libraries(hqpctl_sim PUBLIC hqpctl_plant hqpctl_control_loop hqpctl_hal_mit hqpctl_hal_linux PRIVATE hqpctl_warnings)
 
 add_executable(hqp_sim main.cpp)
 target_link_libraries(hqp_sim PRIVATE hqpctl_sim hqpctl_warnings)

@@ -138,6 +138,7 @@ int run_scenario(const RunOptions& o, RunSummary* out) {
   s.controller = controller->name();
   firmware::ControlLoopOptions<double> lo;
   lo.period = dt;
+  lo.supervision.reply_deadline_cycles = 3;  // the documented bound: damping 3 cycles after the last reply
   firmware::ControlLoop<double> loop(lbus, ptrs, *controller, imu, lo, &thread_cpu_ns);
 
   // --- the robot side, in this process unless sim_drives plays it ---
@@ -174,12 +175,7 @@ int run_scenario(const RunOptions& o, RunSummary* out) {
   for (long long k = 0; k < cycles; ++k) {
     const double t = static_cast<double>(k) * dt;
     const std::int64_t now_ns = k * static_cast<std::int64_t>(std::llround(dt * 1e9));
-    std::array<double, 3> push{0.0, 0.0, 0.0};
-    for (const Push& p : sc.pushes) {
-      if (t >= p.start - 1e-9 && t < p.start + p.duration - 1e-9) {
-        for (int a = 0; a < 3; ++a) push[static_cast<std::size_t>(a)] += p.force[static_cast<std::size_t>(a)];
-      }
-    }
+    const std::array<double, 3> push = push_at(sc, t);
     if (robot) {
       robot->set_push(push);
       if (k == fault_cycle) robot->set_drive_silent(sc.fault_joint, true);
@@ -188,7 +184,7 @@ int run_scenario(const RunOptions& o, RunSummary* out) {
                                                                                           : firmware::Mode::stand;
     buses.set_time_ns(now_ns);
     lbus.set_time_ns(now_ns);
-    const firmware::CycleReport<double>& rep = loop.step(now_ns, mode);
+    const firmware::CycleReport<double>& rep = loop.step(mode);
     if (lbus.status() != LockstepStatus::ok) {
       s.error = std::string("controller side: ") + to_string(lbus.status());
       break;
@@ -290,7 +286,7 @@ std::string format_summary(const RunSummary& s) {
       "scenario        %s\n"
       "controller      %s\n"
       "bus             %s\n"
-      "simulated       %.3f s in %.3f s wall (%.1fx real time), %lld cycles\n"
+      "simulated       %.3f s in %.3f s wall (%.3gx real time), %lld cycles\n"
       "max tilt        %.3f deg (after settling)\n"
       "height error    %.4f m max (stand height %.4f m, final %.4f m)\n"
       "contact forces  sum f_z / (m g) = %.3f (mean after settling), max single foot %.1f N\n"

@@ -55,6 +55,16 @@ std::vector<Scenario> all_scenarios() {
 
 }  // namespace
 
+std::array<double, 3> push_at(const Scenario& s, double t) {
+  std::array<double, 3> f{0.0, 0.0, 0.0};
+  for (const Push& p : s.pushes) {
+    if (t >= p.start - 1e-9 && t < p.start + p.duration - 1e-9) {
+      for (std::size_t a = 0; a < 3; ++a) f[a] += p.force[a];
+    }
+  }
+  return f;
+}
+
 bool find_scenario(const std::string& name, Scenario* out) {
   for (const Scenario& s : all_scenarios()) {
     if (s.name == name) {

@@ -25,6 +25,9 @@ struct Scenario {
   int fault_joint = 5;             // index into the model's joints (5 = FR knee)
 };
 
+// Sum of the pushes active at time t (the robot side applies it during that cycle's step).
+std::array<double, 3> push_at(const Scenario& s, double t);
+
 // stand, push, three-legs, drive-fault. False when the name is unknown.
 bool find_scenario(const std::string& name, Scenario* out);
 std::vector<std::string> scenario_names();

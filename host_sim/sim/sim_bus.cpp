@@ -1,6 +1,8 @@
 #include "host_sim/sim/sim_bus.h"
 
 #include "hal/can/loopback_bus.h"
+#include "hal/linux/socketcan_bus.h"
+#include "host_sim/sim/lockstep.h"
 
 namespace hqpctl::sim {
 namespace {
@@ -13,6 +15,44 @@ struct LoopbackPair {
   hal::LoopbackBus<kQueue> controller{hub};
   hal::LoopbackBus<kQueue> robot{hub};
 };
+
+// Kernel-side filters, so each socket wakes only for its own traffic.
+// Controller: MIT replies (master id 0), the IMU stand-in's 7 frames, STEP_DONE.
+const hal::CanFilter kControllerFilters[] = {
+    {0x000, 0x7FF, false}, {0x090, 0x7F8, false}, {kStepDoneId, 0x7FF, false}};
+// Robot side: commands to motor ids 1..15 and SYNC.
+const hal::CanFilter kRobotFilters[] = {{0x000, 0x7F0, false}, {kSyncId, 0x7FF, false}};
+
+struct SocketPair {
+  hal::SocketCanBus controller;
+  hal::SocketCanBus robot;
+};
+
+const char* open_error(hal::SocketCanOpenStatus s) {
+  switch (s) {
+    case hal::SocketCanOpenStatus::kOk: return "ok";
+    case hal::SocketCanOpenStatus::kNoCanSupport: return "this kernel has no CAN (see README: the UML route)";
+    case hal::SocketCanOpenStatus::kNoSuchInterface: return "no such interface";
+    case hal::SocketCanOpenStatus::kBadArgument: return "bad interface name";
+    case hal::SocketCanOpenStatus::kSocketError: return "socket error";
+  }
+  return "unknown";
+}
+
+bool open_socket(hal::SocketCanBus& bus, const std::string& interface, const hal::CanFilter* f, std::size_t n,
+                 std::string* error) {
+  hal::SocketCanOptions opt;
+  opt.filters = hal::CanFilterList{f, n};
+  // vcan0's default txqueuelen is small; a lockstep cycle sends ~20 frames in a burst.
+  opt.tx_retries = 100;
+  opt.tx_retry_wait_us = 100;
+  const hal::SocketCanOpenStatus st = bus.open(interface.c_str(), opt);
+  if (st != hal::SocketCanOpenStatus::kOk) {
+    *error = "cannot open " + interface + ": " + open_error(st);
+    return false;
+  }
+  return true;
+}
 
 }  // namespace
 
@@ -30,14 +70,24 @@ bool open_sim_buses(const std::string& interface, bool with_robot, SimBuses* out
     out->storage = p;
     return true;
   }
-  *error = "SocketCAN (" + interface + ") is not available in this build";
-  return false;
+  auto p = std::make_shared<SocketPair>();
+  if (!open_socket(p->controller, interface, kControllerFilters, 3, error)) return false;
+  if (with_robot && !open_socket(p->robot, interface, kRobotFilters, 2, error)) return false;
+  out->controller = &p->controller;
+  out->robot = with_robot ? &p->robot : nullptr;
+  out->description = "SocketCAN " + interface;
+  out->storage = p;
+  return true;
 }
 
 bool open_robot_bus(const std::string& interface, SimBuses* out, std::string* error) {
-  (void)out;
-  *error = "SocketCAN (" + interface + ") is not available in this build";
-  return false;
+  auto p = std::make_shared<SocketPair>();
+  if (!open_socket(p->robot, interface, kRobotFilters, 2, error)) return false;
+  out->controller = nullptr;
+  out->robot = &p->robot;
+  out->description = "SocketCAN " + interface;
+  out->storage = p;
+  return true;
 }
 
 }  // namespace hqpctl::sim

@@ -1,0 +1,30 @@
+# Tests of the simulation: plant against physics, lockstep and drive models against hand
+# computations, short scenario runs with stated tolerances, and (label vcan) the same seed over
+# a real vcan0 against loopback, checked with can-utils' candump.
+# The controller the scenario tests drive the simulation with (wbc once core/wbc runs).
+set(HQPCTL_SIM_TEST_CONTROLLER pd)
+
+if(NOT TARGET hqpctl_sim)
+  return()  # no MuJoCo
+endif()
+
+hqpctl_add_test(NAME test_host_sim
+  SOURCES test_plant.cpp test_lockstep.cpp test_control_loop.cpp test_scenarios.cpp
+  LIBS hqpctl_sim
+  LABELS mujoco
+  TIMEOUT 300)
+target_compile_definitions(test_host_sim PRIVATE
+  HQPCTL_QUADRUPED_MJCF="${PROJECT_SOURCE_DIR}/host_sim/models/quadruped.xml"
+  HQPCTL_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
+
+# vcan0: natively where it exists, else inside User-Mode Linux (the runner decides; 77 = skip).
+add_test(NAME host_sim.vcan_lockstep
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/support/vcan/run_with_vcan.sh
+          ${CMAKE_CURRENT_SOURCE_DIR}/vcan_lockstep_test.sh $<TARGET_FILE_DIR:hqp_sim>
+          ${CMAKE_CURRENT_BINARY_DIR}/vcan_work ${HQPCTL_SIM_TEST_CONTROLLER})
+set_tests_properties(host_sim.vcan_lockstep PROPERTIES
+  LABELS "vcan;mujoco" TIMEOUT 240 SKIP_RETURN_CODE 77
+  ENVIRONMENT "HQPCTL_VCAN_TIMEOUT=200")
+# The script calls both programs: make sure `ctest` after a partial build still finds them.
+add_custom_target(host_sim_test_programs DEPENDS hqp_sim sim_drives)
+add_dependencies(test_host_sim host_sim_test_programs)

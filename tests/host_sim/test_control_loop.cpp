@@ -1,0 +1,167 @@
+// The firmware control step on the host: start-up handshake, supervision reactions and zero
+// heap use per cycle, with the simulated robot on the other end of a loopback bus.
+#include <CppUTest/TestHarness.h>
+// after TestHarness.h (it needs SimpleString)
+#include <CppUTest/MemoryLeakWarningPlugin.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "alloc_counter.h"
+#include "firmware/control_loop/control_loop.h"
+#include "firmware/control_loop/stand_controller.h"
+#include "hal/can/loopback_bus.h"
+#include "hal/mit/mit_joint_driver.h"
+#include "host_sim/sim/lockstep.h"
+#include "host_sim/sim/sim_robot.h"
+
+using namespace hqpctl;
+
+namespace {
+
+// A controller that holds the posture, but can be told to misbehave.
+class ScriptedController final : public firmware::Controller<double> {
+ public:
+  void start(const firmware::RobotState<double>& s) override {
+    q0 = s.q;
+    ++starts;
+  }
+  void step(const firmware::RobotState<double>&, firmware::Mode, firmware::ControllerOutput<double>& out) override {
+    ++steps;
+    out.status = steps == fail_at ? firmware::ControllerStatus::solver_failed : firmware::ControllerStatus::ok;
+    for (std::size_t j = 0; j < 12; ++j) {
+      out.setpoints[j] = firmware::JointSetpoint<double>{q0[j], 0.0, 60.0, 1.5, 0.0};
+      if (steps == nan_at && j == 4) out.setpoints[j].tau_ff = std::nan("");
+    }
+  }
+  const char* name() const override { return "scripted"; }
+  std::array<double, 12> q0{};
+  int starts = 0, steps = 0, fail_at = -1, nan_at = -1;
+};
+
+struct Rig {
+  sim::MujocoPlant plant;
+  hal::LoopbackHub hub;
+  hal::LoopbackBus<256> ctrl_port{hub};
+  hal::LoopbackBus<256> robot_port{hub};
+  sim::LockstepControllerBus bus{ctrl_port, 1000};
+  std::vector<hal::MitJointDriver> drivers;
+  hal::JointDriver* ptrs[12] = {};
+  firmware::CanImuReceiver<double> imu;
+  ScriptedController ctrl;
+  std::unique_ptr<firmware::ControlLoop<double>> loop;
+  std::unique_ptr<sim::SimRobot> robot;
+  bool imu_silent = false;
+
+  Rig() {
+    plant.load(HQPCTL_QUADRUPED_MJCF);
+    std::vector<double> q;
+    plant.keyframe_joints("stand", &q);
+    plant.reset(q.data());
+    drivers.reserve(12);
+    for (int j = 0; j < 12; ++j) {
+      hal::MitDriverConfig c;
+      c.motor_id = static_cast<std::uint8_t>(j + 1);
+      c.limits = sim::limits_for_joint(j);
+      drivers.emplace_back(bus, c);
+    }
+    for (int j = 0; j < 12; ++j) ptrs[j] = &drivers[static_cast<std::size_t>(j)];
+    loop = std::make_unique<firmware::ControlLoop<double>>(bus, ptrs, ctrl, imu);
+    robot = std::make_unique<sim::SimRobot>(plant, sim::SimRobotOptions{});
+    bus.start();
+  }
+  const firmware::CycleReport<double>& cycle() {
+    const auto& r = loop->step(firmware::Mode::stand);
+    bus.end_cycle();
+    robot->serve_cycle(robot_port, 1000);
+    return r;
+  }
+};
+
+}  // namespace
+
+// libmujoco's C++ parser allocates through the global operator new that CppUTest's leak
+// detector replaces, and frees some of it in ways the detector does not see, so it reports
+// "leaks" valgrind does not find (README: valgrind shows all heap blocks freed). The
+// detector is off around these tests; zero-allocation claims use the malloc counter instead.
+TEST_GROUP(ControlLoop) {
+  void setup() override { MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads(); }
+  void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
+};
+
+TEST(ControlLoop, EnablesEveryDriveThenRunsTheController) {
+  Rig rig;
+  const auto& r0 = rig.cycle();
+  LONGS_EQUAL(static_cast<int>(firmware::LoopPhase::enabling), static_cast<int>(r0.phase));
+  for (int j = 0; j < 12; ++j) CHECK_TRUE(rig.robot->drive(j).enabled());  // enable frames arrived
+  LONGS_EQUAL(0, rig.ctrl.steps);
+  const auto& r1 = rig.cycle();  // replies + IMU read: every joint active (damping this cycle)
+  LONGS_EQUAL(static_cast<int>(firmware::LoopPhase::running), static_cast<int>(r1.phase));
+  LONGS_EQUAL(19, r1.frames_read);  // 12 replies + 7 IMU frames (STEP_DONE is the lockstep's)
+  LONGS_EQUAL(0, rig.ctrl.starts);
+  rig.cycle();  // the controller starts from the measured state in the first running cycle
+  LONGS_EQUAL(1, rig.ctrl.starts);
+  LONGS_EQUAL(1, rig.ctrl.steps);
+  for (int k = 0; k < 100; ++k) rig.cycle();
+  LONGS_EQUAL(0u, rig.loop->report().faults);
+  DOUBLES_EQUAL(60.0, rig.robot->drive(3).setpoint().kp, 500.0 / 4095);  // the controller's gains reach the drive
+}
+
+TEST(ControlLoop, ASilentDriveStopsTheRobotWithinTheDeadline) {
+  Rig rig;
+  for (int k = 0; k < 50; ++k) rig.cycle();
+  rig.robot->set_drive_silent(7, true);  // robot cycle 50 gets no answer from joint 7
+  int damping_at = -1;
+  for (int k = 50; k < 400; ++k) {
+    const auto& r = rig.cycle();
+    if (damping_at < 0 && r.phase == firmware::LoopPhase::damping) damping_at = k;
+  }
+  // Last reply read in cycle 50 (answer to cycle 49); deadline 3 cycles → damping from 53.
+  LONGS_EQUAL(53, damping_at);
+  CHECK_TRUE((rig.loop->report().faults & hal::kFaultDeadline) != 0);
+  LONGS_EQUAL(7, rig.loop->report().faulted_joint);
+  // After K = 200 damping cycles and R = 3 disable frames: every drive out of motor mode.
+  LONGS_EQUAL(static_cast<int>(firmware::LoopPhase::disabled), static_cast<int>(rig.loop->report().phase));
+  for (int j = 0; j < 12; ++j) {
+    if (j != 7) CHECK_FALSE(rig.robot->drive(j).enabled());
+  }
+}
+
+TEST(ControlLoop, SolverFailureAndNaNCommandsEndInDamping) {
+  {
+    Rig rig;
+    rig.ctrl.fail_at = 30;
+    for (int k = 0; k < 40; ++k) rig.cycle();
+    LONGS_EQUAL(static_cast<int>(firmware::LoopPhase::damping), static_cast<int>(rig.loop->report().phase));
+    CHECK_TRUE((rig.loop->report().faults & firmware::kLoopFaultController) != 0);
+    for (int j = 0; j < 12; ++j) {
+      DOUBLES_EQUAL(0.0, rig.robot->drive(j).setpoint().kp, 0.0);
+      DOUBLES_EQUAL(1.0, rig.robot->drive(j).setpoint().kd, 5.0 / 4095);
+    }
+  }
+  {
+    Rig rig;
+    rig.ctrl.nan_at = 30;
+    for (int k = 0; k < 40; ++k) rig.cycle();
+    CHECK_TRUE((rig.loop->report().faults & hal::kFaultNonFiniteCommand) != 0);
+    LONGS_EQUAL(static_cast<int>(firmware::LoopPhase::damping), static_cast<int>(rig.loop->report().phase));
+    for (int j = 0; j < 12; ++j) CHECK_TRUE(std::isfinite(rig.robot->drive(j).setpoint().tau_ff));
+  }
+}
+
+TEST(ControlLoop, StepAllocatesNothing) {
+  Rig rig;
+  for (int k = 0; k < 20; ++k) rig.cycle();
+  hqpctl::test::AllocationCounter counter;
+  std::int64_t in_loop = 0;
+  for (int k = 0; k < 200; ++k) {
+    counter.reset();
+    rig.loop->step(firmware::Mode::stand);
+    in_loop += counter.allocations();
+    rig.bus.end_cycle();
+    rig.robot->serve_cycle(rig.robot_port, 1000);
+  }
+  LONGS_EQUAL(0, in_loop);
+  LONGS_EQUAL(static_cast<int>(firmware::LoopPhase::running), static_cast<int>(rig.loop->report().phase));
+}

@@ -1,0 +1,167 @@
+// Short scenario runs of the whole simulation (plant, drives, CAN, control loop, controller)
+// with stated tolerances, and the reproducibility promise: same seed, same bytes.
+#include <CppUTest/TestHarness.h>
+// after TestHarness.h (it needs SimpleString)
+#include <CppUTest/MemoryLeakWarningPlugin.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "host_sim/sim/run.h"
+
+using namespace hqpctl::sim;
+
+namespace {
+
+RunOptions options(const char* scenario, ControllerKind c, const std::string& out) {
+  RunOptions o;
+  CHECK_TRUE(find_scenario(scenario, &o.scenario));
+  o.controller = c;
+  o.out_dir = std::string(HQPCTL_TEST_TMP) + "/" + out;
+  o.plot = false;
+  o.log_timing = false;
+  return o;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// Column `name` of a CSV log.
+std::vector<double> column(const std::string& csv, const std::string& name) {
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  int idx = -1, i = 0;
+  std::istringstream h(line);
+  for (std::string c; std::getline(h, c, ','); ++i) {
+    if (c == name) idx = i;
+  }
+  CHECK_TRUE(idx >= 0);
+  std::vector<double> v;
+  while (std::getline(in, line)) {
+    std::istringstream r(line);
+    std::string c;
+    for (int k = 0; k <= idx; ++k) std::getline(r, c, ',');
+    v.push_back(std::stod(c));
+  }
+  return v;
+}
+
+}  // namespace
+
+// libmujoco's C++ parser allocates through the global operator new that CppUTest's leak
+// detector replaces, and frees some of it in ways the detector does not see, so it reports
+// "leaks" valgrind does not find (README: valgrind shows all heap blocks freed). The
+// detector is off around these tests; zero-allocation claims use the malloc counter instead.
+TEST_GROUP(Scenarios) {
+  void setup() override { MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads(); }
+  void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
+};
+
+// Joint-PD stand (the fallback controller): it holds within 1.5 cm and 1 deg; the legs sag by
+// the weight over the joint stiffness (~1 cm), which the WBC's feed-forward removes.
+TEST(Scenarios, JointPdStandRisesFromTheCrouchAndHolds) {
+  RunOptions o = options("stand", ControllerKind::joint_pd, "pd_stand");
+  RunSummary s;
+  LONGS_EQUAL(0, run_scenario(o, &s));
+  CHECK_TRUE(s.completed);
+  CHECK_FALSE(s.fell);
+  CHECK_TRUE(s.max_tilt_deg < 1.0);
+  CHECK_TRUE(s.max_height_error_m < 0.015);
+  // Newton, from the simulator's contact forces: the feet carry m g on average (2%).
+  DOUBLES_EQUAL(1.0, s.mean_vertical_force_ratio, 0.02);
+  LONGS_EQUAL(0, s.faults_seen);
+  // The log starts in the crouch (0.20 m) and ends standing.
+  const std::string csv = slurp(s.csv_path);
+  const std::vector<double> z = column(csv, "base_z");
+  LONGS_EQUAL(3000, z.size());
+  DOUBLES_EQUAL(0.20, z.front(), 0.005);
+  DOUBLES_EQUAL(s.stand_height_m, z.back(), 0.015);
+}
+
+TEST(Scenarios, JointPdStandSurvivesTheStatedPush) {
+  RunOptions o = options("push", ControllerKind::joint_pd, "pd_push");
+  RunSummary s;
+  LONGS_EQUAL(0, run_scenario(o, &s));
+  DOUBLES_EQUAL(4.0, o.scenario.pushes[0].impulse(), 1e-12);  // the stated impulse: 4 N s
+  CHECK_TRUE(s.completed);
+  CHECK_FALSE(s.fell);
+  CHECK_TRUE(s.max_tilt_deg < 10.0);
+  // The push really moved the robot sideways.
+  const std::vector<double> y = column(slurp(s.csv_path), "base_y");
+  double ymax = 0;
+  for (double v : y) ymax = std::fmax(ymax, std::fabs(v));
+  CHECK_TRUE(ymax > 0.002);
+}
+
+TEST(Scenarios, DriveFaultReachesDampingWithinTheDeadline) {
+  RunOptions o = options("drive-fault", ControllerKind::joint_pd, "pd_fault");
+  RunSummary s;
+  LONGS_EQUAL(0, run_scenario(o, &s));
+  CHECK_TRUE(s.completed);
+  // Documented bound: damping at most reply_deadline_cycles (3) after the drive's last answer.
+  CHECK_TRUE(s.damping_cycle >= s.fault_cycle);
+  CHECK_TRUE(s.damping_cycle - s.fault_cycle <= 3);
+  CHECK_TRUE(s.faults_seen >= 1);
+  // In the log: from damping on, every drive is sent kp = 0, tau_ff = 0, kd = 1 for 200
+  // cycles, then disable frames; and the torque the plant's drives apply is the damping law
+  // -kd qd (the silent drive keeps its last setpoint: it never heard the stop).
+  const std::string csv = slurp(s.csv_path);
+  const std::vector<double> phase = column(csv, "phase");
+  const long long d = s.damping_cycle;
+  for (int j = 0; j < 12; ++j) {
+    const std::string n = std::to_string(j);
+    const std::vector<double> kp = column(csv, "kp" + n), kd = column(csv, "kd" + n), tff = column(csv, "tau_ff" + n);
+    for (long long k = d; k < d + 200; ++k) {
+      DOUBLES_EQUAL(0.0, kp[static_cast<size_t>(k)], 0.0);
+      DOUBLES_EQUAL(0.0, tff[static_cast<size_t>(k)], 0.0);
+      DOUBLES_EQUAL(1.0, kd[static_cast<size_t>(k)], 0.0);
+    }
+    DOUBLES_EQUAL(0.0, kd[static_cast<size_t>(d + 210)], 0.0);  // disable frames: nothing but zeros
+    if (j == o.scenario.fault_joint) continue;
+    const std::vector<double> tau = column(csv, "tau" + n), qd = column(csv, "qd" + n);
+    // tau at cycle k+1 is applied with the setpoint sent at k; qd logged at k+1 is from k.
+    for (long long k = d + 5; k < d + 150; ++k) {
+      DOUBLES_EQUAL(-qd[static_cast<size_t>(k + 1)], tau[static_cast<size_t>(k)], 0.05 + 0.05 * std::fabs(qd[static_cast<size_t>(k + 1)]));
+    }
+  }
+  CHECK_TRUE(phase.back() == 3.0);  // disabled at the end
+}
+
+TEST(Scenarios, SameSeedGivesTheSameBytesAndAnotherSeedDoesNot) {
+  RunOptions a = options("push", ControllerKind::joint_pd, "seed_a");
+  a.duration = 1.2;
+  RunOptions b = a;
+  b.out_dir = std::string(HQPCTL_TEST_TMP) + "/seed_b";
+  RunOptions c = a;
+  c.out_dir = std::string(HQPCTL_TEST_TMP) + "/seed_c";
+  c.seed = 2;
+  RunSummary sa, sb, sc;
+  LONGS_EQUAL(0, run_scenario(a, &sa));
+  LONGS_EQUAL(0, run_scenario(b, &sb));
+  LONGS_EQUAL(0, run_scenario(c, &sc));
+  const std::string la = slurp(sa.csv_path), lb = slurp(sb.csv_path), lc = slurp(sc.csv_path);
+  CHECK_TRUE(la.size() > 100000);
+  CHECK_TRUE(la == lb);
+  CHECK_FALSE(la == lc);  // the seed drives the sensor noise
+}
+
+TEST(Scenarios, UnknownModelOrMissingInterfaceIsAnErrorNotACrash) {
+  RunOptions o = options("stand", ControllerKind::joint_pd, "bad");
+  o.model_path = "/nonexistent.xml";
+  RunSummary s;
+  LONGS_EQUAL(2, run_scenario(o, &s));
+  CHECK_FALSE(s.error.empty());
+  RunOptions v = options("stand", ControllerKind::joint_pd, "bad2");
+  v.can_interface = "nosuchcan7";
+  LONGS_EQUAL(1, run_scenario(v, &s));
+  CHECK_FALSE(s.error.empty());
+}
