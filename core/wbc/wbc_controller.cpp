@@ -103,7 +103,7 @@ WbcStatus WbcController<Scalar>::step(const WbcModelQuantities<Scalar>& model,
   solution_.num_vars = in.nx;
   solution_.num_levels = rows_.num_levels;
   const WbcStatus solved = solver_.solve(rows_, x_.data(), solution_);
-  if (solved != WbcStatus::kOk) return fail(solved, state, out);
+  if (solved != WbcStatus::kOk && solved != WbcStatus::kLowerLevelNotOptimal) return fail(solved, state, out);
   if (!all_finite(x_)) return fail(WbcStatus::kSolverFailed, state, out);
 
   // Map to torques: tau = M_a u_dot + h_a - sum_k J_{k,a}^T f_k.
@@ -135,9 +135,9 @@ WbcStatus WbcController<Scalar>::step(const WbcModelQuantities<Scalar>& model,
     c.kp = options_.joint_kp;
     c.kd = options_.joint_kd;
   }
-  out.status = WbcStatus::kOk;
-  solution_.status = WbcStatus::kOk;
-  return WbcStatus::kOk;
+  out.status = solved;
+  solution_.status = solved;
+  return solved;
 }
 
 template class WbcController<float>;

@@ -32,6 +32,7 @@ struct WbcSolution {
   int num_levels = 0;
   std::array<LevelReport<Scalar>, kMaxLevels> levels{};
   int hqp_iterations = 0;  // total over levels
+  int hqp_status = 0;      // hqp::Status of the last solve (0 = optimal), to tell why a step failed
 };
 
 }  // namespace hqpctl::wbc

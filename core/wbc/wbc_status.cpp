@@ -10,6 +10,7 @@ const char* to_string(WbcStatus status) {
     case WbcStatus::kCapacityExceeded: return "capacity_exceeded";
     case WbcStatus::kSolverFailed: return "solver_failed";
     case WbcStatus::kNotConfigured: return "not_configured";
+    case WbcStatus::kLowerLevelNotOptimal: return "lower_level_not_optimal";
   }
   return "unknown";
 }

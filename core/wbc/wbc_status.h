@@ -12,6 +12,10 @@ enum class WbcStatus : std::uint8_t {
   kCapacityExceeded = 3, // rows did not fit the fixed capacity (cannot happen with a valid stack)
   kSolverFailed = 4,     // the HQP returned an error; commands fall back to damping
   kNotConfigured = 5,    // step() before a valid stack was installed
+  // Commands ARE valid: a level below the first did not reach its optimum (QP iteration cap or
+  // failure); the HQP kept the solution of the levels above it, so dynamics, torque limits and
+  // friction (the default first level) still hold. Count these; do not stop the robot for one.
+  kLowerLevelNotOptimal = 6,
 };
 
 /// Human-readable name (for logs and test messages); never null.
