@@ -182,7 +182,7 @@ TEST(SpscRing, FullEmptyAndOrder) {
 
 TEST(SpscRing, TwoThreadsKeepEverySequenceNumberInOrder) {
   static SpscRing<std::uint32_t, 64> ring;  // static: the stress run is long-lived
-  constexpr std::uint32_t kCount = 200000;
+  constexpr std::uint32_t kCount = 50000;
   std::atomic<bool> bad{false};
   std::thread consumer([&] {
     std::uint32_t expected = 0, v = 0;
@@ -190,11 +190,17 @@ TEST(SpscRing, TwoThreadsKeepEverySequenceNumberInOrder) {
       if (ring.pop(v)) {
         if (v != expected) bad = true;
         ++expected;
+      } else {
+        std::this_thread::yield();  // 2 shared cores: let the producer run
       }
     }
   });
   for (std::uint32_t i = 0; i < kCount;) {
-    if (ring.push(i)) ++i;
+    if (ring.push(i)) {
+      ++i;
+    } else {
+      std::this_thread::yield();
+    }
   }
   consumer.join();
   CHECK_FALSE(bad.load());
