@@ -17,6 +17,12 @@ set(CMAKE_CXX_FLAGS_INIT
   "${HQPCTL_CPU_FLAGS} ${HQPCTL_TARGET_COMMON_FLAGS} -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit")
 set(CMAKE_ASM_FLAGS_INIT "${HQPCTL_CPU_FLAGS} -mthumb")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "--specs=nano.specs --specs=rdimon.specs -Wl,--gc-sections")
+# Release on the target is -O2, not CMake's -O3: measured on the smoke image (Cortex-M7,
+# double, QEMU instruction counts), -O3 executes the same instructions within 0.3% and its
+# solver code is 1.2 KiB (9%) larger; -Os is 31% smaller but executes 25% more (firmware/README.md).
+# (A cache entry, because CMake appends its own -O3 to *_FLAGS_RELEASE_INIT.)
+set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Release flags of the target")
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Release flags of the target")
 
 # Headers (Eigen) come from the host's /usr/include/eigen3; libraries only from the sysroot.
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
