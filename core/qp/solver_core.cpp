@@ -393,6 +393,7 @@ bool SolverCore<T>::drop_negative_multipliers(const ProblemView<T>& p, const T* 
     }
     if (worst < 0) break;
     drop_from_working_set(worst);
+    ++iterations_;  // a working-set change like any other (bounded by k per call)
     recompute_primal_dual(p, q_eff);
     dropped = true;
   }

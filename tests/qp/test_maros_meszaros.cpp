@@ -1,0 +1,99 @@
+// All 29 bundled Maros-Meszaros problems (tests/data/maros_meszaros): the objective must be
+// within 1e-6 relative of the published value (absolute 1e-6 where |published| < 1e-5:
+// HS51, HS268, S268, TAME; solvers reach ~1e-11 on HS268/S268, below the 5.7e-7 published).
+// Also: status optimal, scaled KKT residuals (kkt_check.h) below 1e-6, no NaN.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/qp/qp_solver.h"
+#include "kkt_check.h"
+
+// CppUTest last: its leak-detector macros must not see library headers.
+#include <CppUTest/TestHarness.h>
+
+namespace {
+
+constexpr int kN = 112;   // largest: DUAL3, n = 111
+constexpr int kM = 1024;  // largest: KSIP, m = 1021
+hqpctl::qp::Problem<double, kN, kM> g_p;
+hqpctl::qp::Solver<double, kN, kM> g_s;
+
+void run_problem(const char* name) {
+  const std::string path = std::string(HQPCTL_MM_DIR) + "/" + name + ".json";
+  std::ifstream f(path);
+  CHECK_TRUE_TEXT(f.good(), path.c_str());
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const nlohmann::json doc = nlohmann::json::parse(ss.str(), nullptr, false);
+  CHECK_TRUE_TEXT(!doc.is_discarded(), "parse error");
+  const auto& q = doc["q"];
+  const auto& P = doc["P"];
+  const auto& A = doc["A"];
+  const int n = static_cast<int>(q.size());
+  const int m = static_cast<int>(A.size());
+  CHECK_TRUE(g_p.resize(n, m));
+  for (int i = 0; i < n; ++i) {
+    g_p.q(i) = q[static_cast<size_t>(i)].get<double>();
+    for (int j = 0; j < n; ++j) g_p.P(i, j) = P[static_cast<size_t>(i)][static_cast<size_t>(j)].get<double>();
+  }
+  for (int r = 0; r < m; ++r) {
+    for (int j = 0; j < n; ++j) g_p.A(r, j) = A[static_cast<size_t>(r)][static_cast<size_t>(j)].get<double>();
+    g_p.l(r) = doc["l"][static_cast<size_t>(r)].get<double>();
+    g_p.u(r) = doc["u"][static_cast<size_t>(r)].get<double>();
+  }
+  const double r0 = doc.contains("r") ? doc["r"].get<double>() : 0.0;
+  const double ref = doc["reference"]["objective"].get<double>();
+  g_s.reset();
+  const auto st = g_s.solve(g_p);
+  const double obj = g_s.objective() + r0;
+  const auto rep = hqpctl::test::kkt_check(g_p.view(), g_s.x(), g_s.y());
+  std::printf("\n  %-9s %s obj %.10g ref %.10g iters %d prox %d kkt %.1Le", name, hqpctl::qp::to_string(st), obj,
+              ref, g_s.iterations(), g_s.result().prox_iterations, rep.worst());
+  LONGS_EQUAL(static_cast<int>(hqpctl::qp::Status::kOptimal), static_cast<int>(st));
+  CHECK_TRUE(rep.finite);
+  const double tol = std::fabs(ref) < 1e-5 ? 1e-6 : 1e-6 * std::fabs(ref);
+  DOUBLES_EQUAL(ref, obj, tol);
+  CHECK_TRUE(rep.worst() < 1e-6L);
+}
+
+}  // namespace
+
+TEST_GROUP(MarosMeszaros){};
+
+#define MM_TEST(NAME) \
+  TEST(MarosMeszaros, NAME) { run_problem(#NAME); }
+
+MM_TEST(CVXQP1_S)
+MM_TEST(DUAL1)
+MM_TEST(DUAL2)
+MM_TEST(DUAL3)
+MM_TEST(DUAL4)
+MM_TEST(DUALC1)
+MM_TEST(DUALC2)
+MM_TEST(DUALC5)
+MM_TEST(DUALC8)
+MM_TEST(GENHS28)
+MM_TEST(HS118)
+MM_TEST(HS21)
+MM_TEST(HS268)
+MM_TEST(HS35)
+MM_TEST(HS35MOD)
+MM_TEST(HS51)
+MM_TEST(HS52)
+MM_TEST(HS53)
+MM_TEST(HS76)
+MM_TEST(KSIP)
+MM_TEST(LOTSCHD)
+MM_TEST(QADLITTL)
+MM_TEST(QAFIRO)
+MM_TEST(QPCBLEND)
+MM_TEST(QPTEST)
+MM_TEST(QSHARE2B)
+MM_TEST(S268)
+MM_TEST(TAME)
+MM_TEST(ZECEVIC2)

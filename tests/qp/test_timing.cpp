@@ -1,0 +1,66 @@
+// Worst-case timing: the maximum thread-CPU time over 500 cold solves of (30,60,6) problems
+// (and 500 warm-started ones) must stay below a budget of 500 us, i.e. 50% of the 1 ms control
+// period, leaving 500 us for the rest of the control step. Measured here (Release, 2-core
+// machine shared with compilers, load average ~10): cold max ~300 us, warm max ~60-80 us; on
+// a quiet machine about half. Margin: >= 1.7x on the cold worst case, >= 6x warm. Thread CPU time is immune to other processes except for cache and frequency
+// effects. Unoptimized / sanitizer builds get a 20x budget (they check the path, not speed).
+#include <cstdio>
+
+#include "core/qp/qp_solver.h"
+#include "cpu_time.h"
+#include "random_qp.h"
+
+// CppUTest last: its leak-detector macros must not see library headers.
+#include <CppUTest/TestHarness.h>
+
+namespace {
+using hqpctl::qp::Matrices;
+constexpr int kN = 30;
+constexpr int kM = 66;
+hqpctl::test::RandomQp<kN, kM> g_gen;
+hqpctl::qp::Problem<double, kN, kM> g_p;
+hqpctl::qp::Solver<double, kN, kM> g_s;
+
+#if defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)
+constexpr double kBudgetUs = 500.0;
+#else
+constexpr double kBudgetUs = 500.0 * 20;
+#endif
+}  // namespace
+
+TEST_GROUP(QpTiming){};
+
+TEST(QpTiming, WorstCaseBelowBudget) {
+  double cold_max = 0, warm_max = 0;
+  // Untimed warm-up: page in the static storage once, as the firmware does at start-up.
+  g_gen.generate(9000, 30, 60, 6);
+  g_gen.write(g_p, 0);
+  g_s.reset();
+  g_s.solve(g_p);
+  for (int k = 0; k < 500; ++k) {
+    g_gen.generate(9000 + static_cast<std::uint64_t>(k % 50), 30, 60, 6);
+    g_gen.write(g_p, k);
+    g_s.reset();
+    const auto t0 = hqpctl::test::thread_cpu_time_ns();
+    const auto st = g_s.solve(g_p);
+    const double us = 1e-3 * static_cast<double>(hqpctl::test::thread_cpu_time_ns() - t0);
+    LONGS_EQUAL(static_cast<int>(hqpctl::qp::Status::kOptimal), static_cast<int>(st));
+    if (us > cold_max) cold_max = us;
+  }
+  g_gen.generate(9999, 30, 60, 6);
+  g_gen.write(g_p, 0);
+  g_s.reset();
+  g_s.solve(g_p);
+  for (int k = 1; k <= 500; ++k) {
+    g_gen.write(g_p, k, false);
+    const auto t0 = hqpctl::test::thread_cpu_time_ns();
+    const auto st = g_s.solve(g_p, Matrices::kUnchanged);
+    const double us = 1e-3 * static_cast<double>(hqpctl::test::thread_cpu_time_ns() - t0);
+    LONGS_EQUAL(static_cast<int>(hqpctl::qp::Status::kOptimal), static_cast<int>(st));
+    if (us > warm_max) warm_max = us;
+  }
+  std::printf("\n  (30,60,6): cold max %.1f us, warm max %.1f us, budget %.0f us of the 1000 us period\n",
+              cold_max, warm_max, kBudgetUs);
+  CHECK_TRUE(cold_max < kBudgetUs);
+  CHECK_TRUE(warm_max < kBudgetUs);
+}
