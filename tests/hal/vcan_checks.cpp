@@ -46,6 +46,10 @@ void report(const char* verdict, const std::string& name, const std::string& det
 }
 void pass(const std::string& n, const std::string& d) { ++g_passed; report("PASS", n, d); }
 void fail(const std::string& n, const std::string& d) { ++g_failed; report("FAIL", n, d); }
+void skip(const std::string& n, const std::string& d) { ++g_skipped; report("SKIP", n, d); }
+// Changing the interface (txqueuelen, qdisc, down/up) needs CAP_NET_ADMIN: root here, always
+// inside UML; a native run as a normal user skips those two checks instead of failing them.
+bool can_admin_link() { return geteuid() == 0; }
 
 std::int64_t mono_ns() {
   timespec ts{};
@@ -367,6 +371,7 @@ void check_sim_drive_and_joint_driver() {
 
 void check_full_tx_queue_never_blocks() {
   const std::string name = "full_tx_queue_never_blocks";
+  if (!can_admin_link()) return skip(name, "needs root to change txqueuelen/qdisc");
   // txqueuelen 1 plus a qdisc that holds frames (netem delay), so the queue is really full:
   // vcan's default qdisc is noqueue and would never report ENOBUFS.
   sh("modprobe sch_netem");  // native route; the UML route loads it by path
@@ -407,6 +412,7 @@ void check_full_tx_queue_never_blocks() {
 
 void check_link_down_detected_and_recovered() {
   const std::string name = "link_down_detected_and_recovered";
+  if (!can_admin_link()) return skip(name, "needs root to take the interface down");
   SocketCanBus bus, peer;
   if (bus.open(kIf) != SocketCanOpenStatus::kOk || peer.open(kIf) != SocketCanOpenStatus::kOk) {
     return fail(name, "open failed");

@@ -19,6 +19,7 @@
 #   HQPCTL_VCAN_ROUTE=native|uml|auto (default auto)  force a route (for testing the runner)
 #   HQPCTL_VCAN_TIMEOUT=seconds (default 120)         wall-clock limit for the UML guest
 #   HQPCTL_UML_MEM (default 256M)                      guest memory
+#   HQPCTL_UML_BIN (default linux.uml from PATH)       the UML kernel (a missing one = skip)
 #   HQPCTL_UML_MODULES="net/sched/sch_netem.ko ..."    extra modules (paths under the UML kernel's
 #                                                      module dir) to load in the guest, best effort
 # Inside CMD, HQPCTL_VCAN_ROUTE tells which route was taken (native or uml).
@@ -35,12 +36,14 @@ route="${HQPCTL_VCAN_ROUTE:-auto}"
 timeout_s="${HQPCTL_VCAN_TIMEOUT:-120}"
 iface=vcan0
 
+# IFF_UP is bit 0 of /sys/class/net/<if>/flags.
+iface_is_up() { [ $(( $(cat "/sys/class/net/${iface}/flags" 2>/dev/null || echo 0) & 1 )) -eq 1 ]; }
+
 vcan_usable_natively() {
   if [ -d "/sys/class/net/${iface}" ]; then
-    ip link set up "${iface}" 2>/dev/null || true
-    grep -q up "/sys/class/net/${iface}/operstate" 2>/dev/null \
-      || ip link show "${iface}" 2>/dev/null | grep -q "UP" && return 0
-    return 1
+    iface_is_up || ip link set up "${iface}" 2>/dev/null || true
+    iface_is_up
+    return
   fi
   [ "$(id -u)" -eq 0 ] || return 1
   modprobe vcan 2>/dev/null || true
@@ -49,6 +52,10 @@ vcan_usable_natively() {
   return 0
 }
 
+if [ "${route}" != "auto" ] && [ "${route}" != "native" ] && [ "${route}" != "uml" ]; then
+  echo "FAILED: HQPCTL_VCAN_ROUTE must be auto, native or uml (is '${route}')" >&2
+  exit 2
+fi
 if [ "${route}" = "auto" ] || [ "${route}" = "native" ]; then
   if vcan_usable_natively; then
     echo "run_with_vcan: native ${iface}" >&2
@@ -61,8 +68,7 @@ if [ "${route}" = "auto" ] || [ "${route}" = "native" ]; then
   fi
 fi
 
-uml=$(command -v linux.uml || true)
-[ -n "${uml}" ] || uml=/usr/bin/linux.uml
+uml="${HQPCTL_UML_BIN:-$(command -v linux.uml || echo /usr/bin/linux.uml)}"
 moddir=""
 for d in /usr/lib/uml/modules/*/kernel; do
   if [ -f "${d}/drivers/net/can/vcan.ko" ]; then moddir="${d}"; fi
