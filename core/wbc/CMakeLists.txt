@@ -14,3 +14,7 @@ target_link_libraries(hqpctl_wbc PUBLIC hqpctl_target_rules)
 if(TARGET hqpctl_hqp)
   target_link_libraries(hqpctl_wbc PUBLIC hqpctl_hqp)
 endif()
+# core/model for model_adapter.h (header-only glue; the task library itself does not need it).
+if(TARGET hqpctl_model)
+  target_link_libraries(hqpctl_wbc PUBLIC hqpctl_model)
+endif()

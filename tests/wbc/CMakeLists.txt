@@ -19,3 +19,8 @@ if(TARGET hqpctl_wbc_mujoco_support)
   hqpctl_add_test(NAME test_wbc_standing SOURCES test_wbc_standing.cpp
                   LIBS hqpctl_wbc_mujoco_support TIMEOUT 60)
 endif()
+
+if(TARGET hqpctl_wbc_mujoco_support)
+  hqpctl_add_test(NAME test_wbc_closed_loop SOURCES test_wbc_closed_loop.cpp
+                  LIBS hqpctl_wbc_mujoco_support LABELS mujoco TIMEOUT 120)
+endif()

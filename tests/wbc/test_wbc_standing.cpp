@@ -5,6 +5,8 @@
 #include <memory>
 
 #include "alloc_counter.h"
+#include "core/model/robots/quadruped.h"
+#include "core/wbc/model_adapter.h"
 #include "core/wbc/wbc_controller.h"
 #include "cpu_time.h"
 #include "mujoco_quadruped.h"
@@ -20,8 +22,13 @@ namespace {
 
 constexpr double kG = 9.81;
 
+using Adapter = ModelAdapter<double, hqpctl::model::robots::Quadruped>;
+
+// The controller runs on core/model's quantities (the model's own dynamics); MuJoCo supplies the
+// independent facts the checks use (mass, CoM, centroidal momentum matrix).
 struct Standing {
   MujocoQuadruped sim{HQPCTL_QUADRUPED_XML};
+  std::unique_ptr<Adapter> adapter = std::make_unique<Adapter>();
   WbcOptions<double> options = test::quadruped_options();
   std::unique_ptr<WbcController<double>> wbc;
   WbcModelQuantities<double> model;
@@ -35,7 +42,7 @@ struct Standing {
     CHECK(sim.reset_keyframe("stand"));
     wbc = std::make_unique<WbcController<double>>(options, stack);
     state = sim.state();
-    sim.fill_quantities(model);
+    LONGS_EQUAL(static_cast<int>(WbcStatus::kOk), static_cast<int>(adapter->fill(state, model)));
     refs = test::hold_pose(state, model);
   }
   WbcStatus step() { return wbc->step(model, state, refs, contacts, cmd); }
@@ -66,6 +73,28 @@ static const bool kPreloaded = MujocoQuadruped::preload(HQPCTL_QUADRUPED_XML);
 TEST_GROUP(Standing) {
   void setup() override { CHECK_TEXT(kPreloaded, "could not load " HQPCTL_QUADRUPED_XML); }
 };
+
+TEST(Standing, ModelAdapterAgreesWithMujoco) {
+  // core/model (through the adapter) and MuJoCo describe the same robot: a random moving state.
+  Standing s;
+  WbcState<double> st = s.state;
+  for (int i = 0; i < kNv; ++i) st.u(i) = 0.5 * std::sin(1.7 * i + 0.3);
+  st.q.tail<kNumJoints>() += Eigen::Matrix<double, kNumJoints, 1>::LinSpaced(-0.2, 0.25);
+  st.q.segment<4>(3) = Eigen::Vector4d(0.98, 0.05, -0.1, 0.08).normalized();
+  s.sim.set_state(st);
+  WbcModelQuantities<double> a;
+  WbcModelQuantities<double> b;
+  LONGS_EQUAL(static_cast<int>(WbcStatus::kOk), static_cast<int>(s.adapter->fill(st, a)));
+  s.sim.fill_quantities(b);
+  CHECK((a.M - b.M).norm() < 1e-9 * b.M.norm());
+  CHECK((a.h - b.h).norm() < 1e-9 * b.h.norm());
+  DOUBLES_EQUAL(b.total_mass, a.total_mass, 1e-12);
+  for (int k = 0; k < kNumFeet; ++k) {
+    CHECK((a.J_foot[k] - b.J_foot[k]).norm() < 1e-9);
+    CHECK((a.foot_pos[k] - b.foot_pos[k]).norm() < 1e-9);
+    CHECK((a.Jdot_u_foot[k] - b.Jdot_u_foot[k]).norm() < 1e-6 * (1 + b.Jdot_u_foot[k].norm()));  // b: central difference
+  }
+}
 
 TEST(Standing, HoldingPoseSatisfiesNewtonEulerAndEveryInequality) {
   Standing s;

@@ -1,0 +1,173 @@
+// Closed loop with MuJoCo as the plant (no CAN): the controller runs on core/model's
+// quantities at 1 kHz, MuJoCo integrates the robot with MIT-mode drives applying
+// tau = tau_ff + kp (q_des - q) + kd (qd_des - qd), clipped to the actuators' ctrlrange.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "core/model/robots/quadruped.h"
+#include "core/wbc/model_adapter.h"
+#include "core/wbc/reference_generator.h"
+#include "core/wbc/wbc_controller.h"
+#include "mujoco_quadruped.h"
+#include "wbc_test_util.h"
+
+// CppUTest last: its leak detector redefines new for the code that follows.
+#include <CppUTest/TestHarness.h>
+
+using namespace hqpctl::wbc;
+using hqpctl::wbc::test::MujocoQuadruped;
+
+namespace {
+
+static const bool kPreloaded = MujocoQuadruped::preload(HQPCTL_QUADRUPED_XML);
+using Adapter = ModelAdapter<double, hqpctl::model::robots::Quadruped>;
+
+double tilt_deg(const WbcState<double>& s) {
+  const Eigen::Quaterniond q(s.q(3), s.q(4), s.q(5), s.q(6));
+  const double c = q.normalized().toRotationMatrix()(2, 2);  // body z . world z
+  return std::acos(std::min(1.0, std::max(-1.0, c))) * 180.0 / M_PI;
+}
+
+struct Stats {
+  double max_height_err = 0;   // |z - z_ref| [m]
+  double max_xy_err = 0;       // horizontal base error [m]
+  double max_tilt = 0;         // [deg]
+  double max_torque_ratio = 0; // |tau_ff| / tau_max
+  int steps = 0;
+  int failed = 0;              // steps with a status other than ok
+  int degraded = 0;            // kLowerLevelNotOptimal
+};
+
+struct ClosedLoop {
+  MujocoQuadruped sim{HQPCTL_QUADRUPED_XML};
+  std::unique_ptr<Adapter> adapter = std::make_unique<Adapter>();
+  WbcOptions<double> options;
+  std::unique_ptr<WbcController<double>> wbc;
+  ReferenceGenerator<double> gen;
+  WbcModelQuantities<double> model;
+  WbcReferences<double> refs;
+  ContactSchedule<double> contacts;
+  JointCommands<double> cmd;
+  Stats stats;
+
+  explicit ClosedLoop(const StackConfig& stack = StackConfig::default_stack()) {
+    CHECK_TEXT(sim.ok(), sim.error().c_str());
+    CHECK(sim.reset_keyframe("stand"));
+    adapter->apply_limits(options);
+    wbc = std::make_unique<WbcController<double>>(options, stack);
+    const WbcState<double> s = sim.state();
+    adapter->fill(s, model);
+    gen.reset(0.0, s.q, model.foot_pos);
+  }
+
+  /// Runs n control periods of 1 ms (one MuJoCo step each).
+  void run(int n) {
+    for (int i = 0; i < n; ++i) {
+      const WbcState<double> s = sim.state();
+      const double t = sim.time();
+      CHECK(adapter->fill(s, model) == WbcStatus::kOk);
+      gen.update(t, refs, contacts);
+      const WbcStatus st = wbc->step(model, s, refs, contacts, cmd);
+      if (st == WbcStatus::kLowerLevelNotOptimal) ++stats.degraded;
+      else if (st != WbcStatus::kOk) ++stats.failed;
+      sim.step(cmd);
+      const WbcState<double> after = sim.state();
+      stats.max_height_err = std::max(stats.max_height_err, std::abs(after.q(2) - refs.base.position.z()));
+      stats.max_xy_err = std::max(stats.max_xy_err, (after.q.head<2>() - refs.base.position.head<2>()).norm());
+      stats.max_tilt = std::max(stats.max_tilt, tilt_deg(after));
+      for (int j = 0; j < kNumJoints; ++j)
+        stats.max_torque_ratio = std::max(stats.max_torque_ratio, std::abs(cmd.joint[j].tau_ff) / options.tau_max(j));
+      ++stats.steps;
+    }
+  }
+  void print(const char* name) const {
+    std::printf("\n  %s: %d steps, max |dz| %.2f mm, max |dxy| %.2f mm, max tilt %.3f deg, max |tau|/limit %.2f,"
+                " failed %d, degraded %d\n", name, stats.steps, 1e3 * stats.max_height_err,
+                1e3 * stats.max_xy_err, stats.max_tilt, stats.max_torque_ratio, stats.failed, stats.degraded);
+  }
+};
+
+}  // namespace
+
+TEST_GROUP(ClosedLoop) {
+  void setup() override { CHECK_TEXT(kPreloaded, "could not load " HQPCTL_QUADRUPED_XML); }
+};
+
+TEST(ClosedLoop, StandsFiveSecondsWithinOneCentimetreAndOneDegree) {
+  ClosedLoop c;
+  c.run(5000);
+  c.print("stand 5 s");
+  LONGS_EQUAL(0, c.stats.failed);
+  CHECK(c.stats.max_height_err < 0.01);
+  CHECK(c.stats.max_tilt < 1.0);
+  for (int k = 0; k < kNumFeet; ++k) CHECK(c.sim.foot_in_contact(k));
+  // MuJoCo's contact forces carry the weight (the plant agrees with the controller's plan).
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& f : c.sim.foot_contact_forces()) sum += f;
+  DOUBLES_EQUAL(c.sim.total_mass() * 9.81, sum.z(), 0.02 * c.sim.total_mass() * 9.81);
+}
+
+TEST(ClosedLoop, HeightAndOrientationChangesAreTracked) {
+  ClosedLoop c;
+  c.run(200);
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(0.08, Eigen::Vector3d::UnitX()));
+  c.gen.move_base(c.sim.time(), 0.26, q, 1.0);
+  c.run(1800);
+  c.print("height 0.26 m, pitch 0.1 rad, roll 0.08 rad");
+  LONGS_EQUAL(0, c.stats.failed);
+  const WbcState<double> s = c.sim.state();
+  DOUBLES_EQUAL(0.26, s.q(2), 0.005);
+  const Eigen::Quaterniond now(s.q(3), s.q(4), s.q(5), s.q(6));
+  CHECK(now.angularDistance(q) < 0.5 * M_PI / 180.0);
+  CHECK(c.stats.max_height_err < 0.01);
+}
+
+TEST(ClosedLoop, LiftsOneFootAndHoldsOnThreeLegs) {
+  ClosedLoop c;
+  c.run(300);
+  CHECK(c.gen.lift_foot(c.sim.time(), 0));  // FL
+  // shift 1.0 s + unload 0.3 s + lift 0.5 s (+ 50 ms into the hold), then hold 1.2 s
+  c.run(1850);
+  LONGS_EQUAL(static_cast<int>(ReferenceGenerator<double>::Phase::kHold), static_cast<int>(c.gen.phase()));
+  Stats before_hold = c.stats;
+  c.stats = Stats{};
+  const double z_ground = c.model.foot_pos[1].z();
+  c.run(1200);
+  c.print("three legs, hold 1.2 s");
+  LONGS_EQUAL(0, before_hold.failed);
+  LONGS_EQUAL(0, c.stats.failed);
+  CHECK_FALSE(c.sim.foot_in_contact(0));
+  for (int k = 1; k < kNumFeet; ++k) CHECK(c.sim.foot_in_contact(k));
+  const double lifted = c.model.foot_pos[0].z() - z_ground;
+  DOUBLES_EQUAL(c.gen.options().lift_height, lifted, 0.01);
+  CHECK(c.stats.max_tilt < 3.0);
+  CHECK(c.stats.max_height_err < 0.01);
+  CHECK(c.stats.max_xy_err < 0.02);
+  // ... and puts it back down on four feet.
+  CHECK(c.gen.lower_foot(c.sim.time()));
+  c.run(2000);
+  LONGS_EQUAL(static_cast<int>(ReferenceGenerator<double>::Phase::kStand), static_cast<int>(c.gen.phase()));
+  for (int k = 0; k < kNumFeet; ++k) CHECK(c.sim.foot_in_contact(k));
+  LONGS_EQUAL(0, c.stats.failed);
+}
+
+TEST(ClosedLoop, ReorderedStackStillStands) {
+  StackConfig st;  // base pose above the feet ("CoM over interaction")
+  st.add(0, TaskKind::kDynamics);
+  st.add(0, TaskKind::kTorqueLimits);
+  st.add(0, TaskKind::kFriction);
+  st.add(1, TaskKind::kBasePosition);
+  st.add(1, TaskKind::kBaseOrientation);
+  st.add(2, TaskKind::kStanceFeet);
+  st.add(2, TaskKind::kSwingFeet);
+  st.add(3, TaskKind::kPosture);
+  st.add(3, TaskKind::kRegularization, 1e-4f);
+  ClosedLoop c(st);
+  c.run(2000);
+  c.print("reordered stack, stand 2 s");
+  LONGS_EQUAL(0, c.stats.failed);
+  CHECK(c.stats.max_height_err < 0.01);
+  CHECK(c.stats.max_tilt < 1.0);
+}
