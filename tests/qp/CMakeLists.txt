@@ -10,3 +10,14 @@ hqpctl_add_test(NAME test_qp_maros_meszaros SOURCES test_maros_meszaros.cpp
   LIBS hqpctl_qp nlohmann_json::nlohmann_json TIMEOUT 120)
 target_compile_definitions(test_qp_maros_meszaros PRIVATE
   HQPCTL_MM_DIR="${HQPCTL_TEST_DATA_DIR}/maros_meszaros")
+
+# The hqp_solve program itself (exit codes, output format), run through std::system.
+if(TARGET hqp_solve)
+  hqpctl_add_test(NAME test_hqp_solve_tool SOURCES test_hqp_solve_tool.cpp
+    LIBS nlohmann_json::nlohmann_json TIMEOUT 60)
+  add_dependencies(test_hqp_solve_tool hqp_solve)
+  target_compile_definitions(test_hqp_solve_tool PRIVATE
+    HQPCTL_HQP_SOLVE="$<TARGET_FILE:hqp_solve>"
+    HQPCTL_TOOL_TMP="${CMAKE_CURRENT_BINARY_DIR}"
+    HQPCTL_MM_DIR="${HQPCTL_TEST_DATA_DIR}/maros_meszaros")
+endif()
