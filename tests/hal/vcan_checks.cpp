@@ -11,6 +11,10 @@
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <net/if.h>
+#include <sys/socket.h>
 
 #include <algorithm>
 #include <cmath>
@@ -215,10 +219,10 @@ void check_cansend_reaches_us() {
   SocketCanBus bus;
   if (bus.open(kIf, opt) != SocketCanOpenStatus::kOk) return fail(name, "open failed");
   const std::int64_t t0 = SocketCanBus::clock_ns();
-  if (sh(std::string("cansend ") + kIf + " 222#00") != 0 ||          // filtered out
-      sh(std::string("cansend ") + kIf + " 321#0102030405060708") != 0 ||
-      sh(std::string("cansend ") + kIf + " 18FF0001#AA") != 0 ||
-      sh(std::string("cansend ") + kIf + " 321#R") != 0) {
+  // One shell for all four: every fork+exec costs ~0.3 s inside UML.
+  const std::string cs = std::string("cansend ") + kIf + " ";
+  if (sh("sh -c '" + cs + "222#00 && " + cs + "321#0102030405060708 && " + cs + "18FF0001#AA && " + cs +
+         "321#R'") != 0) {  // 222#00 must be filtered out
     return fail(name, "cansend failed");
   }
   const std::int64_t t1 = SocketCanBus::clock_ns();
@@ -242,21 +246,40 @@ void check_error_frames_map_to_state() {
   const std::string name = "error_frames_map_to_bus_state";
   SocketCanBus bus;
   if (bus.open(kIf) != SocketCanOpenStatus::kOk) return fail(name, "open failed");
-  // cansend with an 8-digit id sets CAN_EFF_FLAG; 0x20000000 is CAN_ERR_FLAG. The kernel routes
-  // such frames to error-filter subscribers: a bus-off, a restart, a controller-passive report.
+  // Error frames as a CAN controller driver reports them, written by a plain raw socket (not
+  // our code): bus-off, restarted, controller RX-passive. A data frame after each one makes
+  // receive() return, so the state can be read after every step.
+  const int raw = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);
+  sockaddr_can addr{};
+  addr.can_family = AF_CAN;
+  addr.can_ifindex = static_cast<int>(if_nametoindex(kIf));
+  if (raw < 0 || bind(raw, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) return fail(name, "raw socket");
+  auto inject = [&](canid_t id, std::uint8_t d1) {
+    can_frame e{};
+    e.can_id = id;
+    e.len = 8;
+    e.data[1] = d1;
+    can_frame m{};
+    m.can_id = 0x7A1;
+    m.len = 1;
+    return write(raw, &e, sizeof e) == static_cast<ssize_t>(sizeof e) &&
+           write(raw, &m, sizeof m) == static_cast<ssize_t>(sizeof m);
+  };
   CanFrame f;
-  sh(std::string("cansend ") + kIf + " 20000040#0000000000000000");  // CAN_ERR_BUSOFF
-  bus.receive(f, 200000);
+  const bool w1 = inject(CAN_ERR_FLAG | CAN_ERR_BUSOFF, 0);
+  const bool r1 = bus.receive(f, 500000) == RxStatus::kOk && f.id == 0x7A1;
   const BusState s1 = bus.state();
-  sh(std::string("cansend ") + kIf + " 20000100#0000000000000000");  // CAN_ERR_RESTARTED
-  bus.receive(f, 200000);
+  const bool w2 = inject(CAN_ERR_FLAG | CAN_ERR_RESTARTED, 0);
+  const bool r2 = bus.receive(f, 500000) == RxStatus::kOk && f.id == 0x7A1;
   const BusState s2 = bus.state();
-  sh(std::string("cansend ") + kIf + " 20000004#0010000000000000");  // CAN_ERR_CRTL, RX passive
-  bus.receive(f, 200000);
+  const bool w3 = inject(CAN_ERR_FLAG | CAN_ERR_CRTL, CAN_ERR_CRTL_RX_PASSIVE);
+  const bool r3 = bus.receive(f, 500000) == RxStatus::kOk && f.id == 0x7A1;
   const BusState s3 = bus.state();
+  ::close(raw);
+  if (!(w1 && w2 && w3 && r1 && r2 && r3)) return fail(name, "injecting/receiving failed");
   const BusCounters c = bus.counters();
   const bool ok = s1 == BusState::kBusOff && s2 == BusState::kErrorActive && s3 == BusState::kErrorPassive &&
-                  c.error_frames == 3 && c.bus_off_events == 1 && c.rx_frames == 0;
+                  c.error_frames == 3 && c.bus_off_events == 1 && c.rx_frames == 3;
   const std::string d = "states " + std::to_string(int(s1)) + "," + std::to_string(int(s2)) + "," +
                         std::to_string(int(s3)) + " (want 3,0,2), error_frames " + std::to_string(c.error_frames);
   ok ? pass(name, d) : fail(name, d);
@@ -374,9 +397,12 @@ void check_full_tx_queue_never_blocks() {
   if (!can_admin_link()) return skip(name, "needs root to change txqueuelen/qdisc");
   // txqueuelen 1 plus a qdisc that holds frames (netem delay), so the queue is really full:
   // vcan's default qdisc is noqueue and would never report ENOBUFS.
-  sh("modprobe sch_netem");  // native route; the UML route loads it by path
-  if (sh(std::string("ip link set ") + kIf + " txqueuelen 1") != 0) return fail(name, "ip link set txqueuelen failed");
-  const bool netem = sh(std::string("tc qdisc replace dev ") + kIf + " root netem delay 500ms limit 1") == 0;
+  // One shell (fork+exec is slow in UML): 0 = both set, 11 = no netem, anything else = failure.
+  const std::string ifs = kIf;
+  const int setup = sh("sh -c 'modprobe sch_netem 2>/dev/null; ip link set " + ifs + " txqueuelen 1 || exit 10; " +
+                       "tc qdisc replace dev " + ifs + " root netem delay 500ms limit 1 || exit 11'");
+  if (setup != 0 && setup != 11) return fail(name, "ip link set txqueuelen failed");
+  const bool netem = setup == 0;
   SocketCanOptions opt;
   opt.tx_retries = 2;
   opt.tx_retry_wait_us = 100;
@@ -395,8 +421,7 @@ void check_full_tx_queue_never_blocks() {
     else ++other;
   }
   const BusCounters c = bus.counters();
-  sh(std::string("tc qdisc del dev ") + kIf + " root");
-  sh(std::string("ip link set ") + kIf + " txqueuelen 1000");
+  sh("sh -c 'tc qdisc del dev " + ifs + " root; ip link set " + ifs + " txqueuelen 1000'");
   sleep_ms(600);  // let netem release what it held
   const bool after_ok = bus.send(make_frame(0x100, p, 8)) == TxStatus::kOk;
   // Bound: retries * wait = 0.2 ms, plus 3 syscalls; 100 ms allows for UML's slow syscalls on a
