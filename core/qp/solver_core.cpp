@@ -422,7 +422,13 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
   s_fresh_ = false;
   for (;;) {
     // --- select the row to add -----------------------------------------------------------
-    for (int i = 0; i < m; ++i) s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
+    // Slacks of the rows outside W only (members sit on their bound; finalize() fills them
+    // in), and not for free rows: this product is the largest cost of an iteration.
+    for (int i = 0; i < m; ++i) {
+      if (w_.ws_pos[i] < 0 && (lower_finite(p.l[i]) || upper_finite(p.u[i]))) {
+        s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
+      }
+    }
     int pr = -1;
     int sign = 0;
     for (int i = 0; i < m; ++i) {  // equality rows first (as quadprog): they never leave W
@@ -609,8 +615,11 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
     obj += x[i] * (T(0.5) * v + p.q[i]);
     g[i] = v + p.q[i];
   }
-  if (!s_fresh_) {
-    for (int i = 0; i < m; ++i) w_.s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
+  for (int i = 0; i < m; ++i) {
+    // fresh: run_active_set() computed A x for the rows outside W that have a bound
+    if (!s_fresh_ || w_.ws_pos[i] >= 0 || !(lower_finite(p.l[i]) || upper_finite(p.u[i]))) {
+      w_.s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
+    }
   }
   for (int j = 0; j < k_; ++j) {
     const int row = w_.ws_row[j];
