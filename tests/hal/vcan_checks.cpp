@@ -400,7 +400,7 @@ void check_full_tx_queue_never_blocks() {
   // One shell (fork+exec is slow in UML): 0 = both set, 11 = no netem, anything else = failure.
   const std::string ifs = kIf;
   const int setup = sh("sh -c 'modprobe sch_netem 2>/dev/null; ip link set " + ifs + " txqueuelen 1 || exit 10; " +
-                       "tc qdisc replace dev " + ifs + " root netem delay 500ms limit 1 || exit 11'");
+                       "tc qdisc replace dev " + ifs + " root netem delay 1000ms limit 1 || exit 11'");
   if (setup != 0 && setup != 11) return fail(name, "ip link set txqueuelen failed");
   const bool netem = setup == 0;
   SocketCanOptions opt;
@@ -422,11 +422,12 @@ void check_full_tx_queue_never_blocks() {
   }
   const BusCounters c = bus.counters();
   sh("sh -c 'tc qdisc del dev " + ifs + " root; ip link set " + ifs + " txqueuelen 1000'");
-  sleep_ms(600);  // let netem release what it held
+  // (deleting the qdisc dropped what it held: no need to wait for the delay)
   const bool after_ok = bus.send(make_frame(0x100, p, 8)) == TxStatus::kOk;
-  // Bound: retries * wait = 0.2 ms, plus 3 syscalls; 100 ms allows for UML's slow syscalls on a
-  // loaded machine (10+ ms hiccups seen) while still catching a blocking write (~500 ms here).
-  const bool bounded = worst_ms < 100.0;
+  // Bound: retries * wait = 0.2 ms, plus 3 syscalls. 300 ms allows for UML's slow syscalls on a
+  // heavily loaded machine (64 ms seen at load average 13) while still catching a write that
+  // blocks until netem releases the queue (1000 ms here).
+  const bool bounded = worst_ms < 300.0;
   const std::string d = std::to_string(ok_count) + " ok, " + std::to_string(full) + " kTxFull (" +
                         std::to_string(c.tx_retries) + " retries), worst send " + fmt(worst_ms, 2, "ms") +
                         (netem ? ", netem holding" : ", no netem: txqueuelen 1 only") +
