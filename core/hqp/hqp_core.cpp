@@ -246,6 +246,119 @@ void HqpCore<T>::finish_residuals(const StackView<T>& s) {
   }
 }
 
+template <typename T>
+T HqpCore<T>::level_objective(const StackView<T>& s, int p, const T* x) const {
+  T obj = T(0);
+  for (int i = s.eq_begin[p]; i < s.eq_begin[p + 1]; ++i) {
+    const T wt = s.eq_weight ? s.eq_weight[i] : T(1);
+    const T r = dot(s.A + i * s.lda, x, nx_) - s.b[i];
+    obj += wt * r * r;
+  }
+  for (int i = s.in_begin[p]; i < s.in_begin[p + 1]; ++i) {
+    const T wt = s.in_weight ? s.in_weight[i] : T(1);
+    const T v = signed_violation(dot(s.C + i * s.ldc, x, nx_), s.lo[i], s.hi[i]);
+    obj += wt * v * v;
+  }
+  return obj;
+}
+
+template <typename T>
+bool HqpCore<T>::higher_rows_met(const StackView<T>& s, int i0, const T* x, T tol_feas) const {
+  for (int i = 0; i < i0; ++i) {
+    if (w_.fixed[i]) continue;
+    const T g = dot(s.C + i * s.ldc, x, nx_);
+    const T lo = w_.elo[i];
+    const T hi = w_.ehi[i];
+    if ((!is_inf_hi(hi) && g > hi + tol_feas * (T(1) + std::fabs(hi))) ||
+        (!is_inf_lo(lo) && g < lo - tol_feas * (T(1) + std::fabs(lo))))
+      return false;
+  }
+  return true;
+}
+
+// The slack QP's active set is (almost always) right, but its x carries the QP's tolerances
+// (proximal iterations on a semidefinite Hessian stop at a KKT residual, not at the exact
+// point). On the active set the problem is an equality-constrained least-squares problem:
+//   min |L d_y|^2 + sum_{active rows of this level} wi (C_i Z d - beta_i)^2
+//   s.t. C_j Z d = beta_j for the active higher rows
+// (inactive rows of this level have s_i = 0 at the optimum; active ones s_i = C_i Z d - beta_i).
+// Solved exactly with the same rank-revealing LQ: constraints first, objective in their null
+// space. The caller keeps whichever of the two candidates is feasible and better.
+template <typename T>
+bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, int m, int r, int k, int nrows, int i0,
+                                 T tol_rank) {
+  const int n = nx_;
+  const int ld = w_.nx_max;
+  const qp::ResultView<T> res = qp_->result();
+  if (res.active == nullptr) return false;
+  // objective rows: [L 0] and the active rows of this level
+  int no = 0;
+  for (int i = 0; i < m; ++i) {
+    const T* lrow = w_.M + i * ld;
+    const int last = i < r ? i : r - 1;
+    T* g = w_.G + no * ld;
+    for (int c = 0; c < k; ++c) g[c] = c <= last ? lrow[c] : T(0);
+    w_.rhs2[no] = T(0);
+    ++no;
+  }
+  int na = 0;
+  // constraint rows go to the M buffer after the factor rows are consumed: use a separate
+  // region (rows m.. of M are free: m + nrows <= me_max + mi_max).
+  T* Mc = w_.M + m * ld;
+  for (int qi = 0; qi < nrows; ++qi) {
+    const qp::ActiveState a = res.active[qi];
+    if (a == qp::ActiveState::kInactive) continue;
+    const T beta = a == qp::ActiveState::kLower ? w_.l[qi] : w_.u[qi];
+    const int i = w_.qp_row[qi];
+    const T* cz = w_.CZ + qi * ld;
+    if (i >= i0) {
+      const T sw = std::sqrt(s.in_weight ? s.in_weight[i] : T(1));
+      T* g = w_.G + no * ld;
+      for (int c = 0; c < k; ++c) g[c] = sw * cz[c];
+      w_.rhs2[no] = sw * beta;
+      ++no;
+    } else {
+      T* row = Mc + na * ld;
+      for (int c = 0; c < k; ++c) row[c] = cz[c];
+      w_.rhs[m + na] = beta;
+      w_.row_scale[m + na] = row_norm(s.C + i * s.ldc, n);
+      ++na;
+    }
+  }
+  for (int c = 0; c < k; ++c) w_.d[c] = T(0);
+  LqFactor<T> f1;
+  f1.m = na;
+  f1.k = k;
+  f1.rank = 0;
+  if (na > 0) {
+    f1 = lq_factorize(Mc, na, k, ld, w_.row_scale + m, tol_rank, w_.tau, w_.perm + m, w_.lq_work);
+    lq_least_squares(Mc, ld, w_.perm + m, f1, w_.rhs + m, w_.d, w_.lq_work);
+    if (f1.rank > 0) lq_apply_q_right(Mc, ld, w_.tau, f1, w_.G, no, ld);
+  }
+  const int r1 = f1.rank;
+  // objective in the null space of the constraints: columns r1..k-1
+  for (int i = 0; i < no; ++i) {
+    const T* g = w_.G + i * ld;
+    w_.rhs2[i] -= dot(g, w_.d, r1);
+    w_.row_scale[i] = row_norm(g, k);
+  }
+  if (k - r1 > 0 && no > 0) {
+    T* Gf = w_.G + r1;
+    const LqFactor<T> f2 =
+        lq_factorize(Gf, no, k - r1, ld, w_.row_scale, tol_rank, w_.tau2, w_.perm2, w_.lq_work);
+    T* d2 = w_.d + r1;
+    lq_least_squares(Gf, ld, w_.perm2, f2, w_.rhs2, d2, w_.lq_work);
+    for (int c = f2.rank; c < k - r1; ++c) d2[c] = T(0);
+    lq_apply_q(Gf, ld, w_.tau2, f2, d2);
+  }
+  if (na > 0) lq_apply_q(Mc, ld, w_.tau, f1, w_.d);
+  for (int j = 0; j < n; ++j) w_.xalt[j] = w_.xc[j];
+  add_basis_combination(w_.xalt, w_.Z, n, ld, 0, k, w_.d);
+  for (int j = 0; j < n; ++j)
+    if (!finite(w_.xalt[j])) return false;
+  return true;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Hierarchical mode. Per level p, with x = x_{p-1} and Z (n x k) an orthonormal basis of the
 // freedom the higher levels left (x_{p-1} + Z z keeps every higher level optimal):
@@ -444,6 +557,15 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
         for (int j = 0; j < n; ++j) x[j] = w_.xc[j];
         add_basis_combination(x, Z, n, ld, 0, k, d);
         if (st == qp::Status::kMaxIterations) L.status = Status::kMaxIterations;
+        if (st == qp::Status::kOptimal && polish_slack_qp(s, m, r, k, nrows, i0, tol.rank) &&
+            higher_rows_met(s, i0, w_.xalt, tol.feas)) {
+          const T obj_qp = level_objective(s, p, x);
+          const T obj_pol = level_objective(s, p, w_.xalt);
+          if (obj_pol <= obj_qp) {
+            for (int j = 0; j < n; ++j) x[j] = w_.xalt[j];
+            L.polished = true;
+          }
+        }
       } else {
         // keep x_{p-1}: still optimal for every higher level, and finite
         L.status = Status::kQpFailure;

@@ -35,6 +35,13 @@ class HqpCore {
   /// QP solve with per-slot warm start.
   qp::Status run_qp(int slot, int path, const qp::ProblemView<T>& p, const Options& opt,
                     int* iterations);
+  /// Exact re-solve of the slack QP on its final active set (equality-constrained least
+  /// squares by two rank-revealing LQs); writes the candidate to w_.xalt. False if unusable.
+  bool polish_slack_qp(const StackView<T>& s, int m, int r, int k, int nrows, int i0, T tol_rank);
+  /// Level objective |v|^2 + |w|^2 of level p at x, and whether every higher row (and
+  /// nothing else) is within its effective bounds.
+  T level_objective(const StackView<T>& s, int p, const T* x) const;
+  bool higher_rows_met(const StackView<T>& s, int i0, const T* x, T tol_feas) const;
   void finish_residuals(const StackView<T>& s);
 
   Workspace<T> w_;

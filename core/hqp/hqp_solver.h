@@ -75,6 +75,12 @@ class HqpSolver {
     w.perm = perm_;
     w.tau = tau_;
     w.lq_work = lq_work_;
+    w.G = G_;
+    w.rhs2 = rhs2_;
+    w.tau2 = tau2_;
+    w.perm2 = perm2_;
+    w.d = d_;
+    w.xalt = xalt_;
     w.CZ = CZ_;
     w.g = g_;
     w.elo = elo_;
@@ -105,6 +111,12 @@ class HqpSolver {
   int perm_[kMR];
   T tau_[NX];
   T lq_work_[kMR * (NX + 1)];
+  T G_[kMR * NX];
+  T rhs2_[kMR];
+  T tau2_[NX];
+  int perm2_[kMR];
+  T d_[NX];
+  T xalt_[NX];
   T CZ_[kMI * NX];
   T g_[kMI];
   T elo_[kMI];

@@ -20,6 +20,7 @@ struct LevelResult {
   bool rank_deficient = false; ///< rank < number of (weighted, nonzero) equality rows
   int nullspace_dim = 0;       ///< dim of the freedom left for lower levels after this level
   int fixed_rows = 0;          ///< inequality rows turned into equalities (slack != 0)
+  bool polished = false;       ///< slack QP answer replaced by its exact active-set solution
 };
 
 }  // namespace hqpctl::hqp

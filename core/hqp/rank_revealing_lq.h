@@ -35,6 +35,10 @@ template <typename T>
 void lq_apply_q_right(const T* M, int ld, const T* tau, const LqFactor<T>& f, T* Z, int n,
                       int ldz);
 
+/// v (k entries) <- Q v (Q = H_0 ... H_{r-1}): maps rotated coordinates back.
+template <typename T>
+void lq_apply_q(const T* M, int ld, const T* tau, const LqFactor<T>& f, T* v);
+
 /// Least squares in the rotated coordinates: y (r entries) minimizes |[L11; L21] y - Pi rhs|
 /// (rhs in ORIGINAL row order, m entries), so z = Q [y; 0] is the minimum-norm least-squares
 /// solution of M z = rhs. Returns the squared residual |M z - rhs|^2 (up to the neglected E).
@@ -51,6 +55,9 @@ extern template void lq_apply_q_right(const float*, int, const float*, const LqF
                                       float*, int, int);
 extern template void lq_apply_q_right(const double*, int, const double*, const LqFactor<double>&,
                                       double*, int, int);
+extern template void lq_apply_q(const float*, int, const float*, const LqFactor<float>&, float*);
+extern template void lq_apply_q(const double*, int, const double*, const LqFactor<double>&,
+                                double*);
 extern template float lq_least_squares(const float*, int, const int*, const LqFactor<float>&,
                                        const float*, float*, float*);
 extern template double lq_least_squares(const double*, int, const int*, const LqFactor<double>&,

@@ -26,6 +26,12 @@ struct Workspace {
   int* perm = nullptr;   ///< me_max + mi_max
   T* tau = nullptr;      ///< nx_max
   T* lq_work = nullptr;  ///< (me_max + mi_max) * (nx_max + 1)
+  T* G = nullptr;        ///< (me_max + mi_max) x nx_max: objective rows of the polish step
+  T* rhs2 = nullptr;     ///< me_max + mi_max
+  T* tau2 = nullptr;     ///< nx_max
+  int* perm2 = nullptr;  ///< me_max + mi_max
+  T* d = nullptr;        ///< nx_max: polished step in null-space coordinates
+  T* xalt = nullptr;     ///< nx_max: polished candidate
   T* CZ = nullptr;       ///< mi_max x nx_max: C_i Z for the rows in the level QP
   T* g = nullptr;        ///< mi_max: C_i x (candidate)
   T* elo = nullptr;      ///< mi_max: effective bounds of solved levels' rows (slack-relaxed)

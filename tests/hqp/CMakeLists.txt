@@ -1,0 +1,15 @@
+# Tests of core/hqp. The references (brute force, SVD cascades, plain QPs in the original
+# variables) live in the test sources and share no code with core/hqp.
+add_library(hqpctl_hqp_test_refs STATIC dense_stack.cpp reference_hqp.cpp)
+target_include_directories(hqpctl_hqp_test_refs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hqpctl_hqp_test_refs PUBLIC hqpctl_hqp hqpctl_warnings)
+
+hqpctl_add_test(NAME test_hqp_lq SOURCES test_rank_revealing_lq.cpp LIBS hqpctl_hqp TIMEOUT 60)
+target_sources(hqpctl_hqp_test_refs PRIVATE solver_fixture.cpp)
+
+hqpctl_add_test(NAME test_hqp_equality SOURCES test_hqp_equality.cpp
+  LIBS hqpctl_hqp_test_refs TIMEOUT 120)
+hqpctl_add_test(NAME test_hqp_brute_force SOURCES test_hqp_brute_force.cpp
+  LIBS hqpctl_hqp_test_refs TIMEOUT 120)
+hqpctl_add_test(NAME test_hqp_examples SOURCES test_hqp_examples.cpp
+  LIBS hqpctl_hqp_test_refs TIMEOUT 60)
