@@ -13,12 +13,18 @@ if(TARGET hqpctl_hal_linux)
   # every vcan check in one boot and prints a line per check.
   add_executable(hal_vcan_checks vcan_checks.cpp)
   target_link_libraries(hal_vcan_checks PRIVATE hqpctl_hal hqpctl_hal_linux hqpctl_hal_sim hqpctl_warnings)
-  set(_runner ${PROJECT_SOURCE_DIR}/tests/support/vcan/run_with_vcan.sh)
+  set(_runner ${CMAKE_CURRENT_SOURCE_DIR}/../support/vcan/run_with_vcan.sh)
   add_test(NAME hal.vcan COMMAND ${_runner} $<TARGET_FILE:hal_vcan_checks>)
   # RESOURCE_LOCK: on the native route every vcan test shares the host's one vcan0 (and this
   # one takes it down and changes its queue), so they must not run at the same time.
+  set(_env "HQPCTL_UML_MODULES=net/sched/sch_netem.ko")
+  if(HQPCTL_SANITIZE)
+    # ASan aborts inside UML ("shadow memory range interleaves with an existing mapping"):
+    # natively the sanitized checks run, in UML they are skipped.
+    list(APPEND _env "HQPCTL_VCAN_NO_UML=sanitizer build (ASan shadow memory cannot be mapped in UML)")
+  endif()
   set_tests_properties(hal.vcan PROPERTIES LABELS vcan TIMEOUT 150 SKIP_RETURN_CODE 77
-    RESOURCE_LOCK vcan0 ENVIRONMENT "HQPCTL_UML_MODULES=net/sched/sch_netem.ko")
+    RESOURCE_LOCK vcan0 ENVIRONMENT "${_env}")
   # The runner's own contract: exit codes come back out of the guest, skips are 77.
   add_test(NAME hal.vcan_runner_exit_code
     COMMAND ${CMAKE_COMMAND} -DRUNNER=${_runner} -P ${CMAKE_CURRENT_SOURCE_DIR}/runner_exit_code.cmake)

@@ -20,6 +20,9 @@
 #   HQPCTL_VCAN_TIMEOUT=seconds (default 120)         wall-clock limit for the UML guest
 #   HQPCTL_UML_MEM (default 256M)                      guest memory
 #   HQPCTL_UML_BIN (default linux.uml from PATH)       the UML kernel (a missing one = skip)
+#   HQPCTL_VCAN_NO_UML="reason"                        never use UML: skip (77) with this reason
+#                                                      (e.g. AddressSanitizer builds: ASan's shadow
+#                                                      memory cannot be mapped inside UML)
 #   HQPCTL_UML_MODULES="net/sched/sch_netem.ko ..."    extra modules (paths under the UML kernel's
 #                                                      module dir) to load in the guest, best effort
 # Inside CMD, HQPCTL_VCAN_ROUTE tells which route was taken (native or uml).
@@ -68,6 +71,10 @@ if [ "${route}" = "auto" ] || [ "${route}" = "native" ]; then
   fi
 fi
 
+if [ -n "${HQPCTL_VCAN_NO_UML:-}" ]; then
+  echo "SKIPPED: no ${iface} here and User-Mode Linux is ruled out: ${HQPCTL_VCAN_NO_UML}" >&2
+  exit 77
+fi
 uml="${HQPCTL_UML_BIN:-$(command -v linux.uml || echo /usr/bin/linux.uml)}"
 moddir=""
 for d in /usr/lib/uml/modules/*/kernel; do
