@@ -3,12 +3,19 @@
 if(NOT TARGET hqpctl_plant)
   return()  # no MuJoCo: see host_sim/plant
 endif()
-add_library(hqpctl_sim STATIC csv_log.cpp run.cpp scenario.cpp sim_bus.cpp sim_drive.cpp sim_robot.cpp wbc_setup.cpp)
+add_library(hqpctl_sim STATIC csv_log.cpp run.cpp scenario.cpp sim_bus.cpp sim_robot.cpp wbc_setup.cpp)
 target_include_directories(hqpctl_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(hqpctl_sim PRIVATE
   HQPCTL_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/host_sim/models/quadruped.xml"
   HQPCTL_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/host_sim/scripts/plot_run.gp")
-target_link_libraries(hqpctl_sim PUBLIC hqpctl_plant hqpctl_control_loop hqpctl_hal_mit hqpctl_hal_linux PRIVATE hqpctl_warnings)
+target_link_libraries(hqpctl_sim PUBLIC hqpctl_plant hqpctl_control_loop hqpctl_hal_mit hqpctl_hal_sim hqpctl_hal_linux PRIVATE hqpctl_warnings)
+
+if(TARGET hqpctl_control_loop_wbc)
+  target_link_libraries(hqpctl_sim PUBLIC hqpctl_control_loop_wbc)
+  target_compile_definitions(hqpctl_sim PRIVATE HQPCTL_HAVE_WBC=1)
+else()
+  target_compile_definitions(hqpctl_sim PRIVATE HQPCTL_HAVE_WBC=0)
+endif()
 
 add_executable(hqp_sim main.cpp)
 target_link_libraries(hqp_sim PRIVATE hqpctl_sim hqpctl_warnings)

@@ -24,11 +24,11 @@ std::vector<Scenario> all_scenarios() {
   {
     Scenario s;
     s.name = "push";
-    s.description = "standing; lateral pushes of 40 N for 0.1 s (4 N s) at 1.0 s (+y) and 2.0 s (-y)";
+    s.description = "standing; lateral pushes of 80 N for 0.1 s (8 N s, 0.58 m/s on 13.7 kg) at 1.0 s (+y) and 2.0 s (-y)";
     s.duration = 3.0;
     s.settle_time = 0.5;
-    s.pushes.push_back({1.0, 0.1, {0.0, 40.0, 0.0}});
-    s.pushes.push_back({2.0, 0.1, {0.0, -40.0, 0.0}});
+    s.pushes.push_back({1.0, 0.1, {0.0, 80.0, 0.0}});
+    s.pushes.push_back({2.0, 0.1, {0.0, -80.0, 0.0}});
     v.push_back(s);
   }
   {

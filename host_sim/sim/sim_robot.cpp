@@ -20,14 +20,16 @@ SimRobot::SimRobot(MujocoPlant& plant, const SimRobotOptions& options)
       nq_(0.0, 1.0),
       nqd_(0.0, 1.0) {
   for (int j = 0; j < plant.num_joints(); ++j) {
-    drives_.emplace_back(static_cast<std::uint8_t>(opt_.first_motor_id + static_cast<std::uint32_t>(j)),
-                         opt_.reply_can_id, limits_for_joint(j));
+    hal::SimMitDriveConfig c;
+    c.motor_id = static_cast<std::uint8_t>(opt_.first_motor_id + static_cast<std::uint32_t>(j));
+    c.reply_can_id = opt_.reply_can_id;
+    c.limits = limits_for_joint(j);
+    drives_.emplace_back(c);
   }
-  silent_.assign(drives_.size(), false);
   tau_.assign(drives_.size(), 0.0);
 }
 
-void SimRobot::set_drive_silent(int joint, bool silent) { silent_[static_cast<std::size_t>(joint)] = silent; }
+void SimRobot::set_drive_silent(int joint, bool silent) { drives_[static_cast<std::size_t>(joint)].set_silent(silent); }
 
 LockstepStatus SimRobot::serve_cycle(hal::CanBus& bus, std::uint32_t wall_timeout_us) {
   // 1. Commands until SYNC(k): each drive answers at once with the state it senses now.
@@ -43,19 +45,15 @@ LockstepStatus SimRobot::serve_cycle(hal::CanBus& bus, std::uint32_t wall_timeou
     }
     bool mine = false;
     for (std::size_t j = 0; j < drives_.size() && !mine; ++j) {
-      if (silent_[j]) {
-        mine = !f.extended() && f.id == opt_.first_motor_id + j;
-        continue;
-      }
+      if (f.extended() || f.id != drives_[j].config().motor_id) continue;
       const int ji = static_cast<int>(j);
-      // Noise draws happen only for frames a drive answers, in bus order: deterministic.
+      // The drive senses the plant with encoder noise. Noise draws happen only for frames a
+      // drive answers, in bus order: deterministic.
       const double q = plant_.joint_q(ji) + (opt_.noise_q > 0.0 ? opt_.noise_q * noise(nq_) : 0.0);
       const double qd = plant_.joint_qd(ji) + (opt_.noise_qd > 0.0 ? opt_.noise_qd * noise(nqd_) : 0.0);
-      hal::CanFrame reply;
-      if (drives_[j].on_frame(f, q, qd, &reply)) {
-        mine = true;
-        if (bus.send(reply) != hal::TxStatus::kOk) return LockstepStatus::bus_error;
-      }
+      drives_[j].set_plant_state(static_cast<float>(q), static_cast<float>(qd));
+      mine = drives_[j].handle(f, bus);
+      if (drives_[j].counters().reply_failures != 0) return LockstepStatus::bus_error;
     }
     if (!mine) ++foreign_;
   }
@@ -74,7 +72,8 @@ LockstepStatus SimRobot::serve_cycle(hal::CanBus& bus, std::uint32_t wall_timeou
   // 3. One physics period under the drives' torque laws.
   for (std::size_t j = 0; j < drives_.size(); ++j) {
     const int ji = static_cast<int>(j);
-    tau_[j] = drives_[j].torque(plant_.joint_q(ji), plant_.joint_qd(ji));
+    tau_[j] = static_cast<double>(
+        drives_[j].torque(static_cast<float>(plant_.joint_q(ji)), static_cast<float>(plant_.joint_qd(ji))));
     plant_.set_joint_torque(ji, tau_[j]);
   }
   plant_status_ = plant_.step();

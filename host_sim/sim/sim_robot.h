@@ -1,5 +1,7 @@
 #pragma once
-// The robot side of the simulation: the MuJoCo plant, one simulated MIT-mode drive per joint,
+// The robot side of the simulation: the MuJoCo plant, one simulated MIT-mode drive per joint
+// (hal/sim: protocol, quantization, drive law tau = kp (q_des - q) + kd (qd_des - qd) + tau_ff,
+// saturation; evaluated at the physics rate, the finest time the plant sees),
 // and the IMU/estimator stand-in, all speaking CAN. It serves one lockstep cycle at a time
 // (lockstep.h): answer every command with a reply, send the base state, step the physics with
 // the drives' torques, send STEP_DONE. Used in-process by hqp_sim and as its own process by
@@ -13,7 +15,7 @@
 #include "hal/mit/mit_limits.h"
 #include "host_sim/plant/mujoco_plant.h"
 #include "host_sim/sim/lockstep.h"
-#include "host_sim/sim/sim_drive.h"
+#include "hal/sim/sim_mit_drive.h"
 
 namespace hqpctl::sim {
 
@@ -37,13 +39,13 @@ class SimRobot {
   // Serves cycle k (see lockstep.h). wall_timeout_us bounds each wait for a frame.
   LockstepStatus serve_cycle(hal::CanBus& bus, std::uint32_t wall_timeout_us);
 
-  // Fault injection: a silent drive ignores every frame from now on (it "stops answering");
-  // its motor keeps applying its last torque law, as a drive whose CAN transceiver died would.
+  // Fault injection: a silent drive stops answering (hal's set_silent); it still hears and
+  // applies commands, as a drive whose reply path broke would.
   void set_drive_silent(int joint, bool silent);
   void set_push(const std::array<double, 3>& force_world) { plant_.set_base_push(force_world); }
 
   double applied_torque(int joint) const { return tau_[static_cast<std::size_t>(joint)]; }
-  const SimDrive& drive(int joint) const { return drives_[static_cast<std::size_t>(joint)]; }
+  const hal::SimMitDrive& drive(int joint) const { return drives_[static_cast<std::size_t>(joint)]; }
   std::uint32_t cycle() const { return cycle_; }
   PlantStatus plant_status() const { return plant_status_; }
   // Frames the robot side received that were neither commands, specials nor SYNC.
@@ -54,8 +56,7 @@ class SimRobot {
 
   MujocoPlant& plant_;
   SimRobotOptions opt_;
-  std::vector<SimDrive> drives_;
-  std::vector<bool> silent_;
+  std::vector<hal::SimMitDrive> drives_;
   std::vector<double> tau_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> nq_;

@@ -1,8 +1,8 @@
 # Tests of the simulation: plant against physics, lockstep and drive models against hand
 # computations, short scenario runs with stated tolerances, and (label vcan) the same seed over
 # a real vcan0 against loopback, checked with can-utils' candump.
-# The controller the scenario tests drive the simulation with (wbc once core/wbc runs).
-set(HQPCTL_SIM_TEST_CONTROLLER pd)
+# The controller the vcan test drives the simulation with.
+set(HQPCTL_SIM_TEST_CONTROLLER wbc)
 
 if(NOT TARGET hqpctl_sim)
   return()  # no MuJoCo

@@ -1,8 +1,5 @@
 // The firmware control step on the host: start-up handshake, supervision reactions and zero
 // heap use per cycle, with the simulated robot on the other end of a loopback bus.
-#include <CppUTest/TestHarness.h>
-// after TestHarness.h (it needs SimpleString)
-#include <CppUTest/MemoryLeakWarningPlugin.h>
 
 #include <cmath>
 #include <memory>
@@ -11,10 +8,16 @@
 #include "alloc_counter.h"
 #include "firmware/control_loop/control_loop.h"
 #include "firmware/control_loop/stand_controller.h"
+#include "firmware/control_loop/wbc_stand_controller.h"
 #include "hal/can/loopback_bus.h"
 #include "hal/mit/mit_joint_driver.h"
 #include "host_sim/sim/lockstep.h"
 #include "host_sim/sim/sim_robot.h"
+
+// CppUTest last: its leak detector redefines new for the code that follows (Eigen placement new).
+#include <CppUTest/TestHarness.h>
+// after TestHarness.h (it needs SimpleString)
+#include <CppUTest/MemoryLeakWarningPlugin.h>
 
 using namespace hqpctl;
 
@@ -54,7 +57,7 @@ struct Rig {
   std::unique_ptr<sim::SimRobot> robot;
   bool imu_silent = false;
 
-  Rig() {
+  explicit Rig(firmware::Controller<double>* controller = nullptr) {
     plant.load(HQPCTL_QUADRUPED_MJCF);
     std::vector<double> q;
     plant.keyframe_joints("stand", &q);
@@ -67,7 +70,7 @@ struct Rig {
       drivers.emplace_back(bus, c);
     }
     for (int j = 0; j < 12; ++j) ptrs[j] = &drivers[static_cast<std::size_t>(j)];
-    loop = std::make_unique<firmware::ControlLoop<double>>(bus, ptrs, ctrl, imu);
+    loop = std::make_unique<firmware::ControlLoop<double>>(bus, ptrs, controller ? *controller : ctrl, imu);
     robot = std::make_unique<sim::SimRobot>(plant, sim::SimRobotOptions{});
     bus.start();
   }
@@ -94,7 +97,7 @@ TEST(ControlLoop, EnablesEveryDriveThenRunsTheController) {
   Rig rig;
   const auto& r0 = rig.cycle();
   LONGS_EQUAL(static_cast<int>(firmware::LoopPhase::enabling), static_cast<int>(r0.phase));
-  for (int j = 0; j < 12; ++j) CHECK_TRUE(rig.robot->drive(j).enabled());  // enable frames arrived
+  for (int j = 0; j < 12; ++j) CHECK_TRUE(rig.robot->drive(j).motor_mode());  // enable frames arrived
   LONGS_EQUAL(0, rig.ctrl.steps);
   const auto& r1 = rig.cycle();  // replies + IMU read: every joint active (damping this cycle)
   LONGS_EQUAL(static_cast<int>(firmware::LoopPhase::running), static_cast<int>(r1.phase));
@@ -124,7 +127,7 @@ TEST(ControlLoop, ASilentDriveStopsTheRobotWithinTheDeadline) {
   // After K = 200 damping cycles and R = 3 disable frames: every drive out of motor mode.
   LONGS_EQUAL(static_cast<int>(firmware::LoopPhase::disabled), static_cast<int>(rig.loop->report().phase));
   for (int j = 0; j < 12; ++j) {
-    if (j != 7) CHECK_FALSE(rig.robot->drive(j).enabled());
+    if (j != 7) CHECK_FALSE(rig.robot->drive(j).motor_mode());
   }
 }
 
@@ -164,4 +167,29 @@ TEST(ControlLoop, StepAllocatesNothing) {
   }
   LONGS_EQUAL(0, in_loop);
   LONGS_EQUAL(static_cast<int>(firmware::LoopPhase::running), static_cast<int>(rig.loop->report().phase));
+}
+
+TEST(ControlLoop, StepWithTheWholeBodyControllerAllocatesNothing) {
+  sim::MujocoPlant p;
+  p.load(HQPCTL_QUADRUPED_MJCF);
+  std::vector<double> stand;
+  p.keyframe_joints("stand", &stand);
+  firmware::WbcStandOptions<double> o;
+  for (std::size_t j = 0; j < 12; ++j) o.stand_q[j] = stand[j];
+  auto wbc = std::make_unique<firmware::WbcStandController<double>>(o);  // ~150 KB: not on the stack
+  Rig rig(wbc.get());
+  for (int k = 0; k < 20; ++k) rig.cycle();
+  hqpctl::test::AllocationCounter counter;
+  std::int64_t in_loop = 0;
+  for (int k = 0; k < 300; ++k) {
+    counter.reset();
+    rig.loop->step(k >= 100 ? firmware::Mode::three_legs : firmware::Mode::stand);  // contact switch too
+    in_loop += counter.allocations();
+    rig.bus.end_cycle();
+    rig.robot->serve_cycle(rig.robot_port, 1000);
+  }
+  LONGS_EQUAL(0, in_loop);
+  LONGS_EQUAL(static_cast<int>(firmware::LoopPhase::running), static_cast<int>(rig.loop->report().phase));
+  CHECK_TRUE(wbc->last_status() == hqpctl::wbc::WbcStatus::kOk ||
+             wbc->last_status() == hqpctl::wbc::WbcStatus::kLowerLevelNotOptimal);
 }

@@ -1,6 +1,10 @@
 // The pieces that cross the bus: the IMU stand-in's frames, the lockstep protocol, and the
 // simulated MIT drive's torque law — each against values worked out here.
 #include <CppUTest/TestHarness.h>
+// after TestHarness.h (it needs SimpleString)
+#include <CppUTest/MemoryLeakWarningPlugin.h>
+
+#include <vector>
 
 #include <cmath>
 
@@ -8,7 +12,6 @@
 #include "hal/can/loopback_bus.h"
 #include "hal/mit/mit_codec.h"
 #include "host_sim/sim/lockstep.h"
-#include "host_sim/sim/sim_drive.h"
 #include "host_sim/sim/sim_robot.h"
 
 using namespace hqpctl;
@@ -116,46 +119,84 @@ TEST(Lockstep, WrongCycleNumberAndSilenceAreDetected) {
   LONGS_EQUAL(static_cast<int>(sim::LockstepStatus::timeout), static_cast<int>(silent.status()));
 }
 
-TEST_GROUP(SimDrive){};
+TEST_GROUP(SimRobot) {
+  // See test_plant.cpp: libmujoco's parser and CppUTest's new/delete overloads disagree.
+  void setup() override { MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads(); }
+  void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
+};
 
-TEST(SimDrive, AppliesTheMitLawToTheDecodedSetpointAndAnswersEveryFrame) {
-  const hal::MitLimits lim = sim::limits_for_joint(1);  // a hip: AK80-6 ranges
-  sim::SimDrive d(2, 0, lim);
-  hal::CanFrame reply;
-  // Out of motor mode: no torque, but an answer.
-  DOUBLES_EQUAL(0.0, d.torque(0.1, 0.0), 0.0);
-  CHECK_FALSE(d.on_frame(hal::make_mit_special(3, hal::MitFrameKind::kEnterMotorMode), 0, 0, &reply));
-  CHECK_TRUE(d.on_frame(hal::make_mit_special(2, hal::MitFrameKind::kEnterMotorMode), 0.5, -1.0, &reply));
-  CHECK_TRUE(d.enabled());
-  hal::MitReply r;
-  LONGS_EQUAL(static_cast<int>(hal::MitDecodeStatus::kOk), static_cast<int>(hal::decode_mit_reply(lim, 2, reply, r)));
-  DOUBLES_EQUAL(0.5, r.q, 25.0 / 65535.0);  // one 16-bit position step
-  DOUBLES_EQUAL(-1.0, r.qd, 152.0 / 4095.0);  // one 12-bit velocity step
+// One lockstep cycle by hand: the plant's joints get the MIT law of the command as sent,
+// evaluated at the joint state before the step; every command is answered with the state the
+// drive sensed; the IMU frames and STEP_DONE follow.
+TEST(SimRobot, AppliesTheMitLawOfEachCommandAndAnswersIt) {
+  sim::MujocoPlant plant;
+  plant.load(HQPCTL_QUADRUPED_MJCF);
+  std::vector<double> stand;
+  plant.keyframe_joints("stand", &stand);
+  plant.reset(stand.data());
+  hal::LoopbackHub hub;
+  hal::LoopbackBus<128> ctrl(hub), robot_port(hub);
+  sim::SimRobot robot(plant, sim::SimRobotOptions{});
+  for (std::uint8_t m = 1; m <= 12; ++m) ctrl.send(hal::make_mit_special(m, hal::MitFrameKind::kEnterMotorMode));
+  ctrl.send(sim::make_lockstep_frame(sim::kSyncId, 0));
+  LONGS_EQUAL(static_cast<int>(sim::LockstepStatus::ok), static_cast<int>(robot.serve_cycle(robot_port, 1000)));
+  int replies = 0, imu = 0, done = 0;
+  hal::CanFrame f;
+  while (ctrl.receive(f, 0) == hal::RxStatus::kOk) {
+    std::uint32_t k;
+    if (f.id == 0x000) ++replies;
+    else if (f.id >= 0x090 && f.id <= 0x096) ++imu;
+    else if (sim::is_lockstep_frame(f, sim::kStepDoneId, &k)) ++done;
+  }
+  LONGS_EQUAL(12, replies);
+  LONGS_EQUAL(7, imu);
+  LONGS_EQUAL(1, done);
+  for (int j = 0; j < 12; ++j) DOUBLES_EQUAL(0.0, robot.applied_torque(j), 0.0);  // motor mode, no setpoint yet
+  // Cycle 1: a command per joint.
   hal::JointCommand c;
-  c.q_des = 0.8f;
+  c.q_des = 0.1f;
   c.qd_des = 0.5f;
   c.kp = 40.0f;
   c.kd = 1.5f;
   c.tau_ff = 2.0f;
-  hal::CanFrame cmd;
-  hal::encode_mit_command(lim, 2, c, cmd);
-  CHECK_TRUE(d.on_frame(cmd, 0.7, 0.1, &reply));
-  // The law, by hand, on the command as sent (quantization: <= half a step per field).
-  const double q = 0.7, qd = 0.1;
-  const double expect = 40.0 * (0.8 - q) + 1.5 * (0.5 - qd) + 2.0;  // = 6.6 N m
-  const double tol = 0.5 * (500.0 / 4095) * 0.1 + 40.0 * 0.5 * 25.0 / 65535 + 0.5 * (5.0 / 4095) * 0.4 +
-                     1.5 * 0.5 * 152.0 / 4095 + 0.5 * 24.0 / 4095;
-  DOUBLES_EQUAL(expect, d.torque(q, qd), tol);
-  // Saturation at the drive's torque range.
-  DOUBLES_EQUAL(12.0, d.torque(-3.0, 0.0), 1e-6);
-  DOUBLES_EQUAL(-12.0, d.torque(3.0, 0.0), 1e-6);
-  // The knee's range is wider (belt).
-  sim::SimDrive knee(3, 0, sim::limits_for_joint(2));
-  knee.on_frame(hal::make_mit_special(3, hal::MitFrameKind::kEnterMotorMode), 0, 0, &reply);
-  hal::encode_mit_command(sim::limits_for_joint(2), 3, c, cmd);
-  knee.on_frame(cmd, 0, 0, &reply);
-  DOUBLES_EQUAL(18.0, knee.torque(-3.0, 0.0), 1e-6);
-  // Exit motor mode: limp.
-  d.on_frame(hal::make_mit_special(2, hal::MitFrameKind::kExitMotorMode), 0, 0, &reply);
-  DOUBLES_EQUAL(0.0, d.torque(q, qd), 0.0);
+  for (int j = 0; j < 12; ++j) {
+    hal::CanFrame cmd;
+    hal::JointCommand cj = c;
+    cj.q_des = static_cast<float>(stand[static_cast<std::size_t>(j)]) + 0.05f;
+    hal::encode_mit_command(sim::limits_for_joint(j), static_cast<std::uint32_t>(j + 1), cj, cmd);
+    ctrl.send(cmd);
+  }
+  ctrl.send(sim::make_lockstep_frame(sim::kSyncId, 1));
+  std::vector<double> q(12), qd(12);
+  for (int j = 0; j < 12; ++j) {
+    q[static_cast<std::size_t>(j)] = plant.joint_q(j);
+    qd[static_cast<std::size_t>(j)] = plant.joint_qd(j);
+  }
+  LONGS_EQUAL(static_cast<int>(sim::LockstepStatus::ok), static_cast<int>(robot.serve_cycle(robot_port, 1000)));
+  for (int j = 0; j < 12; ++j) {
+    const auto i = static_cast<std::size_t>(j);
+    // By hand: 40 (q_des - q) + 1.5 (0.5 - qd) + 2; tolerance: half a quantization step of
+    // every field times its factor (kp 500/4095, q 25/65535, kd 5/4095, qd 152/4095, tau 24/4095
+    // or 36/4095 on the knee), plus float32 rounding.
+    const double expect = 40.0 * (stand[i] + 0.05 - q[i]) + 1.5 * (0.5 - qd[i]) + 2.0;
+    const double tol = 0.5 * (500.0 / 4095) * 0.1 + 40.0 * 0.5 * 25.0 / 65535 + 0.5 * (5.0 / 4095) * 1.0 +
+                       1.5 * 0.5 * 152.0 / 4095 + 0.5 * 36.0 / 4095 + 1e-4;
+    DOUBLES_EQUAL(expect, robot.applied_torque(j), tol);
+  }
+  // Saturation: a far target is clipped to the drive's range (hip 12 N m, knee 18 N m).
+  for (int j = 0; j < 12; ++j) {
+    hal::CanFrame cmd;
+    hal::JointCommand cj;
+    cj.q_des = static_cast<float>(stand[static_cast<std::size_t>(j)]) + 2.0f;
+    cj.kp = 400.0f;
+    hal::encode_mit_command(sim::limits_for_joint(j), static_cast<std::uint32_t>(j + 1), cj, cmd);
+    ctrl.send(cmd);
+  }
+  ctrl.send(sim::make_lockstep_frame(sim::kSyncId, 2));
+  robot.serve_cycle(robot_port, 1000);
+  DOUBLES_EQUAL(12.0, robot.applied_torque(1), 1e-4);
+  DOUBLES_EQUAL(18.0, robot.applied_torque(2), 1e-4);
+  // A SYNC with the wrong cycle number is refused.
+  ctrl.send(sim::make_lockstep_frame(sim::kSyncId, 9));
+  LONGS_EQUAL(static_cast<int>(sim::LockstepStatus::out_of_step), static_cast<int>(robot.serve_cycle(robot_port, 1000)));
 }

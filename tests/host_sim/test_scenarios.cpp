@@ -91,7 +91,7 @@ TEST(Scenarios, JointPdStandSurvivesTheStatedPush) {
   RunOptions o = options("push", ControllerKind::joint_pd, "pd_push");
   RunSummary s;
   LONGS_EQUAL(0, run_scenario(o, &s));
-  DOUBLES_EQUAL(4.0, o.scenario.pushes[0].impulse(), 1e-12);  // the stated impulse: 4 N s
+  DOUBLES_EQUAL(8.0, o.scenario.pushes[0].impulse(), 1e-12);  // the stated impulse: 8 N s
   CHECK_TRUE(s.completed);
   CHECK_FALSE(s.fell);
   CHECK_TRUE(s.max_tilt_deg < 10.0);
@@ -100,6 +100,69 @@ TEST(Scenarios, JointPdStandSurvivesTheStatedPush) {
   double ymax = 0;
   for (double v : y) ymax = std::fmax(ymax, std::fabs(v));
   CHECK_TRUE(ymax > 0.002);
+}
+
+// The whole-body controller: dynamics-consistent torques remove the sag, the base is held to
+// millimetres, and the simulator's contact forces agree with m g.
+TEST(Scenarios, WbcStandRisesFromTheCrouchAndHoldsWithinMillimetres) {
+  RunOptions o = options("stand", ControllerKind::wbc, "wbc_stand");
+  RunSummary s;
+  LONGS_EQUAL(0, run_scenario(o, &s));
+  STRCMP_EQUAL("wbc", s.controller.c_str());
+  CHECK_TRUE(s.completed);
+  CHECK_FALSE(s.fell);
+  CHECK_TRUE(s.max_tilt_deg < 0.5);
+  CHECK_TRUE(s.max_height_error_m < 0.003);
+  DOUBLES_EQUAL(1.0, s.mean_vertical_force_ratio, 0.01);
+  LONGS_EQUAL(0, s.faults_seen);
+  const std::vector<double> z = column(slurp(s.csv_path), "base_z");
+  DOUBLES_EQUAL(0.20, z.front(), 0.005);  // it did start in the crouch
+}
+
+TEST(Scenarios, WbcSurvivesTheStatedPush) {
+  RunOptions o = options("push", ControllerKind::wbc, "wbc_push");
+  RunSummary s;
+  LONGS_EQUAL(0, run_scenario(o, &s));
+  // 8 N s each way (80 N for 0.1 s: 0.58 m/s on 13.68 kg). Measured margin: 12 N s still
+  // stands, 16 N s falls (README).
+  DOUBLES_EQUAL(8.0, o.scenario.pushes[0].impulse(), 1e-12);
+  CHECK_TRUE(s.completed);
+  CHECK_FALSE(s.fell);
+  CHECK_TRUE(s.max_tilt_deg < 2.0);
+  CHECK_TRUE(s.max_height_error_m < 0.01);
+  const std::vector<double> y = column(slurp(s.csv_path), "base_y");
+  double ymax = 0;
+  for (double v : y) ymax = std::fmax(ymax, std::fabs(v));
+  CHECK_TRUE(ymax > 0.002);  // it was pushed
+  DOUBLES_EQUAL(0.0, y.back(), 0.01);  // and came back
+}
+
+TEST(Scenarios, WbcLiftsOneFootAndHoldsOnThreeLegs) {
+  RunOptions o = options("three-legs", ControllerKind::wbc, "wbc_three");
+  RunSummary s;
+  LONGS_EQUAL(0, run_scenario(o, &s));
+  CHECK_TRUE(s.completed);
+  CHECK_FALSE(s.fell);
+  CHECK_TRUE(s.max_tilt_deg < 1.0);
+  const std::string csv = slurp(s.csv_path);
+  const std::vector<double> f0 = column(csv, "f0_z"), f1 = column(csv, "f1_z"), f2 = column(csv, "f2_z"),
+                            f3 = column(csv, "f3_z");
+  // The last second: the front-left foot carries nothing in the simulator (it is in the air),
+  // the other three carry m g.
+  const double mg = 13.68 * 9.81;
+  for (std::size_t k = f0.size() - 1000; k < f0.size(); ++k) {
+    DOUBLES_EQUAL(0.0, f0[k], 0.0);
+    DOUBLES_EQUAL(mg, f1[k] + f2[k] + f3[k], 0.03 * mg);
+  }
+}
+
+TEST(Scenarios, WbcDriveFaultReachesDampingWithinTheDeadline) {
+  RunOptions o = options("drive-fault", ControllerKind::wbc, "wbc_fault");
+  RunSummary s;
+  LONGS_EQUAL(0, run_scenario(o, &s));
+  CHECK_TRUE(s.completed);
+  CHECK_TRUE(s.damping_cycle - s.fault_cycle <= 3);
+  CHECK_TRUE(s.damping_cycle >= s.fault_cycle);
 }
 
 TEST(Scenarios, DriveFaultReachesDampingWithinTheDeadline) {
@@ -137,7 +200,7 @@ TEST(Scenarios, DriveFaultReachesDampingWithinTheDeadline) {
 }
 
 TEST(Scenarios, SameSeedGivesTheSameBytesAndAnotherSeedDoesNot) {
-  RunOptions a = options("push", ControllerKind::joint_pd, "seed_a");
+  RunOptions a = options("push", ControllerKind::wbc, "seed_a");
   a.duration = 1.2;
   RunOptions b = a;
   b.out_dir = std::string(HQPCTL_TEST_TMP) + "/seed_b";
