@@ -19,12 +19,15 @@ set(_models_dir ${PROJECT_SOURCE_DIR}/host_sim/models)
 hqpctl_add_test(NAME test_model_quadruped SOURCES test_quadruped.cpp
   LIBS hqpctl_model hqpctl_mujoco_oracle LABELS mujoco TIMEOUT 120)
 target_compile_definitions(test_model_quadruped PRIVATE HQPCTL_MODELS_DIR="${_models_dir}")
+hqpctl_add_test(NAME test_model_humanoid SOURCES test_humanoid.cpp
+  LIBS hqpctl_model hqpctl_mujoco_oracle LABELS mujoco TIMEOUT 120)
+target_compile_definitions(test_model_humanoid PRIVATE HQPCTL_MODELS_DIR="${_models_dir}")
 
 hqpctl_add_test(NAME test_model_errors SOURCES test_errors.cpp LIBS hqpctl_model TIMEOUT 60)
 
 # Generated headers are up to date: regenerate into the build tree and compare.
 if(TARGET mjcf2model)
-  foreach(_robot quadruped:Quadruped)
+  foreach(_robot quadruped:Quadruped humanoid:Humanoid)
     string(REPLACE ":" ";" _pair ${_robot})
     list(GET _pair 0 _file)
     list(GET _pair 1 _struct)
