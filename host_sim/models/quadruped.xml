@@ -7,6 +7,7 @@
   sits 0.08 m further out (feet at y = +-0.16 m); thigh and calf 0.20 m each, knee points back;
   sphere feet r = 0.02 m. "stand": base 0.30 m, feet under the hips (hip 0.7954, knee -1.5908).
   "crouch": base 0.20 m, feet under the hips (hip 1.1040, knee -2.2081).
+  Right legs mirror the left ones (com y and the xy, yz products of inertia flip sign).
   Masses: trunk 7.0, per leg hip 0.55 + thigh 0.90 + calf(with foot) 0.22 = 1.67; total 13.68 kg.
 
   Drives: AK80-6-class (6:1 planetary, ~12 N m peak at the output). Actuators are ideal joint
@@ -89,7 +90,7 @@
         <joint name="FR_hip_abd" class="abduction"/>
         <geom class="visual" type="cylinder" size="0.045 0.03" quat="0.7071068 0.7071068 0 0" pos="0 -0.03 0"/>
         <body name="FR_thigh" pos="0 -0.08 0">
-          <inertial pos="0 0.01 -0.04" mass="0.9" fullinertia="0.0045 0.0046 0.0006 0.00001 0.0002 0.00003"/>
+          <inertial pos="0 0.01 -0.04" mass="0.9" fullinertia="0.0045 0.0046 0.0006 -0.00001 0.0002 -0.00003"/>
           <joint name="FR_hip_flex" class="flexion"/>
           <geom class="visual" type="capsule" size="0.022" fromto="0 0 0 0 0 -0.2"/>
           <body name="FR_calf" pos="0 0 -0.2">
@@ -125,7 +126,7 @@
         <joint name="RR_hip_abd" class="abduction"/>
         <geom class="visual" type="cylinder" size="0.045 0.03" quat="0.7071068 0.7071068 0 0" pos="0 -0.03 0"/>
         <body name="RR_thigh" pos="0 -0.08 0">
-          <inertial pos="0 0.01 -0.04" mass="0.9" fullinertia="0.0045 0.0046 0.0006 0.00001 0.0002 0.00003"/>
+          <inertial pos="0 0.01 -0.04" mass="0.9" fullinertia="0.0045 0.0046 0.0006 -0.00001 0.0002 -0.00003"/>
           <joint name="RR_hip_flex" class="flexion"/>
           <geom class="visual" type="capsule" size="0.022" fromto="0 0 0 0 0 -0.2"/>
           <body name="RR_calf" pos="0 0 -0.2">
