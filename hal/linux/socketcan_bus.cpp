@@ -35,6 +35,13 @@ int wait_fd(int fd, short events, std::uint32_t timeout_us, short* revents) {
   return r;
 }
 
+// Deadlines use the monotonic clock: a wall-clock step must not stretch a timeout.
+std::int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
 }  // namespace
 
 std::int64_t SocketCanBus::clock_ns() {
@@ -227,7 +234,7 @@ void SocketCanBus::handle_error_frame(std::uint32_t can_id, const std::uint8_t* 
 RxStatus SocketCanBus::receive(CanFrame& out, std::uint32_t timeout_us) {
   if (state_ == BusState::kLinkDown && !check_link()) return RxStatus::kLinkDown;
   std::uint32_t remaining_us = timeout_us;
-  const std::int64_t deadline = clock_ns() + static_cast<std::int64_t>(timeout_us) * 1000;
+  const std::int64_t deadline = monotonic_ns() + static_cast<std::int64_t>(timeout_us) * 1000;
   for (;;) {
     can_frame kf{};
     iovec iov{&kf, sizeof(kf)};
@@ -251,7 +258,7 @@ RxStatus SocketCanBus::receive(CanFrame& out, std::uint32_t timeout_us) {
       const int r = wait_fd(fd_, POLLIN, remaining_us, &rev);
       if (r < 0) return RxStatus::kIoError;
       if (r == 0) return RxStatus::kTimeout;
-      const std::int64_t left = deadline - clock_ns();
+      const std::int64_t left = deadline - monotonic_ns();
       remaining_us = left > 0 ? static_cast<std::uint32_t>(left / 1000) : 0;
       continue;  // POLLIN or POLLERR: recvmsg tells which
     }
@@ -266,7 +273,7 @@ RxStatus SocketCanBus::receive(CanFrame& out, std::uint32_t timeout_us) {
     }
     if (kf.can_id & CAN_ERR_FLAG) {
       handle_error_frame(kf.can_id & CAN_ERR_MASK, kf.data);
-      const std::int64_t left = deadline - clock_ns();
+      const std::int64_t left = deadline - monotonic_ns();
       remaining_us = left > 0 ? static_cast<std::uint32_t>(left / 1000) : 0;
       continue;
     }

@@ -467,6 +467,36 @@ void check_link_down_detected_and_recovered() {
   ok ? pass(name, d) : fail(name, d);
 }
 
+void check_interface_recreated_rebinds() {
+  const std::string name = "interface_recreated_rebinds";
+  if (!can_admin_link()) return skip(name, "needs root to delete and re-create the interface");
+  SocketCanBus bus, peer;
+  if (bus.open(kIf) != SocketCanOpenStatus::kOk || peer.open(kIf) != SocketCanOpenStatus::kOk) {
+    return fail(name, "open failed");
+  }
+  const unsigned old_index = if_nametoindex(kIf);
+  const std::string ifs = kIf;
+  if (sh("sh -c 'ip link del " + ifs + " && ip link add dev " + ifs + " type vcan && ip link set up " + ifs + "'") != 0) {
+    return fail(name, "ip link del/add failed");
+  }
+  const unsigned new_index = if_nametoindex(kIf);
+  const std::uint8_t p[1] = {0x13};
+  // Both sockets were bound to the old index: the call that meets the dead binding reports
+  // kLinkDown, the next one re-binds to the new interface by name.
+  const TxStatus s1 = bus.send(make_frame(0x113, p, 1));
+  CanFrame f;
+  const RxStatus r1 = peer.receive(f, 100000);
+  const bool peer_up = peer.check_link();
+  const TxStatus s2 = bus.send(make_frame(0x113, p, 1));
+  const bool got = receive_id(peer, 0x113, f, 1000);
+  const bool ok = old_index != new_index && s1 == TxStatus::kLinkDown && r1 == RxStatus::kLinkDown && peer_up &&
+                  s2 == TxStatus::kOk && got && bus.counters().link_recoveries == 1;
+  const std::string d = "index " + std::to_string(old_index) + " -> " + std::to_string(new_index) + ", first send " +
+                        std::to_string(int(s1)) + ", peer receive " + std::to_string(int(r1)) + ", then send " +
+                        std::to_string(int(s2)) + ", peer got it " + (got ? "yes" : "no");
+  ok ? pass(name, d) : fail(name, d);
+}
+
 }  // namespace
 
 int main() {
@@ -486,7 +516,8 @@ int main() {
   check_raw_round_trip_latency();
   check_sim_drive_and_joint_driver();
   check_full_tx_queue_never_blocks();
-  check_link_down_detected_and_recovered();  // last: it takes the interface down and up
+  check_link_down_detected_and_recovered();  // last two: they take the interface down
+  check_interface_recreated_rebinds();
   std::printf("summary: %d passed, %d failed, %d skipped\n", g_passed, g_failed, g_skipped);
   return g_failed == 0 ? 0 : 1;
 }

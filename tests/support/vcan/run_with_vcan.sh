@@ -87,7 +87,8 @@ if [ ! -x "${uml}" ] || [ -z "${moddir}" ]; then
 fi
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/hqpctl-vcan.XXXXXX")
-trap 'rm -rf "${work}"' EXIT
+umid="hqpctl-vcan-$$"  # UML keeps a control directory ~/.uml/<umid> while it runs
+trap 'rm -rf "${work}" "${HOME:-/root}/.uml/${umid}"' EXIT
 # The command line, quoted for the guest's shell.
 cmdline=$(printf '%q ' "$@")
 cat > "${work}/init" <<INIT
@@ -117,7 +118,7 @@ chmod +x "${work}/init"
 echo "run_with_vcan: booting User-Mode Linux (${uml}) for ${iface}" >&2
 # TMPDIR: UML maps its guest memory from a file there.
 TMPDIR="${work}" timeout --kill-after=5 "${timeout_s}" "${uml}" \
-  mem="${HQPCTL_UML_MEM:-256M}" root=/dev/root rootfstype=hostfs rootflags=/ rw \
+  umid="${umid}" mem="${HQPCTL_UML_MEM:-256M}" root=/dev/root rootfstype=hostfs rootflags=/ rw \
   init="${work}/init" con=null con0=null,fd:2 > "${work}/uml.log" 2>&1 < /dev/null
 uml_status=$?
 
