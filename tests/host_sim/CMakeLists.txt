@@ -22,9 +22,13 @@ add_test(NAME host_sim.vcan_lockstep
   COMMAND ${PROJECT_SOURCE_DIR}/tests/support/vcan/run_with_vcan.sh
           ${CMAKE_CURRENT_SOURCE_DIR}/vcan_lockstep_test.sh $<TARGET_FILE_DIR:hqp_sim>
           ${CMAKE_CURRENT_BINARY_DIR}/vcan_work ${HQPCTL_SIM_TEST_CONTROLLER})
+set(_vcan_env "HQPCTL_VCAN_TIMEOUT=200")
+if(HQPCTL_SANITIZE)
+  list(APPEND _vcan_env "HQPCTL_VCAN_NO_UML=sanitizer build (ASan shadow memory cannot be mapped in UML)")
+endif()
 set_tests_properties(host_sim.vcan_lockstep PROPERTIES
   LABELS "vcan;mujoco" TIMEOUT 240 SKIP_RETURN_CODE 77
-  ENVIRONMENT "HQPCTL_VCAN_TIMEOUT=200")
+  ENVIRONMENT "${_vcan_env}")
 # The script calls both programs: make sure `ctest` after a partial build still finds them.
 add_custom_target(host_sim_test_programs DEPENDS hqp_sim sim_drives)
 add_dependencies(test_host_sim host_sim_test_programs)

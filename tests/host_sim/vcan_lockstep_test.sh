@@ -30,12 +30,23 @@ COMMON="$ROBOT_ARGS --controller $CTRL --no-timing --no-plot"
 
 candump -L -r 4194304 vcan0 > "$W/candump.log" 2> "$W/candump.err" &
 CD=$!
-sleep 0.5
+# Wait until candump really listens: send a marker (id 7FF, outside the simulation's ids)
+# until it shows up in the capture (a loaded machine can take seconds to start it in UML).
+for i in $(seq 1 100); do
+  cansend vcan0 7FF#AA
+  sleep 0.1
+  grep -q " 7FF#AA" "$W/candump.log" 2>/dev/null && break
+done
 start=$(date +%s.%N)
 "$BIN/hqp_sim" $COMMON --can vcan0 --out "$W/vcan" > "$W/vcan.txt" 2>&1
 rc=$?
 end=$(date +%s.%N)
-sleep 0.5
+# And until it has read everything: an end marker after the last frame of the run.
+for i in $(seq 1 100); do
+  cansend vcan0 7FF#BB
+  sleep 0.1
+  grep -q " 7FF#BB" "$W/candump.log" 2>/dev/null && break
+done
 kill "$CD" 2>/dev/null
 wait "$CD" 2>/dev/null
 cat "$W/vcan.txt"
@@ -62,6 +73,7 @@ awk -v cycles=$CYCLES '
     }
     else if (id == "000") { m = hex(substr(d, 1, 2)); rep[m]++ }
     else if (id ~ /^09[0-6]$/) imu++;
+    else if (id == "7FF") next;
     else { m = hex(id); if (m >= 1 && m <= 12) cmd[m]++; else other++ }
   }
   END { printf("candump: %d SYNC, %d STEP_DONE, %d bad cycles, %d other frames\n", sync, done, badcycles, other);
