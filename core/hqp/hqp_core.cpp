@@ -325,7 +325,12 @@ bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, int m, int r, int k, int
       ++na;
     }
   }
-  for (int c = 0; c < k; ++c) w_.d[c] = T(0);
+  // the QP's step, for the directions the active set leaves free (closest optimal point)
+  T* dq = w_.xalt;  // scratch (k entries) until the final candidate is written
+  for (int c = 0; c < k; ++c) {
+    dq[c] = res.x[c];
+    w_.d[c] = T(0);
+  }
   LqFactor<T> f1;
   f1.m = na;
   f1.k = k;
@@ -333,7 +338,10 @@ bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, int m, int r, int k, int
   if (na > 0) {
     f1 = lq_factorize(Mc, na, k, ld, w_.row_scale + m, tol_rank, w_.tau, w_.perm + m, w_.lq_work);
     lq_least_squares(Mc, ld, w_.perm + m, f1, w_.rhs + m, w_.d, w_.lq_work);
-    if (f1.rank > 0) lq_apply_q_right(Mc, ld, w_.tau, f1, w_.G, no, ld);
+    if (f1.rank > 0) {
+      lq_apply_q_right(Mc, ld, w_.tau, f1, w_.G, no, ld);
+      lq_apply_qt(Mc, ld, w_.tau, f1, dq);
+    }
   }
   const int r1 = f1.rank;
   // objective in the null space of the constraints: columns r1..k-1
@@ -347,9 +355,13 @@ bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, int m, int r, int k, int
     const LqFactor<T> f2 =
         lq_factorize(Gf, no, k - r1, ld, w_.row_scale, tol_rank, w_.tau2, w_.perm2, w_.lq_work);
     T* d2 = w_.d + r1;
+    T* dq2 = dq + r1;
+    lq_apply_qt(Gf, ld, w_.tau2, f2, dq2);
     lq_least_squares(Gf, ld, w_.perm2, f2, w_.rhs2, d2, w_.lq_work);
-    for (int c = f2.rank; c < k - r1; ++c) d2[c] = T(0);
+    for (int c = f2.rank; c < k - r1; ++c) d2[c] = dq2[c];
     lq_apply_q(Gf, ld, w_.tau2, f2, d2);
+  } else {
+    for (int c = r1; c < k; ++c) w_.d[c] = dq[c];
   }
   if (na > 0) lq_apply_q(Mc, ld, w_.tau, f1, w_.d);
   for (int j = 0; j < n; ++j) w_.xalt[j] = w_.xc[j];
@@ -523,10 +535,17 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
           for (int b = 0; b <= last; ++b) prow[b] += la * lrow[b];
         }
       }
+      T pmax = T(1);
+      for (int a = 0; a < k; ++a) pmax = std::fmax(pmax, w_.P[a * ldq + a]);
       for (int j = 0; j < mc; ++j) {
         const T wt = s.in_weight ? s.in_weight[i0 + j] : T(1);
         w_.P[(k + j) * ldq + (k + j)] = wt;
+        pmax = std::fmax(pmax, wt);
       }
+      // Tikhonov term on the null-space step: makes the QP positive definite (no proximal
+      // iterations); the polish below removes its bias exactly.
+      const T reg = T(opt.slack_regularization) * pmax;
+      for (int a = 0; a < k; ++a) w_.P[a * ldq + a] += reg;
       for (int qi = 0; qi < nrows; ++qi) {
         const int i = w_.qp_row[qi];
         const T* cz = w_.CZ + qi * ld;
@@ -557,11 +576,13 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
         for (int j = 0; j < n; ++j) x[j] = w_.xc[j];
         add_basis_combination(x, Z, n, ld, 0, k, d);
         if (st == qp::Status::kMaxIterations) L.status = Status::kMaxIterations;
+        // The polished point is exact for its active set and feasible; the QP's may gain up
+        // to its primal tolerance by being slightly infeasible, hence the relative slack.
         if (st == qp::Status::kOptimal && polish_slack_qp(s, m, r, k, nrows, i0, tol.rank) &&
             higher_rows_met(s, i0, w_.xalt, tol.feas)) {
           const T obj_qp = level_objective(s, p, x);
           const T obj_pol = level_objective(s, p, w_.xalt);
-          if (obj_pol <= obj_qp) {
+          if (obj_pol <= obj_qp + T(opt.polish_acceptance) * (T(1) + obj_qp)) {
             for (int j = 0; j < n; ++j) x[j] = w_.xalt[j];
             L.polished = true;
           }

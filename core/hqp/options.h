@@ -31,6 +31,17 @@ struct Options {
   /// shrink), so it is exact and it shrinks the lower levels' QPs.
   double slack_fix_tolerance = 1e-7;
 
+  /// Slack QP: relative Tikhonov weight on the null-space step (times max(1, max diag of the
+  /// level Hessian)). The level QP is only semidefinite (directions the level does not see);
+  /// the term makes it definite so the QP solver needs no proximal iterations, and the exact
+  /// active-set polish that follows removes the bias it introduces. 0 = off (proximal QP).
+  double slack_regularization = 1e-9;
+
+  /// The exact active-set polish of a slack QP is kept when it is feasible and its level
+  /// objective is within polish_acceptance (relative) of the QP's answer or better: the QP's
+  /// own point may be better only by being infeasible within its tolerance.
+  double polish_acceptance = 1e-9;
+
   /// Weighted mode: level p (0-based) gets weight level_weight^p on its squared residuals.
   double level_weight = 1e-3;
 

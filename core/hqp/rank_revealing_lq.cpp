@@ -125,6 +125,14 @@ void lq_apply_q(const T* M, int ld, const T* tau, const LqFactor<T>& f, T* v) {
 }
 
 template <typename T>
+void lq_apply_qt(const T* M, int ld, const T* tau, const LqFactor<T>& f, T* v) {
+  for (int j = 0; j < f.rank; ++j) {
+    if (tau[j] == T(0)) continue;
+    apply_reflector_row(v + j, M + j * ld + j + 1, tau[j], f.k - j);
+  }
+}
+
+template <typename T>
 T lq_least_squares(const T* M, int ld, const int* perm, const LqFactor<T>& f, const T* rhs,
                    T* y, T* work) {
   const int m = f.m;
@@ -207,6 +215,8 @@ template void lq_apply_q_right(const double*, int, const double*, const LqFactor
                                double*, int, int);
 template void lq_apply_q(const float*, int, const float*, const LqFactor<float>&, float*);
 template void lq_apply_q(const double*, int, const double*, const LqFactor<double>&, double*);
+template void lq_apply_qt(const float*, int, const float*, const LqFactor<float>&, float*);
+template void lq_apply_qt(const double*, int, const double*, const LqFactor<double>&, double*);
 template float lq_least_squares(const float*, int, const int*, const LqFactor<float>&,
                                 const float*, float*, float*);
 template double lq_least_squares(const double*, int, const int*, const LqFactor<double>&,

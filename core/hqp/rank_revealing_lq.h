@@ -39,6 +39,10 @@ void lq_apply_q_right(const T* M, int ld, const T* tau, const LqFactor<T>& f, T*
 template <typename T>
 void lq_apply_q(const T* M, int ld, const T* tau, const LqFactor<T>& f, T* v);
 
+/// v (k entries) <- Q' v: maps original coordinates to rotated ones.
+template <typename T>
+void lq_apply_qt(const T* M, int ld, const T* tau, const LqFactor<T>& f, T* v);
+
 /// Least squares in the rotated coordinates: y (r entries) minimizes |[L11; L21] y - Pi rhs|
 /// (rhs in ORIGINAL row order, m entries), so z = Q [y; 0] is the minimum-norm least-squares
 /// solution of M z = rhs. Returns the squared residual |M z - rhs|^2 (up to the neglected E).
@@ -58,6 +62,9 @@ extern template void lq_apply_q_right(const double*, int, const double*, const L
 extern template void lq_apply_q(const float*, int, const float*, const LqFactor<float>&, float*);
 extern template void lq_apply_q(const double*, int, const double*, const LqFactor<double>&,
                                 double*);
+extern template void lq_apply_qt(const float*, int, const float*, const LqFactor<float>&, float*);
+extern template void lq_apply_qt(const double*, int, const double*, const LqFactor<double>&,
+                                 double*);
 extern template float lq_least_squares(const float*, int, const int*, const LqFactor<float>&,
                                        const float*, float*, float*);
 extern template double lq_least_squares(const double*, int, const int*, const LqFactor<double>&,

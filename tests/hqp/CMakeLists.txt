@@ -13,3 +13,7 @@ hqpctl_add_test(NAME test_hqp_brute_force SOURCES test_hqp_brute_force.cpp
   LIBS hqpctl_hqp_test_refs TIMEOUT 120)
 hqpctl_add_test(NAME test_hqp_examples SOURCES test_hqp_examples.cpp
   LIBS hqpctl_hqp_test_refs TIMEOUT 60)
+hqpctl_add_test(NAME test_hqp_qp_reference SOURCES test_hqp_qp_reference.cpp
+  LIBS hqpctl_hqp_test_refs TIMEOUT 120)
+hqpctl_add_test(NAME test_hqp_priority SOURCES test_hqp_priority.cpp
+  LIBS hqpctl_hqp_test_refs TIMEOUT 120)

@@ -36,9 +36,9 @@ TEST(HqpBruteForce, RandomTinyStacks) {
     if (dv > 1e-7 || dw > 1e-7) {
       std::printf("trial %d n %d levels %d dv %g dw %g\n", trial, spec.n, spec.levels, dv, dw);
       for (size_t p = 0; p < got.v2.size(); ++p)
-        std::printf("  level %zu: v2 %.12g (ref %.12g) w2 %.12g (ref %.12g) path %s\n", p,
+        std::printf("  level %zu: v2 %.12g (ref %.12g) w2 %.12g (ref %.12g) path %s polished %d\n", p,
                     got.v2[p], ref.v2[p], got.w2[p], ref.w2[p],
-                    hqp::to_string(big_solver().level(static_cast<int>(p)).path));
+                    hqp::to_string(big_solver().level(static_cast<int>(p)).path), (int)big_solver().level(static_cast<int>(p)).polished);
     }
     CHECK(dv <= 1e-7);
     CHECK(dw <= 1e-7);

@@ -1,0 +1,142 @@
+// hqp_bench: the quadruped-shaped stack of the issue (30 variables; level 1: 6 dynamics
+// equalities + 12 two-sided torque limits (24 inequalities) + 20 friction rows; level 2: 12 foot
+// equalities; level 3: 6 base equalities; level 4: 18 posture equalities), solved
+//   cold: a fresh robot/configuration per solve, no warm start;
+//   warm: one robot, data drifting slowly (a 1 kHz control loop), working sets kept per level.
+// Prints median and max thread-CPU microseconds, iterations per level, the path each level
+// took, heap allocations per solve. Usage: hqp_bench [--solves N] [--mode hierarchical|weighted]
+#include <time.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <vector>
+
+#include "alloc_counter.h"
+#include "core/hqp/hqp_solver.h"
+#include "quadruped_stack.h"
+
+using namespace hqpctl;
+
+namespace {
+
+using QStack = hqp::Stack<double, 30, 4, 48, 44>;
+using QSolver = hqp::HqpSolver<double, 30, 4, 48, 44>;
+using QStackF = hqp::Stack<float, 30, 4, 48, 44>;
+using QSolverF = hqp::HqpSolver<float, 30, 4, 48, 44>;
+
+double now_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
+  return v[i];
+}
+
+struct Stats {
+  std::vector<double> us;
+  std::vector<double> iters[4];
+  long path_count[4][5] = {};
+  long allocations = 0;
+  long failures = 0;
+};
+
+template <typename Solver>
+void record(const Solver& s, double us, Stats& st) {
+  st.us.push_back(us);
+  for (int p = 0; p < 4 && p < s.num_levels(); ++p) {
+    st.iters[p].push_back(s.level(p).iterations);
+    st.path_count[p][static_cast<int>(s.level(p).path)]++;
+  }
+  if (s.status() != hqp::Status::kOptimal) st.failures++;
+}
+
+void print(const char* name, const Stats& st) {
+  std::printf("%-22s median %7.1f us  p99 %7.1f us  max %7.1f us  (%zu solves, %ld not optimal, "
+              "%.2f allocations/solve)\n",
+              name, percentile(st.us, 0.5), percentile(st.us, 0.99), percentile(st.us, 1.0),
+              st.us.size(), st.failures,
+              st.us.empty() ? 0.0 : static_cast<double>(st.allocations) / st.us.size());
+  for (int p = 0; p < 4; ++p) {
+    if (st.iters[p].empty()) continue;
+    std::printf("    level %d: iterations median %4.0f max %4.0f | paths: closed %ld, feas-QP %ld, "
+                "slack-QP %ld, skipped %ld, weighted %ld\n",
+                p + 1, percentile(st.iters[p], 0.5), percentile(st.iters[p], 1.0),
+                st.path_count[p][1], st.path_count[p][2], st.path_count[p][3], st.path_count[p][0],
+                st.path_count[p][4]);
+  }
+}
+
+template <typename Stack, typename Solver>
+void run(const char* label, hqp::Mode mode, int solves, bool print_table) {
+  auto stack = std::make_unique<Stack>();
+  auto solver = std::make_unique<Solver>();
+  solver->options().mode = mode;
+  test::QuadrupedData data;
+  // cold: a new robot configuration every solve, no warm start
+  Stats cold;
+  for (int i = 0; i < solves; ++i) {
+    test::QuadrupedGenerator gen(static_cast<std::uint32_t>(i + 1));
+    gen.data(0.0, data);
+    test::QuadrupedGenerator::fill(data, *stack);
+    solver->forget_warm_start();
+    test::AllocationCounter c;
+    const double t0 = now_us();
+    solver->solve(*stack);
+    const double t1 = now_us();
+    cold.allocations += c.allocations();
+    record(*solver, t1 - t0, cold);
+  }
+  // warm: one robot, slowly drifting data (phase step 0.002 per 1 ms cycle)
+  Stats warm;
+  test::QuadrupedGenerator gen(12345u);
+  for (int i = 0; i < solves; ++i) {
+    gen.data(0.002 * i, data);
+    test::QuadrupedGenerator::fill(data, *stack);
+    test::AllocationCounter c;
+    const double t0 = now_us();
+    solver->solve(*stack);
+    const double t1 = now_us();
+    warm.allocations += c.allocations();
+    if (i >= 10) record(*solver, t1 - t0, warm);  // skip the first cycles (cold caches)
+  }
+  if (print_table) {
+    char name[64];
+    std::snprintf(name, sizeof name, "%s cold", label);
+    print(name, cold);
+    std::snprintf(name, sizeof name, "%s warm", label);
+    print(name, warm);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int solves = 2000;
+  bool only_weighted = false, only_hier = false;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--solves") && i + 1 < argc) solves = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--mode") && i + 1 < argc) {
+      ++i;
+      only_weighted = !std::strcmp(argv[i], "weighted");
+      only_hier = !std::strcmp(argv[i], "hierarchical");
+    } else {
+      std::fprintf(stderr, "usage: hqp_bench [--solves N] [--mode hierarchical|weighted]\n");
+      return 2;
+    }
+  }
+  if (solves < 20) solves = 20;
+  std::printf("hqp_bench: quadruped-shaped stack, 30 variables, 4 levels (thread CPU time)\n");
+  if (!only_weighted) run<QStack, QSolver>("hierarchical double", hqp::Mode::kHierarchical, solves, true);
+  if (!only_weighted && !only_hier)
+    run<QStackF, QSolverF>("hierarchical float", hqp::Mode::kHierarchical, solves, true);
+  if (!only_hier) run<QStack, QSolver>("weighted double", hqp::Mode::kWeighted, solves, true);
+  return 0;
+}

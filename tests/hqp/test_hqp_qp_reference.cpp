@@ -1,0 +1,150 @@
+// Random stacks with inequalities at the sizes of the issue (6-40 variables, 2-6 levels;
+// conflicting levels, duplicate and dependent rows, contradictory inequality pairs) against a
+// reference cascade built here: for each level ONE plain QP in the original variables (x, s),
+//   min 1/2 |W^1/2 (A_p x - b_p)|^2 + 1/2 sum wi s_i^2
+//   s.t. A_j x = A_j x_j*  and  elo_j <= C_j x <= ehi_j  for every higher level j (its optimal
+//        residuals imposed as explicit constraints), lo <= C_p x - s <= hi,
+// solved by core/qp directly (no null spaces, no shortcuts, no polish).
+#include <Eigen/Dense>
+#include <cstdio>
+#include <memory>
+#include <random>
+
+#include "core/qp/qp_solver.h"
+#include "solver_fixture.h"
+
+#include <CppUTest/TestHarness.h>
+
+using namespace hqpctl;
+using namespace hqpctl::test;
+
+namespace {
+
+constexpr int kRefN = 40 + 48;
+constexpr int kRefM = 120 + 48;
+using RefQp = qp::Solver<double, kRefN, kRefM>;
+using RefProblem = qp::Problem<double, kRefN, kRefM>;
+
+struct QpReference {
+  bool ok = false;
+  std::vector<double> v2, w2;
+};
+
+QpReference qp_cascade(const DenseStack& d, RefQp& solver, RefProblem& prob) {
+  QpReference out;
+  const int n = d.n;
+  Eigen::MatrixXd Eh(0, n);
+  Eigen::VectorXd fh(0);
+  Eigen::MatrixXd Ch(0, n);
+  Eigen::VectorXd loh(0), hih(0);
+  for (const DenseLevel& L : d.levels) {
+    const int mc = static_cast<int>(L.C.rows());
+    const int nv = n + mc;
+    const int m = static_cast<int>(Eh.rows() + Ch.rows()) + mc;
+    if (!prob.resize(nv, m)) return out;
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(nv, nv);
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(nv);
+    for (int i = 0; i < L.A.rows(); ++i) {
+      H.topLeftCorner(n, n) += L.we(i) * L.A.row(i).transpose() * L.A.row(i);
+      g.head(n) -= L.we(i) * L.b(i) * L.A.row(i).transpose();
+    }
+    for (int i = 0; i < mc; ++i) H(n + i, n + i) = L.wi(i);
+    for (int i = 0; i < nv; ++i) {
+      prob.q(i) = g(i);
+      for (int j = 0; j < nv; ++j) prob.P(i, j) = H(i, j);
+    }
+    int row = 0;
+    for (int i = 0; i < Eh.rows(); ++i, ++row) {
+      for (int j = 0; j < n; ++j) prob.A(row, j) = Eh(i, j);
+      prob.l(row) = prob.u(row) = fh(i);
+    }
+    for (int i = 0; i < Ch.rows(); ++i, ++row) {
+      for (int j = 0; j < n; ++j) prob.A(row, j) = Ch(i, j);
+      prob.l(row) = loh(i);
+      prob.u(row) = hih(i);
+    }
+    for (int i = 0; i < mc; ++i, ++row) {
+      for (int j = 0; j < n; ++j) prob.A(row, j) = L.C(i, j);
+      prob.A(row, n + i) = -1.0;
+      prob.l(row) = L.lo(i);
+      prob.u(row) = L.hi(i);
+    }
+    solver.reset();
+    const qp::Status st = solver.solve(prob);
+    if (st != qp::Status::kOptimal) {
+      std::printf("reference QP status %s\n", qp::to_string(st));
+      return out;
+    }
+    const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(solver.x(), n);
+    double v2 = 0.0, w2 = 0.0;
+    for (int i = 0; i < L.A.rows(); ++i) {
+      const double r = L.A.row(i).dot(x) - L.b(i);
+      v2 += L.we(i) * r * r;
+      Eh.conservativeResize(Eh.rows() + 1, Eigen::NoChange);
+      Eh.row(Eh.rows() - 1) = L.A.row(i);
+      fh.conservativeResize(fh.size() + 1);
+      fh(fh.size() - 1) = L.A.row(i).dot(x);
+    }
+    for (int i = 0; i < mc; ++i) {
+      const double gi = L.C.row(i).dot(x);
+      double lo = L.lo(i), hi = L.hi(i), v = 0.0;
+      if (hi < 1e20 && gi > hi) v = gi - hi;
+      if (lo > -1e20 && gi < lo) v = gi - lo;
+      w2 += L.wi(i) * v * v;
+      if (v > 0) hi = gi;
+      if (v < 0) lo = gi;
+      Ch.conservativeResize(Ch.rows() + 1, Eigen::NoChange);
+      Ch.row(Ch.rows() - 1) = L.C.row(i);
+      loh.conservativeResize(loh.size() + 1);
+      hih.conservativeResize(hih.size() + 1);
+      loh(loh.size() - 1) = lo;
+      hih(hih.size() - 1) = hi;
+    }
+    out.v2.push_back(v2);
+    out.w2.push_back(w2);
+  }
+  out.ok = true;
+  return out;
+}
+
+}  // namespace
+
+TEST_GROUP(HqpQpReference){};
+
+TEST(HqpQpReference, RandomStacksSixToFortyVariables) {
+  auto solver = std::make_unique<RefQp>();
+  auto prob = std::make_unique<RefProblem>();
+  std::mt19937 rng(31337);
+  int cases = 0, compared = 0, slack = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    RandomStackSpec spec;
+    spec.n = std::uniform_int_distribution<int>(6, 40)(rng);
+    spec.levels = std::uniform_int_distribution<int>(2, 6)(rng);
+    spec.max_eq = std::max(2, spec.n / 4);
+    spec.max_in = std::max(2, spec.n / 5);
+    const DenseStack d = random_stack(rng, spec);
+    if (d.total_in() > 48 || d.total_eq() > 120) continue;
+    ++cases;
+    const SolvedStack got = solve_dense(d);
+    LONGS_EQUAL(static_cast<int>(hqp::Status::kOptimal), static_cast<int>(got.status));
+    for (int p = 0; p < big_solver().num_levels(); ++p)
+      if (big_solver().level(p).path == hqp::LevelPath::kSlackQp) ++slack;
+    const QpReference ref = qp_cascade(d, *solver, *prob);
+    if (!ref.ok) continue;  // the plain cascade failed (reported above), not our solver
+    ++compared;
+    const double dv = max_scaled_diff(got.v2, ref.v2);
+    const double dw = max_scaled_diff(got.w2, ref.w2);
+    if (dv > 1e-7 || dw > 1e-7) {
+      std::printf("trial %d n %d levels %d dv %g dw %g\n", trial, spec.n, spec.levels, dv, dw);
+      for (size_t p = 0; p < got.v2.size(); ++p)
+        std::printf("  level %zu: v2 %.12g (ref %.12g) w2 %.12g (ref %.12g) path %s polished %d\n", p,
+                    got.v2[p], ref.v2[p], got.w2[p], ref.w2[p],
+                    hqp::to_string(big_solver().level(static_cast<int>(p)).path), (int)big_solver().level(static_cast<int>(p)).polished);
+    }
+    CHECK(dv <= 1e-7);
+    CHECK(dw <= 1e-7);
+  }
+  std::printf("\n[qp-reference] %d stacks, %d compared, %d slack-QP levels\n", cases, compared, slack);
+  CHECK(compared >= cases * 9 / 10);
+  CHECK(slack > 30);
+}
