@@ -69,9 +69,44 @@ Status centroidal_map(const ModelView<T>& m, const DataView<T>& d) {
   return Status::kOk;
 }
 
+template <class T>
+Status centroidal_bias(const ModelView<T>& m, const DataView<T>& d, Vec6<T>* out) {
+  if (!(*d.stages & kStageVelocities)) return Status::kNotComputed;
+  const Status st = center_of_mass(m, d);
+  if (st != Status::kOk) return st;
+  // Newton-Euler at v̇ = 0 without gravity: each node's momentum rate I a + v x* I v, summed
+  // into the roots = total momentum rate about the world origin; then shift to the CoM
+  // (k_G = k_O - c x l, and d/dt(c) x l = 0 since l = m dc/dt).
+  for (int i = 0; i < m.nb; ++i) {
+    NodeState<T>& s = d.nodes[i];
+    const Inertia<T>& I = m.nodes[i].I;
+    s.f = I * s.a;
+    s.f += cross_force(s.v, I * s.v);
+  }
+  Force<T> total = Force<T>::Zero();
+  for (int i = m.nb - 1; i >= 0; --i) {
+    const NodeState<T>& s = d.nodes[i];
+    const int p = m.nodes[i].parent;
+    if (p >= 0) {
+      d.nodes[p].f += s.pMi.act(s.f);
+    } else {
+      total += s.oMi.act(s.f);
+    }
+  }
+  const Vec3<T> G(d.com[0], d.com[1], d.com[2]);
+  out->template head<3>() = total.lin;
+  out->template tail<3>() = total.ang - G.cross(total.lin);
+  return Status::kOk;
+}
+
 template Status center_of_mass<float>(const ModelView<float>&, const DataView<float>&);
 template Status center_of_mass<double>(const ModelView<double>&, const DataView<double>&);
 template Status centroidal_map<float>(const ModelView<float>&, const DataView<float>&);
 template Status centroidal_map<double>(const ModelView<double>&, const DataView<double>&);
 
+}  // namespace hqpctl::model
+
+namespace hqpctl::model {
+template Status centroidal_bias<float>(const ModelView<float>&, const DataView<float>&, Vec6<float>*);
+template Status centroidal_bias<double>(const ModelView<double>&, const DataView<double>&, Vec6<double>*);
 }  // namespace hqpctl::model

@@ -16,9 +16,19 @@ Status center_of_mass(const ModelView<T>& m, const DataView<T>& d);
 template <class T>
 Status centroidal_map(const ModelView<T>& m, const DataView<T>& d);
 
+/// Centroidal bias "Ȧg v": rate of [linear momentum; angular momentum about the CoM] at
+/// v̇ = 0, no gravity (world axes). Its linear part / mass is the CoM bias acceleration J̇com v.
+/// Needs forward_kinematics(q, v); uses d.nodes[].f as scratch (like nonlinear_effects).
+template <class T>
+Status centroidal_bias(const ModelView<T>& m, const DataView<T>& d, Vec6<T>* out);
+
 template <class T, class R>
 Status center_of_mass(const Model<T, R>& m, Data<T, R>& d) { return center_of_mass<T>(m.view(), d.view()); }
 template <class T, class R>
 Status centroidal_map(const Model<T, R>& m, Data<T, R>& d) { return centroidal_map<T>(m.view(), d.view()); }
+template <class T, class R>
+Status centroidal_bias(const Model<T, R>& m, Data<T, R>& d, Vec6<T>& out) {
+  return centroidal_bias<T>(m.view(), d.view(), &out);
+}
 
 }  // namespace hqpctl::model

@@ -240,7 +240,22 @@ void check_centroidal(const char* xml, const char* label) {
     const auto Ame = f->to_row_major(f->data.Ag);
     worst_a = std::fmax(worst_a, rel_error(Ame.data(), A.data(), 6 * nv));
   }
+  // Centroidal bias Ȧg v vs MuJoCo's body accelerations (denominator floor as for J̇v).
+  double worst_b = 0;
+  for (int s = 0; s < kStates; ++s) {
+    f->next();
+    double vinf = 0;
+    for (double x : f->vd) vinf = std::fmax(vinf, std::fabs(x));
+    const auto ref = f->mj.centroidal_bias(f->qd, f->vd);
+    LONGS_EQUAL(0, (int)model::forward_kinematics(f->model, f->data, f->q, f->v));
+    model::Vec6<T> b;
+    LONGS_EQUAL(0, (int)model::centroidal_bias(f->model, f->data, b));
+    double bm[6];
+    for (int k = 0; k < 6; ++k) bm[k] = (double)b[k];
+    worst_b = std::fmax(worst_b, rel_error(bm, ref.data(), 6, vinf * vinf * Robot::kMass));
+  }
   std::string l(label);
+  report((l + " centroidal bias Agdot v").c_str(), worst_b, tolerance<T>());
   report((l + " CoM").c_str(), worst_c, tolerance<T>());
   report((l + " CoM Jacobian").c_str(), worst_j, tolerance<T>());
   report((l + " centroidal momentum matrix").c_str(), worst_a, tolerance<T>());
@@ -297,6 +312,8 @@ void check_no_allocations(const char* xml) {
   bad += model::gravity(f->model, f->data) != model::Status::kOk;
   bad += model::center_of_mass(f->model, f->data) != model::Status::kOk;
   bad += model::centroidal_map(f->model, f->data) != model::Status::kOk;
+  model::Vec6<T> cb;
+  bad += model::centroidal_bias(f->model, f->data, cb) != model::Status::kOk;
   for (int fr = 0; fr < Robot::kNumFrames; ++fr) {
     bad += model::frame_placement(f->model, f->data, fr, X) != model::Status::kOk;
     bad += model::frame_jacobian(f->model, f->data, fr, model::Ref::kLocal, J) != model::Status::kOk;

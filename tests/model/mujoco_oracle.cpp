@@ -105,6 +105,47 @@ std::vector<double> MjOracle::site_bias_acceleration(const std::vector<double>& 
   return {res[3], res[4], res[5], res[0], res[1], res[2]};
 }
 
+std::vector<double> MjOracle::centroidal_bias(const std::vector<double>& q, const std::vector<double>& v) {
+  mjtNum g[3];
+  mju_copy3(g, m_->opt.gravity);
+  mju_zero3(m_->opt.gravity);
+  forward(q, v);
+  mju_zero(d_->qacc, m_->nv);
+  mj_rnePostConstraint(m_, d_);
+  std::vector<double> out(6, 0.0);
+  const double* G = d_->subtree_com + 3 * m_->body_rootid[1];
+  for (int b = 1; b < m_->nbody; ++b) {
+    mjtNum vel[6], acc[6];
+    mj_objectVelocity(m_, d_, mjOBJ_BODY, b, vel, 0);      // [w; v] at the body com, world axes
+    mj_objectAcceleration(m_, d_, mjOBJ_BODY, b, acc, 0);  // [w'; c''] at the body com
+    const double mb = m_->body_mass[b];
+    const double* R = d_->ximat + 9 * b;
+    const double* I = m_->body_inertia + 3 * b;
+    double Iw[9];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        double s = 0;
+        for (int k = 0; k < 3; ++k) s += R[3 * r + k] * I[k] * R[3 * c + k];
+        Iw[3 * r + c] = s;
+      }
+    double Iwdot[3], Iww[3];
+    for (int r = 0; r < 3; ++r) {
+      Iwdot[r] = Iw[3 * r] * acc[0] + Iw[3 * r + 1] * acc[1] + Iw[3 * r + 2] * acc[2];
+      Iww[r] = Iw[3 * r] * vel[0] + Iw[3 * r + 1] * vel[1] + Iw[3 * r + 2] * vel[2];
+    }
+    double wxIw[3], rxa[3];
+    mju_cross(wxIw, vel, Iww);
+    const double rr[3] = {d_->xipos[3 * b] - G[0], d_->xipos[3 * b + 1] - G[1], d_->xipos[3 * b + 2] - G[2]};
+    mju_cross(rxa, rr, acc + 3);
+    for (int k = 0; k < 3; ++k) {
+      out[k] += mb * acc[3 + k];
+      out[3 + k] += Iwdot[k] + wxIw[k] + mb * rxa[k];
+    }
+  }
+  mju_copy3(m_->opt.gravity, g);
+  return out;
+}
+
 std::vector<double> MjOracle::centroidal_matrix() const {
   const int nv = m_->nv;
   std::vector<double> A(6 * nv, 0.0), jp(3 * nv), jr(3 * nv);

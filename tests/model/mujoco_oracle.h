@@ -39,6 +39,10 @@ class MjOracle {
   /// Centroidal momentum matrix 6 x nv row-major from MuJoCo's body-com Jacobians:
   /// sum_i [m_i Jp_i; I_i^world Jr_i + m_i (c_i - G) x Jp_i], G = subtree_com of the root.
   std::vector<double> centroidal_matrix() const;
+  /// Rate of [linear momentum; angular momentum about the CoM] at qacc = 0 without gravity,
+  /// from every body's com acceleration and angular velocity/acceleration (mj_objectVelocity /
+  /// mj_objectAcceleration of mjOBJ_BODY after mj_rnePostConstraint). Calls forward() itself.
+  std::vector<double> centroidal_bias(const std::vector<double>& q, const std::vector<double>& v);
   /// qacc of MuJoCo with tau applied (no contacts, limits, passive forces): M^-1 (tau - bias).
   std::vector<double> forward_dynamics(const std::vector<double>& q, const std::vector<double>& v,
                                        const std::vector<double>& tau);
