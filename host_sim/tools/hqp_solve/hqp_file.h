@@ -13,6 +13,7 @@ struct ToolOptions {
   std::string path;        ///< the FILE.json argument (or the --sequence file)
   int repeat = 0;          ///< --repeat N (0: not given)
   bool sequence = false;   ///< true when called per line of --sequence FILE.jsonl
+  std::string mode = "hierarchical";  ///< --mode hierarchical|weighted|nullspace (HQP files)
 };
 
 /// Thread CPU time in microseconds (what every *_time_us field reports).

@@ -281,7 +281,8 @@ int run_sequence(const ToolOptions& opts) {
 }
 
 void usage() {
-  std::fprintf(stderr, "usage: hqp_solve FILE.json [--repeat N] | hqp_solve --sequence FILE.jsonl\n");
+  std::fprintf(stderr, "usage: hqp_solve FILE.json [--repeat N] [--mode hierarchical|weighted|nullspace] | "
+                       "hqp_solve --sequence FILE.jsonl\n");
 }
 
 }  // namespace
@@ -307,6 +308,11 @@ int main(int argc, char** argv) {
         if (i + 1 >= argc) throw InputError("--sequence needs a file");
         opts.sequence = true;
         opts.path = argv[++i];
+      } else if (a == "--mode") {
+        if (i + 1 >= argc) throw InputError("--mode needs hierarchical, weighted or nullspace");
+        opts.mode = argv[++i];
+        if (opts.mode != "hierarchical" && opts.mode != "weighted" && opts.mode != "nullspace")
+          throw InputError("--mode: expected hierarchical, weighted or nullspace");
       } else if (a == "-h" || a == "--help") {
         usage();
         return 0;
