@@ -60,10 +60,13 @@ StackConfig StackConfig::default_stack() {
   s.add(1, TaskKind::kSwingFeet);
   s.add(2, TaskKind::kBasePosition);
   s.add(2, TaskKind::kBaseOrientation);
-  // Posture dominates regularization inside the last level; regularization only has to pick the
-  // internal contact forces (4 stance feet fix u_dot completely at the levels above).
-  s.add(3, TaskKind::kPosture, 1.0f);
-  s.add(3, TaskKind::kRegularization, 1e-4f);
+  s.add(3, TaskKind::kPosture);
+  // Regularization on its own, last level (not weighted inside the posture level): with 4
+  // stance feet u_dot is fixed by the levels above, and the posture rows projected into the
+  // remaining freedom are pure rounding noise. In float that noise outweighs 1e-4-weighted
+  // regularization rows, and the internal contact forces came out at the friction corners
+  // (20 N off, measured); a level of its own decides them exactly in float and double.
+  s.add(4, TaskKind::kRegularization);
   return s;
 }
 

@@ -43,8 +43,9 @@ struct StackConfig {
   bool add(int level, TaskKind kind, float weight = 1.0f);
   /// True when non-empty, within capacity, every task at most once and weights finite >= 0.
   bool valid() const;
-  /// The default: [dynamics, torque limits, friction] > [stance feet, swing feet] >
-  /// [base position, base orientation] > [posture, regularization].
+  /// Default: [dynamics, torque limits, friction] > [stance feet, swing feet] >
+  /// [base position, base orientation] > [posture] > [regularization] (see stack_config.cpp
+  /// for why regularization has its own level).
   static StackConfig default_stack();
 };
 

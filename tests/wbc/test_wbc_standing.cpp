@@ -238,3 +238,49 @@ TEST(Standing, StepAllocatesNothingAndFitsTheControlPeriod) {
   const std::int64_t kBudgetNs = 500000;
   CHECK_TEXT(worst_ns < kBudgetNs, "worst-case WBC step over 500 us of thread CPU time");
 }
+
+namespace {
+template <typename To, typename From>
+WbcModelQuantities<To> cast_quantities(const WbcModelQuantities<From>& a) {
+  WbcModelQuantities<To> b;
+  b.M = a.M.template cast<To>();
+  b.h = a.h.template cast<To>();
+  b.total_mass = static_cast<To>(a.total_mass);
+  for (int k = 0; k < kNumFeet; ++k) {
+    b.J_foot[k] = a.J_foot[k].template cast<To>();
+    b.Jdot_u_foot[k] = a.Jdot_u_foot[k].template cast<To>();
+    b.foot_pos[k] = a.foot_pos[k].template cast<To>();
+  }
+  return b;
+}
+}  // namespace
+
+TEST(Standing, FloatControllerAgreesWithDouble) {
+  // The Cortex-M4F build runs WbcController<float>: same problem, float all the way.
+  Standing s;
+  s.refs.base.position += Eigen::Vector3d(0.004, -0.002, -0.003);
+  LONGS_EQUAL(static_cast<int>(WbcStatus::kOk), static_cast<int>(s.step()));
+  const auto& d = s.wbc->solution();
+  static WbcController<float> wf{[] {
+    WbcOptions<float> o;
+    for (int i = 0; i < kNumJoints; ++i) o.tau_max(i) = static_cast<float>(test::quadruped_options().tau_max(i));
+    return o;
+  }()};
+  const WbcModelQuantities<float> mf = cast_quantities<float>(s.model);
+  WbcState<float> sf;
+  sf.q = s.state.q.cast<float>();
+  sf.u = s.state.u.cast<float>();
+  WbcReferences<float> rf;
+  rf.base.position = s.refs.base.position.cast<float>();
+  rf.base.orientation = s.refs.base.orientation.cast<float>();
+  rf.joint_position = s.refs.joint_position.cast<float>();
+  for (int k = 0; k < kNumFeet; ++k) rf.feet[k].position = s.refs.feet[k].position.cast<float>();
+  ContactSchedule<float> cf;
+  JointCommands<float> cmdf;
+  LONGS_EQUAL(static_cast<int>(WbcStatus::kOk), static_cast<int>(wf.step(mf, sf, rf, cf, cmdf)));
+  const auto& f = wf.solution();
+  const double mg = s.sim.total_mass() * kG;
+  for (int k = 0; k < kNumFeet; ++k) CHECK((f.force[k].cast<double>() - d.force[k]).norm() < 1e-3 * mg);
+  CHECK((f.tau.cast<double>() - d.tau).norm() < 1e-2);
+  CHECK((f.u_dot.cast<double>() - d.u_dot).norm() < 1e-2 * (1 + d.u_dot.norm()));
+}

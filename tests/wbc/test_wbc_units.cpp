@@ -168,7 +168,7 @@ TEST_GROUP(Stack){};
 TEST(Stack, DefaultIsValidAndDuplicatesOrEmptyAreRejected) {
   StackConfig s = StackConfig::default_stack();
   CHECK(s.valid());
-  LONGS_EQUAL(4, s.num_levels);
+  LONGS_EQUAL(5, s.num_levels);
   StackConfig dup = s;
   CHECK(dup.add(1, TaskKind::kDynamics));
   CHECK_FALSE(dup.valid());
