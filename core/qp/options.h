@@ -24,11 +24,12 @@ struct Options {
   /// span of the active normals (in the P^-1 metric) has relative norm below this.
   double dependence_tol = 1e-10;
 
-  /// Proximal loop stops when rho * |x_k+1 - x_k|_inf <= stationarity_tol * scale, with
-  /// scale = max(1, |q|_inf, |P x|_inf, |A'y|_inf): the original problem's KKT residual.
+  /// Proximal loop stops when, for every i, the original problem's stationarity residual
+  /// |d_i (x_k+1 - x_k)_i| <= stationarity_tol * (|q_i| + sum_j |P_ij x_j| + sum |A_ki y_k|).
   double stationarity_tol = 1e-9;
 
-  /// Cholesky pivot below singular_pivot_tol * max(1, max_i P_ii) => P treated as semidefinite
+  /// Cholesky pivot j below singular_pivot_tol * P_jj (column j numerically dependent on the
+  /// earlier ones), or below 1e-14 * max_i P_ii (a zero column) => P treated as semidefinite
   /// and solved by proximal-point iterations on P + rho I.
   double singular_pivot_tol = 1e-10;
 

@@ -76,6 +76,7 @@ class Solver {
     w.r = r_;
     w.u = u_;
     w.tmp = tmp_;
+    w.prox_d = prox_d_;
     w.ws_row = ws_row_;
     w.ws_sign = ws_sign_;
     w.ws_eq = ws_eq_;
@@ -99,6 +100,7 @@ class Solver {
   T r_[NMax];
   T u_[NMax];
   T tmp_[NMax];
+  T prox_d_[NMax];
   int ws_row_[NMax];
   std::int8_t ws_sign_[NMax];
   std::uint8_t ws_eq_[NMax];

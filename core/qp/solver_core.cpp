@@ -73,7 +73,7 @@ struct Floor<float> {
   static constexpr double dual = 1e-6;
   static constexpr double dep = 1e-5;
   static constexpr double stat = 1e-5;
-  static constexpr double pivot = 1e-5;
+  static constexpr double pivot = 1e-4;
   static constexpr double rho = 1e-3;
   static constexpr double r_tiny = 1e-6;
 };
@@ -158,25 +158,29 @@ void SolverCore<T>::compute_row_norms(const ProblemView<T>& p) {
 // Factorization: P (+ rho I) = L L', J = L^-T. Chooses direct or proximal mode.
 // ------------------------------------------------------------------------------------------
 template <typename T>
-Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt) {
+Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, int prox_level) {
   const int n = p.n;
   const int ld = w_.n_max;
   T* L = w_.R;  // row-major lower triangle: L(i, j) = L[i * ld + j], j <= i
   T scale_p = T(0);
   for (int i = 0; i < n; ++i) scale_p = tmax(scale_p, tabs(p.P[static_cast<long>(i) * p.ldp + i]));
 
-  // Cholesky of sym(P) + shift I. Returns the smallest pivot / failure index.
-  auto cholesky = [&](T shift, T min_pivot) -> bool {
+  // Cholesky of sym(P) + diag(shift). A pivot must exceed rel * (P_jj + shift_j) (column j is
+  // not numerically dependent on the earlier ones; relative to its own diagonal, so a
+  // diagonally badly scaled but well-conditioned P still counts as definite) and abs_j.
+  auto cholesky = [&](const T* shift, T rel, T abs_min, T abs_rel_shift) -> bool {
     for (int j = 0; j < n; ++j) {
       T* Lj = L + static_cast<long>(j) * ld;
+      const T sh = shift != nullptr ? shift[j] : T(0);
       for (int i = j; i < n; ++i) {
         T* Li = L + static_cast<long>(i) * ld;
         // symmetrized entry (P is read as (P + P') / 2)
         T v = T(0.5) * (p.P[static_cast<long>(i) * p.ldp + j] + p.P[static_cast<long>(j) * p.ldp + i]);
-        if (i == j) v += shift;
+        if (i == j) v += sh;
+        const T diag = v;
         v -= dot(Li, Lj, j);
         if (i == j) {
-          if (!(v > min_pivot)) return false;
+          if (!(v > abs_min) || !(v > rel * diag) || !(v > abs_rel_shift * sh)) return false;
           Lj[j] = std::sqrt(v);
         } else {
           Li[j] = v / Lj[j];
@@ -187,18 +191,31 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt) {
   };
 
   bool direct = false;
-  if (!opt.force_proximal && scale_p > T(0)) {
-    const T tol = T(dmax(opt.singular_pivot_tol, Floor<T>::pivot)) * scale_p;
-    direct = cholesky(T(0), tol);
+  if (!opt.force_proximal && prox_level == 0 && scale_p > T(0)) {
+    const T rel = T(dmax(opt.singular_pivot_tol, Floor<T>::pivot));
+    direct = cholesky(nullptr, rel, T(Floor<T>::pivot) * scale_p, T(0));
   }
   if (direct) {
     prox_ = false;
-    rho_ = T(0);
   } else {
-    rho_ = T(dmax(opt.prox_rho, Floor<T>::rho)) * tmax(scale_p, T(1));
-    // A PSD matrix + rho I has every Cholesky pivot >= rho (pivots are bounded below by the
-    // smallest eigenvalue); a pivot below rho / 2 proves an eigenvalue of P below -rho / 2.
-    if (!cholesky(rho_, T(0.5) * rho_)) {
+    // Proximal weights D = rho * diag(max(P_jj, ...)): uniform rho in Jacobi-scaled variables,
+    // so a variable with small curvature converges as fast as one with large curvature.
+    // Columns with (numerically) zero curvature, P_jj < 1e-10 max(1, max P_ii), get the
+    // uniform weight rho * max(1, max P_ii) (LP-like variables: large prox steps, finite
+    // termination of the proximal method on polyhedral problems).
+    // prox_level > 1: the proximal loop stalled on a fixed working set; each level divides
+    // rho by 100 (down to the scalar's floor), see solve().
+    double rho_d = dmax(opt.prox_rho, Floor<T>::rho);
+    for (int lv = 1; lv < prox_level; ++lv) rho_d = dmax(rho_d * 1e-2, Floor<T>::rho);
+    const T rho = T(rho_d);
+    const T big = tmax(scale_p, T(1));
+    for (int j = 0; j < n; ++j) {
+      const T pjj = p.P[static_cast<long>(j) * p.ldp + j];
+      w_.prox_d[j] = rho * (pjj >= T(1e-10) * big ? pjj : big);
+    }
+    // PSD P: every pivot of P + D is >= the matching d_j (D^-1/2 (P + D) D^-1/2 = I + PSD has
+    // pivots >= 1); a pivot below d_j / 2 proves P has a clearly negative direction.
+    if (!cholesky(w_.prox_d, T(0), T(0), T(0.5))) {
       factor_valid_ = false;
       return Status::kNonconvex;
     }
@@ -658,6 +675,30 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
   }
 }
 
+// Re-adds the first old_k members of the ws_row / ws_sign list after a fresh factorization
+// (in order; rows now dependent, zero or with an infinite bound on that side are skipped).
+// In place: the member written at position k_ <= idx never overwrites an unread entry.
+template <typename T>
+void SolverCore<T>::readd_working_set(const ProblemView<T>& p, int old_k, const Tols& t) {
+  const int n = p.n;
+  const int m = p.m;
+  k_ = 0;
+  for (int i = 0; i < m; ++i) w_.ws_pos[i] = -1;
+  for (int idx = 0; idx < old_k && k_ < n; ++idx) {
+    const int row = w_.ws_row[idx];
+    const int sign = w_.ws_sign[idx];
+    if (row < 0 || row >= m || w_.ws_pos[row] != -1 || w_.row_norm[row] == T(0)) continue;
+    if (!(sign > 0 ? lower_finite(p.l[row]) : upper_finite(p.u[row]))) continue;
+    normal_times_J(p, row, sign);
+    T nd = T(0);
+    T nd2 = T(0);
+    for (int j = 0; j < n; ++j) (j < k_ ? nd : nd2) += w_.d[j] * w_.d[j];
+    if (nd2 <= t.dep * t.dep * (nd + nd2)) continue;
+    collapse_d2();
+    add_to_working_set(row, sign, p.l[row] == p.u[row]);
+  }
+}
+
 // ------------------------------------------------------------------------------------------
 // solve
 // ------------------------------------------------------------------------------------------
@@ -707,7 +748,7 @@ Status SolverCore<T>::solve(const ProblemView<T>& p, const Options& opt, Matrice
     n_ = n;
     m_ = m;
     compute_row_norms(p);
-    const Status fs = factorize(p, opt);
+    const Status fs = factorize(p, opt, 0);
     k_ = 0;
     pending_ws_ = false;
     if (fs != Status::kOptimal) {
@@ -715,20 +756,7 @@ Status SolverCore<T>::solve(const ProblemView<T>& p, const Options& opt, Matrice
       write_zero_result(n, m, fs);
       return status_;
     }
-    // Re-add the previous working set (in order; dependent or now-unbounded rows skipped).
-    for (int idx = 0; idx < old_k && k_ < n; ++idx) {
-      const int row = w_.ws_row[idx];
-      const int sign = w_.ws_sign[idx];
-      if (row < 0 || row >= m || w_.ws_pos[row] != -1 || w_.row_norm[row] == T(0)) continue;
-      if (!(sign > 0 ? lower_finite(p.l[row]) : upper_finite(p.u[row]))) continue;
-      normal_times_J(p, row, sign);
-      T nd = T(0);
-      T nd2 = T(0);
-      for (int j = 0; j < n; ++j) (j < k_ ? nd : nd2) += w_.d[j] * w_.d[j];
-      if (nd2 <= t.dep * t.dep * (nd + nd2)) continue;
-      collapse_d2();
-      add_to_working_set(row, sign, p.l[row] == p.u[row]);
-    }
+    readd_working_set(p, old_k, t);
   }
   n_ = n;
   m_ = m;
@@ -746,38 +774,67 @@ Status SolverCore<T>::solve(const ProblemView<T>& p, const Options& opt, Matrice
   }
 
   Status st = Status::kOptimal;
+  // One subproblem: (x, u) from the working set, then the active-set iterations. x is then
+  // updated incrementally (x += t z), which accumulates rounding when the path is long or
+  // starts far away (a proximal step on an LP column is ~|q| / rho); so if any step was taken,
+  // x and u are recomputed from the final factorization once (numerically stable: the two
+  // parts of x are P-orthogonal) and the selection re-checked.
+  auto subproblem = [&](const T* qv) -> Status {
+    recompute_primal_dual(p, qv);
+    drop_negative_multipliers(p, qv, t.dual);
+    const int it0 = iterations_;
+    Status r = run_active_set(p, qv, t, budget);
+    if (r == Status::kOptimal && iterations_ > it0) {
+      recompute_primal_dual(p, qv);
+      drop_negative_multipliers(p, qv, t.dual);
+      r = run_active_set(p, qv, t, budget);
+    }
+    return r;
+  };
   if (!prox_) {
-    recompute_primal_dual(p, p.q);
-    drop_negative_multipliers(p, p.q, t.dual);
-    st = run_active_set(p, p.q, t, budget);
+    st = subproblem(p.q);
   } else {
     T* xc = w_.x_prox;
     T* qe = w_.q_eff;
     for (int i = 0; i < n; ++i) xc[i] = start_from_x ? w_.x_out[i] : T(0);
     const int max_outer = opt.max_prox_iterations > 0 ? opt.max_prox_iterations : 1;
-    T qn = T(0);
-    for (int i = 0; i < n; ++i) qn = tmax(qn, tabs(p.q[i]));
     st = Status::kMaxIterations;
+    int stable = 0;     // outer iterations in a row without a working-set change
+    int level = 1;      // current proximal weight level (rho / 100^(level-1))
+    bool can_refine = true;
     for (int outer = 0; outer < max_outer; ++outer) {
       ++prox_iterations_;
-      for (int i = 0; i < n; ++i) qe[i] = p.q[i] - rho_ * xc[i];
-      recompute_primal_dual(p, qe);
-      drop_negative_multipliers(p, qe, t.dual);
-      const Status inner = run_active_set(p, qe, t, budget);
+      const int it_before = iterations_;
+      for (int i = 0; i < n; ++i) qe[i] = p.q[i] - w_.prox_d[i] * xc[i];
+      const Status inner = subproblem(qe);
       if (inner != Status::kOptimal) {
         st = inner;
         break;
       }
-      // Original stationarity residual is rho * (x - x_c); scale by the size of its terms.
-      T dx = T(0);
-      T px = T(0);
+      // The original problem's stationarity residual is D (x - x_c). Componentwise test: each
+      // |d_i (x_i - x_c,i)| against the size of the terms of its row of P x + q + A'y, so a
+      // variable of small scale is not hidden behind a large one.
+      T* mag = w_.z;
       for (int i = 0; i < n; ++i) {
-        dx = tmax(dx, tabs(w_.x[i] - xc[i]));
-        const T v = dot(p.P + static_cast<long>(i) * p.ldp, w_.x, n);
-        px = tmax(px, tabs(v));
+        const T* Pi = p.P + static_cast<long>(i) * p.ldp;
+        T a = tabs(p.q[i]);
+        for (int j = 0; j < n; ++j) a += tabs(Pi[j] * w_.x[j]);
+        mag[i] = a;
       }
-      const T scale = tmax(T(1), tmax(qn, px));
-      if (rho_ * dx <= t.stat * scale) {
+      for (int j = 0; j < k_; ++j) {
+        const T* a = p.A + static_cast<long>(w_.ws_row[j]) * p.lda;
+        const T uj = tabs(w_.u[j]);
+        for (int i = 0; i < n; ++i) mag[i] += tabs(a[i]) * uj;
+      }
+      bool converged = true;
+      for (int i = 0; i < n && converged; ++i) {
+        // + d_i (|x_i| + |x_c,i|): the prox term's own size, so that rounding noise in x
+        // (eps |x_i|) can never block convergence; it passes once x_i has settled to ~9 digits.
+        const T di = w_.prox_d[i];
+        const T r = di * tabs(w_.x[i] - xc[i]);
+        converged = r <= t.stat * (mag[i] + di * (tabs(w_.x[i]) + tabs(xc[i])));
+      }
+      if (converged) {
         st = Status::kOptimal;
         break;
       }
@@ -785,6 +842,21 @@ Status SolverCore<T>::solve(const ProblemView<T>& p, const Options& opt, Matrice
       if (unbounded_direction(p, w_.z, t)) {
         st = Status::kUnbounded;
         break;
+      }
+      // Stalled on a fixed working set (slow linear convergence along directions of small
+      // curvature): divide the proximal weights by 100 and refactor (at most 3 times,
+      // O(n^3 + k n^2) each). If the smaller weights lose definiteness to rounding, go back.
+      stable = iterations_ == it_before ? stable + 1 : 0;
+      if (stable >= 3 && can_refine && level < 4) {
+        const int keep = k_;
+        if (factorize(p, opt, level + 1) == Status::kOptimal) {
+          ++level;
+        } else {
+          can_refine = false;
+          factorize(p, opt, level);
+        }
+        readd_working_set(p, keep, t);
+        stable = 0;
       }
       for (int i = 0; i < n; ++i) xc[i] = w_.x[i];
     }

@@ -44,7 +44,6 @@ class SolverCore {
   int k_ = 0;                 ///< working-set size
   bool factor_valid_ = false; ///< J, R valid for (P [+ rho I], A) of the last solve
   bool prox_ = false;         ///< last factorization was of P + rho I
-  T rho_ = T(0);
   bool have_x_ = false;       ///< w_.x_out holds the previous solution (proximal centre start)
   bool pending_ws_ = false;   ///< set_working_set() called: use ws_row list on next solve
   bool s_fresh_ = false;      ///< w_.s == A x for the current x (skip recomputing it)
@@ -58,7 +57,8 @@ class SolverCore {
   // --- algorithm pieces (solver_core.cpp) ---
   struct Tols;
   Status validate(const ProblemView<T>& p, bool check_matrices) const;
-  Status factorize(const ProblemView<T>& p, const Options& opt);
+  Status factorize(const ProblemView<T>& p, const Options& opt, int prox_level);
+  void readd_working_set(const ProblemView<T>& p, int old_k, const Tols& t);
   void compute_row_norms(const ProblemView<T>& p);
   T collapse_d2();
   bool add_to_working_set(int row, int sign, bool eq);

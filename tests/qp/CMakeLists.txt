@@ -3,7 +3,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 hqpctl_add_test(NAME test_qp
   SOURCES test_kkt_random.cpp test_brute_force.cpp test_degenerate.cpp test_warm_start.cpp
-          test_alloc.cpp test_timing.cpp
+          test_alloc.cpp test_timing.cpp test_semidefinite_random.cpp
   LIBS hqpctl_qp TIMEOUT 120)
 
 hqpctl_add_test(NAME test_qp_maros_meszaros SOURCES test_maros_meszaros.cpp

@@ -1,7 +1,8 @@
 #pragma once
 // Independent KKT certificate for a QP result, computed in long double from the problem data
 // (it does not reuse any solver quantity but x and y). Scaled residuals:
-//   stationarity   |P x + q + A'y|_inf             / (1 + |q|_inf + |P|_inf |x|_inf + |A'|y||_inf)
+//   stationarity   max_i |(P x + q + A'y)_i| / (1 + |q_i| + sum_j |P_ij x_j| + sum_k |A_ki y_k|)
+//                  (componentwise: a badly scaled variable cannot hide behind a large one)
 //   primal         max bound violation of a_i x    / (1 + |bound|)           per row, max
 //   dual           wrong-sign multiplier part      / (1 + |y|_inf)
 //   complementarity |y_i| * gap to its bound        / ((1 + |y|_inf)(1 + |a_i x| + |bound|))
@@ -31,29 +32,24 @@ KktReport kkt_check(const qp::ProblemView<T>& p, const T* x, const T* y) {
   for (int i = 0; i < n; ++i) r.finite = r.finite && std::isfinite(static_cast<double>(x[i]));
   for (int i = 0; i < m; ++i) r.finite = r.finite && std::isfinite(static_cast<double>(y[i]));
   if (!r.finite) return r;
-  LD qn = 0, xn = 0, yn = 0, pn = 0, aty = 0;
-  for (int i = 0; i < n; ++i) {
-    qn = std::fmax(qn, std::fabs(static_cast<LD>(p.q[i])));
-    xn = std::fmax(xn, std::fabs(static_cast<LD>(x[i])));
-  }
+  LD yn = 0;
   for (int i = 0; i < m; ++i) yn = std::fmax(yn, std::fabs(static_cast<LD>(y[i])));
   LD st = 0;
   for (int i = 0; i < n; ++i) {
-    LD g = p.q[i], rowsum = 0, ay = 0;
+    LD g = p.q[i], mag = 1 + std::fabs(static_cast<LD>(p.q[i]));
     for (int j = 0; j < n; ++j) {
-      g += static_cast<LD>(p.P[i * p.ldp + j]) * x[j];
-      rowsum += std::fabs(static_cast<LD>(p.P[i * p.ldp + j]));
+      const LD t = static_cast<LD>(p.P[i * p.ldp + j]) * x[j];
+      g += t;
+      mag += std::fabs(t);
     }
     for (int k = 0; k < m; ++k) {
       const LD t = static_cast<LD>(p.A[k * p.lda + i]) * y[k];
       g += t;
-      ay += std::fabs(t);
+      mag += std::fabs(t);
     }
-    pn = std::fmax(pn, rowsum);
-    aty = std::fmax(aty, ay);
-    st = std::fmax(st, std::fabs(g));
+    st = std::fmax(st, std::fabs(g) / mag);
   }
-  r.stationarity = st / (1 + qn + pn * xn + aty);
+  r.stationarity = st;
   for (int k = 0; k < m; ++k) {
     LD s = 0;
     for (int j = 0; j < n; ++j) s += static_cast<LD>(p.A[k * p.lda + j]) * x[j];
