@@ -139,7 +139,7 @@ void check_candump_sees_our_frames() {
   const std::uint8_t probe_b[1] = {0x5A};
   const CanFrame probe = make_frame(0x7FF, probe_b, 1);
   bool ready = false;
-  for (int i = 0; i < 100 && !ready; ++i) {
+  for (int i = 0; i < 200 && !ready; ++i) {
     bus.send(probe);
     sleep_ms(50);
     ready = slurp(out).find("7FF#5A") != std::string::npos;
@@ -177,7 +177,7 @@ void check_candump_sees_our_frames() {
   const std::uint8_t end_b[1] = {0xEE};
   bus.send(make_frame(0x7FE, end_b, 1));
   std::string log;
-  for (int i = 0; i < 100; ++i) {
+  for (int i = 0; i < 200; ++i) {
     log = slurp(out);
     if (log.find("7FE#EE") != std::string::npos) break;
     sleep_ms(50);
@@ -309,8 +309,9 @@ void check_raw_round_trip_latency() {
   for (int i = 0; i < 300; ++i) {
     const std::int64_t t = mono_ns();
     CanFrame f;
-    if (a.send(make_frame(0x200, p, 8)) != TxStatus::kOk || b.receive(f, 200000) != RxStatus::kOk ||
-        b.send(make_frame(0x201, p, 8)) != TxStatus::kOk || a.receive(f, 200000) != RxStatus::kOk) {
+    // 2 s timeouts: only a lost frame may fail this, not a stall of a loaded machine (70 ms seen).
+    if (a.send(make_frame(0x200, p, 8)) != TxStatus::kOk || b.receive(f, 2000000) != RxStatus::kOk ||
+        b.send(make_frame(0x201, p, 8)) != TxStatus::kOk || a.receive(f, 2000000) != RxStatus::kOk) {
       return fail(name, "lost a frame at round trip " + std::to_string(i));
     }
     us.push_back(static_cast<double>(mono_ns() - t) / 1000.0);
@@ -343,9 +344,9 @@ void check_sim_drive_and_joint_driver() {
   // One lockstep exchange: the drive waits for our frame, answers; we wait for the answer.
   auto exchange = [&]() -> bool {
     CanFrame f;
-    if (drive_bus.receive(f, 500000) != RxStatus::kOk || !drive.handle(f, drive_bus)) return false;
+    if (drive_bus.receive(f, 2000000) != RxStatus::kOk || !drive.handle(f, drive_bus)) return false;
     const std::uint32_t before = driver.state().replies;
-    for (int i = 0; i < 20 && driver.state().replies == before; ++i) {
+    for (int i = 0; i < 40 && driver.state().replies == before; ++i) {
       CanFrame r;
       if (host.receive(r, 50000) == RxStatus::kOk) {
         FrameMatch m = driver.on_frame(r);
