@@ -4,7 +4,7 @@ find_package(Threads REQUIRED)
 hqpctl_add_test(NAME test_hal
   SOURCES test_can_buses.cpp test_mit.cpp test_odrive.cpp test_supervision.cpp test_sim_drive.cpp
           test_dbc.cpp
-  LIBS hqpctl_hal hqpctl_hal_sim Threads::Threads
+  LIBS hqpctl_hal hqpctl_hal_sim hqpctl_hal_linux Threads::Threads
   TIMEOUT 60)
 target_compile_definitions(test_hal PRIVATE HQPCTL_MIT_DBC="${CMAKE_CURRENT_SOURCE_DIR}/../../hal/dbc/mit_ak80_6.dbc")
 

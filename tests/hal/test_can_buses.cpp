@@ -9,6 +9,7 @@
 #include "hal/can/loopback_bus.h"
 #include "hal/can/mcu_can_bus.h"
 #include "hal/can/spsc_ring.h"
+#include "hal/linux/socketcan_bus.h"
 
 using namespace hqpctl::hal;
 
@@ -283,4 +284,26 @@ TEST(McuCanBus, ErrorStateFromIsr) {
   LONGS_EQUAL(1, c.bus_off_events);
   LONGS_EQUAL(1, c.link_recoveries);
   LONGS_EQUAL(1, c.error_frames);
+}
+
+TEST_GROUP(SocketCanBusWithoutCan){};
+
+// Runs on any host: a kernel without CAN (these machines) gives kNoCanSupport, one with CAN
+// gives kNoSuchInterface for a name that does not exist. Either way: a status, and an unopened
+// bus answers kLinkDown (after one cheap link probe), never a crash or a block.
+TEST(SocketCanBusWithoutCan, OpenFailureAndClosedBusAreStatuses) {
+  SocketCanBus bus;
+  const SocketCanOpenStatus s = bus.open("hqpnosuchif0");
+  CHECK(s == SocketCanOpenStatus::kNoCanSupport || s == SocketCanOpenStatus::kNoSuchInterface);
+  CHECK_FALSE(bus.is_open());
+  CHECK(bus.state() == BusState::kLinkDown);
+  const std::uint8_t b[1] = {1};
+  CHECK(bus.send(make_frame(0x10, b, 1)) == TxStatus::kLinkDown);
+  CanFrame f;
+  CHECK(bus.receive(f, 1000) == RxStatus::kLinkDown);
+  CHECK(bus.open("an-interface-name-too-long") == SocketCanOpenStatus::kBadArgument);
+  CanFilter many[SocketCanOptions::kMaxFilters + 1];
+  SocketCanOptions opt;
+  opt.filters = CanFilterList{many, SocketCanOptions::kMaxFilters + 1};
+  CHECK(bus.open("vcan0", opt) == SocketCanOpenStatus::kBadArgument);
 }

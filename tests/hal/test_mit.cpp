@@ -7,6 +7,7 @@
 
 #include "hal/can/loopback_bus.h"
 #include "hal/mit/mit_codec.h"
+#include "hal/joint/joint_dispatch.h"
 #include "hal/mit/mit_joint_driver.h"
 
 using namespace hqpctl::hal;
@@ -267,4 +268,31 @@ TEST(MitJointDriver, AcceptsItsRepliesAndCountsRejects) {
   LONGS_EQUAL(2, d.counters().rejected_short);
   LONGS_EQUAL(1, d.counters().rejected_long);
   LONGS_EQUAL(1, d.counters().replies_ok);
+}
+
+TEST(MitJointDriver, DispatchCountsUnclaimedAndRejectedFrames) {
+  MitDriverConfig c4 = config();
+  MitDriverConfig c6 = config();
+  c6.motor_id = 6;
+  MitJointDriver d4(controller, c4), d6(controller, c6);
+  JointDriver* drivers[2] = {&d4, &d6};
+  const std::uint8_t r4[8] = {0x04, 0x80, 0x00, 0x80, 0x08, 0x00, 70, 0};
+  const std::uint8_t r6[8] = {0x06, 0x80, 0x00, 0x80, 0x08, 0x00, 70, 0};
+  const std::uint8_t r5[8] = {0x05, 0x80, 0x00, 0x80, 0x08, 0x00, 70, 0};
+  wire.send(make_frame(0, r4, 8));
+  wire.send(make_frame(0, r5, 8));     // motor 5: nobody's -> unclaimed (wrong id)
+  wire.send(make_frame(0, r6, 6));     // 6-byte reply of motor 6
+  wire.send(make_frame(0, r6, 3));     // motor 6, too short -> rejected by d6
+  wire.send(make_frame(0x55, r4, 8));  // unknown CAN id -> unclaimed
+  DispatchCounters dc;
+  LONGS_EQUAL(3, dispatch_frames(controller, drivers, 2, 3, dc));  // bounded by max_frames
+  LONGS_EQUAL(2, dispatch_frames(controller, drivers, 2, 16, dc));
+  LONGS_EQUAL(5, dc.frames);
+  LONGS_EQUAL(2, dc.accepted);
+  LONGS_EQUAL(1, dc.rejected);
+  LONGS_EQUAL(2, dc.unclaimed);
+  LONGS_EQUAL(1, d4.state().replies);
+  LONGS_EQUAL(1, d6.state().replies);
+  LONGS_EQUAL(1, d6.counters().rejected_short);
+  LONGS_EQUAL(0, d4.counters().rejected_short);
 }
