@@ -110,13 +110,20 @@ void check_bias_and_gravity(const char* xml, const char* label) {
 template <class T, class Robot>
 void check_frame_jacobians(const char* xml, const char* label) {
   auto* f = new ModelFixture<T, Robot>(xml, 3);
-  double worst_w = 0, worst_l = 0, worst_v = 0;
+  double worst_w = 0, worst_l = 0, worst_v = 0, worst_p = 0;
   Eigen::Matrix<T, 6, Robot::kNv> J;
   for (int s = 0; s < kStates; ++s) {
     f->next();
     f->mj.forward(f->qd, f->vd);
     LONGS_EQUAL(0, (int)model::forward_kinematics(f->model, f->data, f->q, f->v));
     for (int fr = 0; fr < Robot::kNumFrames; ++fr) {
+      // Placement vs site_xpos / site_xmat (row-major R), as one 12-vector [p; R].
+      model::Transform<T> X;
+      LONGS_EQUAL(0, (int)model::frame_placement(f->model, f->data, fr, X));
+      double pm[12], pr[12];
+      for (int k = 0; k < 3; ++k) { pm[k] = (double)X.p[k]; pr[k] = f->mj.d()->site_xpos[3 * fr + k]; }
+      for (int k = 0; k < 9; ++k) { pm[3 + k] = (double)X.R(k / 3, k % 3); pr[3 + k] = f->mj.d()->site_xmat[9 * fr + k]; }
+      worst_p = std::fmax(worst_p, rel_error(pm, pr, 12));
       const auto Jmj = f->mj.site_jacobian(fr);
       LONGS_EQUAL(0, (int)model::frame_jacobian(f->model, f->data, fr, model::Ref::kWorldAligned, J));
       auto Jme = f->to_row_major(J);
@@ -145,6 +152,7 @@ void check_frame_jacobians(const char* xml, const char* label) {
     }
   }
   std::string l(label);
+  report((l + " frame placement").c_str(), worst_p, tolerance<T>());
   report((l + " J world-aligned").c_str(), worst_w, tolerance<T>());
   report((l + " J local").c_str(), worst_l, tolerance<T>());
   report((l + " frame velocity").c_str(), worst_v, tolerance<T>());
