@@ -103,6 +103,7 @@ inline bool upper_finite(T u) {
 template <typename T>
 struct SolverCore<T>::Tols {
   T primal;
+  T primal_loose;  ///< violation of a dependent row still put down to rounding
   T dual;
   T dep;
   T stat;
@@ -446,6 +447,13 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
         s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
       }
     }
+    // Rounding level of a slack: a'x carries an error of ~eps |a| |x|; far from the origin
+    // (a proximal step on an LP column can be ~|q| / rho) that exceeds any fixed tolerance.
+    T noise = T(0);
+    {
+      const T xn = std::sqrt(dot(x, x, n));
+      noise = T(16) * std::numeric_limits<T>::epsilon() * xn;
+    }
     int pr = -1;
     int sign = 0;
     for (int i = 0; i < m; ++i) {  // equality rows first (as quadprog): they never leave W
@@ -458,12 +466,12 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
     if (pr < 0) {
       T best = T(0);
       for (int i = 0; i < m; ++i) {
-        if (w_.ws_pos[i] >= 0 || w_.row_norm[i] == T(0)) continue;
+        if (w_.ws_pos[i] >= 0 || w_.ws_pos[i] == -3 || w_.row_norm[i] == T(0)) continue;
         const T l = p.l[i];
         const T uu = p.u[i];
         if (lower_finite(l)) {
           const T v = l - s[i];
-          if (v > t.primal * (T(1) + tabs(l))) {
+          if (v > t.primal * (T(1) + tabs(l)) + noise * w_.row_norm[i]) {
             const T score = v / w_.row_norm[i];
             if (score > best) {
               best = score;
@@ -474,7 +482,7 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
         }
         if (upper_finite(uu)) {
           const T v = s[i] - uu;
-          if (v > t.primal * (T(1) + tabs(uu))) {
+          if (v > t.primal * (T(1) + tabs(uu)) + noise * w_.row_norm[i]) {
             const T score = v / w_.row_norm[i];
             if (score > best) {
               best = score;
@@ -504,7 +512,7 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
       for (int j = k_; j < n; ++j) nd2 += d[j] * d[j];
       nd += nd2;
       const bool dependent = nd2 <= t.dep * t.dep * nd;
-      if (eq && dependent && tabs(sv) <= t.primal * (T(1) + tabs(b))) {
+      if (eq && dependent && tabs(sv) <= t.primal * (T(1) + tabs(b)) + noise * norm_p) {
         w_.ws_pos[pr] = -2;  // redundant equality (implied by W); re-checked as a normal row
         break;
       }
@@ -530,7 +538,17 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
         }
       }
       const T t2 = dependent ? inf : -sv / nd2;
-      if (drop < 0 && dependent) return Status::kInfeasible;
+      if (drop < 0 && dependent) {
+        // A row implied by the working set, violated, nothing can leave: infeasible, unless
+        // the violation is at the rounding level of an over-determined (e.g. many consistent
+        // equalities through one point) but ill-conditioned system: then the row is
+        // tolerated for this solve (kkt.primal reports what is left, <= 1e-6 relative).
+        if (tabs(sv) <= t.primal_loose * (T(1) + tabs(b)) + noise * norm_p) {
+          w_.ws_pos[pr] = -3;
+          break;
+        }
+        return Status::kInfeasible;
+      }
       if (iterations_ >= budget) return Status::kMaxIterations;
       ++iterations_;
       const bool full = !dependent && t2 <= t1;
@@ -720,6 +738,7 @@ Status SolverCore<T>::solve(const ProblemView<T>& p, const Options& opt, Matrice
   }
   Tols t;
   t.primal = T(dmax(opt.primal_tol, Floor<T>::primal));
+  t.primal_loose = T(dmax(1e3 * opt.primal_tol, 1e3 * Floor<T>::primal));
   t.dual = T(dmax(opt.dual_tol, Floor<T>::dual));
   t.dep = T(dmax(opt.dependence_tol, Floor<T>::dep));
   t.stat = T(dmax(opt.stationarity_tol, Floor<T>::stat));
@@ -784,7 +803,8 @@ Status SolverCore<T>::solve(const ProblemView<T>& p, const Options& opt, Matrice
     drop_negative_multipliers(p, qv, t.dual);
     const int it0 = iterations_;
     Status r = run_active_set(p, qv, t, budget);
-    if (r == Status::kOptimal && iterations_ > it0) {
+    // (also before believing "infeasible": the violated row may be satisfied by an accurate x)
+    if ((r == Status::kOptimal || r == Status::kInfeasible) && iterations_ > it0) {
       recompute_primal_dual(p, qv);
       drop_negative_multipliers(p, qv, t.dual);
       r = run_active_set(p, qv, t, budget);
