@@ -25,7 +25,8 @@
 #                                                      memory cannot be mapped inside UML)
 #   HQPCTL_UML_MODULES="net/sched/sch_netem.ko ..."    extra modules (paths under the UML kernel's
 #                                                      module dir) to load in the guest, best effort
-# Inside CMD, HQPCTL_VCAN_ROUTE tells which route was taken (native or uml).
+# Inside CMD, HQPCTL_VCAN_ROUTE tells which route was taken (native or uml). The UML guest starts
+# with an empty environment: the runner passes PATH, HOME, LANG and every HQPCTL_* variable in.
 # Cost: a UML boot takes ~4-5 s; syscalls inside cost ~100x native (ptrace), so CMD should do
 # all its checks in one run and in lockstep, not in wall-clock loops.
 set -uo pipefail
@@ -89,13 +90,19 @@ fi
 work=$(mktemp -d "${TMPDIR:-/tmp}/hqpctl-vcan.XXXXXX")
 umid="hqpctl-vcan-$$"  # UML keeps a control directory ~/.uml/<umid> while it runs
 trap 'rm -rf "${work}" "${HOME:-/root}/.uml/${umid}"' EXIT
-# The command line, quoted for the guest's shell.
+# The command line and the HQPCTL_* environment, quoted for the guest's bash.
 cmdline=$(printf '%q ' "$@")
+envlines=""
+while IFS= read -r name; do
+  [ "${name}" = "HQPCTL_VCAN_ROUTE" ] && continue
+  envlines+="export ${name}=$(printf '%q' "${!name}")"$'\n'
+done < <(compgen -e | grep '^HQPCTL_' || true)
 cat > "${work}/init" <<INIT
-#!/bin/sh
+#!/bin/bash
 # PID 1 of the UML guest: environment is empty at start.
 export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin
 export HOME=/root LANG=C.UTF-8 HQPCTL_VCAN_ROUTE=uml
+${envlines}
 mount -t proc proc /proc
 mount -t sysfs sysfs /sys
 mount -t tmpfs tmpfs /dev/shm 2>/dev/null
