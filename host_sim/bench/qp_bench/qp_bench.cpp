@@ -7,7 +7,7 @@
 //   warm-refactor the same sequence with Matrices::kChanged: refactor, re-add the working set
 // and heap allocations per solve (counted by hqpctl_alloc_counter's malloc hooks).
 //
-//   qp_bench [--problems N] [--steps S]
+//   qp_bench [--problems N] [--steps S] [--only cold|warm|refactor]
 #include <time.h>
 
 #include <algorithm>
@@ -28,8 +28,12 @@ double now_us() {
   return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
 }
 
+// Cost of one now_us() pair (CLOCK_THREAD_CPUTIME_ID is a real system call, ~1-2 us here):
+// measured once at start-up, reported, and subtracted from every sample ("net").
+double g_timer_overhead_us = 0.0;
+
 struct Stats {
-  double median = 0, max = 0;
+  double median = 0, max = 0, net_median = 0;
   double it_median = 0, it_max = 0;
   double allocs_per_solve = 0;
   int failures = 0;
@@ -44,6 +48,7 @@ double median_of(std::vector<double> v) {
 Stats summarize(const std::vector<double>& t, const std::vector<double>& it, long allocs, int fails) {
   Stats s;
   s.median = median_of(t);
+  s.net_median = std::max(0.0, s.median - g_timer_overhead_us);
   s.max = *std::max_element(t.begin(), t.end());
   s.it_median = median_of(it);
   s.it_max = *std::max_element(it.begin(), it.end());
@@ -51,6 +56,8 @@ Stats summarize(const std::vector<double>& t, const std::vector<double>& it, lon
   s.failures = fails;
   return s;
 }
+
+int g_only = -1;  // -1 all, 0 cold, 1 warm, 2 warm-refactor
 
 template <int N, int MI, int ME>
 void bench(int problems, int steps) {
@@ -65,7 +72,7 @@ void bench(int problems, int steps) {
   // Cold.
   long allocs = 0;
   int fails = 0;
-  for (int p = 0; p < problems; ++p) {
+  for (int p = 0; p < problems && (g_only < 0 || g_only == 0); ++p) {
     gen.generate(1000 + static_cast<std::uint64_t>(p), N, MI, ME);
     gen.write(prob, 0);
     solver.reset();
@@ -80,11 +87,16 @@ void bench(int problems, int steps) {
     t.push_back(dt);
     it.push_back(solver.iterations());
   }
+  if (t.empty()) {
+    t.push_back(0);
+    it.push_back(0);
+  }
   const Stats cold = summarize(t, it, allocs, fails);
 
   // Warm, drifting sequence, matrices unchanged; and the same with refactorization.
   Stats warm[2];
   for (int mode = 0; mode < 2; ++mode) {
+    if (g_only > 0 && g_only != mode + 1) continue;
     t.clear();
     it.clear();
     allocs = 0;
@@ -113,9 +125,10 @@ void bench(int problems, int steps) {
   const Stats* rows[3] = {&cold, &warm[0], &warm[1]};
   const char* names[3] = {"cold", "warm", "warm-refactor"};
   for (int r = 0; r < 3; ++r) {
+    if (g_only >= 0 && g_only != r) continue;
     const Stats& s = *rows[r];
-    std::printf("| (%d,%d,%d) | %-13s | %9.2f | %9.2f | %5.0f | %5.0f | %6.2f | %4d |\n", N, MI, ME,
-                names[r], s.median, s.max, s.it_median, s.it_max, s.allocs_per_solve, s.failures);
+    std::printf("| (%d,%d,%d) | %-13s | %9.2f | %9.2f | %9.2f | %5.0f | %5.0f | %6.2f | %4d |\n", N, MI, ME,
+                names[r], s.median, s.net_median, s.max, s.it_median, s.it_max, s.allocs_per_solve, s.failures);
   }
 }
 
@@ -127,12 +140,26 @@ int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; i += 2) {
     if (std::strcmp(argv[i], "--problems") == 0) problems = std::max(1, std::atoi(argv[i + 1]));
     if (std::strcmp(argv[i], "--steps") == 0) steps = std::max(1, std::atoi(argv[i + 1]));
+    if (std::strcmp(argv[i], "--only") == 0) {
+      const char* v = argv[i + 1];
+      g_only = std::strcmp(v, "cold") == 0 ? 0 : std::strcmp(v, "warm") == 0 ? 1 : std::strcmp(v, "refactor") == 0 ? 2 : -1;
+    }
   }
   if (!hqpctl::test::heap_counting_active()) std::printf("warning: heap counting inactive in this build\n");
   std::printf("qp_bench: %d cold problems per size; warm: %d sequences x %d steps (thread CPU time, us)\n",
               problems, std::max(1, problems / 20), steps);
-  std::printf("| size | mode | median us | max us | it med | it max | allocs/solve | not optimal |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+  {
+    std::vector<double> ov;
+    for (int i = 0; i < 5001; ++i) {
+      const double a = now_us();
+      ov.push_back(now_us() - a);
+    }
+    g_timer_overhead_us = median_of(ov);
+  }
+  std::printf("timer overhead (one clock_gettime pair, median): %.2f us; net = median - overhead\n",
+              g_timer_overhead_us);
+  std::printf("| size | mode | median us | net median us | max us | it med | it max | allocs/solve | not optimal |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
   bench<12, 24, 6>(problems, steps);
   bench<30, 60, 6>(problems, steps);
   bench<60, 120, 12>(problems, steps);
