@@ -14,7 +14,7 @@ if(TARGET hqpctl_hal_linux)
   add_executable(hal_vcan_checks vcan_checks.cpp)
   target_link_libraries(hal_vcan_checks PRIVATE hqpctl_hal hqpctl_hal_linux hqpctl_hal_sim hqpctl_warnings)
   set(_runner ${CMAKE_CURRENT_SOURCE_DIR}/../support/vcan/run_with_vcan.sh)
-  add_test(NAME hal.vcan COMMAND ${_runner} $<TARGET_FILE:hal_vcan_checks>)
+  add_test(NAME hal.vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan_suite.sh ${_runner} $<TARGET_FILE:hal_vcan_checks>)
   # RESOURCE_LOCK: on the native route every vcan test shares the host's one vcan0 (and this
   # one takes it down and changes its queue), so they must not run at the same time.
   set(_env "HQPCTL_UML_MODULES=net/sched/sch_netem.ko")
@@ -25,8 +25,8 @@ if(TARGET hqpctl_hal_linux)
   endif()
   set_tests_properties(hal.vcan PROPERTIES LABELS vcan TIMEOUT 150 SKIP_RETURN_CODE 77
     RESOURCE_LOCK vcan0 ENVIRONMENT "${_env}")
-  # The runner's own contract: exit codes come back out of the guest, skips are 77.
-  add_test(NAME hal.vcan_runner_exit_code
-    COMMAND ${CMAKE_COMMAND} -DRUNNER=${_runner} -P ${CMAKE_CURRENT_SOURCE_DIR}/runner_exit_code.cmake)
-  set_tests_properties(hal.vcan_runner_exit_code PROPERTIES LABELS vcan TIMEOUT 60 SKIP_RETURN_CODE 77)
+  # The runner's skip contract (no boot: fast, so no vcan label).
+  add_test(NAME hal.vcan_runner_skips
+    COMMAND ${CMAKE_COMMAND} -DRUNNER=${_runner} -P ${CMAKE_CURRENT_SOURCE_DIR}/runner_skips.cmake)
+  set_tests_properties(hal.vcan_runner_skips PROPERTIES TIMEOUT 30)
 endif()
