@@ -27,6 +27,12 @@
 namespace hqpctl::sim {
 namespace {
 
+double process_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 std::int64_t thread_cpu_ns() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
@@ -170,6 +176,7 @@ int run_scenario(const RunOptions& o, RunSummary* out) {
   const long long settle_cycle = std::llround(sc.settle_time / dt);
   s.fault_cycle = fault_cycle;
   const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0 = process_cpu_s();
   lbus.start();
   std::uint32_t last_faults = 0;
   for (long long k = 0; k < cycles; ++k) {
@@ -264,6 +271,7 @@ int run_scenario(const RunOptions& o, RunSummary* out) {
   }
   log.close();
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  s.cpu_seconds = process_cpu_s() - cpu0;
   s.sim_seconds = static_cast<double>(s.cycles) * dt;
   s.solve_us_median = median(solve_us);
   s.solve_us_max = solve_us.empty() ? 0.0 : *std::max_element(solve_us.begin(), solve_us.end());
@@ -287,6 +295,7 @@ std::string format_summary(const RunSummary& s) {
       "controller      %s\n"
       "bus             %s\n"
       "simulated       %.3f s in %.3f s wall (%.3gx real time), %lld cycles\n"
+      "                %.3f s CPU (%.3gx real time per CPU second)\n"
       "max tilt        %.3f deg (after settling)\n"
       "height error    %.4f m max (stand height %.4f m, final %.4f m)\n"
       "contact forces  sum f_z / (m g) = %.3f (mean after settling), max single foot %.1f N\n"
@@ -295,7 +304,8 @@ std::string format_summary(const RunSummary& s) {
       "fell            %s\n"
       "result          %s%s\n",
       s.scenario.c_str(), s.controller.c_str(), s.bus.c_str(), s.sim_seconds, s.wall_seconds,
-      s.wall_seconds > 0 ? s.sim_seconds / s.wall_seconds : 0.0, s.cycles, s.max_tilt_deg, s.max_height_error_m,
+      s.wall_seconds > 0 ? s.sim_seconds / s.wall_seconds : 0.0, s.cycles, s.cpu_seconds,
+      s.cpu_seconds > 0 ? s.sim_seconds / s.cpu_seconds : 0.0, s.max_tilt_deg, s.max_height_error_m,
       s.stand_height_m, s.final_height_m, s.mean_vertical_force_ratio, s.max_foot_force_n, s.solve_us_median,
       s.solve_us_max, s.faults_seen,
       s.fault_cycle >= 0 ? (std::string(" (drive fault injected at cycle ") + std::to_string(s.fault_cycle) +

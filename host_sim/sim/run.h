@@ -35,6 +35,7 @@ struct RunSummary {
   std::string bus;
   double sim_seconds = 0.0;
   double wall_seconds = 0.0;
+  double cpu_seconds = 0.0;            // process CPU time of the loop (both sides, all threads)
   long long cycles = 0;
   double max_tilt_deg = 0.0;          // after settle_time
   double max_height_error_m = 0.0;    // |z - z_stand| after settle_time
