@@ -49,6 +49,28 @@ bool to_stack(const DenseStack& d, hqp::Stack<T, NX, NL, ME, MI>& s) {
   return true;
 }
 
+template <typename T, int NX, int NL, int ME, int MI>
+DenseStack from_stack(const hqp::Stack<T, NX, NL, ME, MI>& s) {
+  DenseStack d;
+  d.n = s.nx();
+  const hqp::StackView<T> v = s.view();
+  for (int p = 0; p < v.num_levels; ++p) {
+    DenseLevel L = empty_level(d.n);
+    for (int i = v.eq_begin[p]; i < v.eq_begin[p + 1]; ++i) {
+      Eigen::RowVectorXd a(d.n);
+      for (int j = 0; j < d.n; ++j) a(j) = double(v.A[i * v.lda + j]);
+      add_eq(L, a, double(v.b[i]), double(v.eq_weight[i]));
+    }
+    for (int i = v.in_begin[p]; i < v.in_begin[p + 1]; ++i) {
+      Eigen::RowVectorXd c(d.n);
+      for (int j = 0; j < d.n; ++j) c(j) = double(v.C[i * v.ldc + j]);
+      add_in(L, c, double(v.lo[i]), double(v.hi[i]), double(v.in_weight[i]));
+    }
+    d.levels.push_back(L);
+  }
+  return d;
+}
+
 /// Per-level |v|^2 and |w|^2 of x (weighted, as the solver reports them).
 void dense_residuals(const DenseStack& d, const Eigen::VectorXd& x, std::vector<double>& v2,
                      std::vector<double>& w2);
