@@ -19,3 +19,11 @@ hqpctl_add_test(NAME test_hqp_priority SOURCES test_hqp_priority.cpp
   LIBS hqpctl_hqp_test_refs TIMEOUT 120)
 hqpctl_add_test(NAME test_hqp_realtime SOURCES test_hqp_realtime.cpp
   LIBS hqpctl_hqp hqpctl_alloc_counter TIMEOUT 60)
+
+# hqp_solve on HQP files (host tool, exit codes and printed numbers).
+if(TARGET hqp_solve)
+  add_test(NAME hqp_solve.hqp_files
+    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hqp_solve> -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_hqp_solve.cmake)
+  set_tests_properties(hqp_solve.hqp_files PROPERTIES TIMEOUT 60)
+endif()
