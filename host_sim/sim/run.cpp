@@ -297,7 +297,7 @@ std::string format_summary(const RunSummary& s) {
       "simulated       %.3f s in %.3f s wall (%.3gx real time), %lld cycles\n"
       "                %.3f s CPU (%.3gx real time per CPU second)\n"
       "max tilt        %.3f deg (after settling)\n"
-      "height error    %.4f m max (stand height %.4f m, final %.4f m)\n"
+      "height error    %.2f mm max (stand height %.4f m, final %.4f m)\n"
       "contact forces  sum f_z / (m g) = %.3f (mean after settling), max single foot %.1f N\n"
       "controller step %.1f us median, %.1f us max (thread CPU time)\n"
       "faults seen     %lld%s\n"
@@ -305,7 +305,7 @@ std::string format_summary(const RunSummary& s) {
       "result          %s%s\n",
       s.scenario.c_str(), s.controller.c_str(), s.bus.c_str(), s.sim_seconds, s.wall_seconds,
       s.wall_seconds > 0 ? s.sim_seconds / s.wall_seconds : 0.0, s.cycles, s.cpu_seconds,
-      s.cpu_seconds > 0 ? s.sim_seconds / s.cpu_seconds : 0.0, s.max_tilt_deg, s.max_height_error_m,
+      s.cpu_seconds > 0 ? s.sim_seconds / s.cpu_seconds : 0.0, s.max_tilt_deg, 1e3 * s.max_height_error_m,
       s.stand_height_m, s.final_height_m, s.mean_vertical_force_ratio, s.max_foot_force_n, s.solve_us_median,
       s.solve_us_max, s.faults_seen,
       s.fault_cycle >= 0 ? (std::string(" (drive fault injected at cycle ") + std::to_string(s.fault_cycle) +

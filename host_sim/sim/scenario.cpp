@@ -43,7 +43,7 @@ std::vector<Scenario> all_scenarios() {
   {
     Scenario s;
     s.name = "drive-fault";
-    s.description = "standing; at 1.0 s the FR knee drive stops answering: all drives to damping";
+    s.description = "standing; at 1.0 s the FR knee drive stops answering: all drives damp for 0.2 s, then disable (the robot sits down)";
     s.duration = 2.0;
     s.settle_time = 0.5;
     s.fault_at = 1.0;
