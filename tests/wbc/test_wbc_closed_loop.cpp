@@ -32,7 +32,8 @@ double tilt_deg(const WbcState<double>& s) {
 struct Stats {
   double max_height_err = 0;   // |z - z_ref| [m]
   double max_xy_err = 0;       // horizontal base error [m]
-  double max_tilt = 0;         // [deg]
+  double max_tilt = 0;         // [deg] base z axis vs world z
+  double max_orient_err = 0;   // [deg] angle between base orientation and its reference
   double max_torque_ratio = 0; // |tau_ff| / tau_max
   int steps = 0;
   int failed = 0;              // steps with a status other than ok
@@ -76,15 +77,18 @@ struct ClosedLoop {
       stats.max_height_err = std::max(stats.max_height_err, std::abs(after.q(2) - refs.base.position.z()));
       stats.max_xy_err = std::max(stats.max_xy_err, (after.q.head<2>() - refs.base.position.head<2>()).norm());
       stats.max_tilt = std::max(stats.max_tilt, tilt_deg(after));
+      const Eigen::Quaterniond qa(after.q(3), after.q(4), after.q(5), after.q(6));
+      stats.max_orient_err = std::max(stats.max_orient_err, qa.normalized().angularDistance(refs.base.orientation) * 180.0 / M_PI);
       for (int j = 0; j < kNumJoints; ++j)
         stats.max_torque_ratio = std::max(stats.max_torque_ratio, std::abs(cmd.joint[j].tau_ff) / options.tau_max(j));
       ++stats.steps;
     }
   }
   void print(const char* name) const {
-    std::printf("\n  %s: %d steps, max |dz| %.2f mm, max |dxy| %.2f mm, max tilt %.3f deg, max |tau|/limit %.2f,"
-                " failed %d, degraded %d\n", name, stats.steps, 1e3 * stats.max_height_err,
-                1e3 * stats.max_xy_err, stats.max_tilt, stats.max_torque_ratio, stats.failed, stats.degraded);
+    std::printf("\n  %s: %d steps, max |dz| %.2f mm, max |dxy| %.2f mm, max tilt %.3f deg, max orientation error"
+                " %.3f deg, max |tau|/limit %.2f, failed %d, degraded %d\n", name, stats.steps,
+                1e3 * stats.max_height_err, 1e3 * stats.max_xy_err, stats.max_tilt, stats.max_orient_err,
+                stats.max_torque_ratio, stats.failed, stats.degraded);
   }
 };
 
@@ -108,6 +112,23 @@ TEST(ClosedLoop, StandsFiveSecondsWithinOneCentimetreAndOneDegree) {
   DOUBLES_EQUAL(c.sim.total_mass() * 9.81, sum.z(), 0.02 * c.sim.total_mass() * 9.81);
 }
 
+TEST(ClosedLoop, StandsWithAnUnmodelledPayload) {
+  // Model error: 1.5 kg on the trunk that core/model does not know about (11 % of the mass),
+  // 5 cm off-centre. Feedback through the base task has to absorb it.
+  ClosedLoop c;
+  mjModel* m = c.sim.model();
+  const int trunk = mj_name2id(m, mjOBJ_BODY, "trunk");
+  const double m0 = m->body_mass[trunk];
+  m->body_ipos[3 * trunk] = (m0 * m->body_ipos[3 * trunk] + 1.5 * 0.05) / (m0 + 1.5);
+  m->body_mass[trunk] = m0 + 1.5;
+  mj_forward(m, c.sim.data());
+  c.run(5000);
+  c.print("stand 5 s, +1.5 kg unmodelled payload");
+  LONGS_EQUAL(0, c.stats.failed);
+  CHECK(c.stats.max_height_err < 0.01);
+  CHECK(c.stats.max_tilt < 1.0);
+}
+
 TEST(ClosedLoop, HeightAndOrientationChangesAreTracked) {
   ClosedLoop c;
   c.run(200);
@@ -122,6 +143,7 @@ TEST(ClosedLoop, HeightAndOrientationChangesAreTracked) {
   const Eigen::Quaterniond now(s.q(3), s.q(4), s.q(5), s.q(6));
   CHECK(now.angularDistance(q) < 0.5 * M_PI / 180.0);
   CHECK(c.stats.max_height_err < 0.01);
+  CHECK(c.stats.max_orient_err < 1.0);
 }
 
 TEST(ClosedLoop, LiftsOneFootAndHoldsOnThreeLegs) {
@@ -131,6 +153,7 @@ TEST(ClosedLoop, LiftsOneFootAndHoldsOnThreeLegs) {
   // shift 1.0 s + unload 0.3 s + lift 0.5 s (+ 50 ms into the hold), then hold 1.2 s
   c.run(1850);
   LONGS_EQUAL(static_cast<int>(ReferenceGenerator<double>::Phase::kHold), static_cast<int>(c.gen.phase()));
+  c.print("shift + unload + lift (2.15 s)");
   Stats before_hold = c.stats;
   c.stats = Stats{};
   const double z_ground = c.model.foot_pos[1].z();
@@ -147,7 +170,9 @@ TEST(ClosedLoop, LiftsOneFootAndHoldsOnThreeLegs) {
   CHECK(c.stats.max_xy_err < 0.02);
   // ... and puts it back down on four feet.
   CHECK(c.gen.lower_foot(c.sim.time()));
+  c.stats = Stats{};
   c.run(2000);
+  c.print("lower + reload + shift back (2 s)");
   LONGS_EQUAL(static_cast<int>(ReferenceGenerator<double>::Phase::kStand), static_cast<int>(c.gen.phase()));
   for (int k = 0; k < kNumFeet; ++k) CHECK(c.sim.foot_in_contact(k));
   LONGS_EQUAL(0, c.stats.failed);

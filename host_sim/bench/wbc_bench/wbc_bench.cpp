@@ -36,6 +36,10 @@ double median(std::vector<double> v) {
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 double maximum(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
+double p99(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[(v.size() * 99) / 100];
+}
 
 /// Integrates the controller's accelerations (semi-implicit Euler), MuJoCo's coordinates.
 void integrate(WbcState<double>& s, const Eigen::Matrix<double, kNv, 1>& a, double dt) {
@@ -112,12 +116,12 @@ void run(const Scenario& sc, int steps, bool header) {
     it.push_back(x.iterations);
   }
   if (header) {
-    std::printf("| scenario | steps | model med/max us | step med/max us | full med/max us | HQP iters med/max | failed | heap allocs |\n");
+    std::printf("| scenario | steps | model med/max us | step med/max us | full med / p99 / max us | HQP iters med/max | failed | heap allocs |\n");
     std::printf("|---|---|---|---|---|---|---|---|\n");
   }
-  std::printf("| %s | %d | %.1f / %.1f | %.1f / %.1f | %.1f / %.1f | %.0f / %.0f | %d | %lld |\n", sc.name, steps,
-              median(mu), maximum(mu), median(su), maximum(su), median(fu), maximum(fu), median(it), maximum(it), failures,
-              static_cast<long long>(allocations));
+  std::printf("| %s | %d | %.1f / %.1f | %.1f / %.1f | %.1f / %.1f / %.1f | %.0f / %.0f | %d | %lld |\n", sc.name, steps,
+              median(mu), maximum(mu), median(su), maximum(su), median(fu), p99(fu), maximum(fu), median(it), maximum(it),
+              failures, static_cast<long long>(allocations));
 }
 
 }  // namespace
