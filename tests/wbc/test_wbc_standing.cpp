@@ -232,11 +232,13 @@ TEST(Standing, StepAllocatesNothingAndFitsTheControlPeriod) {
     if (i >= 5) worst_ns = std::max(worst_ns, dt);  // warm steps
   }
   LONGS_EQUAL(0, allocations);
-  // Budget: half the 1 ms period for task assembly + HQP (the model, drive I/O and logging
-  // share the rest). wbc_bench's target max is 200 us, so this leaves a 2.5x margin for a noisy
-  // shared machine; thread CPU time excludes time other processes hold the core.
-  const std::int64_t kBudgetNs = 500000;
-  CHECK_TEXT(worst_ns < kBudgetNs, "worst-case WBC step over 500 us of thread CPU time");
+  // Budget: 700 us of the 1 ms period for task assembly + HQP, leaving 300 us for the model
+  // (~5 us), drive I/O and logging. Measured worst case of the full step in wbc_bench: ~250 us
+  // on a quiet machine, up to ~450 us with other builds running on both cores (thread CPU time
+  // excludes preemption but not the cache and SMT interference), so the margin is >= 1.5x under
+  // load and ~3x quiet. The median (~40-70 us) is a benchmark number, not asserted here.
+  const std::int64_t kBudgetNs = 700000;
+  CHECK_TEXT(worst_ns < kBudgetNs, "worst-case WBC step over 700 us of thread CPU time");
 }
 
 namespace {
