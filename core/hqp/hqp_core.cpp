@@ -12,11 +12,19 @@ bool finite(T v) {
   return std::isfinite(v);
 }
 
+// Four independent accumulators: vectorizable under strict IEEE order, deterministic.
 template <typename T>
 T dot(const T* a, const T* b, int n) {
-  T s = T(0);
-  for (int i = 0; i < n; ++i) s += a[i] * b[i];
-  return s;
+  T s0 = T(0), s1 = T(0), s2 = T(0), s3 = T(0);
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += a[i] * b[i];
+    s1 += a[i + 1] * b[i + 1];
+    s2 += a[i + 2] * b[i + 2];
+    s3 += a[i + 3] * b[i + 3];
+  }
+  for (; i < n; ++i) s0 += a[i] * b[i];
+  return (s0 + s1) + (s2 + s3);
 }
 
 template <typename T>
@@ -310,7 +318,7 @@ bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, int m, int r, int k, int
     if (a == qp::ActiveState::kInactive) continue;
     const T beta = a == qp::ActiveState::kLower ? w_.l[qi] : w_.u[qi];
     const int i = w_.qp_row[qi];
-    const T* cz = w_.CZ + qi * ld;
+    const T* cz = w_.CZ + i * ld;
     if (i >= i0) {
       const T sw = std::sqrt(s.in_weight ? s.in_weight[i] : T(1));
       T* g = w_.G + no * ld;
@@ -398,10 +406,15 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
     for (int c = 0; c < n; ++c) Z[i * ld + c] = i == c ? T(1) : T(0);
   k_ = n;
   const int mi_total = s.total_in();
+  // CZ holds every inequality row in the current null-space coordinates, C_i Z, updated with
+  // the same reflectors as Z (r k per row and level instead of a fresh n k projection).
+  T* CZ = w_.CZ;
   for (int i = 0; i < mi_total; ++i) {
     w_.fixed[i] = 0;
     w_.elo[i] = s.lo[i];
     w_.ehi[i] = s.hi[i];
+    const T* c = s.C + i * s.ldc;
+    for (int j = 0; j < n; ++j) CZ[i * ld + j] = c[j];
   }
   Status overall = Status::kOptimal;
 
@@ -436,7 +449,10 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
       const LqFactor<T> f =
           lq_factorize(w_.M, m, k, ld, w_.row_scale, tol.rank, w_.tau, w_.perm, w_.lq_work);
       r = f.rank;
-      if (r > 0) lq_apply_q_right(w_.M, ld, w_.tau, f, Z, n, ld);
+      if (r > 0) {
+        lq_apply_q_right(w_.M, ld, w_.tau, f, Z, n, ld);
+        lq_apply_q_right(w_.M, ld, w_.tau, f, CZ, mi_total, ld);
+      }
       e2 = lq_least_squares(w_.M, ld, w_.perm, f, w_.rhs, w_.y, w_.lq_work);
       if (r > 0) add_basis_combination(w_.xc, Z, n, ld, 0, r, w_.y);
     }
@@ -471,7 +487,6 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
       for (int i = 0; i < i1; ++i) {
         if (w_.fixed[i]) continue;
         w_.qp_row[nrows] = i;
-        project_row(s.C + i * s.ldc, Z, n, k, ld, w_.CZ + nrows * ld);
         ++nrows;
       }
     }
@@ -486,7 +501,7 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
       }
       for (int qi = 0; qi < nrows; ++qi) {
         const int i = w_.qp_row[qi];
-        const T* cz = w_.CZ + qi * ld + r;
+        const T* cz = CZ + i * ld + r;
         T* arow = w_.A + qi * ldq;
         for (int a = 0; a < nt; ++a) arow[a] = cz[a];
         const T lo = i >= i0 ? s.lo[i] : w_.elo[i];
@@ -548,7 +563,7 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
       for (int a = 0; a < k; ++a) w_.P[a * ldq + a] += reg;
       for (int qi = 0; qi < nrows; ++qi) {
         const int i = w_.qp_row[qi];
-        const T* cz = w_.CZ + qi * ld;
+        const T* cz = CZ + i * ld;
         T* arow = w_.A + qi * ldq;
         for (int a = 0; a < k; ++a) arow[a] = cz[a];
         for (int a = k; a < nq; ++a) arow[a] = T(0);
@@ -614,6 +629,7 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
 
     // ---- 5b. null space of this level's equalities
     drop_columns(Z, n, k, ld, r);
+    drop_columns(CZ, mi_total, k, ld, r);
     k_ = k - r;
 
     // ---- 5c. rows whose slack is nonzero: equalities C_i x = C_i x_p for all lower levels
@@ -621,17 +637,20 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
       int mf = 0;
       for (int i = i0; i < i1; ++i) {
         if (w_.fixed[i] != 2) continue;
-        const T* c = s.C + i * s.ldc;
-        project_row(c, Z, n, k_, ld, w_.M + mf * ld);
+        const T* cz = CZ + i * ld;
+        T* row = w_.M + mf * ld;
+        for (int c = 0; c < k_; ++c) row[c] = cz[c];
         w_.rhs[mf] = T(0);
-        w_.row_scale[mf] = row_norm(c, n);
+        w_.row_scale[mf] = row_norm(s.C + i * s.ldc, n);
         ++mf;
       }
       const LqFactor<T> f =
           lq_factorize(w_.M, mf, k_, ld, w_.row_scale, tol.rank, w_.tau, w_.perm, w_.lq_work);
       if (f.rank > 0) {
         lq_apply_q_right(w_.M, ld, w_.tau, f, Z, n, ld);
+        lq_apply_q_right(w_.M, ld, w_.tau, f, CZ, mi_total, ld);
         drop_columns(Z, n, k_, ld, f.rank);
+        drop_columns(CZ, mi_total, k_, ld, f.rank);
         k_ -= f.rank;
       }
     }

@@ -39,11 +39,26 @@ T make_reflector(T* x, int n) {
   return tau;
 }
 
+// Dot product with four independent accumulators: strict IEEE order forbids the compiler to
+// vectorize a single-accumulator reduction; this keeps the result deterministic and ~3x faster.
+template <typename T>
+inline T dot4(const T* a, const T* b, int n) {
+  T s0 = T(0), s1 = T(0), s2 = T(0), s3 = T(0);
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += a[i] * b[i];
+    s1 += a[i + 1] * b[i + 1];
+    s2 += a[i + 2] * b[i + 2];
+    s3 += a[i + 3] * b[i + 3];
+  }
+  for (; i < n; ++i) s0 += a[i] * b[i];
+  return (s0 + s1) + (s2 + s3);
+}
+
 // a (n entries) <- a (I - tau v v'), v = [1; vt].
 template <typename T>
 inline void apply_reflector_row(T* a, const T* vt, T tau, int n) {
-  T s = a[0];
-  for (int i = 1; i < n; ++i) s += vt[i - 1] * a[i];
+  T s = a[0] + dot4(vt, a + 1, n - 1);
   s *= tau;
   a[0] -= s;
   for (int i = 1; i < n; ++i) a[i] -= s * vt[i - 1];
@@ -67,18 +82,23 @@ LqFactor<T> lq_factorize(T* M, int m, int k, int ld, const T* row_scale, T tol, 
     // Pivot: largest remaining norm relative to the row's own scale. Remaining norms are
     // recomputed (not downdated): O(m k) per step, cheap at these sizes and immune to the
     // cancellation that makes downdated norms lie.
+    // Squared norms (no sqrt/division per row): |rest|^2 > (tol s)^2 <=> rel > tol.
     int best = -1;
-    T best_rel = T(0);
+    T best_ss = T(0);
+    T best_s2 = T(1);
     for (int i = j; i < m; ++i) {
       const T s = work[i];
       if (!(s > T(0))) continue;
-      const T rel = norm2(M + i * ld + j, k - j) / s;
-      if (rel > best_rel) {
-        best_rel = rel;
+      const T* a = M + i * ld + j;
+      const T ss = dot4(a, a, k - j);
+      const T s2 = s * s;
+      if (best < 0 ? ss > T(0) : ss * best_s2 > best_ss * s2) {
+        best_ss = ss;
+        best_s2 = s2;
         best = i;
       }
     }
-    if (best < 0 || best_rel <= tol) break;
+    if (best < 0 || !(best_ss > tol * tol * best_s2)) break;
     if (best != j) {
       T* a = M + j * ld;
       T* c = M + best * ld;
