@@ -21,7 +21,8 @@ class Console {
   Console& integer(std::int64_t v);
   Console& unsigned_integer(std::uint64_t v);
   Console& hex(std::uint32_t v);  // 0x%08x
-  // Scientific notation with `digits` significant digits (1..17), e.g. -1.0625000e+01.
+  // Scientific notation with `digits` significant digits (1..17), e.g. -1.0625000e+01;
+  // exact ties round half up (printf: half to even).
   // NaN and Inf print as "nan", "inf", "-inf". Formatting is done in the scalar's own
   // precision (float or double), so the last digit of a float may be off by one.
   Console& scalar(float v, int digits = 8);
