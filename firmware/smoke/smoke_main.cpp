@@ -5,8 +5,10 @@
 //   16 + status  the first problem whose status was not optimal (qp::Status value)
 //   40           optimal but wrong: objective, x/y of the hand problem, or the KKT check
 //                below (computed here from the problem data, not taken from the solver)
+//   41           all correct, but the stack high-water mark exceeded kStackBudget
 // References: the hand-computed optimum (hand_problem.h) and the published Maros-Meszaros
 // objectives (embedded from tests/data by embed_problems.cmake).
+#include <cstddef>
 #include <cstdint>
 
 #include "core/qp/qp_solver.h"
@@ -39,6 +41,11 @@ constexpr double kHandTol = kIsDouble ? 1e-9 : 1e-4;  // x, y of the hand proble
 // Scaled KKT residuals (kkt_check): the solver stops at 1e-9 in its own scaling (double);
 // float rounding of n-term sums is ~1e-5. Measured worst: 3e-14 (double), 2e-5 (float).
 constexpr double kKktTol = kIsDouble ? 1e-8 : 1e-4;
+
+// Stack budget for solving (the solver's workspace is in the solver object, so a solve
+// needs only a small frame: 1.1 KiB measured, the whole image included). A solver that
+// starts putting n x n temporaries on the stack would cross it: 32 x 32 doubles are 8 KiB.
+constexpr std::size_t kStackBudget = 4 * 1024;
 
 // Static: a solver instance is ~2 NMax^2 scalars, too big for a habit of stack locals.
 qp::Solver<Scalar, kMaxVariables, kMaxRows> g_solver;
@@ -168,10 +175,13 @@ int main() {
     if (exit_code == 0) exit_code = o.exit_code;
     total += o.instructions;
   }
+  const std::size_t stack = hqpctl::firmware::stack_high_water();
   out.text("Maros-Meszaros: ").integer(solved).text(" of ").integer(count)
       .text(" correct; cold instructions total ").unsigned_integer(total)
-      .text("; stack used ").unsigned_integer(hqpctl::firmware::stack_high_water()).text(" of ")
-      .unsigned_integer(hqpctl::firmware::stack_size()).text(" bytes").newline();
+      .text("; stack used ").unsigned_integer(stack).text(" of ")
+      .unsigned_integer(hqpctl::firmware::stack_size()).text(" bytes (budget ")
+      .unsigned_integer(kStackBudget).text(")").newline();
+  if (exit_code == 0 && stack > kStackBudget) exit_code = 41;
   out.text("exit code ").integer(exit_code).newline();
   return exit_code;
 }
