@@ -38,4 +38,15 @@ if(TARGET mjcf2model)
               -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${_file}.h -P ${CMAKE_CURRENT_SOURCE_DIR}/check_header.cmake)
     set_tests_properties(model.generated_header_${_file} PROPERTIES LABELS mujoco TIMEOUT 60)
   endforeach()
+  # Unsupported MJCF is refused with a clear message, not silently mis-converted.
+  foreach(_bad "ball_joint:ball joints" "joint_anchor:anchor off the body origin")
+    string(REPLACE ":" ";" _pair "${_bad}")
+    list(GET _pair 0 _file)
+    list(GET _pair 1 _expect)
+    add_test(NAME model.mjcf2model_rejects_${_file}
+      COMMAND ${CMAKE_COMMAND} -DGEN=$<TARGET_FILE:mjcf2model> -DXML=${CMAKE_CURRENT_SOURCE_DIR}/bad_mjcf/${_file}.xml
+              -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bad_${_file}.h "-DEXPECT=${_expect}"
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/check_rejects.cmake)
+    set_tests_properties(model.mjcf2model_rejects_${_file} PROPERTIES LABELS mujoco TIMEOUT 60)
+  endforeach()
 endif()

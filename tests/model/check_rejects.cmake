@@ -1,0 +1,10 @@
+# mjcf2model must refuse an unsupported MJCF with exit code 2 and a message naming the reason.
+execute_process(COMMAND ${GEN} ${XML} ${OUT} Bad RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2)
+  message(FATAL_ERROR "mjcf2model accepted or crashed on ${XML} (exit ${rc}): ${err}")
+endif()
+string(FIND "${err}" "${EXPECT}" pos)
+if(pos EQUAL -1)
+  message(FATAL_ERROR "expected '${EXPECT}' in the message, got: ${err}")
+endif()
+message(STATUS "rejected as expected: ${err}")
