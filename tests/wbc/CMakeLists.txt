@@ -1,6 +1,7 @@
 # Tests of core/wbc. Unit tests need nothing but the library; the standing and closed-loop tests
 # use MuJoCo 2.2.2 (Debian's libmujoco-dev) as an independent model and as the plant.
-hqpctl_add_test(NAME test_wbc_units SOURCES test_wbc_units.cpp LIBS hqpctl_wbc TIMEOUT 60)
+hqpctl_add_test(NAME test_wbc_units SOURCES test_wbc_units.cpp test_wbc_reference_generator.cpp
+                LIBS hqpctl_wbc TIMEOUT 60)
 
 find_path(HQPCTL_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
 find_library(HQPCTL_MUJOCO_LIBRARY mujoco)
