@@ -11,12 +11,13 @@ out=build/host/out
 for scenario in stand push; do
   echo
   echo "=== hqp_sim --scenario ${scenario} (loopback CAN bus, whole-body controller)"
-  ./build/host/bin/hqp_sim --scenario "${scenario}" --out "${out}/${scenario}"
+  ./build/host/bin/hqp_sim --scenario "${scenario}" --render --out "${out}/${scenario}"
 done
 echo
-echo "Logs (CSV, one row per 1 ms cycle) and plots (PNG):"
+echo "Logs (CSV, one row per 1 ms cycle), plots and rendered snapshots (PNG):"
 for scenario in stand push; do
   echo "  ${out}/${scenario}/${scenario}.csv"
   echo "  ${out}/${scenario}/${scenario}.png"
+  if [ -f "${out}/${scenario}/${scenario}_frames.png" ]; then echo "  ${out}/${scenario}/${scenario}_frames.png"; fi
 done
 echo "More: ./build/host/bin/hqp_sim --list (three-legs, drive-fault), --can vcan0 (host_sim/README.md)"

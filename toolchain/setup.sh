@@ -16,6 +16,8 @@ PACKAGES=(
   user-mode-linux kmod iproute2 can-utils
   # plots of the simulation logs
   gnuplot-nox
+  # headless rendered frames of the simulation (EGL surfaceless + Mesa software GL; optional)
+  libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
 )
 
 SUDO=""

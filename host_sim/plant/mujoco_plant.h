@@ -77,6 +77,11 @@ class MujocoPlant {
   // One physics step (timestep() seconds).
   PlantStatus step();
 
+  // The MuJoCo model and data, for the offscreen renderer (read-only use).
+  const mjModel_* mj_model() const { return m_; }
+  mjData_* mj_data() const { return d_; }
+  int base_body() const { return base_body_; }
+
   // Contact force of the ground on each leg (world frame, N), for the contacts of the step
   // just taken. Legs are the base's children that carry joints, in model order.
   std::array<double, 3> leg_contact_force(int leg) const { return leg_force_[static_cast<size_t>(leg)]; }

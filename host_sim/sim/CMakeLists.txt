@@ -17,5 +17,12 @@ else()
   target_compile_definitions(hqpctl_sim PRIVATE HQPCTL_HAVE_WBC=0)
 endif()
 
+if(TARGET hqpctl_plant_render)
+  target_link_libraries(hqpctl_sim PUBLIC hqpctl_plant_render)
+  target_compile_definitions(hqpctl_sim PRIVATE HQPCTL_HAVE_RENDER=1)
+else()
+  target_compile_definitions(hqpctl_sim PRIVATE HQPCTL_HAVE_RENDER=0)
+endif()
+
 add_executable(hqp_sim main.cpp)
 target_link_libraries(hqp_sim PRIVATE hqpctl_sim hqpctl_warnings)

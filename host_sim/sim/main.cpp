@@ -26,6 +26,7 @@ void usage(std::FILE* f) {
                "  --realtime          pace the lockstep to the wall clock (1 ms per cycle)\n"
                "  --out DIR           log and plot folder (default: <build>/out/<scenario>)\n"
                "  --no-plot           no PNG\n"
+               "  --render            6 rendered snapshots in <out>/<scenario>_frames.png (EGL, headless)\n"
                "  --no-timing         solve_us column 0: the CSV is bit-reproducible\n"
                "  --model FILE        MJCF (default: the bundled quadruped)\n"
                "  --timeout-ms N      lockstep wait for the other side (default 2000)\n");
@@ -97,6 +98,8 @@ int main(int argc, char** argv) {
       o.realtime = true;
     } else if (a == "--out") {
       out_dir = next("--out");
+    } else if (a == "--render") {
+      o.render = true;
     } else if (a == "--no-plot") {
       o.plot = false;
     } else if (a == "--no-timing") {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <sys/stat.h>
 #include <thread>
@@ -23,6 +24,9 @@
 #include "host_sim/sim/sim_bus.h"
 #include "host_sim/sim/sim_robot.h"
 #include "host_sim/sim/wbc_setup.h"
+#if HQPCTL_HAVE_RENDER
+#include "host_sim/plant/offscreen_renderer.h"
+#endif
 
 namespace hqpctl::sim {
 namespace {
@@ -168,6 +172,26 @@ int run_scenario(const RunOptions& o, RunSummary* out) {
     }
   }
 
+  // Rendered snapshots: 6 tiles (3 x 2) at evenly spaced times, in one PNG.
+  constexpr int kTiles = 6, kTileW = 400, kTileH = 300;
+  std::vector<unsigned char> sheet;
+  std::vector<long long> snap_cycles;
+#if HQPCTL_HAVE_RENDER
+  std::unique_ptr<OffscreenRenderer> renderer;
+  if (o.render && robot && !o.out_dir.empty()) {
+    renderer = std::make_unique<OffscreenRenderer>();
+    std::string rerr;
+    if (!renderer->init(plant, kTileW, kTileH, &rerr)) {
+      std::fprintf(stderr, "hqp_sim: no rendering: %s\n", rerr.c_str());
+      renderer.reset();
+    } else {
+      sheet.assign(static_cast<std::size_t>(3 * kTileW) * (2 * kTileH) * 3, 255);
+      for (int i = 0; i < kTiles; ++i) snap_cycles.push_back(i * (cycles - 1) / (kTiles - 1));
+    }
+  }
+#else
+  if (o.render) std::fprintf(stderr, "hqp_sim: built without EGL/libOpenGL: no --render\n");
+#endif
   std::vector<double> solve_us;
   double fz_ratio_sum = 0.0;
   long long fz_ratio_n = 0;
@@ -266,6 +290,19 @@ int run_scenario(const RunOptions& o, RunSummary* out) {
       log.add(o.log_timing ? 1e-3 * static_cast<double>(rep.controller_ns) : 0.0);
       log.end_row();
     }
+#if HQPCTL_HAVE_RENDER
+    for (int i = 0; renderer && i < kTiles; ++i) {
+      if (snap_cycles[static_cast<std::size_t>(i)] != k) continue;
+      std::vector<unsigned char> img;
+      if (!renderer->render(plant, &img)) continue;
+      const int w = renderer->width(), h = renderer->height();
+      const std::size_t x0 = static_cast<std::size_t>((i % 3) * kTileW), y0 = static_cast<std::size_t>((i / 3) * kTileH);
+      for (int y = 0; y < h; ++y) {
+        std::memcpy(&sheet[((y0 + static_cast<std::size_t>(y)) * 3 * kTileW + x0) * 3],
+                    &img[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) * 3], static_cast<std::size_t>(w) * 3);
+      }
+    }
+#endif
     ++s.cycles;
     if (o.realtime) std::this_thread::sleep_until(wall0 + std::chrono::nanoseconds(now_ns + static_cast<std::int64_t>(dt * 1e9)));
   }
@@ -277,6 +314,12 @@ int run_scenario(const RunOptions& o, RunSummary* out) {
   s.solve_us_max = solve_us.empty() ? 0.0 : *std::max_element(solve_us.begin(), solve_us.end());
   s.mean_vertical_force_ratio = fz_ratio_n ? fz_ratio_sum / static_cast<double>(fz_ratio_n) : 0.0;
   s.completed = s.error.empty() && s.cycles == cycles;
+#if HQPCTL_HAVE_RENDER
+  if (renderer && !sheet.empty()) {
+    s.frames_path = o.out_dir + "/" + sc.name + "_frames.png";
+    if (!write_png(s.frames_path, 3 * kTileW, 2 * kTileH, sheet)) s.frames_path = "(cannot write frames)";
+  }
+#endif
   if (s.completed && log.columns() > 0 && o.plot && !s.csv_path.empty()) {
     s.png_path = o.out_dir + "/" + sc.name + ".png";
     const std::string cmd = "gnuplot -e \"csv='" + s.csv_path + "'; png='" + s.png_path + "'; title='hqp_sim " +
@@ -317,6 +360,7 @@ std::string format_summary(const RunSummary& s) {
   std::string r = buf;
   if (!s.csv_path.empty()) r += "log             " + s.csv_path + "\n";
   if (!s.png_path.empty()) r += "plot            " + s.png_path + "\n";
+  if (!s.frames_path.empty()) r += "frames          " + s.frames_path + " (6 snapshots, left to right, top to bottom)\n";
   return r;
 }
 

@@ -25,6 +25,7 @@ struct RunOptions {
   ControllerKind controller = ControllerKind::wbc;
   std::string out_dir;              // CSV and PNG land here; empty: no files
   bool plot = true;                 // run gnuplot on the CSV
+  bool render = false;              // 6 rendered snapshots in one PNG (EGL, headless)
   bool quiet = false;
   std::uint32_t wall_timeout_ms = 2000;  // a silent peer ends the run (lockstep waits)
 };
@@ -53,6 +54,7 @@ struct RunSummary {
   std::string error;
   std::string csv_path;
   std::string png_path;
+  std::string frames_path;            // rendered snapshots (with render)
 };
 
 // Runs the scenario; returns 0 on completion, 2 on bad options, 1 on a runtime error.

@@ -13,6 +13,12 @@ hqpctl_add_test(NAME test_host_sim
   LIBS hqpctl_sim
   LABELS mujoco
   TIMEOUT 300)
+if(TARGET hqpctl_plant_render)
+  hqpctl_add_test(NAME test_host_sim_render SOURCES test_render.cpp LIBS hqpctl_plant_render LABELS mujoco TIMEOUT 120)
+  target_compile_definitions(test_host_sim_render PRIVATE
+    HQPCTL_QUADRUPED_MJCF="${PROJECT_SOURCE_DIR}/host_sim/models/quadruped.xml"
+    HQPCTL_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
+endif()
 target_compile_definitions(test_host_sim PRIVATE
   HQPCTL_QUADRUPED_MJCF="${PROJECT_SOURCE_DIR}/host_sim/models/quadruped.xml"
   HQPCTL_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
