@@ -1,5 +1,5 @@
 // wbc_bench: median / max time of the WBC control step and HQP iterations, per scenario.
-//   build/host/bin/wbc_bench [--steps N]
+//   build/host/bin/wbc_bench [--steps N] [--double-only]   (double, then float: the M4F scalar)
 // Times are thread CPU time (immune to other processes holding the core, not to cache effects)
 // of: model = ModelAdapter::fill (FK + CRBA + RNEA + 4 foot Jacobians/J̇u), step =
 // WbcController::step (task rows + HQP + torque map), full = both.
@@ -42,16 +42,17 @@ double p99(std::vector<double> v) {
 }
 
 /// Integrates the controller's accelerations (semi-implicit Euler), MuJoCo's coordinates.
-void integrate(WbcState<double>& s, const Eigen::Matrix<double, kNv, 1>& a, double dt) {
+template <typename S>
+void integrate(WbcState<S>& s, const Eigen::Matrix<S, kNv, 1>& a, S dt) {
   s.u += a * dt;
-  s.q.head<3>() += s.u.head<3>() * dt;
-  Eigen::Quaterniond q(s.q(3), s.q(4), s.q(5), s.q(6));
-  const Eigen::Vector3d w = s.u.segment<3>(3) * dt;  // body frame
-  const double angle = w.norm();
-  if (angle > 0) q = q * Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / angle));
+  s.q.template head<3>() += s.u.template head<3>() * dt;
+  Eigen::Quaternion<S> q(s.q(3), s.q(4), s.q(5), s.q(6));
+  const Eigen::Matrix<S, 3, 1> w = s.u.template segment<3>(3) * dt;  // body frame
+  const S angle = w.norm();
+  if (angle > S(0)) q = q * Eigen::Quaternion<S>(Eigen::AngleAxis<S>(angle, w / angle));
   q.normalize();
-  s.q.segment<4>(3) << q.w(), q.x(), q.y(), q.z();
-  s.q.tail<kNumJoints>() += s.u.tail<kNumJoints>() * dt;
+  s.q.template segment<4>(3) << q.w(), q.x(), q.y(), q.z();
+  s.q.template tail<kNumJoints>() += s.u.template tail<kNumJoints>() * dt;
 }
 
 struct Scenario {
@@ -59,41 +60,43 @@ struct Scenario {
   int kind;  // 0 stand with drifting base, 1 lift/hold/lower a foot, 2 height/orientation moves
 };
 
-void run(const Scenario& sc, int steps, bool header) {
-  static ModelAdapter<double, Robot> adapter;
-  WbcOptions<double> opt;
+template <typename S>
+void run(const Scenario& sc, int steps, bool header, const char* scalar) {
+  static ModelAdapter<S, Robot> adapter;
+  WbcOptions<S> opt;
   adapter.apply_limits(opt);
-  static WbcController<double> wbc(opt);
+  static WbcController<S> wbc(opt);
   wbc.set_stack(StackConfig::default_stack());
   wbc.options() = opt;
-  ReferenceGenerator<double> gen;
-  WbcState<double> s;
-  for (int i = 0; i < kNq; ++i) s.q(i) = Robot::kKey_stand[i];
+  ReferenceGenerator<S> gen;
+  WbcState<S> s;
+  for (int i = 0; i < kNq; ++i) s.q(i) = static_cast<S>(Robot::kKey_stand[i]);
   s.u.setZero();
-  WbcModelQuantities<double> m;
-  WbcReferences<double> refs;
-  ContactSchedule<double> contacts;
-  JointCommands<double> cmd;
+  WbcModelQuantities<S> m;
+  WbcReferences<S> refs;
+  ContactSchedule<S> contacts;
+  JointCommands<S> cmd;
   adapter.fill(s, m);
-  gen.reset(0.0, s.q, m.foot_pos);
-  const double dt = 1e-3;
+  gen.reset(S(0), s.q, m.foot_pos);
+  const S dt = S(1e-3);
   std::vector<Sample> samples;
   samples.reserve(static_cast<size_t>(steps));
   int failures = 0;
   std::int64_t allocations = 0;
   int warm = 20;
   for (int i = 0; i < steps + warm; ++i) {
-    const double t = i * dt;
+    const S t = static_cast<S>(i) * dt;
     if (sc.kind == 1 && i == 100) gen.lift_foot(t, 0);
-    if (sc.kind == 1 && gen.phase() == ReferenceGenerator<double>::Phase::kHold) gen.lower_foot(t + 0.5);
+    if (sc.kind == 1 && gen.phase() == ReferenceGenerator<S>::Phase::kHold) gen.lower_foot(t + S(0.5));
     if (sc.kind == 2 && i % 1500 == 100) {
-      const double sign = (i / 1500) % 2 ? -1.0 : 1.0;
-      gen.move_base(t, 0.3 - 0.03 * (sign > 0), Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * sign, Eigen::Vector3d::UnitX())), 1.0);
+      const S sign = (i / 1500) % 2 ? S(-1) : S(1);
+      gen.move_base(t, S(0.3) - S(0.03) * (sign > S(0) ? S(1) : S(0)),
+                    Eigen::Quaternion<S>(Eigen::AngleAxis<S>(S(0.1) * sign, Eigen::Matrix<S, 3, 1>::UnitX())), S(1));
     }
     gen.update(t, refs, contacts);
     if (sc.kind == 0) {
-      refs.base.position.z() += 0.01 * std::sin(2.0 * t);
-      refs.base.position.y() += 0.01 * std::sin(1.3 * t);
+      refs.base.position.z() += S(0.01) * std::sin(S(2) * t);
+      refs.base.position.y() += S(0.01) * std::sin(S(1.3) * t);
     }
     hqpctl::test::AllocationCounter counter;
     const std::int64_t t0 = hqpctl::test::thread_cpu_time_ns();
@@ -116,10 +119,10 @@ void run(const Scenario& sc, int steps, bool header) {
     it.push_back(x.iterations);
   }
   if (header) {
-    std::printf("| scenario | steps | model med/max us | step med/max us | full med / p99 / max us | HQP iters med/max | failed | heap allocs |\n");
-    std::printf("|---|---|---|---|---|---|---|---|\n");
+    std::printf("| scenario | scalar | steps | model med/max us | step med/max us | full med / p99 / max us | HQP iters med/max | failed | heap allocs |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|\n");
   }
-  std::printf("| %s | %d | %.1f / %.1f | %.1f / %.1f | %.1f / %.1f / %.1f | %.0f / %.0f | %d | %lld |\n", sc.name, steps,
+  std::printf("| %s | %s | %d | %.1f / %.1f | %.1f / %.1f | %.1f / %.1f / %.1f | %.0f / %.0f | %d | %lld |\n", sc.name, scalar, steps,
               median(mu), maximum(mu), median(su), maximum(su), median(fu), p99(fu), maximum(fu), median(it), maximum(it),
               failures, static_cast<long long>(allocations));
 }
@@ -128,10 +131,19 @@ void run(const Scenario& sc, int steps, bool header) {
 
 int main(int argc, char** argv) {
   int steps = 5000;
+  bool with_float = true;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--steps") == 0 && i + 1 < argc) steps = std::atoi(argv[++i]);
+    if (std::strcmp(argv[i], "--steps") == 0 && i + 1 < argc) {
+      steps = std::atoi(argv[++i]);
+    } else if (std::strcmp(argv[i], "--double-only") == 0) {
+      with_float = false;
+    } else {
+      std::fprintf(stderr, "usage: wbc_bench [--steps N] [--double-only]\n");
+      return 2;
+    }
   }
-  std::printf("wbc_bench: full WBC step (model + tasks + HQP), warm, 1 kHz ideal plant, double\n");
+  if (steps < 1) steps = 1;
+  std::printf("wbc_bench: full WBC step (model + tasks + HQP), warm, 1 kHz ideal plant\n");
   std::printf("target: full median <= 80 us, max <= 200 us (thread CPU time)\n\n");
   const Scenario scenarios[] = {
       {"stand, drifting base", 0},
@@ -140,8 +152,11 @@ int main(int argc, char** argv) {
   };
   bool first = true;
   for (const Scenario& sc : scenarios) {
-    run(sc, steps, first);
+    run<double>(sc, steps, first, "double");
     first = false;
+  }
+  if (with_float) {
+    for (const Scenario& sc : scenarios) run<float>(sc, steps, false, "float");
   }
   return 0;
 }
