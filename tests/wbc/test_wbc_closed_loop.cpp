@@ -196,3 +196,55 @@ TEST(ClosedLoop, ReorderedStackStillStands) {
   CHECK(c.stats.max_height_err < 0.01);
   CHECK(c.stats.max_tilt < 1.0);
 }
+
+TEST(ClosedLoop, FloatControllerStandsAndLiftsAFoot) {
+  // The Cortex-M4F configuration: core/model and the WBC in float, the plant in double.
+  MujocoQuadruped sim(HQPCTL_QUADRUPED_XML);
+  CHECK(sim.reset_keyframe("stand"));
+  static ModelAdapter<float, hqpctl::model::robots::Quadruped> adapter;
+  WbcOptions<float> opt;
+  adapter.apply_limits(opt);
+  static WbcController<float> wbc(opt);
+  ReferenceGenerator<float> gen;
+  WbcModelQuantities<float> m;
+  WbcReferences<float> refs;
+  ContactSchedule<float> contacts;
+  JointCommands<float> cmdf;
+  JointCommands<double> cmd;
+  auto state_f = [&sim] {
+    const WbcState<double> d = sim.state();
+    WbcState<float> f;
+    f.q = d.q.cast<float>();
+    f.u = d.u.cast<float>();
+    return f;
+  };
+  WbcState<float> s = state_f();
+  adapter.fill(s, m);
+  gen.reset(0.0f, s.q, m.foot_pos);
+  double max_dz = 0;
+  double max_tilt = 0;
+  int failed = 0;
+  for (int i = 0; i < 4000; ++i) {
+    if (i == 500) CHECK(gen.lift_foot(static_cast<float>(sim.time()), 3));  // RR
+    s = state_f();
+    CHECK(adapter.fill(s, m) == WbcStatus::kOk);
+    gen.update(static_cast<float>(sim.time()), refs, contacts);
+    const WbcStatus st = wbc.step(m, s, refs, contacts, cmdf);
+    if (st != WbcStatus::kOk && st != WbcStatus::kLowerLevelNotOptimal) ++failed;
+    for (int j = 0; j < kNumJoints; ++j) {
+      const JointCommand<float>& a = cmdf.joint[j];
+      cmd.joint[j] = JointCommand<double>{a.tau_ff, a.q_des, a.qd_des, a.kp, a.kd};
+    }
+    sim.step(cmd);
+    const WbcState<double> after = sim.state();
+    max_dz = std::max(max_dz, std::abs(after.q(2) - static_cast<double>(refs.base.position.z())));
+    max_tilt = std::max(max_tilt, tilt_deg(after));
+  }
+  std::printf("\n  float controller, stand 0.5 s + lift RR and hold: max |dz| %.2f mm, max tilt %.3f deg, failed %d\n",
+              1e3 * max_dz, max_tilt, failed);
+  LONGS_EQUAL(0, failed);
+  LONGS_EQUAL(static_cast<int>(ReferenceGenerator<float>::Phase::kHold), static_cast<int>(gen.phase()));
+  CHECK_FALSE(sim.foot_in_contact(3));
+  CHECK(max_dz < 0.01);
+  CHECK(max_tilt < 1.0);
+}
