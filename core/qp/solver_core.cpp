@@ -846,13 +846,18 @@ Status SolverCore<T>::solve(const ProblemView<T>& p, const Options& opt, Matrice
         const T uj = tabs(w_.u[j]);
         for (int i = 0; i < n; ++i) mag[i] += tabs(a[i]) * uj;
       }
+      // Normwise floor 1e-4 below the componentwise level: a variable whose row has (almost)
+      // no terms (q_i = 0, no active row touches it) only carries rounding noise.
+      T mag_max = T(0);
+      for (int i = 0; i < n; ++i) mag_max = tmax(mag_max, mag[i]);
+      const T floor = T(1e-4) * t.stat * mag_max;
       bool converged = true;
       for (int i = 0; i < n && converged; ++i) {
         // + d_i (|x_i| + |x_c,i|): the prox term's own size, so that rounding noise in x
         // (eps |x_i|) can never block convergence; it passes once x_i has settled to ~9 digits.
         const T di = w_.prox_d[i];
         const T r = di * tabs(w_.x[i] - xc[i]);
-        converged = r <= t.stat * (mag[i] + di * (tabs(w_.x[i]) + tabs(xc[i])));
+        converged = r <= t.stat * (mag[i] + di * (tabs(w_.x[i]) + tabs(xc[i]))) + floor;
       }
       if (converged) {
         st = Status::kOptimal;
