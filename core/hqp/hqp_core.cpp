@@ -522,11 +522,25 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
       const qp::Status st = run_qp(p, 2, pv, opt, &L.iterations);
       L.qp_status = st;
       if (st == qp::Status::kOptimal) {
+        // Trust, but verify: the point must meet every row (this level's hard), or the
+        // level goes on to the slack QP. Costs one dot product per row.
         const T* t = qp_->result().x;
-        for (int j = 0; j < n; ++j) x[j] = w_.xc[j];
-        add_basis_combination(x, Z, n, ld, r, nt, t);
-        L.path = LevelPath::kFeasibilityQp;
-        done = true;
+        for (int j = 0; j < n; ++j) w_.xalt[j] = w_.xc[j];
+        add_basis_combination(w_.xalt, Z, n, ld, r, nt, t);
+        bool met = higher_rows_met(s, i0, w_.xalt, T(10) * tol.feas);
+        for (int i = i0; i < i1 && met; ++i) {
+          const T g = dot(s.C + i * s.ldc, w_.xalt, n);
+          const T lo = s.lo[i];
+          const T hi = s.hi[i];
+          if ((!is_inf_hi(hi) && g > hi + T(10) * tol.feas * (T(1) + std::fabs(hi))) ||
+              (!is_inf_lo(lo) && g < lo - T(10) * tol.feas * (T(1) + std::fabs(lo))))
+            met = false;
+        }
+        if (met) {
+          for (int j = 0; j < n; ++j) x[j] = w_.xalt[j];
+          L.path = LevelPath::kFeasibilityQp;
+          done = true;
+        }
       }
     }
 

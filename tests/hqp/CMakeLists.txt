@@ -27,3 +27,9 @@ if(TARGET hqp_solve)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_hqp_solve.cmake)
   set_tests_properties(hqp_solve.hqp_files PROPERTIES TIMEOUT 60)
 endif()
+
+# Reproducer of a core/qp defect found by the HQP references (see the test's comment).
+find_package(nlohmann_json 3 REQUIRED)
+hqpctl_add_test(NAME test_hqp_qp_repro SOURCES test_hqp_qp_repro.cpp
+  LIBS hqpctl_qp nlohmann_json::nlohmann_json TIMEOUT 30)
+target_compile_definitions(test_hqp_qp_repro PRIVATE HQP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
