@@ -2,6 +2,10 @@
 // within 1e-6 relative of the published value (absolute 1e-6 where |published| < 1e-5:
 // HS51, HS268, S268, TAME; solvers reach ~1e-11 on HS268/S268, below the 5.7e-7 published).
 // Also: status optimal, scaled KKT residuals (kkt_check.h) below 1e-6, no NaN.
+// MarosMeszarosScaled: the same 29 after an equivalent transformation that a solver must not
+// notice (unseen problems come with other scalings): rows scaled by 10^U(-2,2) (l, u alike),
+// variables x = S x~ with S = 10^U(-1.5,1.5) (P -> SPS, q -> Sq, A -> AS), and the objective by
+// 1e-3 or 1e3 (alternating); the published objective scales with the objective factor.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -12,6 +16,7 @@
 
 #include "core/qp/qp_solver.h"
 #include "kkt_check.h"
+#include "random_qp.h"
 
 // CppUTest last: its leak-detector macros must not see library headers.
 #include <CppUTest/TestHarness.h>
@@ -23,7 +28,7 @@ constexpr int kM = 1024;  // largest: KSIP, m = 1021
 hqpctl::qp::Problem<double, kN, kM> g_p;
 hqpctl::qp::Solver<double, kN, kM> g_s;
 
-void run_problem(const char* name) {
+void run_problem(const char* name, bool scaled = false) {
   const std::string path = std::string(HQPCTL_MM_DIR) + "/" + name + ".json";
   std::ifstream f(path);
   CHECK_TRUE_TEXT(f.good(), path.c_str());
@@ -46,18 +51,38 @@ void run_problem(const char* name) {
     g_p.l(r) = doc["l"][static_cast<size_t>(r)].get<double>();
     g_p.u(r) = doc["u"][static_cast<size_t>(r)].get<double>();
   }
-  const double r0 = doc.contains("r") ? doc["r"].get<double>() : 0.0;
-  const double ref = doc["reference"]["objective"].get<double>();
+  double r0 = doc.contains("r") ? doc["r"].get<double>() : 0.0;
+  double ref = doc["reference"]["objective"].get<double>();
+  double c = 1.0;
+  if (scaled) {
+    std::uint64_t seed = 0;
+    for (const char* k = name; *k; ++k) seed = seed * 131 + static_cast<unsigned char>(*k);
+    hqpctl::test::Rng g(seed);
+    c = (seed % 2) ? 1e-3 : 1e3;
+    static double cs[kN];
+    for (int j = 0; j < n; ++j) cs[j] = std::pow(10.0, 1.5 * g.uniform());
+    for (int i = 0; i < n; ++i) {
+      g_p.q(i) *= c * cs[i];
+      for (int j = 0; j < n; ++j) g_p.P(i, j) *= c * cs[i] * cs[j];
+    }
+    for (int r = 0; r < m; ++r) {
+      const double rs = std::pow(10.0, 2.0 * g.uniform());
+      for (int j = 0; j < n; ++j) g_p.A(r, j) *= rs * cs[j];
+      if (g_p.l(r) > -hqpctl::qp::kInfinity) g_p.l(r) *= rs;
+      if (g_p.u(r) < hqpctl::qp::kInfinity) g_p.u(r) *= rs;
+    }
+    r0 *= c;
+  }
   g_s.reset();
   const auto st = g_s.solve(g_p);
   const double obj = g_s.objective() + r0;
   const auto rep = hqpctl::test::kkt_check(g_p.view(), g_s.x(), g_s.y());
   std::printf("\n  %-9s %s obj %.10g ref %.10g iters %d prox %d kkt %.1Le", name, hqpctl::qp::to_string(st), obj,
-              ref, g_s.iterations(), g_s.result().prox_iterations, rep.worst());
+              c * ref, g_s.iterations(), g_s.result().prox_iterations, rep.worst());
   LONGS_EQUAL(static_cast<int>(hqpctl::qp::Status::kOptimal), static_cast<int>(st));
   CHECK_TRUE(rep.finite);
   const double tol = std::fabs(ref) < 1e-5 ? 1e-6 : 1e-6 * std::fabs(ref);
-  DOUBLES_EQUAL(ref, obj, tol);
+  DOUBLES_EQUAL(c * ref, obj, c * tol);
   CHECK_TRUE(rep.worst() < 1e-6L);
 }
 
@@ -65,8 +90,11 @@ void run_problem(const char* name) {
 
 TEST_GROUP(MarosMeszaros){};
 
-#define MM_TEST(NAME) \
-  TEST(MarosMeszaros, NAME) { run_problem(#NAME); }
+TEST_GROUP(MarosMeszarosScaled){};
+
+#define MM_TEST(NAME)                                      \
+  TEST(MarosMeszaros, NAME) { run_problem(#NAME); }        \
+  TEST(MarosMeszarosScaled, NAME) { run_problem(#NAME, true); }
 
 MM_TEST(CVXQP1_S)
 MM_TEST(DUAL1)
