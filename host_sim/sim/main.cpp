@@ -23,6 +23,7 @@ void usage(std::FILE* f) {
                "  --seed N            sensor-noise seed (default 1): same seed, same log\n"
                "  --noise-q RAD       position noise std of the drives (default 1e-4)\n"
                "  --noise-qd RAD_S    velocity noise std of the drives (default 1e-3)\n"
+               "  --reply-delay N     the drives' replies arrive N cycles late (default 0)\n"
                "  --realtime          pace the lockstep to the wall clock (1 ms per cycle)\n"
                "  --out DIR           log and plot folder (default: <build>/out/<scenario>)\n"
                "  --no-plot           no PNG\n"
@@ -94,6 +95,9 @@ int main(int argc, char** argv) {
       if (!parse_double(next("--noise-q"), &o.noise_q) || o.noise_q < 0) { std::fprintf(stderr, "hqp_sim: bad --noise-q\n"); return 2; }
     } else if (a == "--noise-qd") {
       if (!parse_double(next("--noise-qd"), &o.noise_qd) || o.noise_qd < 0) { std::fprintf(stderr, "hqp_sim: bad --noise-qd\n"); return 2; }
+    } else if (a == "--reply-delay") {
+      if (!parse_double(next("--reply-delay"), &v) || v < 0 || v > 1000) { std::fprintf(stderr, "hqp_sim: bad --reply-delay\n"); return 2; }
+      o.reply_delay_cycles = static_cast<unsigned>(v);
     } else if (a == "--realtime") {
       o.realtime = true;
     } else if (a == "--out") {

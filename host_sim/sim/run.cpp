@@ -156,6 +156,7 @@ int run_scenario(const RunOptions& o, RunSummary* out) {
   ro.seed = o.seed;
   ro.noise_q = o.noise_q;
   ro.noise_qd = o.noise_qd;
+  ro.reply_delay_cycles = o.reply_delay_cycles;
   std::unique_ptr<SimRobot> robot;
   if (!o.external_drives) robot = std::make_unique<SimRobot>(plant, ro);
 

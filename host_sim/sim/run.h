@@ -18,6 +18,7 @@ struct RunOptions {
   std::uint64_t seed = 1;           // sensor noise
   double noise_q = 1e-4;            // rad, std of the drives' position noise (encoder-like)
   double noise_qd = 1e-3;           // rad/s, std of the drives' velocity noise
+  unsigned reply_delay_cycles = 0;  // extra latency of the drives' replies (cycles)
   std::string can_interface;        // empty: in-process loopback bus; e.g. "vcan0": SocketCAN
   bool external_drives = false;     // the robot side runs in another process (sim_drives)
   bool realtime = false;            // pace cycles to the wall clock (1 cycle per ms)

@@ -52,10 +52,20 @@ LockstepStatus SimRobot::serve_cycle(hal::CanBus& bus, std::uint32_t wall_timeou
       const double q = plant_.joint_q(ji) + (opt_.noise_q > 0.0 ? opt_.noise_q * noise(nq_) : 0.0);
       const double qd = plant_.joint_qd(ji) + (opt_.noise_qd > 0.0 ? opt_.noise_qd * noise(nqd_) : 0.0);
       drives_[j].set_plant_state(static_cast<float>(q), static_cast<float>(qd));
-      mine = drives_[j].handle(f, bus);
+      if (opt_.reply_delay_cycles > 0) {
+        delay_bus_.release = cycle_ + opt_.reply_delay_cycles;
+        mine = drives_[j].handle(f, delay_bus_);
+      } else {
+        mine = drives_[j].handle(f, bus);
+      }
       if (drives_[j].counters().reply_failures != 0) return LockstepStatus::bus_error;
     }
     if (!mine) ++foreign_;
+  }
+  // Delayed replies whose time has come.
+  while (!delay_bus_.held.empty() && delay_bus_.held.front().release_cycle <= cycle_) {
+    if (bus.send(delay_bus_.held.front().frame) != hal::TxStatus::kOk) return LockstepStatus::bus_error;
+    delay_bus_.held.pop_front();
   }
   // 2. The base state, as an IMU/estimator node would send it (read from the simulator).
   const BaseState b = plant_.base();

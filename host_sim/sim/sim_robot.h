@@ -8,6 +8,7 @@
 // sim_drives. Host only.
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <random>
 #include <vector>
 
@@ -26,6 +27,9 @@ struct SimRobotOptions {
   std::uint32_t reply_can_id = 0;   // MIT master id
   std::uint32_t first_motor_id = 1; // joint i has motor id first_motor_id + i
   std::uint32_t imu_base_id = 0x090;
+  // Extra latency of the drives' replies, in control cycles: a reply to the command of cycle k
+  // reaches the bus in cycle k + reply_delay_cycles (a slow or congested bus). 0 = at once.
+  std::uint32_t reply_delay_cycles = 0;
 };
 
 // Drive limits for the bundled quadruped: AK80-6-class drives; the knee's 1.5:1 belt gives
@@ -53,6 +57,25 @@ class SimRobot {
 
  private:
   double noise(std::normal_distribution<double>& d);
+
+  // Collects the drives' replies for later release (reply_delay_cycles > 0).
+  class DelayBus final : public hal::CanBus {
+   public:
+    hal::TxStatus send(const hal::CanFrame& f) override {
+      held.push_back({release, f});
+      return hal::TxStatus::kOk;
+    }
+    hal::RxStatus receive(hal::CanFrame&, std::uint32_t) override { return hal::RxStatus::kTimeout; }
+    hal::BusState state() const override { return hal::BusState::kErrorActive; }
+    hal::BusCounters counters() const override { return {}; }
+    struct Held {
+      std::uint32_t release_cycle;
+      hal::CanFrame frame;
+    };
+    std::deque<Held> held;
+    std::uint32_t release = 0;
+  };
+  DelayBus delay_bus_;
 
   MujocoPlant& plant_;
   SimRobotOptions opt_;

@@ -24,7 +24,7 @@ RunOptions options(const char* scenario, ControllerKind c, const std::string& ou
   o.out_dir = std::string(HQPCTL_TEST_TMP) + "/" + out;
   o.plot = false;
   o.log_timing = false;
-  return o;
+  return o;  // default noise (1e-4 rad, 1e-3 rad/s) and seed 1
 }
 
 std::string slurp(const std::string& path) {
@@ -163,6 +163,31 @@ TEST(Scenarios, WbcDriveFaultReachesDampingWithinTheDeadline) {
   CHECK_TRUE(s.completed);
   CHECK_TRUE(s.damping_cycle - s.fault_cycle <= 3);
   CHECK_TRUE(s.damping_cycle >= s.fault_cycle);
+}
+
+// Latency: one extra cycle between a drive's reply and the controller (2 ms from sensing to
+// command in all) still stands; replies later than the supervision deadline (3 cycles) stop the
+// robot during enabling, before the controller ever runs.
+TEST(Scenarios, WbcStandsWithOneCycleOfExtraReplyLatency) {
+  RunOptions o = options("stand", ControllerKind::wbc, "wbc_delay1");
+  o.reply_delay_cycles = 1;
+  RunSummary s;
+  LONGS_EQUAL(0, run_scenario(o, &s));
+  CHECK_FALSE(s.fell);
+  LONGS_EQUAL(0, s.faults_seen);
+  CHECK_TRUE(s.max_tilt_deg < 1.0);
+  CHECK_TRUE(s.max_height_error_m < 0.005);
+}
+
+TEST(Scenarios, RepliesLaterThanTheDeadlineStopTheRobot) {
+  RunOptions o = options("stand", ControllerKind::wbc, "wbc_delay4");
+  o.reply_delay_cycles = 4;
+  o.duration = 0.3;
+  RunSummary s;
+  LONGS_EQUAL(0, run_scenario(o, &s));
+  CHECK_TRUE(s.faults_seen >= 1);
+  CHECK_TRUE(s.damping_cycle >= 0 && s.damping_cycle <= 4);
+  DOUBLES_EQUAL(0.0, s.solve_us_median, 0.0);  // the controller never ran
 }
 
 TEST(Scenarios, DriveFaultReachesDampingWithinTheDeadline) {

@@ -30,13 +30,15 @@ int main(int argc, char** argv) {
     else if (a == "--seed" && has) ro.seed = std::strtoull(argv[++i], nullptr, 10);
     else if (a == "--noise-q" && has) ro.noise_q = std::atof(argv[++i]);
     else if (a == "--noise-qd" && has) ro.noise_qd = std::atof(argv[++i]);
+    else if (a == "--reply-delay" && has) ro.reply_delay_cycles = static_cast<std::uint32_t>(std::atoi(argv[++i]));
     else if (a == "--duration" && has) duration = std::atof(argv[++i]);
     else if (a == "--timeout-ms" && has) timeout_ms = static_cast<unsigned>(std::atoi(argv[++i]));
     else if (a == "--first-timeout-ms" && has) first_timeout_ms = static_cast<unsigned>(std::atoi(argv[++i]));
     else {
       std::fprintf(stderr,
                    "usage: sim_drives --can IFACE [--scenario NAME] [--duration S] [--seed N] [--noise-q RAD]\n"
-                   "                  [--noise-qd RAD_S] [--model FILE] [--timeout-ms N] [--first-timeout-ms N]\n");
+                   "                  [--noise-qd RAD_S] [--reply-delay N] [--model FILE] [--timeout-ms N]\n"
+                   "                  [--first-timeout-ms N]\n");
       return 2;
     }
   }
