@@ -36,5 +36,4 @@ set_tests_properties(host_sim.vcan_lockstep PROPERTIES
   LABELS "vcan;mujoco" TIMEOUT 240 SKIP_RETURN_CODE 77
   ENVIRONMENT "${_vcan_env}")
 # The script calls both programs: make sure `ctest` after a partial build still finds them.
-add_custom_target(host_sim_test_programs DEPENDS hqp_sim sim_drives)
-add_dependencies(test_host_sim host_sim_test_programs)
+add_dependencies(test_host_sim hqp_sim sim_drives)
