@@ -85,8 +85,11 @@ awk -v cycles=$CYCLES '
 "$BIN/sim_drives" --can vcan0 $ROBOT_ARGS > "$W/sim_drives.txt" 2>&1 &
 SD=$!
 sleep 1
+start=$(date +%s.%N)
 "$BIN/hqp_sim" $COMMON --can vcan0 --external-drives --out "$W/external" > "$W/external.txt" 2>&1
 rc=$?
+end=$(date +%s.%N)
+echo "vcan0, two processes: $DUR s simulated in $(awk -v a="$start" -v b="$end" 'BEGIN { printf("%.2f", b - a) }') s wall"
 wait "$SD"
 sdrc=$?
 cat "$W/sim_drives.txt"
