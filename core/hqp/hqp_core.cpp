@@ -119,11 +119,12 @@ Tolerances<T> tolerances(const Options& opt) {
 
 template <typename T>
 void HqpCore<T>::forget_warm_start() {
-  for (int i = 0; i <= w_.nl_max; ++i) {
+  for (int i = 0; i <= 2 * w_.nl_max; ++i) {
     w_.ws_m[i] = -1;
     w_.ws_n[i] = -1;
     w_.ws_path[i] = 0;
   }
+  for (int p = 0; p < kMaxTrackedLevels; ++p) last_path_[p] = LevelPath::kSkipped;
 }
 
 template <typename T>
@@ -185,6 +186,7 @@ qp::Status HqpCore<T>::run_qp(int slot, int path, const qp::ProblemView<T>& p,
   const qp::Status st = qp_->solve(p);
   const qp::ResultView<T> r = qp_->result();
   *iterations += r.iterations;
+  last_prox_ = r.prox_iterations;
   if (st == qp::Status::kOptimal && r.active != nullptr) {
     for (int i = 0; i < p.m; ++i) ws[i] = r.active[i];
     w_.ws_m[slot] = p.m;
@@ -491,9 +493,13 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
       }
     }
 
-    // ---- 3. feasibility QP in the least-squares solution set
+    // ---- 3. feasibility QP in the least-squares solution set. Skipped (warm start) when this
+    //      level needed the slack QP last cycle: the slack QP is exact on its own, the
+    //      feasibility QP is only a shortcut, and proving it infeasible costs a full QP.
     const int nt = k - r;
-    if (!done && nt > 0) {
+    const bool skip_feasibility =
+        opt.warm_start && p < kMaxTrackedLevels && last_path_[p] == LevelPath::kSlackQp;
+    if (!done && nt > 0 && !skip_feasibility) {
       for (int a = 0; a < nt; ++a) {
         T* prow = w_.P + a * ldq;
         for (int b = 0; b < nt; ++b) prow[b] = a == b ? T(1) : T(0);
@@ -519,7 +525,8 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
       pv.lda = ldq;
       pv.l = w_.l;
       pv.u = w_.u;
-      const qp::Status st = run_qp(p, 2, pv, opt, &L.iterations);
+      const qp::Status st = run_qp(2 * p, 2, pv, opt, &L.iterations);
+      L.prox_iterations += last_prox_;
       L.qp_status = st;
       if (st == qp::Status::kOptimal) {
         // Trust, but verify: the point must meet every row (this level's hard), or the
@@ -597,7 +604,8 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
       pv.lda = ldq;
       pv.l = w_.l;
       pv.u = w_.u;
-      const qp::Status st = run_qp(p, 3, pv, opt, &L.iterations);
+      const qp::Status st = run_qp(2 * p + 1, 3, pv, opt, &L.iterations);
+      L.prox_iterations += last_prox_;
       L.qp_status = st;
       L.path = LevelPath::kSlackQp;
       if (st == qp::Status::kOptimal || st == qp::Status::kMaxIterations) {
@@ -672,6 +680,7 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
       if (w_.fixed[i] == 2) w_.fixed[i] = 1;
     L.fixed_rows = newly_fixed;
     L.nullspace_dim = k_;
+    if (p < kMaxTrackedLevels) last_path_[p] = L.path;
   }
   return overall;
 }
@@ -728,7 +737,7 @@ Status HqpCore<T>::solve_weighted(const StackView<T>& s, const Options& opt) {
   pv.l = w_.l;
   pv.u = w_.u;
   int iters = 0;
-  const qp::Status st = run_qp(w_.nl_max, 4, pv, opt, &iters);
+  const qp::Status st = run_qp(2 * w_.nl_max, 4, pv, opt, &iters);
   Status result = Status::kOptimal;
   if (st == qp::Status::kOptimal || st == qp::Status::kMaxIterations) {
     const T* xq = qp_->result().x;

@@ -49,6 +49,9 @@ class HqpCore {
   int nx_ = 0;
   int k_ = 0;  ///< columns of Z (dimension of the remaining freedom)
   int num_levels_ = 0;
+  int last_prox_ = 0;
+  static constexpr int kMaxTrackedLevels = 32;  ///< levels whose last path is remembered
+  LevelPath last_path_[kMaxTrackedLevels] = {};
   Status status_ = Status::kNotSolved;
 };
 

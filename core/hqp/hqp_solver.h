@@ -128,10 +128,10 @@ class HqpSolver {
   T A_[kMI * kNQ];
   T l_[kMI];
   T u_[kMI];
-  qp::ActiveState ws_[(NL + 1) * kMI];
-  int ws_m_[NL + 1];
-  int ws_n_[NL + 1];
-  std::uint8_t ws_path_[NL + 1];
+  qp::ActiveState ws_[(2 * NL + 1) * kMI];
+  int ws_m_[2 * NL + 1];
+  int ws_n_[2 * NL + 1];
+  std::uint8_t ws_path_[2 * NL + 1];
   LevelResult<T> levels_[NL];
   QpBackendFor<T, QpSolverType> qp_;
   HqpCore<T> core_;

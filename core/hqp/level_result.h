@@ -16,6 +16,7 @@ struct LevelResult {
   T eq_residual_sq = T(0);
   T ineq_violation_sq = T(0);
   int iterations = 0;          ///< QP active-set steps spent on this level (0 = closed form)
+ int prox_iterations = 0;     ///< proximal outer iterations of the QP (semidefinite path)
   int rank = 0;                ///< rank of A_p Z_{p-1} (this level's new independent rows)
   bool rank_deficient = false; ///< rank < number of (weighted, nonzero) equality rows
   int nullspace_dim = 0;       ///< dim of the freedom left for lower levels after this level

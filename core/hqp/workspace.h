@@ -44,11 +44,12 @@ struct Workspace {
   T* A = nullptr;   ///< mi_max x nq_max
   T* l = nullptr;   ///< mi_max
   T* u = nullptr;   ///< mi_max
-  // warm start per level (+1 slot for the weighted QP)
-  qp::ActiveState* ws = nullptr;  ///< (nl_max + 1) x mi_max
-  int* ws_m = nullptr;            ///< nl_max + 1: rows of the stored working set (-1 = none)
-  int* ws_n = nullptr;            ///< nl_max + 1: variables of the QP it belongs to
-  std::uint8_t* ws_path = nullptr;///< nl_max + 1
+  // warm start: one slot per level and QP kind (feasibility 2p, slack 2p+1), +1 weighted QP;
+  // ws_path[2p] also remembers the path level p took last time
+  qp::ActiveState* ws = nullptr;  ///< (2 nl_max + 1) x mi_max
+  int* ws_m = nullptr;            ///< 2 nl_max + 1: rows of the stored working set (-1 = none)
+  int* ws_n = nullptr;            ///< 2 nl_max + 1: variables of the QP it belongs to
+  std::uint8_t* ws_path = nullptr;///< 2 nl_max + 1
   LevelResult<T>* levels = nullptr;  ///< nl_max
 };
 
