@@ -96,7 +96,7 @@ void bench(int problems, int steps) {
   // Warm, drifting sequence, matrices unchanged; and the same with refactorization.
   Stats warm[2];
   for (int mode = 0; mode < 2; ++mode) {
-    if (g_only > 0 && g_only != mode + 1) continue;
+    if (g_only >= 0 && g_only != mode + 1) continue;
     t.clear();
     it.clear();
     allocs = 0;
