@@ -304,3 +304,49 @@ TEST(QpDegenerate, IterationCapReported) {
   LONGS_EQUAL(1, g_s.iterations());
   expect(Status::kOptimal, solve_cold());
 }
+
+// The float build (Cortex-M4F) takes the same paths: LP, rank-one QP (proximal), unbounded,
+// infeasible and nonconvex, with the float tolerance floors.
+TEST(QpDegenerate, FloatStatuses) {
+  static hqpctl::qp::Problem<float, 4, 4> p;
+  static hqpctl::qp::Solver<float, 4, 4> s;
+  p.resize(2, 2);  // min x + y on [0,2] x [1,3]: (0, 1), objective 1
+  p.q(0) = p.q(1) = 1.0f;
+  p.A(0, 0) = 1.0f;
+  p.l(0) = 0.0f;
+  p.u(0) = 2.0f;
+  p.A(1, 1) = 1.0f;
+  p.l(1) = 1.0f;
+  p.u(1) = 3.0f;
+  expect(Status::kOptimal, s.solve(p));
+  DOUBLES_EQUAL(1.0, s.objective(), 1e-4);
+  DOUBLES_EQUAL(1.0, s.x()[1], 1e-4);
+  p.resize(2, 1);  // rank-one P (see SemidefiniteQp): x = (3, -1), objective -4
+  p.P(0, 0) = p.P(0, 1) = p.P(1, 0) = p.P(1, 1) = 1.0f;
+  p.q(0) = -2.0f;
+  p.A(0, 1) = 1.0f;
+  p.l(0) = -1.0f;
+  p.u(0) = 1.0f;
+  s.reset();
+  expect(Status::kOptimal, s.solve(p));
+  DOUBLES_EQUAL(3.0, s.x()[0], 1e-3);
+  DOUBLES_EQUAL(-4.0, s.objective(), 1e-3);
+  p.resize(1, 1);  // min -x, x >= 0
+  p.q(0) = -1.0f;
+  p.A(0, 0) = 1.0f;
+  p.l(0) = 0.0f;
+  s.reset();
+  expect(Status::kUnbounded, s.solve(p));
+  p.resize(2, 2);  // x >= 1 and x <= 0
+  p.P(0, 0) = p.P(1, 1) = 1.0f;
+  p.A(0, 0) = 1.0f;
+  p.l(0) = 1.0f;
+  p.A(1, 0) = 1.0f;
+  p.u(1) = 0.0f;
+  s.reset();
+  expect(Status::kInfeasible, s.solve(p));
+  p.P(1, 1) = -1.0f;
+  s.reset();
+  expect(Status::kNonconvex, s.solve(p));
+  for (int i = 0; i < 2; ++i) CHECK_TRUE(std::isfinite(s.x()[i]));
+}
