@@ -167,8 +167,10 @@ ReferenceResult brute_force_hqp(const DenseStack& d) {
       const double r = lev.A.row(i).dot(xlast) - lev.b(i);
       v2 += lev.we(i) * r * r;
     }
-    // impose this level's optimal residuals on the lower levels
+    // impose this level's optimal residuals on the lower levels (rows of weight 0 do not
+    // count in their level, so they constrain nothing)
     for (int i = 0; i < lev.A.rows(); ++i) {
+      if (!(lev.we(i) > 0.0)) continue;
       Eh.conservativeResize(Eh.rows() + 1, Eigen::NoChange);
       Eh.row(Eh.rows() - 1) = lev.A.row(i);
       fh.conservativeResize(fh.size() + 1);

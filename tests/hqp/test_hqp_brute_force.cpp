@@ -91,3 +91,77 @@ TEST(HqpBruteForce, WeightedModeIsOneWeightedLevel) {
     DOUBLES_EQUAL(want, got, 1e-7 * (1.0 + want));
   }
 }
+
+TEST(HqpBruteForce, EdgeCaseStacks) {
+  // Zero rows, zero-weight rows, empty levels, lo == hi inequality rows (soft equalities),
+  // inequality-only levels, a single variable: all against the brute force.
+  std::mt19937 rng(4711);
+  std::normal_distribution<double> N(0.0, 1.0);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  int cases = 0;
+  for (int trial = 0; trial < 1500; ++trial) {
+    const int n = std::uniform_int_distribution<int>(1, 4)(rng);
+    const int levels = std::uniform_int_distribution<int>(1, 4)(rng);
+    DenseStack d;
+    d.n = n;
+    int rows_in = 0;
+    for (int p = 0; p < levels; ++p) {
+      DenseLevel L = empty_level(n);
+      const int me = std::uniform_int_distribution<int>(0, 2)(rng);
+      const int mi = std::uniform_int_distribution<int>(0, 2)(rng);
+      for (int i = 0; i < me; ++i) {
+        Eigen::RowVectorXd a(n);
+        for (int j = 0; j < n; ++j) a(j) = U(rng) < 0.2 ? 0.0 : N(rng);
+        if (U(rng) < 0.1) a.setZero();
+        add_eq(L, a, N(rng), U(rng) < 0.1 ? 0.0 : 1.0);
+      }
+      for (int i = 0; i < mi && rows_in < 7; ++i, ++rows_in) {
+        Eigen::RowVectorXd c(n);
+        for (int j = 0; j < n; ++j) c(j) = N(rng);
+        if (U(rng) < 0.1) c.setZero();
+        const double t = N(rng);
+        const double kind = U(rng);
+        if (kind < 0.2) add_in(L, c, t, t);             // soft equality as an inequality
+        else if (kind < 0.5) add_in(L, c, t - 0.5, t + 0.5);
+        else if (kind < 0.75) add_in(L, c, -1e20, t);
+        else add_in(L, c, t, 1e20);
+      }
+      d.levels.push_back(L);
+    }
+    const ReferenceResult ref = brute_force_hqp(d);
+    CHECK_TRUE(ref.ok);
+    const SolvedStack got = solve_dense(d);
+    LONGS_EQUAL(static_cast<int>(hqp::Status::kOptimal), static_cast<int>(got.status));
+    const double dv = max_scaled_diff(got.v2, ref.v2);
+    const double dw = max_scaled_diff(got.w2, ref.w2);
+    if (dv > 1e-7 || dw > 1e-7) {
+      std::printf("edge trial %d n %d levels %d dv %g dw %g\n", trial, n, levels, dv, dw);
+      for (size_t p = 0; p < d.levels.size(); ++p) {
+        const DenseLevel& L = d.levels[p];
+        for (int i = 0; i < L.A.rows(); ++i) {
+          std::printf("  L%zu eq: [", p);
+          for (int j = 0; j < n; ++j) std::printf(" %.4g", L.A(i, j));
+          std::printf(" ] = %.4g (w %.3g)\n", L.b(i), L.we(i));
+        }
+        for (int i = 0; i < L.C.rows(); ++i) {
+          std::printf("  L%zu in: %.4g <= [", p, L.lo(i));
+          for (int j = 0; j < n; ++j) std::printf(" %.4g", L.C(i, j));
+          std::printf(" ] <= %.4g\n", L.hi(i));
+        }
+      }
+      std::printf("  x:");
+      for (int j = 0; j < n; ++j) std::printf(" %.6g", got.x(j));
+      std::printf("  ref x:");
+      for (int j = 0; j < n; ++j) std::printf(" %.6g", ref.x(j));
+      std::printf("\n");
+      for (size_t p = 0; p < got.v2.size(); ++p)
+        std::printf("  level %zu: v2 %.12g (ref %.12g) w2 %.12g (ref %.12g) path %s\n", p,
+                    got.v2[p], ref.v2[p], got.w2[p], ref.w2[p],
+                    hqp::to_string(big_solver().level(static_cast<int>(p)).path));
+    }
+    CHECK(dv <= 1e-7);
+    CHECK(dw <= 1e-7);
+    ++cases;
+  }
+  CHECK(cases == 1500);
+}

@@ -129,6 +129,7 @@ QpReference qp_cascade(const DenseStack& d, RefQp& solver, RefProblem& prob) {
     // exact targets / bounds then, or the reference's rounding loosens every lower level.
     const bool eq_met = v2 <= 1e-11 * (1.0 + L.b.squaredNorm());
     for (int i = 0; i < L.A.rows(); ++i) {
+      if (!(L.we(i) > 0.0)) continue;  // weight 0: the row does not count, constrains nothing
       Eh.conservativeResize(Eh.rows() + 1, Eigen::NoChange);
       Eh.row(Eh.rows() - 1) = L.A.row(i);
       fh.conservativeResize(fh.size() + 1);
