@@ -193,3 +193,59 @@ TEST(ControlLoop, StepWithTheWholeBodyControllerAllocatesNothing) {
   CHECK_TRUE(wbc->last_status() == hqpctl::wbc::WbcStatus::kOk ||
              wbc->last_status() == hqpctl::wbc::WbcStatus::kLowerLevelNotOptimal);
 }
+
+namespace {
+// The Cortex-M4F build runs the loop in float: the same rig with Scalar = float.
+template <class Ctrl>
+double float_loop_final_height(Ctrl& controller, int cycles, std::uint32_t* faults) {
+  sim::MujocoPlant plant;
+  plant.load(HQPCTL_QUADRUPED_MJCF);
+  std::vector<double> q;
+  plant.keyframe_joints("stand", &q);
+  plant.reset(q.data());
+  hal::LoopbackHub hub;
+  hal::LoopbackBus<256> ctrl_port{hub}, robot_port{hub};
+  sim::LockstepControllerBus bus{ctrl_port, 1000};
+  std::vector<hal::MitJointDriver> drivers;
+  drivers.reserve(12);
+  hal::JointDriver* ptrs[12] = {};
+  for (int j = 0; j < 12; ++j) {
+    hal::MitDriverConfig c;
+    c.motor_id = static_cast<std::uint8_t>(j + 1);
+    c.limits = sim::limits_for_joint(j);
+    drivers.emplace_back(bus, c);
+  }
+  for (int j = 0; j < 12; ++j) ptrs[j] = &drivers[static_cast<std::size_t>(j)];
+  firmware::CanImuReceiver<float> imu;
+  firmware::ControlLoop<float> loop(bus, ptrs, controller, imu);
+  sim::SimRobot robot(plant, sim::SimRobotOptions{});
+  bus.start();
+  for (int k = 0; k < cycles; ++k) {
+    loop.step(firmware::Mode::stand);
+    bus.end_cycle();
+    robot.serve_cycle(robot_port, 1000);
+  }
+  *faults = loop.report().faults;
+  return plant.base().position[2];
+}
+}  // namespace
+
+TEST(ControlLoop, FloatBuildStandsWithBothControllers) {
+  sim::MujocoPlant p;
+  p.load(HQPCTL_QUADRUPED_MJCF);
+  std::vector<double> stand;
+  p.keyframe_joints("stand", &stand);
+  firmware::StandControllerOptions<float> po;
+  firmware::WbcStandOptions<float> wo;
+  for (std::size_t j = 0; j < 12; ++j) {
+    po.stand_q[j] = static_cast<float>(stand[j]);
+    wo.stand_q[j] = static_cast<float>(stand[j]);
+  }
+  std::uint32_t faults = 0;
+  firmware::StandController<float> pd(po);
+  DOUBLES_EQUAL(0.30, float_loop_final_height(pd, 1500, &faults), 0.015);
+  LONGS_EQUAL(0u, faults);
+  auto wbc = std::make_unique<firmware::WbcStandController<float>>(wo);
+  DOUBLES_EQUAL(0.30, float_loop_final_height(*wbc, 1500, &faults), 0.003);
+  LONGS_EQUAL(0u, faults);
+}
