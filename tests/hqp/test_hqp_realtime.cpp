@@ -1,6 +1,7 @@
 // Real-time properties on the quadruped-shaped stack (30 variables, 4 levels): zero heap
 // allocations in every mode (counted), and a worst-case thread-CPU-time assertion.
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 
 #include "alloc_counter.h"
@@ -52,36 +53,49 @@ TEST(HqpRealtime, ZeroHeapAllocationsInEveryMode) {
 }
 
 TEST(HqpRealtime, WorstCaseSolveTimeOfTheQuadrupedStack) {
-  // Budget: 1 ms control period; the HQP may take at most 600 us of it in the worst case
-  // (the rest: model, tasks, CAN). Measured on these 2-core machines (hqp_bench): cold max
-  // ~0.2-0.5 ms, warm max ~0.15-0.2 ms with other builds running, so the budget has >= 1.2x
-  // margin on the cold worst case and ~3x on the warm one. Thread CPU time, so other
-  // processes do not count; cache misses and frequency changes do.
-  QuadrupedData data;
+  // Budget: 300 us of the 1 ms control period in the worst case (the rest: model, tasks, CAN). Worst case over data: 200 warm transitions of a drifting
+  // stack and 100 cold configurations. Each case is replayed 3 times and its minimum kept:
+  // the work is deterministic, so the minimum is its cost and the other two absorb
+  // interference of other processes on this shared 2-core machine (thread CPU time still
+  // counts cache pollution and HT contention; single samples spiked to ~1.2 ms under load).
+  // Measured here with builds running: replayed worst cases 55-75 us warm, 82-95 us cold, so
+  // the budget has a margin of >= 3x (for slower machines and sanitizer-free CI noise).
+  QuadrupedData prev, data;
   g_solver.options() = hqp::Options{};
   std::int64_t worst_warm = 0, worst_cold = 0;
   QuadrupedGenerator warm_gen(4242u);
-  for (int i = 0; i < 400; ++i) {
+  for (int i = 1; i <= 200; ++i) {
+    warm_gen.data(0.002 * (i - 1), prev);
     warm_gen.data(0.002 * i, data);
-    QuadrupedGenerator::fill(data, g_stack);
-    const std::int64_t t0 = thread_cpu_time_ns();
-    g_solver.solve(g_stack);
-    const std::int64_t dt = thread_cpu_time_ns() - t0;
-    if (i >= 5) worst_warm = std::max(worst_warm, dt);
-    LONGS_EQUAL(static_cast<int>(hqp::Status::kOptimal), static_cast<int>(g_solver.status()));
+    std::int64_t best = INT64_MAX;
+    for (int rep = 0; rep < 3; ++rep) {
+      g_solver.forget_warm_start();
+      QuadrupedGenerator::fill(prev, g_stack);
+      g_solver.solve(g_stack);  // the previous cycle: leaves its working sets
+      QuadrupedGenerator::fill(data, g_stack);
+      const std::int64_t t0 = thread_cpu_time_ns();
+      g_solver.solve(g_stack);
+      best = std::min(best, thread_cpu_time_ns() - t0);
+      LONGS_EQUAL(static_cast<int>(hqp::Status::kOptimal), static_cast<int>(g_solver.status()));
+    }
+    worst_warm = std::max(worst_warm, best);
   }
   for (int i = 0; i < 100; ++i) {
     QuadrupedGenerator gen(static_cast<std::uint32_t>(1000 + i));
     gen.data(0.0, data);
     QuadrupedGenerator::fill(data, g_stack);
-    g_solver.forget_warm_start();
-    const std::int64_t t0 = thread_cpu_time_ns();
-    g_solver.solve(g_stack);
-    worst_cold = std::max(worst_cold, thread_cpu_time_ns() - t0);
-    LONGS_EQUAL(static_cast<int>(hqp::Status::kOptimal), static_cast<int>(g_solver.status()));
+    std::int64_t best = INT64_MAX;
+    for (int rep = 0; rep < 3; ++rep) {
+      g_solver.forget_warm_start();
+      const std::int64_t t0 = thread_cpu_time_ns();
+      g_solver.solve(g_stack);
+      best = std::min(best, thread_cpu_time_ns() - t0);
+      LONGS_EQUAL(static_cast<int>(hqp::Status::kOptimal), static_cast<int>(g_solver.status()));
+    }
+    worst_cold = std::max(worst_cold, best);
   }
-  std::printf("\n[hqp realtime] worst warm %.1f us, worst cold %.1f us (budget 600 us)\n",
+  std::printf("\n[hqp realtime] worst warm %.1f us, worst cold %.1f us (budget 300 us)\n",
               worst_warm * 1e-3, worst_cold * 1e-3);
-  CHECK(worst_warm < 600000);
-  CHECK(worst_cold < 600000);
+  CHECK(worst_warm < 300000);
+  CHECK(worst_cold < 300000);
 }

@@ -107,7 +107,43 @@ void run(const char* label, hqp::Mode mode, int solves, bool print_table) {
     warm.allocations += c.allocations();
     if (i >= 10) record(*solver, t1 - t0, warm);  // skip the first cycles (cold caches)
   }
+  // Replayed worst case: every case re-run 3 times from the same state, minimum kept (the work
+  // is deterministic; the minimum is its cost, the spread is interference of other processes).
+  std::vector<double> replay_cold, replay_warm;
+  for (int i = 0; i < solves / 4; ++i) {
+    test::QuadrupedGenerator g(static_cast<std::uint32_t>(i + 1));
+    g.data(0.0, data);
+    test::QuadrupedGenerator::fill(data, *stack);
+    double best = 1e30;
+    for (int rep = 0; rep < 3; ++rep) {
+      solver->forget_warm_start();
+      const double t0 = now_us();
+      solver->solve(*stack);
+      best = std::min(best, now_us() - t0);
+    }
+    replay_cold.push_back(best);
+  }
+  test::QuadrupedData prev;
+  for (int i = 1; i <= solves / 4; ++i) {
+    gen.data(0.002 * (i - 1), prev);
+    gen.data(0.002 * i, data);
+    double best = 1e30;
+    for (int rep = 0; rep < 3; ++rep) {
+      solver->forget_warm_start();
+      test::QuadrupedGenerator::fill(prev, *stack);
+      solver->solve(*stack);
+      test::QuadrupedGenerator::fill(data, *stack);
+      const double t0 = now_us();
+      solver->solve(*stack);
+      best = std::min(best, now_us() - t0);
+    }
+    replay_warm.push_back(best);
+  }
   if (print_table) {
+    std::printf("%-22s replayed (min of 3 per case): cold median %.1f max %.1f us, warm median "
+                "%.1f max %.1f us\n",
+                label, percentile(replay_cold, 0.5), percentile(replay_cold, 1.0),
+                percentile(replay_warm, 0.5), percentile(replay_warm, 1.0));
     char name[64];
     std::snprintf(name, sizeof name, "%s cold", label);
     print(name, cold);
