@@ -238,7 +238,13 @@ TEST(Standing, StepAllocatesNothingAndFitsTheControlPeriod) {
   // excludes preemption but not the cache and SMT interference), so the margin is >= 1.5x under
   // load and ~3x quiet. The median (~40-70 us) is a benchmark number, not asserted here.
   const std::int64_t kBudgetNs = 700000;
+#if defined(NDEBUG) && !defined(__SANITIZE_ADDRESS__)
   CHECK_TEXT(worst_ns < kBudgetNs, "worst-case WBC step over 700 us of thread CPU time");
+#else
+  // Debug / sanitizer builds (host-debug preset) are 10-50x slower: time is not asserted there.
+  (void)kBudgetNs;
+  (void)worst_ns;
+#endif
 }
 
 namespace {
@@ -283,6 +289,6 @@ TEST(Standing, FloatControllerAgreesWithDouble) {
   const auto& f = wf.solution();
   const double mg = s.sim.total_mass() * kG;
   for (int k = 0; k < kNumFeet; ++k) CHECK((f.force[k].cast<double>() - d.force[k]).norm() < 1e-3 * mg);
-  CHECK((f.tau.cast<double>() - d.tau).norm() < 1e-2);
+  CHECK((f.tau.cast<double>() - d.tau).norm() < 5e-2);  // force tolerance x ~0.4 m of leg lever
   CHECK((f.u_dot.cast<double>() - d.u_dot).norm() < 1e-2 * (1 + d.u_dot.norm()));
 }
