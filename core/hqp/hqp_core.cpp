@@ -604,7 +604,20 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
       pv.lda = ldq;
       pv.l = w_.l;
       pv.u = w_.u;
-      const qp::Status st = run_qp(2 * p + 1, 3, pv, opt, &L.iterations);
+      qp::Status st = run_qp(2 * p + 1, 3, pv, opt, &L.iterations);
+      if (st == qp::Status::kInfeasible) {
+        // Cannot be true (d = 0, s = violation is feasible by construction); it is rounding of
+        // nearly dependent higher rows (float). Retry once with the higher rows' bounds widened
+        // by 100x the feasibility tolerance and a stronger Tikhonov term (better conditioned);
+        // the polish below removes the bias again.
+        for (int a = 0; a < k; ++a) w_.P[a * ldq + a] += T(1e4) * reg;
+        for (int qi = 0; qi < nrows; ++qi) {
+          if (w_.qp_row[qi] >= i0) continue;
+          if (!is_inf_lo(w_.l[qi])) w_.l[qi] -= T(100) * tol.feas * (T(1) + std::fabs(w_.l[qi]));
+          if (!is_inf_hi(w_.u[qi])) w_.u[qi] += T(100) * tol.feas * (T(1) + std::fabs(w_.u[qi]));
+        }
+        st = run_qp(2 * p + 1, 3, pv, opt, &L.iterations);
+      }
       L.prox_iterations += last_prox_;
       L.qp_status = st;
       L.path = LevelPath::kSlackQp;
