@@ -15,11 +15,21 @@ using namespace hqpctl::test;
 
 TEST_GROUP(HqpBruteForce){};
 
+namespace {
+// Unoptimized / sanitizer builds (host-debug) run a quarter of the cases: same families, the
+// brute force is 50x slower there.
+#if defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)
+constexpr int kScale = 4;
+#else
+constexpr int kScale = 1;
+#endif
+}  // namespace
+
 TEST(HqpBruteForce, RandomTinyStacks) {
   std::mt19937 rng(2024);
   int cases = 0, slack_levels = 0, qp_levels = 0;
   double worst = 0.0;
-  for (int trial = 0; trial < 400; ++trial) {
+  for (int trial = 0; trial < 100 * kScale; ++trial) {
     RandomStackSpec spec;
     spec.n = std::uniform_int_distribution<int>(2, 5)(rng);
     spec.levels = std::uniform_int_distribution<int>(2, 4)(rng);
@@ -50,9 +60,9 @@ TEST(HqpBruteForce, RandomTinyStacks) {
     }
     ++cases;
   }
-  CHECK(cases > 200);
-  CHECK(slack_levels > 50);  // the family really exercises infeasible levels
-  CHECK(qp_levels > 100);
+  CHECK(cases > 50 * kScale);
+  CHECK(slack_levels > 12 * kScale);  // the family really exercises infeasible levels
+  CHECK(qp_levels > 25 * kScale);
 }
 
 TEST(HqpBruteForce, WeightedModeIsOneWeightedLevel) {
@@ -99,7 +109,7 @@ TEST(HqpBruteForce, EdgeCaseStacks) {
   std::normal_distribution<double> N(0.0, 1.0);
   std::uniform_real_distribution<double> U(0.0, 1.0);
   int cases = 0;
-  for (int trial = 0; trial < 1500; ++trial) {
+  for (int trial = 0; trial < 375 * kScale; ++trial) {
     const int n = std::uniform_int_distribution<int>(1, 4)(rng);
     const int levels = std::uniform_int_distribution<int>(1, 4)(rng);
     DenseStack d;
@@ -163,5 +173,5 @@ TEST(HqpBruteForce, EdgeCaseStacks) {
     CHECK(dw <= 1e-7);
     ++cases;
   }
-  CHECK(cases == 1500);
+  CHECK(cases == 375 * kScale);
 }

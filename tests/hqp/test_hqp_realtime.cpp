@@ -96,6 +96,12 @@ TEST(HqpRealtime, WorstCaseSolveTimeOfTheQuadrupedStack) {
   }
   std::printf("\n[hqp realtime] worst warm %.1f us, worst cold %.1f us (budget 300 us)\n",
               worst_warm * 1e-3, worst_cold * 1e-3);
+#if defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)
   CHECK(worst_warm < 300000);
   CHECK(worst_cold < 300000);
+#else
+  // Debug / sanitizer builds (host-debug preset) are 5-10x slower: the budget is about the
+  // optimized build; here only the solves' correctness above is asserted.
+  std::printf("[hqp realtime] unoptimized or sanitized build: budget not asserted\n");
+#endif
 }
