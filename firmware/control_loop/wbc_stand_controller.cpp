@@ -29,8 +29,7 @@ void WbcStandController<Scalar>::start(const RobotState<Scalar>& state) {
   gen_.reset(state.time, ws_.q, mq_.foot_pos);
   gen_.move_base(state.time, opt_.stand_height, Eigen::Quaternion<Scalar>::Identity(), opt_.rise_time);
   lifting_ = false;
-  // No wbc_.reset() here: a fresh controller has no warm start, and in this version
-  // WbcController::reset() before the first step crashes in HqpCore::forget_warm_start().
+  wbc_.reset();  // a (re)start must not warm-start from another state's working sets
 }
 
 template <typename Scalar>
