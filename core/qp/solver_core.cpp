@@ -212,7 +212,7 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, int
     const T big = tmax(scale_p, T(1));
     for (int j = 0; j < n; ++j) {
       const T pjj = p.P[static_cast<long>(j) * p.ldp + j];
-      w_.prox_d[j] = rho * (pjj >= T(1e-10) * big ? pjj : big);
+      w_.prox_d[j] = rho * (!uniform_prox_ && pjj >= T(1e-10) * big ? pjj : big);
     }
     // PSD P: every pivot of P + D is >= the matching d_j (D^-1/2 (P + D) D^-1/2 = I + PSD has
     // pivots >= 1); a pivot below d_j / 2 proves P has a clearly negative direction.
@@ -888,6 +888,54 @@ Status SolverCore<T>::solve(const ProblemView<T>& p, const Options& opt, Matrice
   }
   have_x_ = true;
   finalize(p, st);
+  // Safety net for the proximal mode. Jacobi-scaled weights make small-scale variables
+  // converge fast, but they raise the condition of P + D by up to max P_jj / min P_jj: a
+  // weakly curved column coupled to strongly curved ones (or an almost LP-like column with a
+  // large gradient) then costs the subproblem its accuracy, and the stop test, which trusts
+  // D (x_k+1 - x_k) as the residual, cannot see it. So the ORIGINAL problem's certificate is
+  // checked after a fresh factorization: if stationarity or complementarity exceeds
+  // 1e-8 (1 + |q|_max + |P|_max), solve again from cold with uniform weights (better conditioned, LP-friendly) and keep that
+  // answer if its certificate is better; otherwise solve once more the first way (a rare
+  // case: three solves).
+  if (!reuse && prox_ && status_ == Status::kOptimal && !uniform_prox_ && !solve_jacobi_again_) {
+    T pmax = T(0);
+    T qn = T(0);
+    for (int i = 0; i < n; ++i) {
+      qn = tmax(qn, tabs(p.q[i]));
+      const T* Pi = p.P + static_cast<long>(i) * p.ldp;
+      for (int j = 0; j < n; ++j) pmax = tmax(pmax, tabs(Pi[j]));
+    }
+    const T lim = T(1e-8) * (T(1) + qn + pmax);
+    const T first = tmax(kkt_.stationarity, kkt_.complementarity);
+    if (!(first <= lim)) {
+      const int it_first = iterations_;
+      const int prox_first = prox_iterations_;
+      auto fresh = [&]() {
+        k_ = 0;
+        factor_valid_ = false;
+        have_x_ = false;
+        pending_ws_ = false;
+      };
+      uniform_prox_ = true;
+      fresh();
+      solve(p, opt, Matrices::kChanged);
+      uniform_prox_ = false;  // the next fresh factorization tries Jacobi weights again
+      const bool better = status_ == Status::kOptimal && tmax(kkt_.stationarity, kkt_.complementarity) < first;
+      int it_total = it_first + iterations_;
+      int prox_total = prox_first + prox_iterations_;
+      if (!better) {
+        fresh();
+        // Jacobi weights again: same answer as the first solve (deterministic).
+        solve_jacobi_again_ = true;
+        solve(p, opt, Matrices::kChanged);
+        solve_jacobi_again_ = false;
+        it_total += iterations_;
+        prox_total += prox_iterations_;
+      }
+      iterations_ = it_total;
+      prox_iterations_ = prox_total;
+    }
+  }
   return status_;
 }
 

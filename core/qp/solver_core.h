@@ -47,6 +47,8 @@ class SolverCore {
   bool have_x_ = false;       ///< w_.x_out holds the previous solution (proximal centre start)
   bool pending_ws_ = false;   ///< set_working_set() called: use ws_row list on next solve
   bool s_fresh_ = false;      ///< w_.s == A x for the current x (skip recomputing it)
+  bool uniform_prox_ = false; ///< proximal weights rho * max(1, max P_ii) for every column
+  bool solve_jacobi_again_ = false;  ///< inside the safety net's third solve
   // last result
   Status status_ = Status::kNotSolved;
   int iterations_ = 0;
