@@ -21,3 +21,8 @@ if(TARGET hqp_solve)
     HQPCTL_TOOL_TMP="${CMAKE_CURRENT_BINARY_DIR}"
     HQPCTL_MM_DIR="${HQPCTL_TEST_DATA_DIR}/maros_meszaros")
 endif()
+
+# Level QPs from core/hqp's reference cascade that once broke the proximal mode (data/).
+hqpctl_add_test(NAME test_qp_hqp_levels SOURCES test_hqp_levels.cpp
+  LIBS hqpctl_qp nlohmann_json::nlohmann_json TIMEOUT 60)
+target_compile_definitions(test_qp_hqp_levels PRIVATE HQPCTL_QP_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
