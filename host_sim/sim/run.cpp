@@ -187,7 +187,12 @@ int run_scenario(const RunOptions& o, RunSummary* out) {
       renderer.reset();
     } else {
       sheet.assign(static_cast<std::size_t>(3 * kTileW) * (2 * kTileH) * 3, 255);
-      for (int i = 0; i < kTiles; ++i) snap_cycles.push_back(i * (cycles - 1) / (kTiles - 1));
+      for (int i = 0; i < kTiles; ++i) {
+        const bool given = sc.snapshots.size() == static_cast<std::size_t>(kTiles);
+        const long long c = given ? std::llround(sc.snapshots[static_cast<std::size_t>(i)] / dt)
+                                  : i * (cycles - 1) / (kTiles - 1);
+        snap_cycles.push_back(std::min(c, cycles - 1));
+      }
     }
   }
 #else

@@ -29,6 +29,7 @@ std::vector<Scenario> all_scenarios() {
     s.settle_time = 0.5;
     s.pushes.push_back({1.0, 0.1, {0.0, 80.0, 0.0}});
     s.pushes.push_back({2.0, 0.1, {0.0, -80.0, 0.0}});
+    s.snapshots = {0.5, 1.1, 1.3, 2.1, 2.3, 2.999};
     v.push_back(s);
   }
   {
@@ -38,6 +39,7 @@ std::vector<Scenario> all_scenarios() {
     s.duration = 4.0;
     s.settle_time = 0.5;
     s.three_legs_at = 0.5;
+    s.snapshots = {0.4, 1.0, 1.6, 2.0, 2.5, 3.999};
     v.push_back(s);
   }
   {
@@ -48,6 +50,7 @@ std::vector<Scenario> all_scenarios() {
     s.settle_time = 0.5;
     s.fault_at = 1.0;
     s.fault_joint = 5;
+    s.snapshots = {0.9, 1.05, 1.1, 1.2, 1.3, 1.999};
     v.push_back(s);
   }
   return v;

@@ -23,6 +23,7 @@ struct Scenario {
   double three_legs_at = -1.0;     // s: switch to three-legs mode (lift the front-left foot)
   double fault_at = -1.0;          // s: drive `fault_joint` stops answering
   int fault_joint = 5;             // index into the model's joints (5 = FR knee)
+  std::vector<double> snapshots;   // s: times of the 6 rendered pictures; empty = evenly spaced
 };
 
 // Sum of the pushes active at time t (the robot side applies it during that cycle's step).
