@@ -12,6 +12,18 @@ bool finite(T v) {
   return std::isfinite(v);
 }
 
+// Largest accepted magnitude of a matrix entry, right-hand side or finite bound: squares of
+// residuals must not overflow (double: 1e150, float: 1e15; robots use < 1e10).
+template <typename T>
+constexpr T max_magnitude() {
+  return sizeof(T) < sizeof(double) ? T(1e15) : T(1e150);
+}
+
+template <typename T>
+bool sane(T v) {
+  return std::isfinite(v) && std::fabs(v) <= max_magnitude<T>();
+}
+
 // Four independent accumulators: vectorizable under strict IEEE order, deterministic.
 template <typename T>
 T dot(const T* a, const T* b, int n) {
@@ -154,18 +166,20 @@ Status HqpCore<T>::validate(const StackView<T>& s) const {
   for (int i = 0; i < me; ++i) {
     const T* a = s.A + i * s.lda;
     for (int j = 0; j < s.nx; ++j)
-      if (!finite(a[j])) return Status::kInvalidInput;
-    if (!finite(s.b[i])) return Status::kInvalidInput;
+      if (!sane(a[j])) return Status::kInvalidInput;
+    if (!sane(s.b[i])) return Status::kInvalidInput;
     if (s.eq_weight != nullptr && !(finite(s.eq_weight[i]) && s.eq_weight[i] >= T(0)))
       return Status::kInvalidInput;
   }
   for (int i = 0; i < mi; ++i) {
     const T* c = s.C + i * s.ldc;
     for (int j = 0; j < s.nx; ++j)
-      if (!finite(c[j])) return Status::kInvalidInput;
+      if (!sane(c[j])) return Status::kInvalidInput;
     const T lo = s.lo[i];
     const T hi = s.hi[i];
     if (std::isnan(lo) || std::isnan(hi)) return Status::kInvalidInput;
+    if ((!is_inf_lo(lo) && !sane(lo)) || (!is_inf_hi(hi) && !sane(hi)))
+      return Status::kInvalidInput;
     if (lo >= T(kInfinity) || hi <= T(-kInfinity) || lo > hi) return Status::kInvalidInput;
     if (s.in_weight != nullptr && !(finite(s.in_weight[i]) && s.in_weight[i] > T(0)))
       return Status::kInvalidInput;

@@ -111,7 +111,8 @@ TEST(HqpExamples, InvalidInputGivesStatusAndFiniteX) {
   };
   const DenseStack bad[] = {one_level(nan, 1, -1, 1), one_level(1, inf, -1, 1),
                             one_level(1, 1, 2, 1), one_level(1, 1, nan, 1),
-                            one_level(1, 1, 1e20, 1e20)};
+                            one_level(1, 1, 1e20, 1e20), one_level(1e300, 1, -1, 1),
+                            one_level(1, 1e160, -1, 1)};
   for (const DenseStack& d : bad) {
     const SolvedStack got = solve_dense(d);
     LONGS_EQUAL(static_cast<int>(hqp::Status::kInvalidInput), static_cast<int>(got.status));
