@@ -112,17 +112,21 @@ struct Tolerances {
   T rank;
   T feas;
   T fix;
+  T reg;  ///< slack-QP Tikhonov weight (relative)
 };
 
 template <typename T>
 Tolerances<T> tolerances(const Options& opt) {
   Tolerances<T> t{T(opt.rank_tolerance), T(opt.feasibility_tolerance),
-                  T(opt.slack_fix_tolerance)};
+                  T(opt.slack_fix_tolerance), T(opt.slack_regularization)};
   if (sizeof(T) < sizeof(double)) {
     // float resolves ~1e-7 relative; rounding in Z after a few levels is ~1e-5.
     if (t.rank < T(1e-4)) t.rank = T(1e-4);
     if (t.feas < T(1e-5)) t.feas = T(1e-5);
     if (t.fix < T(1e-3)) t.fix = T(1e-3);
+    // below ~1e-5 relative the QP's float Cholesky calls the Hessian singular and falls back
+    // to proximal iterations (up to 2000 outer steps measured); the polish removes the bias
+    if (opt.slack_regularization > 0.0 && t.reg < T(1e-4)) t.reg = T(1e-4);
   }
   return t;
 }
@@ -594,7 +598,7 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
       }
       // Tikhonov term on the null-space step: makes the QP positive definite (no proximal
       // iterations); the polish below removes its bias exactly.
-      const T reg = T(opt.slack_regularization) * pmax;
+      const T reg = tol.reg * pmax;
       for (int a = 0; a < k; ++a) w_.P[a * ldq + a] += reg;
       for (int qi = 0; qi < nrows; ++qi) {
         const int i = w_.qp_row[qi];
