@@ -551,7 +551,10 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
       }
       if (iterations_ >= budget) return Status::kMaxIterations;
       ++iterations_;
-      const bool full = !dependent && t2 <= t1;
+      // Nothing blocks (drop < 0): the full step, however long. t1 = inf is only the finite
+      // sentinel kInfinity, which a huge t2 (a row with a tiny but independent J'n, e.g. a
+      // projected row at rounding level) exceeds; the partial step would then drop member -1.
+      const bool full = !dependent && (drop < 0 || t2 <= t1);
       const T step = full ? t2 : t1;
       if (!dependent) {
         const T dk = collapse_d2();  // J2 d2 = dk * J(:, k)

@@ -33,3 +33,10 @@ find_package(nlohmann_json 3 REQUIRED)
 hqpctl_add_test(NAME test_hqp_qp_repro SOURCES test_hqp_qp_repro.cpp
   LIBS hqpctl_qp nlohmann_json::nlohmann_json TIMEOUT 30)
 target_compile_definitions(test_hqp_qp_repro PRIVATE HQP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# A solver in never-zeroed memory (as in a heap-allocated controller) on a controller stack
+# that once made core/qp read and write out of bounds: same result as a zeroed one.
+hqpctl_add_test(NAME test_hqp_garbage_workspace SOURCES test_hqp_garbage_workspace.cpp
+  LIBS hqpctl_hqp nlohmann_json::nlohmann_json TIMEOUT 30)
+target_compile_definitions(test_hqp_garbage_workspace PRIVATE
+  HQP_WBC_DATA="${PROJECT_SOURCE_DIR}/tests/wbc/data")

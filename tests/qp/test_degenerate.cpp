@@ -3,6 +3,7 @@
 // hand in the comments.
 #include <cmath>
 #include <limits>
+#include <new>
 
 #include "core/qp/qp_solver.h"
 #include "kkt_check.h"
@@ -349,4 +350,35 @@ TEST(QpDegenerate, FloatStatuses) {
   s.reset();
   expect(Status::kNonconvex, s.solve(p));
   for (int i = 0; i < 2; ++i) CHECK_TRUE(std::isfinite(s.x()[i]));
+}
+
+// min 1/2 x^2 s.t. 1e-17 x >= 1: x = 1e17, y = -1e34. The full step (-sv / |J'n|^2 = 1e34)
+// exceeds the finite sentinel kInfinity (1e20) that stands for "no member blocks"; the solver
+// once took that as a partial step and dropped member -1 (out-of-bounds ws_row[-1], k < 0,
+// writes through a garbage index). Solved in a zeroed instance and in one whose storage starts
+// as 0xA5 garbage (the state of a heap-allocated owner): same answer.
+TEST(QpDegenerate, TinyIndependentRowNeedsHugeStep) {
+  g_p.resize(1, 1);
+  g_p.P(0, 0) = 1.0;
+  g_p.A(0, 0) = 1e-17;
+  g_p.l(0) = 1.0;
+  expect(Status::kOptimal, solve_cold());
+  DOUBLES_EQUAL(1e17, g_s.x()[0], 1e17 * 1e-12);
+  DOUBLES_EQUAL(-1e34, g_s.y()[0], 1e34 * 1e-12);
+  CHECK_TRUE(g_s.active_set()[0] == ActiveState::kLower);
+
+  struct alignas(Solver) Storage {
+    unsigned char bytes[sizeof(Solver)];
+  };
+  static Storage storage;
+  for (unsigned char& b : storage.bytes) b = 0xA5;
+#pragma push_macro("new")
+#undef new  // CppUTest's leak detector redefines new; placement new needs the plain one
+  Solver* s = new (storage.bytes) Solver();
+#pragma pop_macro("new")
+  expect(Status::kOptimal, s->solve(g_p));
+  DOUBLES_EQUAL(g_s.x()[0], s->x()[0], 0.0);
+  DOUBLES_EQUAL(g_s.y()[0], s->y()[0], 0.0);
+  LONGS_EQUAL(g_s.iterations(), s->iterations());
+  s->~Solver();
 }
