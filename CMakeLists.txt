@@ -51,6 +51,18 @@ target_link_libraries(hqpctl_target_rules INTERFACE Eigen3::Eigen hqpctl_warning
 
 if(HQPCTL_HOST)
   enable_testing()
+  # MuJoCo 2.2.2 (Debian's libmujoco-dev): the plant, the model generator and the oracle of the
+  # model tests. Found once, here, and required: a host build without it would silently drop
+  # the simulation and every MuJoCo-oracle test. find_path/find_library rather than Debian's
+  # CMake config, which fails to generate without the qhull and GL dev packages.
+  find_path(HQPCTL_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+  find_library(HQPCTL_MUJOCO_LIBRARY mujoco)
+  if(NOT HQPCTL_MUJOCO_INCLUDE_DIR OR NOT HQPCTL_MUJOCO_LIBRARY)
+    message(FATAL_ERROR "MuJoCo not found (libmujoco-dev): run ./toolchain/setup.sh")
+  endif()
+  add_library(hqpctl_mujoco INTERFACE IMPORTED GLOBAL)
+  target_include_directories(hqpctl_mujoco SYSTEM INTERFACE ${HQPCTL_MUJOCO_INCLUDE_DIR})
+  target_link_libraries(hqpctl_mujoco INTERFACE ${HQPCTL_MUJOCO_LIBRARY})
 endif()
 
 # Each layer adds the parts that exist: one CMakeLists.txt per concept folder.

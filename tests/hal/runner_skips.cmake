@@ -5,10 +5,18 @@ if(EXISTS /sys/class/net/vcan0)
   message("vcan0 exists natively: the UML skip path does not apply")
   return()
 endif()
-execute_process(COMMAND ${CMAKE_COMMAND} -E env HQPCTL_VCAN_ROUTE=uml HQPCTL_UML_BIN=/nonexistent/linux.uml
+execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=CI --unset=HQPCTL_VCAN_REQUIRED
+  HQPCTL_VCAN_ROUTE=uml HQPCTL_UML_BIN=/nonexistent/linux.uml
   ${RUNNER} true RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 77 OR NOT err MATCHES "SKIPPED")
   message(FATAL_ERROR "without a UML kernel the runner returned ${rc} (want 77 + SKIPPED): ${err}")
+endif()
+# In CI (or when required) the same missing route must fail, not skip.
+execute_process(COMMAND ${CMAKE_COMMAND} -E env CI=true
+  HQPCTL_VCAN_ROUTE=uml HQPCTL_UML_BIN=/nonexistent/linux.uml
+  ${RUNNER} true RESULT_VARIABLE rc_ci ERROR_VARIABLE err_ci)
+if(NOT rc_ci EQUAL 1 OR NOT err_ci MATCHES "required")
+  message(FATAL_ERROR "with CI=true and no route the runner returned ${rc_ci} (want 1): ${err_ci}")
 endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -E env "HQPCTL_VCAN_NO_UML=test reason"
   ${RUNNER} true RESULT_VARIABLE rc2 ERROR_VARIABLE err2)
@@ -19,4 +27,4 @@ execute_process(COMMAND ${CMAKE_COMMAND} -E env HQPCTL_VCAN_ROUTE=bogus ${RUNNER
 if(NOT rc3 EQUAL 2)
   message(FATAL_ERROR "a bad HQPCTL_VCAN_ROUTE gave ${rc3}, want 2")
 endif()
-message("runner: skip 77 without UML, skip 77 with HQPCTL_VCAN_NO_UML, 2 for a bad route")
+message("runner: skip 77 without UML (fail 1 with CI=true), skip 77 with HQPCTL_VCAN_NO_UML, 2 for a bad route")

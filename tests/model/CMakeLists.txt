@@ -1,16 +1,4 @@
 # core/model against MuJoCo (the oracle). Host only; needs libmujoco-dev.
-find_path(HQPCTL_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
-find_library(HQPCTL_MUJOCO_LIBRARY mujoco)
-if(NOT HQPCTL_MUJOCO_INCLUDE_DIR OR NOT HQPCTL_MUJOCO_LIBRARY)
-  message(WARNING "MuJoCo not found: tests/model skipped")
-  return()
-endif()
-if(NOT TARGET hqpctl_mujoco)
-  add_library(hqpctl_mujoco INTERFACE IMPORTED GLOBAL)
-  target_include_directories(hqpctl_mujoco SYSTEM INTERFACE ${HQPCTL_MUJOCO_INCLUDE_DIR})
-  target_link_libraries(hqpctl_mujoco INTERFACE ${HQPCTL_MUJOCO_LIBRARY})
-endif()
-
 add_library(hqpctl_mujoco_oracle STATIC mujoco_oracle.cpp)
 target_link_libraries(hqpctl_mujoco_oracle PUBLIC hqpctl_mujoco hqpctl_test_support hqpctl_warnings)
 target_include_directories(hqpctl_mujoco_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -3,18 +3,11 @@
 hqpctl_add_test(NAME test_wbc_units SOURCES test_wbc_units.cpp test_wbc_reference_generator.cpp
                 LIBS hqpctl_wbc TIMEOUT 60)
 
-find_path(HQPCTL_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
-find_library(HQPCTL_MUJOCO_LIBRARY mujoco)
-if(HQPCTL_MUJOCO_INCLUDE_DIR AND HQPCTL_MUJOCO_LIBRARY)
-  add_library(hqpctl_wbc_mujoco_support STATIC mujoco_quadruped.cpp)
-  target_include_directories(hqpctl_wbc_mujoco_support SYSTEM PUBLIC ${HQPCTL_MUJOCO_INCLUDE_DIR})
-  target_include_directories(hqpctl_wbc_mujoco_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(hqpctl_wbc_mujoco_support PUBLIC hqpctl_wbc ${HQPCTL_MUJOCO_LIBRARY} hqpctl_warnings)
-  target_compile_definitions(hqpctl_wbc_mujoco_support PUBLIC
-    HQPCTL_QUADRUPED_XML="${PROJECT_SOURCE_DIR}/host_sim/models/quadruped.xml")
-else()
-  message(STATUS "tests/wbc: MuJoCo not found, standing and closed-loop tests skipped")
-endif()
+add_library(hqpctl_wbc_mujoco_support STATIC mujoco_quadruped.cpp)
+target_include_directories(hqpctl_wbc_mujoco_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hqpctl_wbc_mujoco_support PUBLIC hqpctl_wbc hqpctl_mujoco hqpctl_warnings)
+target_compile_definitions(hqpctl_wbc_mujoco_support PUBLIC
+  HQPCTL_QUADRUPED_XML="${PROJECT_SOURCE_DIR}/host_sim/models/quadruped.xml")
 
 if(TARGET hqpctl_wbc_mujoco_support)
   hqpctl_add_test(NAME test_wbc_standing SOURCES test_wbc_standing.cpp

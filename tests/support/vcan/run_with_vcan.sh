@@ -84,6 +84,12 @@ done
 if [ ! -x "${uml}" ] || [ -z "${moddir}" ]; then
   echo "SKIPPED: no ${iface} here (kernel without CAN or no permission) and no User-Mode Linux" \
        "with CAN modules (apt-get install user-mode-linux kmod iproute2 can-utils)" >&2
+  # In CI (CI=true) or when asked (HQPCTL_VCAN_REQUIRED=1) a missing route is a failure: the
+  # vcan tests must really run there, not pass as skipped because an install step was missed.
+  if [ "${CI:-}" = "true" ] || [ -n "${HQPCTL_VCAN_REQUIRED:-}" ]; then
+    echo "FAILED: vcan tests are required here (CI=true or HQPCTL_VCAN_REQUIRED)" >&2
+    exit 1
+  fi
   exit 77
 fi
 
