@@ -3,9 +3,12 @@
 #include <cmath>
 
 #include "core/hqp/rank_revealing_lq.h"
+#include "core/linalg/kernels.h"
 
 namespace hqpctl::hqp {
 namespace {
+
+using linalg::dot;
 
 template <typename T>
 bool finite(T v) {
@@ -22,37 +25,6 @@ constexpr T max_magnitude() {
 template <typename T>
 bool sane(T v) {
   return std::isfinite(v) && std::fabs(v) <= max_magnitude<T>();
-}
-
-// Four independent accumulators: vectorizable under strict IEEE order, deterministic.
-template <typename T>
-T dot(const T* a, const T* b, int n) {
-  T s0 = T(0), s1 = T(0), s2 = T(0), s3 = T(0);
-  int i = 0;
-  for (; i + 4 <= n; i += 4) {
-    s0 += a[i] * b[i];
-    s1 += a[i + 1] * b[i + 1];
-    s2 += a[i + 2] * b[i + 2];
-    s3 += a[i + 3] * b[i + 3];
-  }
-  for (; i < n; ++i) s0 += a[i] * b[i];
-  return (s0 + s1) + (s2 + s3);
-}
-
-template <typename T>
-T row_norm(const T* a, int n) {
-  T amax = T(0);
-  for (int i = 0; i < n; ++i) {
-    const T v = std::fabs(a[i]);
-    if (v > amax) amax = v;
-  }
-  if (amax == T(0)) return T(0);
-  T s = T(0);
-  for (int i = 0; i < n; ++i) {
-    const T v = a[i] / amax;
-    s += v * v;
-  }
-  return amax * std::sqrt(s);
 }
 
 template <typename T>
@@ -349,7 +321,7 @@ bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, int m, int r, int k, int
       T* row = Mc + na * ld;
       for (int c = 0; c < k; ++c) row[c] = cz[c];
       w_.rhs[m + na] = beta;
-      w_.row_scale[m + na] = row_norm(s.C + i * s.ldc, n);
+      w_.row_scale[m + na] = linalg::scaled_norm2(s.C + i * s.ldc, n);
       ++na;
     }
   }
@@ -376,7 +348,7 @@ bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, int m, int r, int k, int
   for (int i = 0; i < no; ++i) {
     const T* g = w_.G + i * ld;
     w_.rhs2[i] -= dot(g, w_.d, r1);
-    w_.row_scale[i] = row_norm(g, k);
+    w_.row_scale[i] = linalg::scaled_norm2(g, k);
   }
   if (k - r1 > 0 && no > 0) {
     T* Gf = w_.G + r1;
@@ -458,7 +430,7 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
       project_row(a, Z, n, k, ld, row);
       for (int c = 0; c < k; ++c) row[c] *= sw;
       w_.rhs[m] = sw * (s.b[i] - dot(a, x, n));
-      w_.row_scale[m] = sw * row_norm(a, n);
+      w_.row_scale[m] = sw * linalg::scaled_norm2(a, n);
       if (w_.row_scale[m] > T(0)) ++nonzero_rows;
       ++m;
     }
@@ -694,7 +666,7 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
         T* row = w_.M + mf * ld;
         for (int c = 0; c < k_; ++c) row[c] = cz[c];
         w_.rhs[mf] = T(0);
-        w_.row_scale[mf] = row_norm(s.C + i * s.ldc, n);
+        w_.row_scale[mf] = linalg::scaled_norm2(s.C + i * s.ldc, n);
         ++mf;
       }
       const LqFactor<T> f =
@@ -816,7 +788,7 @@ Status HqpCore<T>::solve_nullspace(const StackView<T>& s, const Options& opt) {
       project_row(a, Z, n, k, ld, row);
       for (int c = 0; c < k; ++c) row[c] *= sw;
       w_.rhs[m] = sw * (s.b[i] - dot(a, x, n));
-      w_.row_scale[m] = sw * row_norm(a, n);
+      w_.row_scale[m] = sw * linalg::scaled_norm2(a, n);
       if (w_.row_scale[m] > T(0)) ++nonzero_rows;
       ++m;
     }

@@ -1,26 +1,11 @@
 #include "core/hqp/rank_revealing_lq.h"
 
+#include "core/linalg/kernels.h"
+
 #include <cmath>
 
 namespace hqpctl::hqp {
 namespace {
-
-template <typename T>
-T norm2(const T* x, int n) {
-  // Scaled two-pass norm: no overflow/underflow for the magnitudes robots produce.
-  T amax = T(0);
-  for (int i = 0; i < n; ++i) {
-    const T a = std::fabs(x[i]);
-    if (a > amax) amax = a;
-  }
-  if (amax == T(0)) return T(0);
-  T s = T(0);
-  for (int i = 0; i < n; ++i) {
-    const T v = x[i] / amax;
-    s += v * v;
-  }
-  return amax * std::sqrt(s);
-}
 
 // Householder vector for x (n entries, in place): on return x[0] = beta, x[1..] = v tail,
 // returns tau (0 when x is already beta e1).
@@ -28,7 +13,7 @@ template <typename T>
 T make_reflector(T* x, int n) {
   const T alpha = x[0];
   T tail = T(0);
-  if (n > 1) tail = norm2(x + 1, n - 1);
+  if (n > 1) tail = linalg::scaled_norm2(x + 1, n - 1);
   if (tail == T(0)) return T(0);
   const T nrm = std::hypot(alpha, tail);
   const T beta = alpha >= T(0) ? -nrm : nrm;
@@ -39,26 +24,10 @@ T make_reflector(T* x, int n) {
   return tau;
 }
 
-// Dot product with four independent accumulators: strict IEEE order forbids the compiler to
-// vectorize a single-accumulator reduction; this keeps the result deterministic and ~3x faster.
-template <typename T>
-inline T dot4(const T* a, const T* b, int n) {
-  T s0 = T(0), s1 = T(0), s2 = T(0), s3 = T(0);
-  int i = 0;
-  for (; i + 4 <= n; i += 4) {
-    s0 += a[i] * b[i];
-    s1 += a[i + 1] * b[i + 1];
-    s2 += a[i + 2] * b[i + 2];
-    s3 += a[i + 3] * b[i + 3];
-  }
-  for (; i < n; ++i) s0 += a[i] * b[i];
-  return (s0 + s1) + (s2 + s3);
-}
-
 // a (n entries) <- a (I - tau v v'), v = [1; vt].
 template <typename T>
 inline void apply_reflector_row(T* a, const T* vt, T tau, int n) {
-  T s = a[0] + dot4(vt, a + 1, n - 1);
+  T s = a[0] + linalg::dot(vt, a + 1, n - 1);
   s *= tau;
   a[0] -= s;
   for (int i = 1; i < n; ++i) a[i] -= s * vt[i - 1];
@@ -90,7 +59,7 @@ LqFactor<T> lq_factorize(T* M, int m, int k, int ld, const T* row_scale, T tol, 
       const T s = work[i];
       if (!(s > T(0))) continue;
       const T* a = M + i * ld + j;
-      const T ss = dot4(a, a, k - j);
+      const T ss = linalg::dot(a, a, k - j);
       const T s2 = s * s;
       if (best < 0 ? ss > T(0) : ss * best_s2 > best_ss * s2) {
         best_ss = ss;

@@ -12,11 +12,16 @@
 // storage holds L row-major. A is read row-major from the problem view.
 #include "core/qp/solver_core.h"
 
+#include "core/linalg/kernels.h"
+
 #include <cmath>
 #include <limits>
 
 namespace hqpctl::qp {
 namespace {
+
+using linalg::axpy;
+using linalg::dot;
 
 template <typename T>
 inline T tabs(T v) {
@@ -31,27 +36,6 @@ inline bool finite(T v) {
 template <typename T>
 inline T tmax(T a, T b) {
   return a > b ? a : b;
-}
-
-/// Dot product with four accumulators (lets the compiler overlap the adds without
-/// -ffast-math; the summation order is fixed, so results are reproducible).
-template <typename T>
-inline T dot(const T* a, const T* b, int n) {
-  T s0 = T(0), s1 = T(0), s2 = T(0), s3 = T(0);
-  int i = 0;
-  for (; i + 4 <= n; i += 4) {
-    s0 += a[i] * b[i];
-    s1 += a[i + 1] * b[i + 1];
-    s2 += a[i + 2] * b[i + 2];
-    s3 += a[i + 3] * b[i + 3];
-  }
-  for (; i < n; ++i) s0 += a[i] * b[i];
-  return (s0 + s1) + (s2 + s3);
-}
-
-template <typename T>
-inline void axpy(T alpha, const T* x, T* y, int n) {
-  for (int i = 0; i < n; ++i) y[i] += alpha * x[i];
 }
 
 /// Smallest tolerances a scalar can honour (an Options value below them is raised).

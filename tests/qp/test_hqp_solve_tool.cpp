@@ -2,6 +2,7 @@
 // published Maros-Meszaros objective and hand-computed values), exit code 2 with one line on
 // stderr for malformed input, and the --repeat / --sequence modes.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -29,7 +30,9 @@ std::string slurp(const std::string& path) {
 }
 
 Run run_tool(const std::string& args) {
-  const std::string base = std::string(HQPCTL_TOOL_TMP) + "/hqp_solve_test";
+  // Per-process names: ctest runs each TEST as its own process, often two at a time.
+  const std::string base =
+      std::string(HQPCTL_TOOL_TMP) + "/hqp_solve_test." + std::to_string(::getpid());
   const std::string cmd = std::string(HQPCTL_HQP_SOLVE) + " " + args + " >" + base + ".out 2>" + base + ".err";
   const int rc = std::system(cmd.c_str());
   Run r;
@@ -40,7 +43,8 @@ Run run_tool(const std::string& args) {
 }
 
 std::string write_tmp(const char* name, const std::string& text) {
-  const std::string path = std::string(HQPCTL_TOOL_TMP) + "/" + name;
+  const std::string path =
+      std::string(HQPCTL_TOOL_TMP) + "/" + std::to_string(::getpid()) + "." + name;
   std::ofstream f(path);
   f << text;
   return path;

@@ -1,0 +1,50 @@
+#pragma once
+// Dense vector kernels shared by the size-erased algorithms of core/qp and core/hqp: raw
+// pointers and runtime lengths, no allocation, no Eigen::Dynamic. One definition each, so the
+// QP and the HQP agree to the bit on what a dot product or a norm is.
+#include <cmath>
+
+namespace hqpctl::linalg {
+
+/// Dot product with four independent accumulators. Strict IEEE order forbids the compiler to
+/// vectorize a single-accumulator reduction; this one it can overlap, and the summation order
+/// stays fixed, so results are reproducible run to run and host to target.
+template <typename T>
+inline T dot(const T* a, const T* b, int n) {
+  T s0 = T(0), s1 = T(0), s2 = T(0), s3 = T(0);
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += a[i] * b[i];
+    s1 += a[i + 1] * b[i + 1];
+    s2 += a[i + 2] * b[i + 2];
+    s3 += a[i + 3] * b[i + 3];
+  }
+  for (; i < n; ++i) s0 += a[i] * b[i];
+  return (s0 + s1) + (s2 + s3);
+}
+
+/// y += alpha x.
+template <typename T>
+inline void axpy(T alpha, const T* x, T* y, int n) {
+  for (int i = 0; i < n; ++i) y[i] += alpha * x[i];
+}
+
+/// Euclidean norm, scaled in two passes: no overflow or underflow of the squares for any finite
+/// input (a plain sqrt(dot) overflows above ~1e154 in double, ~1e19 in float).
+template <typename T>
+inline T scaled_norm2(const T* x, int n) {
+  T amax = T(0);
+  for (int i = 0; i < n; ++i) {
+    const T a = std::fabs(x[i]);
+    if (a > amax) amax = a;
+  }
+  if (amax == T(0)) return T(0);
+  T s = T(0);
+  for (int i = 0; i < n; ++i) {
+    const T v = x[i] / amax;
+    s += v * v;
+  }
+  return amax * std::sqrt(s);
+}
+
+}  // namespace hqpctl::linalg
