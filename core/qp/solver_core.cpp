@@ -153,7 +153,29 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, int
   // Cholesky of sym(P) + diag(shift). A pivot must exceed rel * (P_jj + shift_j) (column j is
   // not numerically dependent on the earlier ones; relative to its own diagonal, so a
   // diagonally badly scaled but well-conditioned P still counts as definite) and abs_j.
+  // Diagonal P (the identity Hessians of the HQP's feasibility QPs, bound-only problems): the
+  // factor is diagonal too, so the O(n^3) Cholesky and inverse reduce to O(n) with the same
+  // pivot tests. Bit-identical to the general path (which would only subtract and divide zeros).
+  bool diag_p = true;
+  for (int i = 0; i < n && diag_p; ++i) {
+    const T* Pi = p.P + static_cast<long>(i) * p.ldp;
+    for (int j = 0; j < n; ++j) {
+      if (j != i && Pi[j] != T(0)) {
+        diag_p = false;
+        break;
+      }
+    }
+  }
   auto cholesky = [&](const T* shift, T rel, T abs_min, T abs_rel_shift) -> bool {
+    if (diag_p) {
+      for (int j = 0; j < n; ++j) {
+        const T sh = shift != nullptr ? shift[j] : T(0);
+        const T v = p.P[static_cast<long>(j) * p.ldp + j] + sh;
+        if (!(v > abs_min) || !(v > rel * v) || !(v > abs_rel_shift * sh)) return false;
+        L[static_cast<long>(j) * ld + j] = std::sqrt(v);
+      }
+      return true;
+    }
     for (int j = 0; j < n; ++j) {
       T* Lj = L + static_cast<long>(j) * ld;
       const T sh = shift != nullptr ? shift[j] : T(0);
@@ -212,6 +234,10 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, int
     T* y = w_.J + static_cast<long>(j) * ld;
     for (int i = 0; i < n; ++i) y[i] = T(0);
     y[j] = T(1);
+    if (diag_p) {
+      y[j] /= L[static_cast<long>(j) * ld + j];
+      continue;
+    }
     for (int pp = j; pp >= 0; --pp) {
       const T* Lp = L + static_cast<long>(pp) * ld;
       y[pp] /= Lp[pp];
