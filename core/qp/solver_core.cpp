@@ -98,7 +98,7 @@ struct SolverCore<T>::Tols {
 // Input validation
 // ------------------------------------------------------------------------------------------
 template <typename T>
-Status SolverCore<T>::validate(const ProblemView<T>& p, bool check_matrices) const {
+Status SolverCore<T>::validate(const ProblemView<T>& p) const {
   if (p.n <= 0 || p.n > w_.n_max || p.m < 0 || p.m > w_.m_max) return Status::kInvalidInput;
   if (p.P == nullptr || p.q == nullptr || p.ldp < p.n) return Status::kInvalidInput;
   if (p.m > 0 && (p.A == nullptr || p.l == nullptr || p.u == nullptr || p.lda < p.n)) {
@@ -114,29 +114,41 @@ Status SolverCore<T>::validate(const ProblemView<T>& p, bool check_matrices) con
     if (l >= T(kInfinity) || u <= T(-kInfinity)) return Status::kInvalidInput;  // empty row
     if (l > u) return Status::kInvalidInput;
   }
-  if (check_matrices) {
-    for (int i = 0; i < p.n; ++i) {
-      const T* row = p.P + static_cast<long>(i) * p.ldp;
-      for (int j = 0; j < p.n; ++j) {
-        if (!finite(row[j])) return Status::kInvalidInput;
-      }
-    }
-    for (int i = 0; i < p.m; ++i) {
-      const T* row = p.A + static_cast<long>(i) * p.lda;
-      for (int j = 0; j < p.n; ++j) {
-        if (!finite(row[j])) return Status::kInvalidInput;
-      }
-    }
-  }
   return Status::kOptimal;
 }
 
+// Finiteness of P and A, fused with the row norms |a_i|_2 (both read every entry once; a
+// separate entry-by-entry test cost as much as the norms). P: the sum of (P_ij - P_ij) is 0
+// exactly when every entry is finite (Inf - Inf and NaN give NaN): a branch-free reduction.
+// A: a finite sum of squares proves the row finite; only a non-finite one (a NaN/Inf entry,
+// or squares overflowing above ~1e154) is looked at entry by entry, and a finite row whose
+// squares overflow gets the scaled norm.
 template <typename T>
-void SolverCore<T>::compute_row_norms(const ProblemView<T>& p) {
+Status SolverCore<T>::check_matrices_and_row_norms(const ProblemView<T>& p) {
+  for (int i = 0; i < p.n; ++i) {
+    const T* row = p.P + static_cast<long>(i) * p.ldp;
+    T z0 = T(0), z1 = T(0);
+    int j = 0;
+    for (; j + 2 <= p.n; j += 2) {
+      z0 += row[j] - row[j];
+      z1 += row[j + 1] - row[j + 1];
+    }
+    for (; j < p.n; ++j) z0 += row[j] - row[j];
+    if (!(z0 + z1 == T(0))) return Status::kInvalidInput;
+  }
   for (int i = 0; i < p.m; ++i) {
     const T* a = p.A + static_cast<long>(i) * p.lda;
-    w_.row_norm[i] = std::sqrt(dot(a, a, p.n));
+    const T ss = dot(a, a, p.n);
+    if (finite(ss)) {
+      w_.row_norm[i] = std::sqrt(ss);
+      continue;
+    }
+    for (int j = 0; j < p.n; ++j) {
+      if (!finite(a[j])) return Status::kInvalidInput;
+    }
+    w_.row_norm[i] = linalg::scaled_norm2(a, p.n);
   }
+  return Status::kOptimal;
 }
 
 // ------------------------------------------------------------------------------------------
@@ -450,13 +462,6 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
   s_fresh_ = false;
   for (;;) {
     // --- select the row to add -----------------------------------------------------------
-    // Slacks of the rows outside W only (members sit on their bound; finalize() fills them
-    // in), and not for free rows: this product is the largest cost of an iteration.
-    for (int i = 0; i < m; ++i) {
-      if (w_.ws_pos[i] < 0 && (lower_finite(p.l[i]) || upper_finite(p.u[i]))) {
-        s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
-      }
-    }
     // Rounding level of a slack: a'x carries an error of ~eps |a| |x|; far from the origin
     // (a proximal step on an LP column can be ~|q| / rho) that exceeds any fixed tolerance.
     T noise = T(0);
@@ -469,11 +474,21 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
     for (int i = 0; i < m; ++i) {  // equality rows first (as quadprog): they never leave W
       if (w_.ws_pos[i] == -1 && p.l[i] == p.u[i] && w_.row_norm[i] > T(0)) {
         pr = i;
+        // only this row's slack is needed (a cold start adds all equalities this way, without
+        // the O(mn) pass over every row)
+        s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
         sign = s[i] > p.l[i] ? -1 : 1;
         break;
       }
     }
     if (pr < 0) {
+      // Slacks of the rows outside W only (members sit on their bound; finalize() fills them
+      // in), and not for free rows: this product is the largest cost of an iteration.
+      for (int i = 0; i < m; ++i) {
+        if (w_.ws_pos[i] < 0 && (lower_finite(p.l[i]) || upper_finite(p.u[i]))) {
+          s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
+        }
+      }
       T best = T(0);
       for (int i = 0; i < m; ++i) {
         if (w_.ws_pos[i] >= 0 || w_.ws_pos[i] == -3 || w_.row_norm[i] == T(0)) continue;
@@ -740,7 +755,8 @@ Status SolverCore<T>::solve(const ProblemView<T>& p, const Options& opt, Matrice
   prox_iterations_ = 0;
   const bool reuse = opt.warm_start && !pending_ws_ && matrices == Matrices::kUnchanged &&
                      factor_valid_ && p.n == n_ && p.m == m_;
-  const Status valid = validate(p, !reuse);
+  Status valid = validate(p);
+  if (valid == Status::kOptimal && !reuse) valid = check_matrices_and_row_norms(p);
   if (valid != Status::kOptimal) {
     factor_valid_ = false;
     k_ = 0;
@@ -779,7 +795,6 @@ Status SolverCore<T>::solve(const ProblemView<T>& p, const Options& opt, Matrice
     const int old_k = (opt.warm_start || pending_ws_) ? k_ : 0;
     n_ = n;
     m_ = m;
-    compute_row_norms(p);
     const Status fs = factorize(p, opt, 0);
     k_ = 0;
     pending_ws_ = false;
@@ -977,7 +992,7 @@ void SolverCore<T>::set_working_set(const ActiveState* active, int m) {
 
 template <typename T>
 void SolverCore<T>::set_working_set_from_point(const ProblemView<T>& p, const T* x, T tol) {
-  if (validate(p, false) != Status::kOptimal || x == nullptr) {
+  if (validate(p) != Status::kOptimal || x == nullptr) {
     reset();
     return;
   }

@@ -58,10 +58,10 @@ class SolverCore {
 
   // --- algorithm pieces (solver_core.cpp) ---
   struct Tols;
-  Status validate(const ProblemView<T>& p, bool check_matrices) const;
+  Status validate(const ProblemView<T>& p) const;  // sizes, pointers, q, bounds
+  Status check_matrices_and_row_norms(const ProblemView<T>& p);  // finite P, A; |a_i|
   Status factorize(const ProblemView<T>& p, const Options& opt, int prox_level);
   void readd_working_set(const ProblemView<T>& p, int old_k, const Tols& t);
-  void compute_row_norms(const ProblemView<T>& p);
   T collapse_d2();
   bool add_to_working_set(int row, int sign, bool eq);
   void drop_from_working_set(int pos);
