@@ -27,6 +27,19 @@ bool sane(T v) {
   return std::isfinite(v) && std::fabs(v) <= max_magnitude<T>();
 }
 
+// sane() for every entry of a row. Fast path: a finite sum of squares <= lim^2 bounds every
+// entry by lim (and proves them finite); it is one vectorized dot product, where the entry-by-
+// entry test was 3% of a warm solve. Anything else is decided entry by entry.
+template <typename T>
+bool row_sane(const T* a, int n) {
+  const T lim = max_magnitude<T>();
+  const T ss = dot(a, a, n);
+  if (ss <= lim * lim) return true;
+  for (int j = 0; j < n; ++j)
+    if (!sane(a[j])) return false;
+  return true;
+}
+
 template <typename T>
 bool is_inf_lo(T v) {
   return v <= T(-kInfinity);
@@ -38,7 +51,11 @@ bool is_inf_hi(T v) {
 
 // out (k) = a' Z, Z row-major n x k (ld): the row a expressed in the null-space coordinates.
 template <typename T>
-void project_row(const T* a, const T* Z, int n, int k, int ld, T* out) {
+void project_row(const T* a, const T* Z, int n, int k, int ld, T* out, bool z_identity) {
+  if (z_identity) {  // first level: Z = I, a Z = a (no n k product)
+    for (int c = 0; c < k; ++c) out[c] = a[c];
+    return;
+  }
   for (int c = 0; c < k; ++c) out[c] = T(0);
   for (int j = 0; j < n; ++j) {
     const T aj = a[j];
@@ -140,17 +157,13 @@ Status HqpCore<T>::validate(const StackView<T>& s) const {
       (mi > 0 && (s.C == nullptr || s.lo == nullptr || s.hi == nullptr || s.ldc < s.nx)))
     return Status::kInvalidInput;
   for (int i = 0; i < me; ++i) {
-    const T* a = s.A + i * s.lda;
-    for (int j = 0; j < s.nx; ++j)
-      if (!sane(a[j])) return Status::kInvalidInput;
+    if (!row_sane(s.A + i * s.lda, s.nx)) return Status::kInvalidInput;
     if (!sane(s.b[i])) return Status::kInvalidInput;
     if (s.eq_weight != nullptr && !(finite(s.eq_weight[i]) && s.eq_weight[i] >= T(0)))
       return Status::kInvalidInput;
   }
   for (int i = 0; i < mi; ++i) {
-    const T* c = s.C + i * s.ldc;
-    for (int j = 0; j < s.nx; ++j)
-      if (!sane(c[j])) return Status::kInvalidInput;
+    if (!row_sane(s.C + i * s.ldc, s.nx)) return Status::kInvalidInput;
     const T lo = s.lo[i];
     const T hi = s.hi[i];
     if (std::isnan(lo) || std::isnan(hi)) return Status::kInvalidInput;
@@ -397,6 +410,7 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
   for (int i = 0; i < n; ++i)
     for (int c = 0; c < n; ++c) Z[i * ld + c] = i == c ? T(1) : T(0);
   k_ = n;
+  bool z_identity = true;  // until the first level with rank > 0 rotates Z
   const int mi_total = s.total_in();
   // CZ holds every inequality row in the current null-space coordinates, C_i Z, updated with
   // the same reflectors as Z (r k per row and level instead of a fresh n k projection).
@@ -427,7 +441,7 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
       const T sw = std::sqrt(wt);
       const T* a = s.A + i * s.lda;
       T* row = w_.M + m * ld;
-      project_row(a, Z, n, k, ld, row);
+      project_row(a, Z, n, k, ld, row, z_identity);
       for (int c = 0; c < k; ++c) row[c] *= sw;
       w_.rhs[m] = sw * (s.b[i] - dot(a, x, n));
       w_.row_scale[m] = sw * linalg::scaled_norm2(a, n);
@@ -444,6 +458,7 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
       if (r > 0) {
         lq_apply_q_right(w_.M, ld, w_.tau, f, Z, n, ld);
         lq_apply_q_right(w_.M, ld, w_.tau, f, CZ, mi_total, ld);
+        z_identity = false;
       }
       e2 = lq_least_squares(w_.M, ld, w_.perm, f, w_.rhs, w_.y, w_.lq_work);
       if (r > 0) add_basis_combination(w_.xc, Z, n, ld, 0, r, w_.y);
@@ -674,6 +689,7 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
       if (f.rank > 0) {
         lq_apply_q_right(w_.M, ld, w_.tau, f, Z, n, ld);
         lq_apply_q_right(w_.M, ld, w_.tau, f, CZ, mi_total, ld);
+        z_identity = false;
         drop_columns(Z, n, k_, ld, f.rank);
         drop_columns(CZ, mi_total, k_, ld, f.rank);
         k_ -= f.rank;
@@ -774,6 +790,7 @@ Status HqpCore<T>::solve_nullspace(const StackView<T>& s, const Options& opt) {
   for (int i = 0; i < n; ++i)
     for (int c = 0; c < n; ++c) Z[i * ld + c] = i == c ? T(1) : T(0);
   k_ = n;
+  bool z_identity = true;  // until the first level with rank > 0 rotates Z
   for (int p = 0; p < s.num_levels; ++p) {
     LevelResult<T>& L = w_.levels[p];
     L.status = Status::kOptimal;
@@ -785,7 +802,7 @@ Status HqpCore<T>::solve_nullspace(const StackView<T>& s, const Options& opt) {
       const T sw = std::sqrt(s.eq_weight ? s.eq_weight[i] : T(1));
       const T* a = s.A + i * s.lda;
       T* row = w_.M + m * ld;
-      project_row(a, Z, n, k, ld, row);
+      project_row(a, Z, n, k, ld, row, z_identity);
       for (int c = 0; c < k; ++c) row[c] *= sw;
       w_.rhs[m] = sw * (s.b[i] - dot(a, x, n));
       w_.row_scale[m] = sw * linalg::scaled_norm2(a, n);
@@ -799,6 +816,7 @@ Status HqpCore<T>::solve_nullspace(const StackView<T>& s, const Options& opt) {
       r = f.rank;
       if (r > 0) {
         lq_apply_q_right(w_.M, ld, w_.tau, f, Z, n, ld);
+        z_identity = false;
         lq_least_squares(w_.M, ld, w_.perm, f, w_.rhs, w_.y, w_.lq_work);
         add_basis_combination(x, Z, n, ld, 0, r, w_.y);
         drop_columns(Z, n, k, ld, r);

@@ -3,9 +3,18 @@
 #include "core/linalg/kernels.h"
 
 #include <cmath>
+#include <limits>
 
 namespace hqpctl::hqp {
 namespace {
+
+// sqrt(a^2 + b^2); std::hypot (a library call, slow) only when the squares over- or underflow.
+template <typename T>
+inline T fast_hypot(T a, T b) {
+  const T h2 = a * a + b * b;
+  if (h2 > std::numeric_limits<T>::min() && h2 < std::numeric_limits<T>::max()) return std::sqrt(h2);
+  return std::hypot(a, b);
+}
 
 // Householder vector for x (n entries, in place): on return x[0] = beta, x[1..] = v tail,
 // returns tau (0 when x is already beta e1).
@@ -15,7 +24,7 @@ T make_reflector(T* x, int n) {
   T tail = T(0);
   if (n > 1) tail = linalg::scaled_norm2(x + 1, n - 1);
   if (tail == T(0)) return T(0);
-  const T nrm = std::hypot(alpha, tail);
+  const T nrm = fast_hypot(alpha, tail);
   const T beta = alpha >= T(0) ? -nrm : nrm;
   const T tau = (beta - alpha) / beta;
   const T scale = T(1) / (alpha - beta);
@@ -94,14 +103,109 @@ LqFactor<T> lq_factorize(T* M, int m, int k, int ld, const T* row_scale, T tol, 
   return f;
 }
 
+// Blocked form of Z <- Z H_j ... H_{j+B-1} (compact WY, as LAPACK's larft/larfb):
+//   H_j ... H_{j+B-1} = I - V T V',  V = [v_j ... v_{j+B-1}] (k - j rows, unit diagonal),
+//   T upper triangular B x B: T_ii = tau_i, T(0:i, i) = -tau_i T(0:i, 0:i) V(:, 0:i)' v_i.
+// Each row z of Z is then read and written once per block (y = z V, w = y T, z -= w V')
+// instead of twice per reflector: the same flops, a quarter of the passes over Z and of the
+// short-loop overhead (this product was the largest cost of a warm HQP solve).
+template <typename T, int B>
+void apply_block_right(const T* M, int ld, const T* tau, int j, int k, T* Z, int n, int ldz) {
+  const int len = k - j;  // columns j..k-1 of Z are touched
+  // p[i][t] = V(t, i) for t > i (relative column t); the unit diagonal and zeros above it are
+  // handled explicitly.
+  const T* p[B];
+  for (int i = 0; i < B; ++i) p[i] = M + (j + i) * ld + (j + i) + 1 - (i + 1);
+  // T (B x B upper triangular)
+  T Tm[B][B] = {};
+  for (int i = 0; i < B; ++i) {
+    Tm[i][i] = tau[j + i];
+    // c(l) = V(:, l)' v_i for l < i: v_i is zero above row i, 1 at row i
+    T c[B] = {};
+    for (int l = 0; l < i; ++l) {
+      T sum = p[l][i];  // V(i, l) * 1
+      for (int t = i + 1; t < len; ++t) sum += p[l][t] * p[i][t];
+      c[l] = sum;
+    }
+    for (int r = 0; r < i; ++r) {
+      T sum = T(0);
+      for (int l = r; l < i; ++l) sum += Tm[r][l] * c[l];
+      Tm[r][i] = -tau[j + i] * sum;
+    }
+  }
+  for (int row = 0; row < n; ++row) {
+    T* z = Z + row * ldz + j;
+    // y = z V: head t < B (triangular part), then the full-width tail
+    T y[B];
+    for (int i = 0; i < B; ++i) {
+      T sum = z[i];
+      for (int t = i + 1; t < B && t < len; ++t) sum += z[t] * p[i][t];
+      y[i] = sum;
+    }
+    {
+      // two interleaved accumulators per column (pairs of t): the compiler keeps them in
+      // vector registers; the summation order is fixed, so results are reproducible
+      T y0[B] = {};
+      T y1[B] = {};
+      int t = B;
+      for (; t + 2 <= len; t += 2) {
+        const T z0 = z[t];
+        const T z1 = z[t + 1];
+        for (int i = 0; i < B; ++i) {
+          y0[i] += z0 * p[i][t];
+          y1[i] += z1 * p[i][t + 1];
+        }
+      }
+      for (; t < len; ++t) {
+        for (int i = 0; i < B; ++i) y0[i] += z[t] * p[i][t];
+      }
+      for (int i = 0; i < B; ++i) y[i] += y0[i] + y1[i];
+    }
+    // w = y T
+    T w[B];
+    for (int c = 0; c < B; ++c) {
+      T sum = T(0);
+      for (int r = 0; r <= c; ++r) sum += y[r] * Tm[r][c];
+      w[c] = sum;
+    }
+    // z -= w V'
+    for (int t = 0; t < B && t < len; ++t) {
+      T sum = w[t];
+      for (int i = 0; i < t; ++i) sum += w[i] * p[i][t];
+      z[t] -= sum;
+    }
+    {
+      int t = B;
+      for (; t + 2 <= len; t += 2) {
+        T s0 = T(0);
+        T s1 = T(0);
+        for (int i = 0; i < B; ++i) {
+          s0 += w[i] * p[i][t];
+          s1 += w[i] * p[i][t + 1];
+        }
+        z[t] -= s0;
+        z[t + 1] -= s1;
+      }
+      for (; t < len; ++t) {
+        T s0 = T(0);
+        for (int i = 0; i < B; ++i) s0 += w[i] * p[i][t];
+        z[t] -= s0;
+      }
+    }
+  }
+}
+
 template <typename T>
 void lq_apply_q_right(const T* M, int ld, const T* tau, const LqFactor<T>& f, T* Z, int n,
                       int ldz) {
   const int k = f.k;
-  for (int j = 0; j < f.rank; ++j) {
-    if (tau[j] == T(0)) continue;
-    const T* vt = M + j * ld + j + 1;
-    for (int i = 0; i < n; ++i) apply_reflector_row(Z + i * ldz + j, vt, tau[j], k - j);
+  int j = 0;
+  for (; j + 4 <= f.rank; j += 4) apply_block_right<T, 4>(M, ld, tau, j, k, Z, n, ldz);
+  switch (f.rank - j) {
+    case 3: apply_block_right<T, 3>(M, ld, tau, j, k, Z, n, ldz); break;
+    case 2: apply_block_right<T, 2>(M, ld, tau, j, k, Z, n, ldz); break;
+    case 1: apply_block_right<T, 1>(M, ld, tau, j, k, Z, n, ldz); break;
+    default: break;
   }
 }
 
@@ -165,7 +269,7 @@ T lq_least_squares(const T* M, int ld, const int* perm, const LqFactor<T>& f, co
       ss += v * v;
     }
     const T tail = amax * std::sqrt(ss);
-    const T nrm = std::hypot(alpha, tail);
+    const T nrm = fast_hypot(alpha, tail);
     const T beta = alpha >= T(0) ? -nrm : nrm;
     const T tau = (beta - alpha) / beta;
     const T scale = T(1) / (alpha - beta);
