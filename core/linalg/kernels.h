@@ -23,10 +23,19 @@ inline T dot(const T* a, const T* b, int n) {
   return (s0 + s1) + (s2 + s3);
 }
 
-/// y += alpha x.
+/// y += alpha x. x and y must not overlap (__restrict: no runtime alias check in front of the
+/// vector loop, which cost as much as the loop itself at the lengths of these problems).
 template <typename T>
-inline void axpy(T alpha, const T* x, T* y, int n) {
+inline void axpy(T alpha, const T* __restrict x, T* __restrict y, int n) {
   for (int i = 0; i < n; ++i) y[i] += alpha * x[i];
+}
+
+/// y += alpha0 x0 + alpha1 x1 (y loaded and stored once for two columns). No overlap of y with
+/// x0 or x1.
+template <typename T>
+inline void axpy2(T alpha0, const T* __restrict x0, T alpha1, const T* __restrict x1, T* __restrict y,
+                  int n) {
+  for (int i = 0; i < n; ++i) y[i] += alpha0 * x0[i] + alpha1 * x1[i];
 }
 
 /// Euclidean norm, scaled in two passes: no overflow or underflow of the squares for any finite

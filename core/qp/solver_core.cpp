@@ -241,18 +241,21 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, int
     prox_ = true;
   }
   // J = L^-T, column by column: L' J_j = e_j (upper-triangular back substitution, using
-  // rows of L, which are contiguous).
+  // rows of L, which are contiguous). The n reciprocals of diag(L) are formed once: a division
+  // per entry sat in the substitution's dependency chain (n^2/2 of them).
+  T* inv_diag = w_.tmp;
+  for (int j = 0; j < n; ++j) inv_diag[j] = T(1) / L[static_cast<long>(j) * ld + j];
   for (int j = 0; j < n; ++j) {
     T* y = w_.J + static_cast<long>(j) * ld;
     for (int i = 0; i < n; ++i) y[i] = T(0);
-    y[j] = T(1);
     if (diag_p) {
-      y[j] /= L[static_cast<long>(j) * ld + j];
+      y[j] = inv_diag[j];
       continue;
     }
+    y[j] = T(1);
     for (int pp = j; pp >= 0; --pp) {
       const T* Lp = L + static_cast<long>(pp) * ld;
-      y[pp] /= Lp[pp];
+      y[pp] *= inv_diag[pp];
       axpy(-y[pp], Lp, y, pp);
     }
   }
@@ -304,9 +307,17 @@ T SolverCore<T>::collapse_d2() {
     const T vtv = v[k] * v[k] + (nrm2 - d[k] * d[k]);
     const T beta = T(2) / vtv;
     for (int i = 0; i < n; ++i) wv[i] = T(0);
+    int pend = -1;  // nonzero columns in pairs: one pass over wv per two columns
     for (int j = k; j < n; ++j) {
-      if (v[j] != T(0)) axpy(v[j], w_.J + static_cast<long>(j) * ld, wv, n);
+      if (v[j] == T(0)) continue;
+      if (pend < 0) {
+        pend = j;
+        continue;
+      }
+      linalg::axpy2(v[pend], w_.J + static_cast<long>(pend) * ld, v[j], w_.J + static_cast<long>(j) * ld, wv, n);
+      pend = -1;
     }
+    if (pend >= 0) axpy(v[pend], w_.J + static_cast<long>(pend) * ld, wv, n);
     for (int j = k; j < n; ++j) {
       if (v[j] != T(0)) axpy(-beta * v[j], wv, w_.J + static_cast<long>(j) * ld, n);
     }
@@ -460,6 +471,9 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
   T* u = w_.u;
   const T inf = T(kInfinity);
   s_fresh_ = false;
+  // Equality rows never leave W and each is taken at most once per call (added, or marked
+  // redundant / tolerated): the scan for the next one resumes where the last one stopped.
+  int eq_scan = 0;
   for (;;) {
     // --- select the row to add -----------------------------------------------------------
     // Rounding level of a slack: a'x carries an error of ~eps |a| |x|; far from the origin
@@ -471,9 +485,10 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
     }
     int pr = -1;
     int sign = 0;
-    for (int i = 0; i < m; ++i) {  // equality rows first (as quadprog): they never leave W
+    for (int i = eq_scan; i < m; ++i) {  // equality rows first (as quadprog)
       if (w_.ws_pos[i] == -1 && p.l[i] == p.u[i] && w_.row_norm[i] > T(0)) {
         pr = i;
+        eq_scan = i + 1;
         // only this row's slack is needed (a cold start adds all equalities this way, without
         // the O(mn) pass over every row)
         s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
