@@ -77,6 +77,7 @@ class Solver {
     w.u = u_;
     w.tmp = tmp_;
     w.prox_d = prox_d_;
+    w.rinv = rinv_;
     w.ws_row = ws_row_;
     w.ws_sign = ws_sign_;
     w.ws_eq = ws_eq_;
@@ -101,6 +102,7 @@ class Solver {
   T u_[NMax];
   T tmp_[NMax];
   T prox_d_[NMax];
+  T rinv_[NMax];
   int ws_row_[NMax];
   std::int8_t ws_sign_[NMax];
   std::uint8_t ws_eq_[NMax];

@@ -338,6 +338,7 @@ bool SolverCore<T>::add_to_working_set(int row, int sign, bool eq) {
   if (k_ >= n_) return false;
   T* Rk = w_.R + static_cast<long>(k_) * w_.n_max;
   for (int i = 0; i <= k_; ++i) Rk[i] = w_.d[i];
+  w_.rinv[k_] = T(1) / Rk[k_];
   w_.ws_row[k_] = row;
   w_.ws_sign[k_] = static_cast<std::int8_t>(sign);
   w_.ws_eq[k_] = eq ? 1 : 0;
@@ -397,6 +398,9 @@ void SolverCore<T>::drop_from_working_set(int pos) {
     w_.d[j + 1] = c * d1 - s * d0;
   }
   --k_;
+  // diagonal entries pos..k-1 moved (shift and rotations): refresh their reciprocals
+  // (independent divisions, off the substitutions' dependency chains)
+  for (int j = pos; j < k_; ++j) w_.rinv[j] = T(1) / R[static_cast<long>(j) * ld + j];
 }
 
 // x = J1 R^-T b - J2 J2' q,  u = R^-1 (R^-T b + J1' q): the minimizer with W active.
@@ -411,7 +415,7 @@ void SolverCore<T>::recompute_primal_dual(const ProblemView<T>& p, const T* q_ef
   for (int i = 0; i < k; ++i) {  // R' v = b (forward substitution, columns of R contiguous)
     const T* Ri = w_.R + static_cast<long>(i) * ld;
     const T b = bound_of(p, w_.ws_row[i], w_.ws_sign[i]);
-    v[i] = (b - dot(Ri, v, i)) / Ri[i];
+    v[i] = (b - dot(Ri, v, i)) * w_.rinv[i];
   }
   T* x = w_.x;
   for (int i = 0; i < n; ++i) x[i] = T(0);
@@ -421,7 +425,7 @@ void SolverCore<T>::recompute_primal_dual(const ProblemView<T>& p, const T* q_ef
   for (int i = 0; i < k; ++i) u[i] = v[i] + c[i];
   for (int j = k - 1; j >= 0; --j) {  // R u = v + c1 (column-oriented back substitution)
     const T* Rj = w_.R + static_cast<long>(j) * ld;
-    u[j] /= Rj[j];
+    u[j] *= w_.rinv[j];
     axpy(-u[j], Rj, u, j);
   }
 }
@@ -470,6 +474,7 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
   T* r = w_.r;
   T* u = w_.u;
   const T inf = T(kInfinity);
+  const T ratio_slack = T(1) + T(8) * std::numeric_limits<T>::epsilon();
   s_fresh_ = false;
   // Equality rows never leave W and each is taken at most once per call (added, or marked
   // redundant / tolerated): the scan for the next one resumes where the last one stopped.
@@ -488,7 +493,6 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
     for (int i = eq_scan; i < m; ++i) {  // equality rows first (as quadprog)
       if (w_.ws_pos[i] == -1 && p.l[i] == p.u[i] && w_.row_norm[i] > T(0)) {
         pr = i;
-        eq_scan = i + 1;
         // only this row's slack is needed (a cold start adds all equalities this way, without
         // the O(mn) pass over every row)
         s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
@@ -496,23 +500,29 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
         break;
       }
     }
+    eq_scan = pr >= 0 ? pr + 1 : m;  // none left outside W: no more scans in this call
     if (pr < 0) {
       // Slacks of the rows outside W only (members sit on their bound; finalize() fills them
-      // in), and not for free rows: this product is the largest cost of an iteration.
-      for (int i = 0; i < m; ++i) {
-        if (w_.ws_pos[i] < 0 && (lower_finite(p.l[i]) || upper_finite(p.u[i]))) {
-          s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
-        }
-      }
+      // in), and not for free rows: this product is the largest cost of an iteration. Each
+      // row is tested as soon as its slack is known (one pass over the row data); the score
+      // v / |a| is only divided out when it can beat the best so far.
       T best = T(0);
       for (int i = 0; i < m; ++i) {
-        if (w_.ws_pos[i] >= 0 || w_.ws_pos[i] == -3 || w_.row_norm[i] == T(0)) continue;
+        const int pos = w_.ws_pos[i];
+        if (pos >= 0) continue;
         const T l = p.l[i];
         const T uu = p.u[i];
-        if (lower_finite(l)) {
-          const T v = l - s[i];
-          if (v > t.primal * (T(1) + tabs(l)) + noise * w_.row_norm[i]) {
-            const T score = v / w_.row_norm[i];
+        const bool lf = lower_finite(l);
+        const bool uf = upper_finite(uu);
+        if (!lf && !uf) continue;
+        const T si = dot(p.A + static_cast<long>(i) * p.lda, x, n);
+        s[i] = si;
+        const T nrm = w_.row_norm[i];
+        if (pos == -3 || nrm == T(0)) continue;
+        if (lf) {
+          const T v = l - si;
+          if (v > best * nrm && v > t.primal * (T(1) + tabs(l)) + noise * nrm) {
+            const T score = v / nrm;
             if (score > best) {
               best = score;
               pr = i;
@@ -520,10 +530,10 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
             }
           }
         }
-        if (upper_finite(uu)) {
-          const T v = s[i] - uu;
-          if (v > t.primal * (T(1) + tabs(uu)) + noise * w_.row_norm[i]) {
-            const T score = v / w_.row_norm[i];
+        if (uf) {
+          const T v = si - uu;
+          if (v > best * nrm && v > t.primal * (T(1) + tabs(uu)) + noise * nrm) {
+            const T score = v / nrm;
             if (score > best) {
               best = score;
               pr = i;
@@ -560,7 +570,7 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
       for (int j = 0; j < k_; ++j) r[j] = d[j];
       for (int j = k_ - 1; j >= 0; --j) {
         const T* Rj = w_.R + static_cast<long>(j) * ld;
-        r[j] /= Rj[j];
+        r[j] *= w_.rinv[j];
         axpy(-r[j], Rj, r, j);
       }
       T t1 = inf;
@@ -569,6 +579,8 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
         if (w_.ws_eq[j]) continue;
         const int row = w_.ws_row[j];
         if (r[j] * w_.row_norm[row] > t.r_tiny * norm_p) {
+          // u/r can only be <= t1 if u <= t1 r up to rounding: divide only then
+          if (!(u[j] <= t1 * r[j] * ratio_slack)) continue;
           const T ratio = u[j] / r[j];
           // ties: the smaller row index leaves (a Bland-like rule against cycling)
           if (ratio < t1 || (ratio == t1 && drop >= 0 && row < w_.ws_row[drop])) {
@@ -708,8 +720,9 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
   for (int i = 0; i < m; ++i) {
     const T si = w_.s[i];
     const T yi = w_.y[i];
-    if (lower_finite(p.l[i])) kkt.primal = tmax(kkt.primal, p.l[i] - si);
-    if (upper_finite(p.u[i])) kkt.primal = tmax(kkt.primal, si - p.u[i]);
+    const T vlo = lower_finite(p.l[i]) ? p.l[i] - si : T(0);  // selects (see run_active_set)
+    const T vhi = upper_finite(p.u[i]) ? si - p.u[i] : T(0);
+    kkt.primal = tmax(kkt.primal, tmax(vlo, vhi));
     if (yi > T(0)) {
       if (!upper_finite(p.u[i])) kkt.dual = tmax(kkt.dual, yi);
       else kkt.complementarity = tmax(kkt.complementarity, yi * tabs(si - p.u[i]));

@@ -24,6 +24,7 @@ struct Workspace {
   T* u = nullptr;       ///< multipliers of the working set, >= 0 for inequalities
   T* tmp = nullptr;
   T* prox_d = nullptr;  ///< diagonal proximal weights (proximal mode)
+  T* rinv = nullptr;    ///< 1 / R_jj of the working set (substitutions multiply, not divide)
   int* ws_row = nullptr;            ///< row index of working-set member
   std::int8_t* ws_sign = nullptr;   ///< +1: a'x >= l side, -1: -a'x >= -u side
   std::uint8_t* ws_eq = nullptr;    ///< 1 if the member is an equality row (free multiplier)
