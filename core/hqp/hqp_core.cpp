@@ -1,6 +1,7 @@
 #include "core/hqp/hqp_core.h"
 
 #include <cmath>
+#include <cstring>
 
 #include "core/hqp/rank_revealing_lq.h"
 #include "core/linalg/kernels.h"
@@ -77,7 +78,17 @@ void drop_columns(T* Z, int n, int k, int ld, int r) {
   if (r == 0) return;
   for (int j = 0; j < n; ++j) {
     T* z = Z + j * ld;
-    for (int c = 0; c < k - r; ++c) z[c] = z[c + r];
+    std::memmove(z, z + r, sizeof(T) * static_cast<unsigned>(k - r));  // overlapping rows
+  }
+}
+
+// Z (n x n, ld) = I: zero rows, then the diagonal (no per-entry select).
+template <typename T>
+void set_identity(T* Z, int n, int ld) {
+  for (int i = 0; i < n; ++i) {
+    T* z = Z + i * ld;
+    for (int c = 0; c < n; ++c) z[c] = T(0);
+    z[i] = T(1);
   }
 }
 
@@ -407,8 +418,7 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
   const int ldq = w_.nq_max;
   T* Z = w_.Z;
   T* x = w_.x;
-  for (int i = 0; i < n; ++i)
-    for (int c = 0; c < n; ++c) Z[i * ld + c] = i == c ? T(1) : T(0);
+  set_identity(Z, n, ld);
   k_ = n;
   bool z_identity = true;  // until the first level with rank > 0 rotates Z
   const int mi_total = s.total_in();
@@ -507,7 +517,8 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
     if (!done && nt > 0 && !skip_feasibility) {
       for (int a = 0; a < nt; ++a) {
         T* prow = w_.P + a * ldq;
-        for (int b = 0; b < nt; ++b) prow[b] = a == b ? T(1) : T(0);
+        for (int b = 0; b < nt; ++b) prow[b] = T(0);
+        prow[a] = T(1);
         w_.q[a] = T(0);
       }
       for (int qi = 0; qi < nrows; ++qi) {
@@ -787,8 +798,7 @@ Status HqpCore<T>::solve_nullspace(const StackView<T>& s, const Options& opt) {
   const int ld = w_.nx_max;
   T* Z = w_.Z;
   T* x = w_.x;
-  for (int i = 0; i < n; ++i)
-    for (int c = 0; c < n; ++c) Z[i * ld + c] = i == c ? T(1) : T(0);
+  set_identity(Z, n, ld);
   k_ = n;
   bool z_identity = true;  // until the first level with rank > 0 rotates Z
   for (int p = 0; p < s.num_levels; ++p) {

@@ -3,6 +3,7 @@
 // pointers and runtime lengths, no allocation, no Eigen::Dynamic. One definition each, so the
 // QP and the HQP agree to the bit on what a dot product or a norm is.
 #include <cmath>
+#include <limits>
 
 namespace hqpctl::linalg {
 
@@ -38,10 +39,19 @@ inline void axpy2(T alpha0, const T* __restrict x0, T alpha1, const T* __restric
   for (int i = 0; i < n; ++i) y[i] += alpha0 * x0[i] + alpha1 * x1[i];
 }
 
-/// Euclidean norm, scaled in two passes: no overflow or underflow of the squares for any finite
-/// input (a plain sqrt(dot) overflows above ~1e154 in double, ~1e19 in float).
+/// Euclidean norm without overflow or underflow of the squares for any finite input (a plain
+/// sqrt(dot) overflows above ~1e154 in double, ~1e19 in float). Fast path: the plain sum of
+/// squares, when it lies safely inside the normal range (then it is exact to rounding); only
+/// otherwise the two-pass scaled sum (the n divisions of which were a measurable cost).
 template <typename T>
 inline T scaled_norm2(const T* x, int n) {
+  const T ss = dot(x, x, n);
+  // finite ss: no square overflowed; ss >= min / eps: squares lost to underflow are below
+  // eps * ss, i.e. rounding level
+  if (ss >= std::numeric_limits<T>::min() / std::numeric_limits<T>::epsilon() &&
+      ss <= std::numeric_limits<T>::max()) {
+    return std::sqrt(ss);
+  }
   T amax = T(0);
   for (int i = 0; i < n; ++i) {
     const T a = std::fabs(x[i]);
