@@ -3,6 +3,7 @@
 #include "core/linalg/kernels.h"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace hqpctl::hqp {
@@ -103,6 +104,113 @@ LqFactor<T> lq_factorize(T* M, int m, int k, int ld, const T* row_scale, T tol, 
   return f;
 }
 
+// The two full-width loops of apply_block_right, over columns t = B..len-1 of one row z:
+//   y_i += sum_t z_t V(t, i)          (block_tail_y)
+//   z_t -= sum_i w_i V(t, i)          (block_tail_update)
+// Columns are taken in pairs (t, t+1): y has one accumulator per pair position, added at the
+// end, so the summation order is fixed and the same on every target. On x86 hosts the pair is
+// one SSE2 register (GCC vector extension); elsewhere the same arithmetic runs on scalars, so
+// host and target agree to the bit.
+template <typename T, int B>
+inline void block_tail_y(const T* z, const T* const* p, int len, T* y) {
+  T y0[B] = {};
+  T y1[B] = {};
+  int t = B;
+  for (; t + 2 <= len; t += 2) {
+    for (int i = 0; i < B; ++i) {
+      y0[i] += z[t] * p[i][t];
+      y1[i] += z[t + 1] * p[i][t + 1];
+    }
+  }
+  for (; t < len; ++t) {
+    for (int i = 0; i < B; ++i) y0[i] += z[t] * p[i][t];
+  }
+  for (int i = 0; i < B; ++i) y[i] += y0[i] + y1[i];
+}
+
+template <typename T, int B>
+inline void block_tail_update(T* z, const T* const* p, int len, const T* w) {
+  int t = B;
+  for (; t + 2 <= len; t += 2) {
+    T s0 = T(0);
+    T s1 = T(0);
+    for (int i = 0; i < B; ++i) {
+      s0 += w[i] * p[i][t];
+      s1 += w[i] * p[i][t + 1];
+    }
+    z[t] -= s0;
+    z[t + 1] -= s1;
+  }
+  for (; t < len; ++t) {
+    T s0 = T(0);
+    for (int i = 0; i < B; ++i) s0 += w[i] * p[i][t];
+    z[t] -= s0;
+  }
+}
+
+#if defined(__SSE2__)
+using V2d = double __attribute__((vector_size(16)));
+inline V2d load2(const double* a) {
+  V2d v;
+  std::memcpy(&v, a, sizeof v);  // unaligned load (movupd)
+  return v;
+}
+inline void store2(double* a, V2d v) { std::memcpy(a, &v, sizeof v); }
+
+template <int B>
+inline void block_tail_y_sse2(const double* z, const double* const* p, int len, double* y) {
+  V2d acc[B];
+  for (int i = 0; i < B; ++i) acc[i] = V2d{0.0, 0.0};
+  int t = B;
+  for (; t + 2 <= len; t += 2) {
+    const V2d zt = load2(z + t);
+    for (int i = 0; i < B; ++i) acc[i] += zt * load2(p[i] + t);
+  }
+  double y0[B];
+  double y1[B];
+  for (int i = 0; i < B; ++i) {
+    y0[i] = acc[i][0];
+    y1[i] = acc[i][1];
+  }
+  for (; t < len; ++t) {
+    for (int i = 0; i < B; ++i) y0[i] += z[t] * p[i][t];
+  }
+  for (int i = 0; i < B; ++i) y[i] += y0[i] + y1[i];
+}
+
+template <int B>
+inline void block_tail_update_sse2(double* z, const double* const* p, int len, const double* w) {
+  int t = B;
+  for (; t + 2 <= len; t += 2) {
+    V2d acc = V2d{0.0, 0.0};
+    for (int i = 0; i < B; ++i) acc += w[i] * load2(p[i] + t);
+    store2(z + t, load2(z + t) - acc);
+  }
+  for (; t < len; ++t) {
+    double s0 = 0.0;
+    for (int i = 0; i < B; ++i) s0 += w[i] * p[i][t];
+    z[t] -= s0;
+  }
+}
+
+template <>
+inline void block_tail_y<double, 4>(const double* z, const double* const* p, int len, double* y) {
+  block_tail_y_sse2<4>(z, p, len, y);
+}
+template <>
+inline void block_tail_y<double, 2>(const double* z, const double* const* p, int len, double* y) {
+  block_tail_y_sse2<2>(z, p, len, y);
+}
+template <>
+inline void block_tail_update<double, 4>(double* z, const double* const* p, int len, const double* w) {
+  block_tail_update_sse2<4>(z, p, len, w);
+}
+template <>
+inline void block_tail_update<double, 2>(double* z, const double* const* p, int len, const double* w) {
+  block_tail_update_sse2<2>(z, p, len, w);
+}
+#endif
+
 // Blocked form of Z <- Z H_j ... H_{j+B-1} (compact WY, as LAPACK's larft/larfb):
 //   H_j ... H_{j+B-1} = I - V T V',  V = [v_j ... v_{j+B-1}] (k - j rows, unit diagonal),
 //   T upper triangular B x B: T_ii = tau_i, T(0:i, i) = -tau_i T(0:i, 0:i) V(:, 0:i)' v_i.
@@ -142,25 +250,7 @@ void apply_block_right(const T* M, int ld, const T* tau, int j, int k, T* Z, int
       for (int t = i + 1; t < B && t < len; ++t) sum += z[t] * p[i][t];
       y[i] = sum;
     }
-    {
-      // two interleaved accumulators per column (pairs of t): the compiler keeps them in
-      // vector registers; the summation order is fixed, so results are reproducible
-      T y0[B] = {};
-      T y1[B] = {};
-      int t = B;
-      for (; t + 2 <= len; t += 2) {
-        const T z0 = z[t];
-        const T z1 = z[t + 1];
-        for (int i = 0; i < B; ++i) {
-          y0[i] += z0 * p[i][t];
-          y1[i] += z1 * p[i][t + 1];
-        }
-      }
-      for (; t < len; ++t) {
-        for (int i = 0; i < B; ++i) y0[i] += z[t] * p[i][t];
-      }
-      for (int i = 0; i < B; ++i) y[i] += y0[i] + y1[i];
-    }
+    block_tail_y<T, B>(z, p, len, y);
     // w = y T
     T w[B];
     for (int c = 0; c < B; ++c) {
@@ -174,24 +264,7 @@ void apply_block_right(const T* M, int ld, const T* tau, int j, int k, T* Z, int
       for (int i = 0; i < t; ++i) sum += w[i] * p[i][t];
       z[t] -= sum;
     }
-    {
-      int t = B;
-      for (; t + 2 <= len; t += 2) {
-        T s0 = T(0);
-        T s1 = T(0);
-        for (int i = 0; i < B; ++i) {
-          s0 += w[i] * p[i][t];
-          s1 += w[i] * p[i][t + 1];
-        }
-        z[t] -= s0;
-        z[t + 1] -= s1;
-      }
-      for (; t < len; ++t) {
-        T s0 = T(0);
-        for (int i = 0; i < B; ++i) s0 += w[i] * p[i][t];
-        z[t] -= s0;
-      }
-    }
+    block_tail_update<T, B>(z, p, len, w);
   }
 }
 
