@@ -287,10 +287,12 @@ T HqpCore<T>::level_objective(const StackView<T>& s, int p, const T* x) const {
 }
 
 template <typename T>
-bool HqpCore<T>::higher_rows_met(const StackView<T>& s, int i0, const T* x, T tol_feas) const {
+bool HqpCore<T>::higher_rows_met(const StackView<T>& s, int i0, const T* x, T tol_feas,
+                                 T* g_out) const {
   for (int i = 0; i < i0; ++i) {
     if (w_.fixed[i]) continue;
     const T g = dot(s.C + i * s.ldc, x, nx_);
+    if (g_out != nullptr) g_out[i] = g;
     const T lo = w_.elo[i];
     const T hi = w_.ehi[i];
     if ((!is_inf_hi(hi) && g > hi + tol_feas * (T(1) + std::fabs(hi))) ||
@@ -492,10 +494,14 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
     }
 
     bool done = false;
+    // C_i x of the level's final x for 5a when a check already computed it (closed form: the
+    // loop above, over every non-fixed row < i1; feasibility QP: its verification)
+    const T* g_of_x = nullptr;
     if (all_met || k == 0) {
       for (int j = 0; j < n; ++j) x[j] = w_.xc[j];
       L.path = k == 0 ? LevelPath::kSkipped : LevelPath::kClosedForm;
       done = true;
+      g_of_x = w_.g;
     }
 
     int nrows = 0;
@@ -550,9 +556,10 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
         const T* t = qp_->result().x;
         for (int j = 0; j < n; ++j) w_.xalt[j] = w_.xc[j];
         add_basis_combination(w_.xalt, Z, n, ld, r, nt, t);
-        bool met = higher_rows_met(s, i0, w_.xalt, T(10) * tol.feas);
+        bool met = higher_rows_met(s, i0, w_.xalt, T(10) * tol.feas, w_.gx);
         for (int i = i0; i < i1 && met; ++i) {
           const T g = dot(s.C + i * s.ldc, w_.xalt, n);
+          w_.gx[i] = g;
           const T lo = s.lo[i];
           const T hi = s.hi[i];
           if ((!is_inf_hi(hi) && g > hi + T(10) * tol.feas * (T(1) + std::fabs(hi))) ||
@@ -563,6 +570,7 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
           for (int j = 0; j < n; ++j) x[j] = w_.xalt[j];
           L.path = LevelPath::kFeasibilityQp;
           done = true;
+          g_of_x = w_.gx;  // every non-fixed row < i1 was evaluated at this x
         }
       }
     }
@@ -665,7 +673,7 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
     int newly_fixed = 0;
     for (int i = 0; i < i1; ++i) {
       if (w_.fixed[i]) continue;
-      const T g = dot(s.C + i * s.ldc, x, n);
+      const T g = g_of_x != nullptr ? g_of_x[i] : dot(s.C + i * s.ldc, x, n);
       if (i >= i0) {
         const T v = signed_violation(g, s.lo[i], s.hi[i]);
         const T bound = v > T(0) ? s.hi[i] : s.lo[i];

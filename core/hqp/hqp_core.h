@@ -41,7 +41,8 @@ class HqpCore {
   /// Level objective |v|^2 + |w|^2 of level p at x, and whether every higher row (and
   /// nothing else) is within its effective bounds.
   T level_objective(const StackView<T>& s, int p, const T* x) const;
-  bool higher_rows_met(const StackView<T>& s, int i0, const T* x, T tol_feas) const;
+  bool higher_rows_met(const StackView<T>& s, int i0, const T* x, T tol_feas,
+                       T* g_out = nullptr) const;  // g_out: C_i x per row, if met
   void finish_residuals(const StackView<T>& s);
 
   Workspace<T> w_;

@@ -83,6 +83,7 @@ class HqpSolver {
     w.xalt = xalt_;
     w.CZ = CZ_;
     w.g = g_;
+    w.gx = gx_;
     w.elo = elo_;
     w.ehi = ehi_;
     w.fixed = fixed_;
@@ -119,6 +120,7 @@ class HqpSolver {
   T xalt_[NX];
   T CZ_[kMI * NX];
   T g_[kMI];
+  T gx_[kMI];
   T elo_[kMI];
   T ehi_[kMI];
   std::uint8_t fixed_[kMI];

@@ -40,7 +40,7 @@ inline void apply_reflector_row(T* a, const T* vt, T tau, int n) {
   T s = a[0] + linalg::dot(vt, a + 1, n - 1);
   s *= tau;
   a[0] -= s;
-  for (int i = 1; i < n; ++i) a[i] -= s * vt[i - 1];
+  linalg::axpy(-s, vt, a + 1, n - 1);  // a and vt never overlap (rows of M, or M and a vector)
 }
 
 }  // namespace

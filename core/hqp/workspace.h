@@ -34,6 +34,7 @@ struct Workspace {
   T* xalt = nullptr;     ///< nx_max: polished candidate
   T* CZ = nullptr;       ///< mi_max x nx_max: C_i Z for the rows in the level QP
   T* g = nullptr;        ///< mi_max: C_i x (candidate)
+  T* gx = nullptr;       ///< mi_max: C_i x of the verified feasibility-QP point
   T* elo = nullptr;      ///< mi_max: effective bounds of solved levels' rows (slack-relaxed)
   T* ehi = nullptr;      ///< mi_max
   std::uint8_t* fixed = nullptr;  ///< mi_max: row is an equality for lower levels
