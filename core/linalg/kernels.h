@@ -39,6 +39,16 @@ inline void axpy2(T alpha0, const T* __restrict x0, T alpha1, const T* __restric
   for (int i = 0; i < n; ++i) y[i] += alpha0 * x0[i] + alpha1 * x1[i];
 }
 
+/// y0 += alpha0 x, y1 += alpha1 x (x loaded once for two columns). No overlaps.
+template <typename T>
+inline void axpy_two(T alpha0, T alpha1, const T* __restrict x, T* __restrict y0,
+                     T* __restrict y1, int n) {
+  for (int i = 0; i < n; ++i) {
+    y0[i] += alpha0 * x[i];
+    y1[i] += alpha1 * x[i];
+  }
+}
+
 /// Euclidean norm without overflow or underflow of the squares for any finite input (a plain
 /// sqrt(dot) overflows above ~1e154 in double, ~1e19 in float). Fast path: the plain sum of
 /// squares, when it lies safely inside the normal range (then it is exact to rounding); only

@@ -191,6 +191,7 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, int
     for (int j = 0; j < n; ++j) {
       T* Lj = L + static_cast<long>(j) * ld;
       const T sh = shift != nullptr ? shift[j] : T(0);
+      T inv_ljj = T(0);  // set with the pivot (i == j comes first): a multiply per entry below
       for (int i = j; i < n; ++i) {
         T* Li = L + static_cast<long>(i) * ld;
         // symmetrized entry (P is read as (P + P') / 2)
@@ -201,8 +202,9 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, int
         if (i == j) {
           if (!(v > abs_min) || !(v > rel * diag) || !(v > abs_rel_shift * sh)) return false;
           Lj[j] = std::sqrt(v);
+          inv_ljj = T(1) / Lj[j];
         } else {
-          Li[j] = v / Lj[j];
+          Li[j] = v * inv_ljj;
         }
       }
     }
@@ -318,9 +320,18 @@ T SolverCore<T>::collapse_d2() {
       pend = -1;
     }
     if (pend >= 0) axpy(v[pend], w_.J + static_cast<long>(pend) * ld, wv, n);
+    pend = -1;  // the update, also in pairs of columns (one pass over wv per two)
     for (int j = k; j < n; ++j) {
-      if (v[j] != T(0)) axpy(-beta * v[j], wv, w_.J + static_cast<long>(j) * ld, n);
+      if (v[j] == T(0)) continue;
+      if (pend < 0) {
+        pend = j;
+        continue;
+      }
+      linalg::axpy_two(-beta * v[pend], -beta * v[j], wv, w_.J + static_cast<long>(pend) * ld,
+                       w_.J + static_cast<long>(j) * ld, n);
+      pend = -1;
     }
+    if (pend >= 0) axpy(-beta * v[pend], wv, w_.J + static_cast<long>(pend) * ld, n);
     d[k] = -alpha;
     for (int j = k + 1; j < n; ++j) d[j] = T(0);
   }
@@ -705,11 +716,15 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
     obj += x[i] * (T(0.5) * v + p.q[i]);
     g[i] = v + p.q[i];
   }
-  for (int i = 0; i < m; ++i) {
-    // fresh: run_active_set() computed A x for the rows outside W that have a bound
-    if (!s_fresh_ || w_.ws_pos[i] >= 0 || !(lower_finite(p.l[i]) || upper_finite(p.u[i]))) {
-      w_.s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
+  if (s_fresh_) {
+    // run_active_set() computed A x for every row outside W that has a bound; the members
+    // remain (free rows, never in W and without a bound, enter no residual)
+    for (int j = 0; j < k_; ++j) {
+      const int row = w_.ws_row[j];
+      w_.s[row] = dot(p.A + static_cast<long>(row) * p.lda, x, n);
     }
+  } else {
+    for (int i = 0; i < m; ++i) w_.s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
   }
   for (int j = 0; j < k_; ++j) {
     const int row = w_.ws_row[j];
@@ -718,10 +733,13 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
   KktResiduals<T> kkt;
   for (int i = 0; i < n; ++i) kkt.stationarity = tmax(kkt.stationarity, tabs(g[i]));
   for (int i = 0; i < m; ++i) {
+    const bool lf = lower_finite(p.l[i]);
+    const bool uf = upper_finite(p.u[i]);
+    if (!lf && !uf) continue;  // a free row is never in W (y = 0): no residual, s not needed
     const T si = w_.s[i];
     const T yi = w_.y[i];
-    const T vlo = lower_finite(p.l[i]) ? p.l[i] - si : T(0);  // selects (see run_active_set)
-    const T vhi = upper_finite(p.u[i]) ? si - p.u[i] : T(0);
+    const T vlo = lf ? p.l[i] - si : T(0);  // selects (see run_active_set)
+    const T vhi = uf ? si - p.u[i] : T(0);
     kkt.primal = tmax(kkt.primal, tmax(vlo, vhi));
     if (yi > T(0)) {
       if (!upper_finite(p.u[i])) kkt.dual = tmax(kkt.dual, yi);
