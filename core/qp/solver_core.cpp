@@ -15,6 +15,7 @@
 #include "core/linalg/kernels.h"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace hqpctl::qp {
@@ -84,15 +85,6 @@ inline bool upper_finite(T u) {
 
 }  // namespace
 
-template <typename T>
-struct SolverCore<T>::Tols {
-  T primal;
-  T primal_loose;  ///< violation of a dependent row still put down to rounding
-  T dual;
-  T dep;
-  T stat;
-  T r_tiny;
-};
 
 // ------------------------------------------------------------------------------------------
 // Input validation
@@ -155,7 +147,8 @@ Status SolverCore<T>::check_matrices_and_row_norms(const ProblemView<T>& p) {
 // Factorization: P (+ rho I) = L L', J = L^-T. Chooses direct or proximal mode.
 // ------------------------------------------------------------------------------------------
 template <typename T>
-Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, int prox_level) {
+Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, const Tols& t,
+                                int prox_level) {
   const int n = p.n;
   const int ld = w_.n_max;
   T* L = w_.R;  // row-major lower triangle: L(i, j) = L[i * ld + j], j <= i
@@ -213,7 +206,7 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, int
 
   bool direct = false;
   if (!opt.force_proximal && prox_level == 0 && scale_p > T(0)) {
-    const T rel = T(dmax(opt.singular_pivot_tol, Floor<T>::pivot));
+    const T rel = t.pivot_rel;
     direct = cholesky(nullptr, rel, T(Floor<T>::pivot) * scale_p, T(0));
   }
   if (direct) {
@@ -811,13 +804,24 @@ Status SolverCore<T>::solve(const ProblemView<T>& p, const Options& opt, Matrice
     write_zero_result(p.n, p.m, Status::kInvalidInput);
     return status_;
   }
-  Tols t;
-  t.primal = T(dmax(opt.primal_tol, Floor<T>::primal));
-  t.primal_loose = T(dmax(1e3 * opt.primal_tol, 1e3 * Floor<T>::primal));
-  t.dual = T(dmax(opt.dual_tol, Floor<T>::dual));
-  t.dep = T(dmax(opt.dependence_tol, Floor<T>::dep));
-  t.stat = T(dmax(opt.stationarity_tol, Floor<T>::stat));
-  t.r_tiny = T(Floor<T>::r_tiny);
+  // Tolerances in T, derived from the (double) Options. For float they are derived only when
+  // the Options changed: on an M4F (no double FPU) each derivation is ~10 soft-double helper
+  // calls; the Options' bytes are compared instead, which needs no floating point. For
+  // double the derivation is cheaper than the comparison.
+  const bool derive = sizeof(T) >= sizeof(double) || !tols_set_ ||
+                      std::memcmp(&opt, &tols_for_, sizeof(Options)) != 0;
+  if (derive) {
+    tols_.primal = T(dmax(opt.primal_tol, Floor<T>::primal));
+    tols_.primal_loose = T(dmax(1e3 * opt.primal_tol, 1e3 * Floor<T>::primal));
+    tols_.dual = T(dmax(opt.dual_tol, Floor<T>::dual));
+    tols_.dep = T(dmax(opt.dependence_tol, Floor<T>::dep));
+    tols_.stat = T(dmax(opt.stationarity_tol, Floor<T>::stat));
+    tols_.r_tiny = T(Floor<T>::r_tiny);
+    tols_.pivot_rel = T(dmax(opt.singular_pivot_tol, Floor<T>::pivot));
+    std::memcpy(&tols_for_, &opt, sizeof(Options));
+    tols_set_ = true;
+  }
+  const Tols& t = tols_;
   const int n = p.n;
   const int m = p.m;
   const int budget = opt.max_iterations > 0 ? opt.max_iterations : 4 * (n + m) + 50;
@@ -841,7 +845,7 @@ Status SolverCore<T>::solve(const ProblemView<T>& p, const Options& opt, Matrice
     const int old_k = (opt.warm_start || pending_ws_) ? k_ : 0;
     n_ = n;
     m_ = m;
-    const Status fs = factorize(p, opt, 0);
+    const Status fs = factorize(p, opt, t, 0);
     k_ = 0;
     pending_ws_ = false;
     if (fs != Status::kOptimal) {
@@ -948,11 +952,11 @@ Status SolverCore<T>::solve(const ProblemView<T>& p, const Options& opt, Matrice
       stable = iterations_ == it_before ? stable + 1 : 0;
       if (stable >= 3 && can_refine && level < 4) {
         const int keep = k_;
-        if (factorize(p, opt, level + 1) == Status::kOptimal) {
+        if (factorize(p, opt, t, level + 1) == Status::kOptimal) {
           ++level;
         } else {
           can_refine = false;
-          factorize(p, opt, level);
+          factorize(p, opt, t, level);
         }
         readd_working_set(p, keep, t);
         stable = 0;

@@ -57,10 +57,22 @@ class SolverCore {
   KktResiduals<T> kkt_;
 
   // --- algorithm pieces (solver_core.cpp) ---
-  struct Tols;
+  /// Tolerances in the solver's scalar (Options are double; see solve()).
+  struct Tols {
+    T primal = T(0);
+    T primal_loose = T(0);  ///< violation of a dependent row still put down to rounding
+    T dual = T(0);
+    T dep = T(0);
+    T stat = T(0);
+    T r_tiny = T(0);
+    T pivot_rel = T(0);     ///< Cholesky pivot test, relative to the pivot's diagonal
+  };
+  Options tols_for_{};      ///< the Options tols_ was derived from (compared bytewise)
+  Tols tols_{};
+  bool tols_set_ = false;
   Status validate(const ProblemView<T>& p) const;  // sizes, pointers, q, bounds
   Status check_matrices_and_row_norms(const ProblemView<T>& p);  // finite P, A; |a_i|
-  Status factorize(const ProblemView<T>& p, const Options& opt, int prox_level);
+  Status factorize(const ProblemView<T>& p, const Options& opt, const Tols& t, int prox_level);
   void readd_working_set(const ProblemView<T>& p, int old_k, const Tols& t);
   T collapse_d2();
   bool add_to_working_set(int row, int sign, bool eq);
