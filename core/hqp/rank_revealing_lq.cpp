@@ -272,14 +272,14 @@ template <typename T>
 void lq_apply_q_right(const T* M, int ld, const T* tau, const LqFactor<T>& f, T* Z, int n,
                       int ldz) {
   const int k = f.k;
+  // blocks of 4, then 2, then 1 (a remainder of 3 is 2 + 1: one kernel less in flash)
   int j = 0;
   for (; j + 4 <= f.rank; j += 4) apply_block_right<T, 4>(M, ld, tau, j, k, Z, n, ldz);
-  switch (f.rank - j) {
-    case 3: apply_block_right<T, 3>(M, ld, tau, j, k, Z, n, ldz); break;
-    case 2: apply_block_right<T, 2>(M, ld, tau, j, k, Z, n, ldz); break;
-    case 1: apply_block_right<T, 1>(M, ld, tau, j, k, Z, n, ldz); break;
-    default: break;
+  if (j + 2 <= f.rank) {
+    apply_block_right<T, 2>(M, ld, tau, j, k, Z, n, ldz);
+    j += 2;
   }
+  if (j < f.rank) apply_block_right<T, 1>(M, ld, tau, j, k, Z, n, ldz);
 }
 
 template <typename T>

@@ -49,6 +49,24 @@ inline void axpy_two(T alpha0, T alpha1, const T* __restrict x, T* __restrict y0
   }
 }
 
+/// The two-pass scaled Euclidean norm (never over- or underflows for finite input). Kept out
+/// of line: it is the rare path of scaled_norm2 and would otherwise be inlined at every call.
+template <typename T>
+[[gnu::noinline]] T scaled_norm2_two_pass(const T* x, int n) {
+  T amax = T(0);
+  for (int i = 0; i < n; ++i) {
+    const T a = std::fabs(x[i]);
+    if (a > amax) amax = a;
+  }
+  if (amax == T(0)) return T(0);
+  T s = T(0);
+  for (int i = 0; i < n; ++i) {
+    const T v = x[i] / amax;
+    s += v * v;
+  }
+  return amax * std::sqrt(s);
+}
+
 /// Euclidean norm without overflow or underflow of the squares for any finite input (a plain
 /// sqrt(dot) overflows above ~1e154 in double, ~1e19 in float). Fast path: the plain sum of
 /// squares, when it lies safely inside the normal range (then it is exact to rounding); only
@@ -62,18 +80,7 @@ inline T scaled_norm2(const T* x, int n) {
       ss <= std::numeric_limits<T>::max()) {
     return std::sqrt(ss);
   }
-  T amax = T(0);
-  for (int i = 0; i < n; ++i) {
-    const T a = std::fabs(x[i]);
-    if (a > amax) amax = a;
-  }
-  if (amax == T(0)) return T(0);
-  T s = T(0);
-  for (int i = 0; i < n; ++i) {
-    const T v = x[i] / amax;
-    s += v * v;
-  }
-  return amax * std::sqrt(s);
+  return scaled_norm2_two_pass(x, n);
 }
 
 }  // namespace hqpctl::linalg

@@ -1018,6 +1018,9 @@ Status SolverCore<T>::solve(const ProblemView<T>& p, const Options& opt, Matrice
 }
 
 template <typename T>
+SolverCore<T>::SolverCore(const Workspace<T>& ws) : w_(ws) {}
+
+template <typename T>
 void SolverCore<T>::reset() {
   k_ = 0;
   factor_valid_ = false;

@@ -20,7 +20,9 @@ enum class Matrices : std::uint8_t {
 template <typename T>
 class SolverCore {
  public:
-  explicit SolverCore(const Workspace<T>& ws) : w_(ws) {}
+  /// Out of line (solver_core.cpp): its member set-up is compiled once per scalar, not into
+  /// every capacity's Solver<T, N, M> constructor.
+  explicit SolverCore(const Workspace<T>& ws);
 
   Status solve(const ProblemView<T>& p, const Options& opt, Matrices matrices);
 
