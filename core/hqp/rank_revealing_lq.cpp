@@ -9,13 +9,7 @@
 namespace hqpctl::hqp {
 namespace {
 
-// sqrt(a^2 + b^2); std::hypot (a library call, slow) only when the squares over- or underflow.
-template <typename T>
-inline T fast_hypot(T a, T b) {
-  const T h2 = a * a + b * b;
-  if (h2 > std::numeric_limits<T>::min() && h2 < std::numeric_limits<T>::max()) return std::sqrt(h2);
-  return std::hypot(a, b);
-}
+using linalg::fast_hypot;
 
 // Householder vector for x (n entries, in place): on return x[0] = beta, x[1..] = v tail,
 // returns tau (0 when x is already beta e1).

@@ -49,6 +49,15 @@ inline void axpy_two(T alpha0, T alpha1, const T* __restrict x, T* __restrict y0
   }
 }
 
+/// sqrt(a^2 + b^2) without std::hypot's cost (a library call; it was 15% of a cold QP solve);
+/// falls back to std::hypot only when the squares over- or underflow.
+template <typename T>
+inline T fast_hypot(T a, T b) {
+  const T h2 = a * a + b * b;
+  if (h2 > std::numeric_limits<T>::min() && h2 < std::numeric_limits<T>::max()) return std::sqrt(h2);
+  return std::hypot(a, b);
+}
+
 /// The two-pass scaled Euclidean norm (never over- or underflows for finite input). Kept out
 /// of line: it is the rare path of scaled_norm2 and would otherwise be inlined at every call.
 template <typename T>

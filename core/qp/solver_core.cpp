@@ -23,6 +23,7 @@ namespace {
 
 using linalg::axpy;
 using linalg::dot;
+using linalg::fast_hypot;
 
 template <typename T>
 inline T tabs(T v) {
@@ -65,15 +66,6 @@ struct Floor<float> {
 
 inline double dmax(double a, double b) { return a > b ? a : b; }
 
-/// sqrt(a^2 + b^2) without std::hypot's cost (it was 15% of a cold solve); falls back to
-/// std::hypot only when the squares over- or underflow.
-template <typename T>
-inline T fast_hypot(T a, T b) {
-  const T h2 = a * a + b * b;
-  if (h2 > std::numeric_limits<T>::min() && h2 < std::numeric_limits<T>::max()) return std::sqrt(h2);
-  return std::hypot(a, b);
-}
-
 template <typename T>
 inline bool lower_finite(T l) {
   return l > T(-kInfinity);
@@ -84,7 +76,6 @@ inline bool upper_finite(T u) {
 }
 
 }  // namespace
-
 
 // ------------------------------------------------------------------------------------------
 // Input validation
