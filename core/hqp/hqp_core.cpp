@@ -58,12 +58,17 @@ void project_row(const T* a, const T* Z, int n, int k, int ld, T* out, bool z_id
     return;
   }
   for (int c = 0; c < k; ++c) out[c] = T(0);
+  int pend = -1;  // nonzero entries of a in pairs: one pass over out per two rows of Z
   for (int j = 0; j < n; ++j) {
-    const T aj = a[j];
-    if (aj == T(0)) continue;
-    const T* z = Z + j * ld;
-    for (int c = 0; c < k; ++c) out[c] += aj * z[c];
+    if (a[j] == T(0)) continue;
+    if (pend < 0) {
+      pend = j;
+      continue;
+    }
+    linalg::axpy2(a[pend], Z + pend * ld, a[j], Z + j * ld, out, k);
+    pend = -1;
   }
+  if (pend >= 0) linalg::axpy(a[pend], Z + pend * ld, out, k);
 }
 
 // x += Z[:, c0:c0+cnt] v
