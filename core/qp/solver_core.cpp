@@ -721,10 +721,16 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
     const bool uf = upper_finite(p.u[i]);
     if (!lf && !uf) continue;  // a free row is never in W (y = 0): no residual, s not needed
     const T si = w_.s[i];
-    const T yi = w_.y[i];
     const T vlo = lf ? p.l[i] - si : T(0);  // selects (see run_active_set)
     const T vhi = uf ? si - p.u[i] : T(0);
     kkt.primal = tmax(kkt.primal, tmax(vlo, vhi));
+  }
+  // Dual feasibility and complementarity: only working-set rows have y != 0 (the others were
+  // set to 0 above), so this loop runs over W instead of branching on y's sign for every row.
+  for (int j = 0; j < k_; ++j) {
+    const int i = w_.ws_row[j];
+    const T si = w_.s[i];
+    const T yi = w_.y[i];
     if (yi > T(0)) {
       if (!upper_finite(p.u[i])) kkt.dual = tmax(kkt.dual, yi);
       else kkt.complementarity = tmax(kkt.complementarity, yi * tabs(si - p.u[i]));
