@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <limits>
 
 namespace hqpctl::hqp {
 namespace {
@@ -102,13 +101,12 @@ LqFactor<T> lq_factorize(T* M, int m, int k, int ld, const T* row_scale, T tol, 
 //   y_i += sum_t z_t V(t, i)          (block_tail_y)
 //   z_t -= sum_i w_i V(t, i)          (block_tail_update)
 // Columns are taken in pairs (t, t+1): y has one accumulator per pair position, added at the
-// end, so the summation order is fixed and the same on every target. On x86 hosts the pair is
-// one SSE2 register (GCC vector extension); elsewhere the same arithmetic runs on scalars, so
-// host and target agree to the bit.
+// end, so the summation order is fixed and the same on every target. The paired part is
+// block_pairs_*; on x86 hosts its pair is one SSE2 register (GCC vector extension, overloads
+// below), elsewhere the same arithmetic runs on scalars, so host and target agree to the bit.
+// Both return the first column left for the scalar tail.
 template <typename T, int B>
-inline void block_tail_y(const T* z, const T* const* p, int len, T* y) {
-  T y0[B] = {};
-  T y1[B] = {};
+inline int block_pairs_y(const T* z, const T* const* p, int len, T* y0, T* y1) {
   int t = B;
   for (; t + 2 <= len; t += 2) {
     for (int i = 0; i < B; ++i) {
@@ -116,14 +114,11 @@ inline void block_tail_y(const T* z, const T* const* p, int len, T* y) {
       y1[i] += z[t + 1] * p[i][t + 1];
     }
   }
-  for (; t < len; ++t) {
-    for (int i = 0; i < B; ++i) y0[i] += z[t] * p[i][t];
-  }
-  for (int i = 0; i < B; ++i) y[i] += y0[i] + y1[i];
+  return t;
 }
 
 template <typename T, int B>
-inline void block_tail_update(T* z, const T* const* p, int len, const T* w) {
+inline int block_pairs_update(T* z, const T* const* p, int len, const T* w) {
   int t = B;
   for (; t + 2 <= len; t += 2) {
     T s0 = T(0);
@@ -135,11 +130,7 @@ inline void block_tail_update(T* z, const T* const* p, int len, const T* w) {
     z[t] -= s0;
     z[t + 1] -= s1;
   }
-  for (; t < len; ++t) {
-    T s0 = T(0);
-    for (int i = 0; i < B; ++i) s0 += w[i] * p[i][t];
-    z[t] -= s0;
-  }
+  return t;
 }
 
 #if defined(__SSE2__)
@@ -152,58 +143,71 @@ inline V2d load2(const double* a) {
 inline void store2(double* a, V2d v) { std::memcpy(a, &v, sizeof v); }
 
 template <int B>
-inline void block_tail_y_sse2(const double* z, const double* const* p, int len, double* y) {
+inline int block_pairs_y_sse2(const double* z, const double* const* p, int len, double* y0,
+                              double* y1) {
   V2d acc[B];
-  for (int i = 0; i < B; ++i) acc[i] = V2d{0.0, 0.0};
+  for (int i = 0; i < B; ++i) acc[i] = V2d{y0[i], y1[i]};
   int t = B;
   for (; t + 2 <= len; t += 2) {
     const V2d zt = load2(z + t);
     for (int i = 0; i < B; ++i) acc[i] += zt * load2(p[i] + t);
   }
-  double y0[B];
-  double y1[B];
   for (int i = 0; i < B; ++i) {
     y0[i] = acc[i][0];
     y1[i] = acc[i][1];
   }
-  for (; t < len; ++t) {
-    for (int i = 0; i < B; ++i) y0[i] += z[t] * p[i][t];
-  }
-  for (int i = 0; i < B; ++i) y[i] += y0[i] + y1[i];
+  return t;
 }
 
 template <int B>
-inline void block_tail_update_sse2(double* z, const double* const* p, int len, const double* w) {
+inline int block_pairs_update_sse2(double* z, const double* const* p, int len, const double* w) {
   int t = B;
   for (; t + 2 <= len; t += 2) {
     V2d acc = V2d{0.0, 0.0};
     for (int i = 0; i < B; ++i) acc += w[i] * load2(p[i] + t);
     store2(z + t, load2(z + t) - acc);
   }
-  for (; t < len; ++t) {
-    double s0 = 0.0;
+  return t;
+}
+
+template <>
+inline int block_pairs_y<double, 4>(const double* z, const double* const* p, int len, double* y0,
+                                    double* y1) {
+  return block_pairs_y_sse2<4>(z, p, len, y0, y1);
+}
+template <>
+inline int block_pairs_y<double, 2>(const double* z, const double* const* p, int len, double* y0,
+                                    double* y1) {
+  return block_pairs_y_sse2<2>(z, p, len, y0, y1);
+}
+template <>
+inline int block_pairs_update<double, 4>(double* z, const double* const* p, int len, const double* w) {
+  return block_pairs_update_sse2<4>(z, p, len, w);
+}
+template <>
+inline int block_pairs_update<double, 2>(double* z, const double* const* p, int len, const double* w) {
+  return block_pairs_update_sse2<2>(z, p, len, w);
+}
+#endif
+
+template <typename T, int B>
+inline void block_tail_y(const T* z, const T* const* p, int len, T* y) {
+  T y0[B] = {};
+  T y1[B] = {};
+  for (int t = block_pairs_y<T, B>(z, p, len, y0, y1); t < len; ++t) {
+    for (int i = 0; i < B; ++i) y0[i] += z[t] * p[i][t];
+  }
+  for (int i = 0; i < B; ++i) y[i] += y0[i] + y1[i];
+}
+
+template <typename T, int B>
+inline void block_tail_update(T* z, const T* const* p, int len, const T* w) {
+  for (int t = block_pairs_update<T, B>(z, p, len, w); t < len; ++t) {
+    T s0 = T(0);
     for (int i = 0; i < B; ++i) s0 += w[i] * p[i][t];
     z[t] -= s0;
   }
 }
-
-template <>
-inline void block_tail_y<double, 4>(const double* z, const double* const* p, int len, double* y) {
-  block_tail_y_sse2<4>(z, p, len, y);
-}
-template <>
-inline void block_tail_y<double, 2>(const double* z, const double* const* p, int len, double* y) {
-  block_tail_y_sse2<2>(z, p, len, y);
-}
-template <>
-inline void block_tail_update<double, 4>(double* z, const double* const* p, int len, const double* w) {
-  block_tail_update_sse2<4>(z, p, len, w);
-}
-template <>
-inline void block_tail_update<double, 2>(double* z, const double* const* p, int len, const double* w) {
-  block_tail_update_sse2<2>(z, p, len, w);
-}
-#endif
 
 // Blocked form of Z <- Z H_j ... H_{j+B-1} (compact WY, as LAPACK's larft/larfb):
 //   H_j ... H_{j+B-1} = I - V T V',  V = [v_j ... v_{j+B-1}] (k - j rows, unit diagonal),

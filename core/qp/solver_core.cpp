@@ -815,7 +815,7 @@ Status SolverCore<T>::solve(const ProblemView<T>& p, const Options& opt, Matrice
     tols_.stat = T(dmax(opt.stationarity_tol, Floor<T>::stat));
     tols_.r_tiny = T(Floor<T>::r_tiny);
     tols_.pivot_rel = T(dmax(opt.singular_pivot_tol, Floor<T>::pivot));
-    std::memcpy(&tols_for_, &opt, sizeof(Options));
+    if (sizeof(T) < sizeof(double)) std::memcpy(&tols_for_, &opt, sizeof(Options));
     tols_set_ = true;
   }
   const Tols& t = tols_;
