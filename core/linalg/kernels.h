@@ -5,7 +5,15 @@
 #include <cmath>
 #include <limits>
 
+// HQPCTL_LINALG_ISA names an inline namespace, so a translation unit compiled for another
+// instruction set (core/qp/solver_core_avx2.cpp: avx2) gets its own symbols for the kernels
+// that are not inlined, and the linker can never mix the copies.
+#ifndef HQPCTL_LINALG_ISA
+#define HQPCTL_LINALG_ISA base
+#endif
+
 namespace hqpctl::linalg {
+inline namespace HQPCTL_LINALG_ISA {
 
 /// Dot product with four independent accumulators. Strict IEEE order forbids the compiler to
 /// vectorize a single-accumulator reduction; this one it can overlap, and the summation order
@@ -92,4 +100,5 @@ inline T scaled_norm2(const T* x, int n) {
   return scaled_norm2_two_pass(x, n);
 }
 
+}  // namespace HQPCTL_LINALG_ISA
 }  // namespace hqpctl::linalg

@@ -8,7 +8,24 @@
 #include "core/qp/status.h"
 #include "core/qp/workspace.h"
 
+// x86-64 Linux hosts built with GCC (optimized builds): solve() runs a second, AVX2-compiled
+// copy of the algorithm when the CPU has AVX2 (runtime check, bit-identical results; see
+// solver_core_avx2.cpp). Nothing of it exists on the Cortex-M targets, with other compilers, in
+// unoptimized builds, or with HQPCTL_QP_NO_HOST_SIMD defined.
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__) && \
+    defined(__OPTIMIZE__) && !defined(HQPCTL_QP_NO_HOST_SIMD)
+#define HQPCTL_QP_HOST_SIMD 1
+#else
+#define HQPCTL_QP_HOST_SIMD 0
+#endif
+
 namespace hqpctl::qp {
+
+/// Host SIMD dispatch (see above). set_host_simd(false) forces the baseline copy (tests, A/B
+/// benchmarks; not synchronized: call it while no solve runs). host_simd_active(): the AVX2
+/// copy is in use. No-ops returning false where HQPCTL_QP_HOST_SIMD is 0.
+void set_host_simd(bool enabled);
+bool host_simd_active();
 
 /// What changed since the previous solve on the same solver instance.
 enum class Matrices : std::uint8_t {
@@ -72,18 +89,33 @@ class SolverCore {
   Options tols_for_{};      ///< the Options tols_ was derived from (compared bytewise)
   Tols tols_{};
   bool tols_set_ = false;
+  // The algorithm's members take the instruction-set copy I as a template argument: 0 the
+  // baseline, 1 the AVX2 copy of x86-64 hosts (solver_core_avx2.cpp; see HQPCTL_QP_HOST_SIMD).
+  template <int I>
+  Status solve_impl(const ProblemView<T>& p, const Options& opt, Matrices matrices);
   Status validate(const ProblemView<T>& p) const;  // sizes, pointers, q, bounds
+  template <int I>
   Status check_matrices_and_row_norms(const ProblemView<T>& p);  // finite P, A; |a_i|
+  template <int I>
   Status factorize(const ProblemView<T>& p, const Options& opt, const Tols& t, int prox_level);
+  template <int I>
   void readd_working_set(const ProblemView<T>& p, int old_k, const Tols& t);
+  template <int I>
   T collapse_d2();
+  template <int I>
   bool add_to_working_set(int row, int sign, bool eq);
+  template <int I>
   void drop_from_working_set(int pos);
+  template <int I>
   void normal_times_J(const ProblemView<T>& p, int row, int sign);  // d = J' n
+  template <int I>
   void recompute_primal_dual(const ProblemView<T>& p, const T* q_eff);
+  template <int I>
   bool drop_negative_multipliers(const ProblemView<T>& p, const T* q_eff, T tol);
+  template <int I>
   Status run_active_set(const ProblemView<T>& p, const T* q_eff, const Tols& t, int budget);
   bool unbounded_direction(const ProblemView<T>& p, const T* dir, const Tols& t) const;
+  template <int I>
   void finalize(const ProblemView<T>& p, Status st);
   void write_zero_result(int n, int m, Status st);
   T bound_of(const ProblemView<T>& p, int row, int sign) const;

@@ -26,3 +26,15 @@ endif()
 hqpctl_add_test(NAME test_qp_hqp_levels SOURCES test_hqp_levels.cpp
   LIBS hqpctl_qp nlohmann_json::nlohmann_json TIMEOUT 60)
 target_compile_definitions(test_qp_hqp_levels PRIVATE HQPCTL_QP_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# The host's baseline and AVX2 copies of the algorithm agree bit for bit (core/qp/
+# solver_core_avx2.cpp), and no AVX2-compiled body can be linked in place of a baseline one.
+hqpctl_add_test(NAME test_qp_host_simd SOURCES test_host_simd.cpp
+  LIBS hqpctl_qp nlohmann_json::nlohmann_json TIMEOUT 120)
+target_compile_definitions(test_qp_host_simd PRIVATE
+  HQPCTL_MM_DIR="${HQPCTL_TEST_DATA_DIR}/maros_meszaros")
+if(TARGET hqpctl_qp AND CMAKE_NM)
+  add_test(NAME qp_host_simd_symbols
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_host_simd_symbols.sh ${CMAKE_NM}
+            "$<TARGET_OBJECTS:hqpctl_qp>")
+endif()

@@ -7,6 +7,11 @@
 //   warm-refactor the same sequence with Matrices::kChanged: refactor, re-add the working set
 // and heap allocations per solve (counted by hqpctl_alloc_counter's malloc hooks).
 //
+// Two ways of timing, both thread CPU time: per solve (median, max; each sample carries the
+// cost of one clock_gettime pair, a real system call here, reported as "timer overhead"), and
+// "batch": the same solves run again back to back under one clock pair, total / count (a mean
+// per solve with no timer cost in it; warm batches include copying the step's q, l, u).
+//
 //   qp_bench [--problems N] [--steps S] [--only cold|warm|refactor]
 #include <time.h>
 
@@ -33,7 +38,7 @@ double now_us() {
 double g_timer_overhead_us = 0.0;
 
 struct Stats {
-  double median = 0, max = 0, net_median = 0;
+  double median = 0, max = 0, net_median = 0, batch_mean = 0;
   double it_median = 0, it_max = 0;
   double allocs_per_solve = 0;
   int failures = 0;
@@ -72,9 +77,13 @@ void bench(int problems, int steps) {
   // Cold.
   long allocs = 0;
   int fails = 0;
+  using Prob = hqpctl::qp::Problem<double, N, M>;
+  std::vector<Prob> cold_set;  // kept for the batch timing
+  if (g_only < 0 || g_only == 0) cold_set.resize(static_cast<size_t>(problems));
   for (int p = 0; p < problems && (g_only < 0 || g_only == 0); ++p) {
     gen.generate(1000 + static_cast<std::uint64_t>(p), N, MI, ME);
     gen.write(prob, 0);
+    gen.write(cold_set[static_cast<size_t>(p)], 0);
     solver.reset();
     solver.solve(prob);  // warm the caches / page in, untimed
     solver.reset();
@@ -91,7 +100,19 @@ void bench(int problems, int steps) {
     t.push_back(0);
     it.push_back(0);
   }
-  const Stats cold = summarize(t, it, allocs, fails);
+  Stats cold = summarize(t, it, allocs, fails);
+  if (!cold_set.empty()) {  // batch: all problems under one clock pair, median of 5 rounds
+    std::vector<double> rounds;
+    for (int round = 0; round < 5; ++round) {
+      const double t0 = now_us();
+      for (const Prob& pr : cold_set) {
+        solver.reset();
+        solver.solve(pr);
+      }
+      rounds.push_back((now_us() - t0) / static_cast<double>(cold_set.size()));
+    }
+    cold.batch_mean = median_of(rounds);
+  }
 
   // Warm, drifting sequence, matrices unchanged; and the same with refactorization.
   Stats warm[2];
@@ -121,14 +142,45 @@ void bench(int problems, int steps) {
       }
     }
     warm[mode] = summarize(t, it, allocs, fails);
+    // batch: the same sequences again, each step's q, l, u precomputed and copied in
+    std::vector<double> q_l_u(static_cast<size_t>(steps) * (N + 2 * M));
+    double total = 0.0;
+    for (int sq = 0; sq < seqs; ++sq) {
+      gen.generate(5000 + static_cast<std::uint64_t>(sq), N, MI, ME);
+      for (int s = 1; s <= steps; ++s) {
+        gen.write(prob, s, false);
+        double* dst = q_l_u.data() + static_cast<size_t>(s - 1) * (N + 2 * M);
+        for (int i = 0; i < prob.n(); ++i) dst[i] = prob.q(i);
+        for (int r = 0; r < prob.m(); ++r) {
+          dst[N + r] = prob.l(r);
+          dst[N + M + r] = prob.u(r);
+        }
+      }
+      gen.write(prob, 0);
+      solver.reset();
+      solver.solve(prob);
+      const double t0 = now_us();
+      for (int s = 1; s <= steps; ++s) {
+        const double* src = q_l_u.data() + static_cast<size_t>(s - 1) * (N + 2 * M);
+        for (int i = 0; i < prob.n(); ++i) prob.q(i) = src[i];
+        for (int r = 0; r < prob.m(); ++r) {
+          prob.l(r) = src[N + r];
+          prob.u(r) = src[N + M + r];
+        }
+        solver.solve(prob, mode == 0 ? hqpctl::qp::Matrices::kUnchanged : hqpctl::qp::Matrices::kChanged);
+      }
+      total += now_us() - t0;
+    }
+    warm[mode].batch_mean = total / (static_cast<double>(seqs) * steps);
   }
   const Stats* rows[3] = {&cold, &warm[0], &warm[1]};
   const char* names[3] = {"cold", "warm", "warm-refactor"};
   for (int r = 0; r < 3; ++r) {
     if (g_only >= 0 && g_only != r) continue;
     const Stats& s = *rows[r];
-    std::printf("| (%d,%d,%d) | %-13s | %9.2f | %9.2f | %9.2f | %5.0f | %5.0f | %6.2f | %4d |\n", N, MI, ME,
-                names[r], s.median, s.net_median, s.max, s.it_median, s.it_max, s.allocs_per_solve, s.failures);
+    std::printf("| (%d,%d,%d) | %-13s | %9.2f | %9.2f | %9.2f | %9.2f | %5.0f | %5.0f | %6.2f | %4d |\n", N, MI,
+                ME, names[r], s.median, s.net_median, s.batch_mean, s.max, s.it_median, s.it_max,
+                s.allocs_per_solve, s.failures);
   }
 }
 
@@ -158,8 +210,10 @@ int main(int argc, char** argv) {
   }
   std::printf("timer overhead (one clock_gettime pair, median): %.2f us; net = median - overhead\n",
               g_timer_overhead_us);
-  std::printf("| size | mode | median us | net median us | max us | it med | it max | allocs/solve | not optimal |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| size | mode | median us | net median us | batch mean us | max us | it med | it max | allocs/solve | "
+      "not optimal |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   bench<12, 24, 6>(problems, steps);
   bench<30, 60, 6>(problems, steps);
   bench<60, 120, 12>(problems, steps);
