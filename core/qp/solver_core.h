@@ -93,6 +93,8 @@ class SolverCore {
   // baseline, 1 the AVX2 copy of x86-64 hosts (solver_core_avx2.cpp; see HQPCTL_QP_HOST_SIMD).
   template <int I>
   Status solve_impl(const ProblemView<T>& p, const Options& opt, Matrices matrices);
+  T cert_scale_ = T(1);      ///< finalize: 1 + magnitude of the stationarity terms
+  bool certificate_tight(const Tols& t) const;
   Status validate(const ProblemView<T>& p) const;  // sizes, pointers, q, bounds
   template <int I>
   Status check_matrices_and_row_norms(const ProblemView<T>& p);  // finite P, A; |a_i|

@@ -688,6 +688,16 @@ void SolverCore<T>::write_zero_result(int n, int m, Status st) {
   status_ = st;
 }
 
+// The certificate of an incrementally updated x is as good as a recomputed one would be:
+// stationarity at the rounding level of its terms (16 (n + k) eps relative: the incremental
+// updates add a few eps per step), members on their bounds to the same level (complementarity)
+// and no bound violated beyond primal_tol. Otherwise solve() refines.
+template <typename T>
+bool SolverCore<T>::certificate_tight(const Tols& t) const {
+  const T tau = T(16) * T(n_ + k_) * std::numeric_limits<T>::epsilon() * cert_scale_;
+  return kkt_.stationarity <= tau && kkt_.complementarity <= tau && kkt_.primal <= t.primal;
+}
+
 template <typename T>
 template <int I>
 void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
@@ -710,10 +720,12 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
   // the objective, is the same for P and (P + P')/2), then the bounds.
   T* g = w_.tmp;
   T obj = T(0);
+  T gscale = T(0);  // magnitude of the terms of g (certificate_tight's reference)
   for (int i = 0; i < n; ++i) {
     const T v = dot(p.P + static_cast<long>(i) * p.ldp, x, n);
     obj += x[i] * (T(0.5) * v + p.q[i]);
     g[i] = v + p.q[i];
+    gscale = tmax(gscale, tabs(v) + tabs(p.q[i]));
   }
   if (s_fresh_) {
     // run_active_set() computed A x for every row outside W that has a bound; the members
@@ -725,10 +737,13 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
   } else {
     for (int i = 0; i < m; ++i) w_.s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
   }
+  T yscale = T(0);
   for (int j = 0; j < k_; ++j) {
     const int row = w_.ws_row[j];
     axpy(w_.y[row], p.A + static_cast<long>(row) * p.lda, g, n);
+    yscale = tmax(yscale, tabs(w_.y[row]) * w_.row_norm[row]);
   }
+  cert_scale_ = T(1) + gscale + yscale * T(k_);
   KktResiduals<T> kkt;
   for (int i = 0; i < n; ++i) kkt.stationarity = tmax(kkt.stationarity, tabs(g[i]));
   for (int i = 0; i < m; ++i) {
@@ -761,7 +776,7 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
   status_ = st;
   bool ok = finite(obj) && finite(kkt.stationarity) && finite(kkt.primal);
   for (int i = 0; ok && i < n; ++i) ok = finite(w_.x_out[i]);
-  for (int i = 0; ok && i < m; ++i) ok = finite(w_.y[i]);
+  for (int j = 0; ok && j < k_; ++j) ok = finite(w_.u[j]);  // y is 0 outside W
   if (!ok) {
     const int it = iterations_;
     write_zero_result(n, m, Status::kNumericalError);
@@ -890,11 +905,20 @@ Status SolverCore<T>::solve_impl(const ProblemView<T>& p, const Options& opt, Ma
   // starts far away (a proximal step on an LP column is ~|q| / rho); so if any step was taken,
   // x and u are recomputed from the final factorization once (numerically stable: the two
   // parts of x are P-orthogonal) and the selection re-checked.
-  auto subproblem = [&](const T* qv) -> Status {
+  // In direct mode an optimal run defers that refinement to after finalize(): the KKT
+  // certificate finalize computes anyway shows whether the incremental x carries a visible
+  // error (certificate_tight); only then is the refinement done (and finalize repeated). It
+  // was 7% of a cold solve at (12, 24, 6), almost always without effect.
+  bool deferred = false;
+  auto subproblem = [&](const T* qv, bool may_defer) -> Status {
     recompute_primal_dual<I>(p, qv);
     drop_negative_multipliers<I>(p, qv, t.dual);
     const int it0 = iterations_;
     Status r = run_active_set<I>(p, qv, t, budget);
+    if (r == Status::kOptimal && iterations_ > it0 && may_defer) {
+      deferred = true;
+      return r;
+    }
     // (also before believing "infeasible": the violated row may be satisfied by an accurate x)
     if ((r == Status::kOptimal || r == Status::kInfeasible) && iterations_ > it0) {
       recompute_primal_dual<I>(p, qv);
@@ -904,7 +928,7 @@ Status SolverCore<T>::solve_impl(const ProblemView<T>& p, const Options& opt, Ma
     return r;
   };
   if (!prox_) {
-    st = subproblem(p.q);
+    st = subproblem(p.q, true);
   } else {
     T* xc = w_.x_prox;
     T* qe = w_.q_eff;
@@ -918,7 +942,7 @@ Status SolverCore<T>::solve_impl(const ProblemView<T>& p, const Options& opt, Ma
       ++prox_iterations_;
       const int it_before = iterations_;
       for (int i = 0; i < n; ++i) qe[i] = p.q[i] - w_.prox_d[i] * xc[i];
-      const Status inner = subproblem(qe);
+      const Status inner = subproblem(qe, false);
       if (inner != Status::kOptimal) {
         st = inner;
         break;
@@ -980,6 +1004,12 @@ Status SolverCore<T>::solve_impl(const ProblemView<T>& p, const Options& opt, Ma
   }
   have_x_ = true;
   finalize<I>(p, st);
+  if (deferred && status_ == Status::kOptimal && !certificate_tight(t)) {
+    recompute_primal_dual<I>(p, p.q);
+    drop_negative_multipliers<I>(p, p.q, t.dual);
+    st = run_active_set<I>(p, p.q, t, budget);
+    finalize<I>(p, st);
+  }
   // Safety net for the proximal mode. Jacobi-scaled weights make small-scale variables
   // converge fast, but they raise the condition of P + D by up to max P_jj / min P_jj: a
   // weakly curved column coupled to strongly curved ones (or an almost LP-like column with a
