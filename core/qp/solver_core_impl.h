@@ -287,12 +287,10 @@ T SolverCore<T>::collapse_d2() {
   T* d = w_.d;
   if (k >= n) return T(0);
   T nrm2 = T(0);
-  bool only_first = true;
-  for (int j = k; j < n; ++j) {
-    nrm2 += d[j] * d[j];
-    if (j > k && d[j] != T(0)) only_first = false;
-  }
-  if (!only_first && nrm2 > T(0)) {
+  int nnz = 0;  // nonzeros of d(k+1..n-1): after an add all, after a drop two
+  for (int j = k; j < n; ++j) nrm2 += d[j] * d[j];
+  for (int j = k + 1; j < n; ++j) nnz += d[j] != T(0) ? 1 : 0;
+  if (nnz > 0 && nrm2 > T(0)) {
     const T nrm = std::sqrt(nrm2);
     const T alpha = d[k] >= T(0) ? nrm : -nrm;  // v = d2 + alpha e1: no cancellation
     T* v = w_.tmp;
@@ -301,30 +299,51 @@ T SolverCore<T>::collapse_d2() {
     for (int j = k + 1; j < n; ++j) v[j] = d[j];
     const T vtv = v[k] * v[k] + (nrm2 - d[k] * d[k]);
     const T beta = T(2) / vtv;
-    for (int i = 0; i < n; ++i) wv[i] = T(0);
-    int pend = -1;  // nonzero columns in pairs: one pass over wv per two columns
-    for (int j = k; j < n; ++j) {
-      if (v[j] == T(0)) continue;
-      if (pend < 0) {
-        pend = j;
-        continue;
+    auto col = [&](int j) { return w_.J + static_cast<long>(j) * ld; };
+    if (nnz == n - k - 1) {  // v[k] != 0: |v[k]| >= nrm > 0
+      // dense v (the common case): consecutive column pairs, no zero tests
+      int j = k;
+      const T* c0 = col(j);
+      if (((n - k) & 1) != 0) {  // wv is set by the first column(s), not zeroed first
+        for (int i = 0; i < n; ++i) wv[i] = v[j] * c0[i];
+        ++j;
+      } else {
+        const T* c1 = col(j + 1);
+        for (int i = 0; i < n; ++i) wv[i] = v[j] * c0[i] + v[j + 1] * c1[i];
+        j += 2;
       }
-      linalg::axpy2(v[pend], w_.J + static_cast<long>(pend) * ld, v[j], w_.J + static_cast<long>(j) * ld, wv, n);
-      pend = -1;
-    }
-    if (pend >= 0) axpy(v[pend], w_.J + static_cast<long>(pend) * ld, wv, n);
-    pend = -1;  // the update, also in pairs of columns (one pass over wv per two)
-    for (int j = k; j < n; ++j) {
-      if (v[j] == T(0)) continue;
-      if (pend < 0) {
-        pend = j;
-        continue;
+      for (; j < n; j += 2) linalg::axpy2(v[j], col(j), v[j + 1], col(j + 1), wv, n);
+      j = k;
+      if (((n - k) & 1) != 0) {
+        axpy(-beta * v[j], wv, col(j), n);
+        ++j;
       }
-      linalg::axpy_two(-beta * v[pend], -beta * v[j], wv, w_.J + static_cast<long>(pend) * ld,
-                       w_.J + static_cast<long>(j) * ld, n);
-      pend = -1;
+      for (; j < n; j += 2) linalg::axpy_two(-beta * v[j], -beta * v[j + 1], wv, col(j), col(j + 1), n);
+    } else {
+      for (int i = 0; i < n; ++i) wv[i] = T(0);
+      int pend = -1;  // nonzero columns in pairs: one pass over wv per two columns
+      for (int j = k; j < n; ++j) {
+        if (v[j] == T(0)) continue;
+        if (pend < 0) {
+          pend = j;
+          continue;
+        }
+        linalg::axpy2(v[pend], col(pend), v[j], col(j), wv, n);
+        pend = -1;
+      }
+      if (pend >= 0) axpy(v[pend], col(pend), wv, n);
+      pend = -1;  // the update, also in pairs of columns (one pass over wv per two)
+      for (int j = k; j < n; ++j) {
+        if (v[j] == T(0)) continue;
+        if (pend < 0) {
+          pend = j;
+          continue;
+        }
+        linalg::axpy_two(-beta * v[pend], -beta * v[j], wv, col(pend), col(j), n);
+        pend = -1;
+      }
+      if (pend >= 0) axpy(-beta * v[pend], wv, col(pend), n);
     }
-    if (pend >= 0) axpy(-beta * v[pend], wv, w_.J + static_cast<long>(pend) * ld, n);
     d[k] = -alpha;
     for (int j = k + 1; j < n; ++j) d[j] = T(0);
   }
