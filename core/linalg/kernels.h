@@ -32,6 +32,25 @@ inline T dot(const T* a, const T* b, int n) {
   return (s0 + s1) + (s2 + s3);
 }
 
+/// s0 = a0 . b, s1 = a1 . b in one pass over b (two accumulators each; a fixed order).
+template <typename T>
+inline void dot_two(const T* a0, const T* a1, const T* b, int n, T& s0, T& s1) {
+  T p0 = T(0), p1 = T(0), q0 = T(0), q1 = T(0);
+  int i = 0;
+  for (; i + 2 <= n; i += 2) {
+    p0 += a0[i] * b[i];
+    p1 += a0[i + 1] * b[i + 1];
+    q0 += a1[i] * b[i];
+    q1 += a1[i + 1] * b[i + 1];
+  }
+  if (i < n) {
+    p0 += a0[i] * b[i];
+    q0 += a1[i] * b[i];
+  }
+  s0 = p0 + p1;
+  s1 = q0 + q1;
+}
+
 /// y += alpha x. x and y must not overlap (__restrict: no runtime alias check in front of the
 /// vector loop, which cost as much as the loop itself at the lengths of these problems).
 template <typename T>

@@ -179,24 +179,30 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, con
       }
       return true;
     }
+    // symmetrized entry (P is read as (P + P') / 2)
+    auto sym = [&](int i, int j) {
+      return T(0.5) * (p.P[static_cast<long>(i) * p.ldp + j] + p.P[static_cast<long>(j) * p.ldp + i]);
+    };
     for (int j = 0; j < n; ++j) {
       T* Lj = L + static_cast<long>(j) * ld;
       const T sh = shift != nullptr ? shift[j] : T(0);
-      T inv_ljj = T(0);  // set with the pivot (i == j comes first): a multiply per entry below
-      for (int i = j; i < n; ++i) {
+      const T diag = sym(j, j) + sh;
+      const T piv = diag - dot(Lj, Lj, j);
+      if (!(piv > abs_min) || !(piv > rel * diag) || !(piv > abs_rel_shift * sh)) return false;
+      Lj[j] = std::sqrt(piv);
+      const T inv_ljj = T(1) / Lj[j];  // a multiply per entry below
+      int i = j + 1;
+      for (; i + 1 < n; i += 2) {  // two rows per pass over L_j (the dots are short)
         T* Li = L + static_cast<long>(i) * ld;
-        // symmetrized entry (P is read as (P + P') / 2)
-        T v = T(0.5) * (p.P[static_cast<long>(i) * p.ldp + j] + p.P[static_cast<long>(j) * p.ldp + i]);
-        if (i == j) v += sh;
-        const T diag = v;
-        v -= dot(Li, Lj, j);
-        if (i == j) {
-          if (!(v > abs_min) || !(v > rel * diag) || !(v > abs_rel_shift * sh)) return false;
-          Lj[j] = std::sqrt(v);
-          inv_ljj = T(1) / Lj[j];
-        } else {
-          Li[j] = v * inv_ljj;
-        }
+        T* Li1 = Li + ld;
+        T s0, s1;
+        linalg::dot_two(Li, Li1, Lj, j, s0, s1);
+        Li[j] = (sym(i, j) - s0) * inv_ljj;
+        Li1[j] = (sym(i + 1, j) - s1) * inv_ljj;
+      }
+      if (i < n) {
+        T* Li = L + static_cast<long>(i) * ld;
+        Li[j] = (sym(i, j) - dot(Li, Lj, j)) * inv_ljj;
       }
     }
     return true;
@@ -238,19 +244,27 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, con
   // per entry sat in the substitution's dependency chain (n^2/2 of them).
   T* inv_diag = w_.tmp;
   for (int j = 0; j < n; ++j) inv_diag[j] = T(1) / L[static_cast<long>(j) * ld + j];
+  // Column j: y(j) = 1 / L_jj sets y(0..j-1) = -y(j) L(j, 0..j-1) (no zeroing pass), then the
+  // substitution two rows of L at a time (one pass over y per two).
+  // J is upper triangular: its lower part is zeroed once, in one block (columns 0..n-1 are
+  // contiguous with stride ld), instead of a short fill per column.
+  std::memset(w_.J, 0, sizeof(T) * static_cast<size_t>(ld) * static_cast<size_t>(n));
   for (int j = 0; j < n; ++j) {
     T* y = w_.J + static_cast<long>(j) * ld;
-    for (int i = 0; i < n; ++i) y[i] = T(0);
-    if (diag_p) {
-      y[j] = inv_diag[j];
-      continue;
-    }
-    y[j] = T(1);
-    for (int pp = j; pp >= 0; --pp) {
+    const T yj = inv_diag[j];
+    y[j] = yj;
+    if (diag_p) continue;
+    const T* Lj = L + static_cast<long>(j) * ld;
+    for (int i = 0; i < j; ++i) y[i] = -yj * Lj[i];
+    int pp = j - 1;
+    for (; pp >= 1; pp -= 2) {
       const T* Lp = L + static_cast<long>(pp) * ld;
+      const T* Lq = Lp - ld;
       y[pp] *= inv_diag[pp];
-      axpy(-y[pp], Lp, y, pp);
+      y[pp - 1] = (y[pp - 1] - y[pp] * Lp[pp - 1]) * inv_diag[pp - 1];
+      linalg::axpy2(-y[pp], Lp, -y[pp - 1], Lq, y, pp - 1);
     }
+    if (pp == 0) y[0] *= inv_diag[0];
   }
   factor_valid_ = true;
   return Status::kOptimal;
