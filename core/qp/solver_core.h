@@ -96,8 +96,9 @@ class SolverCore {
   T cert_scale_ = T(1);      ///< finalize: 1 + magnitude of the stationarity terms
   bool certificate_tight(const Tols& t) const;
   Status validate(const ProblemView<T>& p) const;  // sizes, pointers, q, bounds
+  bool p_finite(const ProblemView<T>& p) const;  // only after a failed factorization
   template <int I>
-  Status check_matrices_and_row_norms(const ProblemView<T>& p);  // finite P, A; |a_i|
+  Status check_matrices_and_row_norms(const ProblemView<T>& p);  // finite A; |a_i|
   template <int I>
   Status factorize(const ProblemView<T>& p, const Options& opt, const Tols& t, int prox_level);
   template <int I>

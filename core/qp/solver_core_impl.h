@@ -105,15 +105,12 @@ Status SolverCore<T>::validate(const ProblemView<T>& p) const {
   return Status::kOptimal;
 }
 
-// Finiteness of P and A, fused with the row norms |a_i|_2 (both read every entry once; a
-// separate entry-by-entry test cost as much as the norms). P: the sum of (P_ij - P_ij) is 0
-// exactly when every entry is finite (Inf - Inf and NaN give NaN): a branch-free reduction.
-// A: a finite sum of squares proves the row finite; only a non-finite one (a NaN/Inf entry,
-// or squares overflowing above ~1e154) is looked at entry by entry, and a finite row whose
-// squares overflow gets the scaled norm.
+// Finiteness of P: the sum of (P_ij - P_ij) is 0 exactly when every entry is finite (Inf - Inf
+// and NaN give NaN), a branch-free reduction. Called only when factorize() fails: a Cholesky
+// of P (+ D) that succeeds proves P finite (a NaN or Inf entry reaches a pivot of its row as
+// NaN or -Inf, and every pivot test rejects those), so a valid P is never read twice.
 template <typename T>
-template <int I>
-Status SolverCore<T>::check_matrices_and_row_norms(const ProblemView<T>& p) {
+bool SolverCore<T>::p_finite(const ProblemView<T>& p) const {
   for (int i = 0; i < p.n; ++i) {
     const T* row = p.P + static_cast<long>(i) * p.ldp;
     T z0 = T(0), z1 = T(0);
@@ -123,8 +120,19 @@ Status SolverCore<T>::check_matrices_and_row_norms(const ProblemView<T>& p) {
       z1 += row[j + 1] - row[j + 1];
     }
     for (; j < p.n; ++j) z0 += row[j] - row[j];
-    if (!(z0 + z1 == T(0))) return Status::kInvalidInput;
+    if (!(z0 + z1 == T(0))) return false;
   }
+  return true;
+}
+
+// Finiteness of A, fused with the row norms |a_i|_2 (both read every entry once; a separate
+// entry-by-entry test cost as much as the norms): a finite sum of squares proves the row
+// finite; only a non-finite one (a NaN/Inf entry, or squares overflowing above ~1e154) is
+// looked at entry by entry, and a finite row whose squares overflow gets the scaled norm.
+// (P's finiteness: see p_finite.)
+template <typename T>
+template <int I>
+Status SolverCore<T>::check_matrices_and_row_norms(const ProblemView<T>& p) {
   for (int i = 0; i < p.m; ++i) {
     const T* a = p.A + static_cast<long>(i) * p.lda;
     const T ss = dot(a, a, p.n);
@@ -911,8 +919,9 @@ Status SolverCore<T>::solve_impl(const ProblemView<T>& p, const Options& opt, Ma
     k_ = 0;
     pending_ws_ = false;
     if (fs != Status::kOptimal) {
+      factor_valid_ = false;
       have_x_ = false;
-      write_zero_result(n, m, fs);
+      write_zero_result(n, m, p_finite(p) ? fs : Status::kInvalidInput);
       return status_;
     }
     readd_working_set<I>(p, old_k, t);

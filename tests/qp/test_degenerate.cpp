@@ -382,3 +382,45 @@ TEST(QpDegenerate, TinyIndependentRowNeedsHugeStep) {
   LONGS_EQUAL(g_s.iterations(), s->iterations());
   s->~Solver();
 }
+
+// A NaN or infinite Hessian entry anywhere (diagonal, one side of an off-diagonal pair, both
+// sides with opposite signs), in a definite and in a semidefinite (proximal) problem, is
+// invalid input, never a NaN output. (P's finiteness is checked only when the factorization
+// fails, since a successful one proves it: this test covers every way such an entry can reach
+// the Cholesky.)
+TEST(QpDegenerate, NonFiniteHessianEntries) {
+  const double bad[3] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                         -std::numeric_limits<double>::infinity()};
+  int cases = 0;
+  for (int semidef = 0; semidef < 2; ++semidef) {
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        for (int b = 0; b < 3; ++b) {
+          for (int both = 0; both < 2; ++both) {
+            if (both && i == j) continue;
+            g_p.resize(3, 1);
+            for (int r = 0; r < 3; ++r)
+              for (int c = 0; c < 3; ++c) g_p.P(r, c) = r == c ? 2.0 : 0.5;
+            if (semidef) {  // third variable without curvature: the proximal path
+              for (int c = 0; c < 3; ++c) g_p.P(2, c) = g_p.P(c, 2) = 0.0;
+            }
+            for (int c = 0; c < 3; ++c) {
+              g_p.q(c) = 1.0 - c;
+              g_p.A(0, c) = 1.0;
+            }
+            g_p.l(0) = -1.0;
+            g_p.u(0) = 1.0;
+            expect(Status::kOptimal, solve_cold());
+            g_p.P(i, j) = bad[b];
+            if (both) g_p.P(j, i) = -bad[b];
+            expect(Status::kInvalidInput, solve_cold());
+            for (int c = 0; c < 3; ++c) CHECK_TRUE(std::isfinite(g_s.x()[c]));
+            CHECK_TRUE(std::isfinite(g_s.y()[0]));
+            ++cases;
+          }
+        }
+      }
+    }
+  }
+  CHECK_EQUAL(2 * (9 * 3 + 6 * 3), cases);
+}
