@@ -529,6 +529,15 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
   // Equality rows never leave W and each is taken at most once per call (added, or marked
   // redundant / tolerated): the scan for the next one resumes where the last one stopped.
   int eq_scan = 0;
+  // Partial pricing: a full pass keeps its kCand most violated rows (by score) besides the
+  // one it adds; the next selections re-test only those (one exact dot product each) and add
+  // the most violated still violated, until none is left; only then a full pass again. Any
+  // violated row is a valid Goldfarb-Idnani step (the dual objective still rises strictly);
+  // the full pass, O(mn), was the largest cost of an iteration. Optimality is declared only
+  // by a full pass that finds nothing.
+  constexpr int kCand = 2;
+  int cand[kCand];
+  int ncand = 0;
   for (;;) {
     // --- select the row to add -----------------------------------------------------------
     // Rounding level of a slack: a'x carries an error of ~eps |a| |x|; far from the origin
@@ -551,7 +560,64 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
       }
     }
     eq_scan = pr >= 0 ? pr + 1 : m;  // none left outside W: no more scans in this call
+    if (pr < 0 && ncand > 0) {
+      T best = T(0);
+      int bi = -1;
+      for (int c = 0; c < ncand; ++c) {
+        const int i = cand[c];
+        if (w_.ws_pos[i] != -1) continue;  // added meanwhile, or marked redundant/tolerated
+        const T si = dot(p.A + static_cast<long>(i) * p.lda, x, n);
+        s[i] = si;
+        const T nrm = w_.row_norm[i];
+        const T l = p.l[i];
+        const T uu = p.u[i];
+        if (lower_finite(l)) {
+          const T v = l - si;
+          if (v > best * nrm && v > t.primal * (T(1) + tabs(l)) + noise * nrm) {
+            best = v / nrm;
+            pr = i;
+            sign = 1;
+            bi = c;
+          }
+        }
+        if (upper_finite(uu)) {
+          const T v = si - uu;
+          if (v > best * nrm && v > t.primal * (T(1) + tabs(uu)) + noise * nrm) {
+            best = v / nrm;
+            pr = i;
+            sign = -1;
+            bi = c;
+          }
+        }
+      }
+      if (bi >= 0) {
+        cand[bi] = cand[--ncand];  // taken; the others stay candidates
+      } else {
+        ncand = 0;  // none still violated: a full pass
+      }
+    }
     if (pr < 0) {
+      // candidates of this pass: the violated rows with the largest scores, other than pr
+      T cscore[kCand];
+      ncand = 0;
+      T cmin = T(0);  // smallest score kept (valid when ncand == kCand)
+      auto keep = [&](int i, T score) {
+        if (ncand < kCand) {
+          cand[ncand] = i;
+          cscore[ncand++] = score;
+        } else if (score > cmin) {
+          int w = 0;
+          for (int c = 1; c < kCand; ++c) w = cscore[c] < cscore[w] ? c : w;
+          cand[w] = i;
+          cscore[w] = score;
+        } else {
+          return;
+        }
+        if (ncand == kCand) {
+          cmin = cscore[0];
+          for (int c = 1; c < kCand; ++c) cmin = cscore[c] < cmin ? cscore[c] : cmin;
+        }
+      };
       // Slacks of the rows outside W only (members sit on their bound; finalize() fills them
       // in), and not for free rows: this product is the largest cost of an iteration. Each
       // row is tested as soon as its slack is known (one pass over the row data); the score
@@ -569,26 +635,26 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
         s[i] = si;
         const T nrm = w_.row_norm[i];
         if (pos == -3 || nrm == T(0)) continue;
-        if (lf) {
-          const T v = l - si;
-          if (v > best * nrm && v > t.primal * (T(1) + tabs(l)) + noise * nrm) {
-            const T score = v / nrm;
-            if (score > best) {
-              best = score;
-              pr = i;
-              sign = 1;
-            }
-          }
+        // a row below the lowest kept candidate (once there are kCand) cannot matter
+        const T floor_score = ncand < kCand ? T(0) : cmin;
+        int side = 0;
+        T v = T(0);
+        if (lf && l - si > floor_score * nrm && l - si > t.primal * (T(1) + tabs(l)) + noise * nrm) {
+          side = 1;
+          v = l - si;
+        } else if (uf && si - uu > floor_score * nrm && si - uu > t.primal * (T(1) + tabs(uu)) + noise * nrm) {
+          side = -1;
+          v = si - uu;
         }
-        if (uf) {
-          const T v = si - uu;
-          if (v > best * nrm && v > t.primal * (T(1) + tabs(uu)) + noise * nrm) {
-            const T score = v / nrm;
-            if (score > best) {
-              best = score;
-              pr = i;
-              sign = -1;
-            }
+        if (side != 0) {
+          const T score = v / nrm;
+          if (score > best) {
+            if (pr >= 0) keep(pr, best);
+            best = score;
+            pr = i;
+            sign = side;
+          } else {
+            keep(i, score);
           }
         }
       }
