@@ -308,17 +308,22 @@ T SolverCore<T>::collapse_d2() {
   const int ld = w_.n_max;
   T* d = w_.d;
   if (k >= n) return T(0);
-  T nrm2 = T(0);
-  int nnz = 0;  // nonzeros of d(k+1..n-1): after an add all, after a drop two
-  for (int j = k; j < n; ++j) nrm2 += d[j] * d[j];
-  for (int j = k + 1; j < n; ++j) nnz += d[j] != T(0) ? 1 : 0;
+  // one pass over d(k..n-1): its norm, its nonzeros after d(k) (after an add all, after a
+  // drop two), and the copy into v
+  T* v = w_.tmp;
+  T nrm2 = d[k] * d[k];
+  int nnz = 0;
+  for (int j = k + 1; j < n; ++j) {
+    const T dj = d[j];
+    nrm2 += dj * dj;
+    nnz += dj != T(0) ? 1 : 0;
+    v[j] = dj;
+  }
   if (nnz > 0 && nrm2 > T(0)) {
     const T nrm = std::sqrt(nrm2);
     const T alpha = d[k] >= T(0) ? nrm : -nrm;  // v = d2 + alpha e1: no cancellation
-    T* v = w_.tmp;
     T* wv = w_.z;
     v[k] = d[k] + alpha;
-    for (int j = k + 1; j < n; ++j) v[j] = d[j];
     const T vtv = v[k] * v[k] + (nrm2 - d[k] * d[k]);
     const T beta = T(2) / vtv;
     auto col = [&](int j) { return w_.J + static_cast<long>(j) * ld; };
