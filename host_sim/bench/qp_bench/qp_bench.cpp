@@ -11,6 +11,9 @@
 // cost of one clock_gettime pair, a real system call here, reported as "timer overhead"), and
 // "batch": the same solves run again back to back under one clock pair, total / count (a mean
 // per solve with no timer cost in it; warm batches include copying the step's q, l, u).
+// Cold also: "rep median", each problem solved kRepeat times back to back under one clock pair
+// (time / kRepeat, the same warm-cache protocol as the per-solve samples), median over the
+// problems: a median without the timer's cost, measured rather than subtracted.
 //
 //   qp_bench [--problems N] [--steps S] [--only cold|warm|refactor]
 #include <time.h>
@@ -38,7 +41,7 @@ double now_us() {
 double g_timer_overhead_us = 0.0;
 
 struct Stats {
-  double median = 0, max = 0, net_median = 0, batch_mean = 0;
+  double median = 0, max = 0, net_median = 0, batch_mean = 0, rep_median = 0;
   double it_median = 0, it_max = 0;
   double allocs_per_solve = 0;
   int failures = 0;
@@ -112,6 +115,19 @@ void bench(int problems, int steps) {
       rounds.push_back((now_us() - t0) / static_cast<double>(cold_set.size()));
     }
     cold.batch_mean = median_of(rounds);
+    constexpr int kRepeat = 10;
+    std::vector<double> per_problem;
+    for (const Prob& pr : cold_set) {
+      solver.reset();
+      solver.solve(pr);  // warm the caches, as for the per-solve samples
+      const double t0 = now_us();
+      for (int r = 0; r < kRepeat; ++r) {
+        solver.reset();
+        solver.solve(pr);
+      }
+      per_problem.push_back((now_us() - t0) / kRepeat);
+    }
+    cold.rep_median = median_of(per_problem);
   }
 
   // Warm, drifting sequence, matrices unchanged; and the same with refactorization.
@@ -178,8 +194,10 @@ void bench(int problems, int steps) {
   for (int r = 0; r < 3; ++r) {
     if (g_only >= 0 && g_only != r) continue;
     const Stats& s = *rows[r];
-    std::printf("| (%d,%d,%d) | %-13s | %9.2f | %9.2f | %9.2f | %9.2f | %5.0f | %5.0f | %6.2f | %4d |\n", N, MI,
-                ME, names[r], s.median, s.net_median, s.batch_mean, s.max, s.it_median, s.it_max,
+    char rep[16] = "        -";
+    if (r == 0) std::snprintf(rep, sizeof rep, "%9.2f", s.rep_median);
+    std::printf("| (%d,%d,%d) | %-13s | %9.2f | %9.2f | %s | %9.2f | %9.2f | %5.0f | %5.0f | %6.2f | %4d |\n", N,
+                MI, ME, names[r], s.median, s.net_median, rep, s.batch_mean, s.max, s.it_median, s.it_max,
                 s.allocs_per_solve, s.failures);
   }
 }
@@ -211,9 +229,9 @@ int main(int argc, char** argv) {
   std::printf("timer overhead (one clock_gettime pair, median): %.2f us; net = median - overhead\n",
               g_timer_overhead_us);
   std::printf(
-      "| size | mode | median us | net median us | batch mean us | max us | it med | it max | allocs/solve | "
-      "not optimal |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+      "| size | mode | median us | net median us | rep median us | batch mean us | max us | it med | it max | "
+      "allocs/solve | not optimal |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   bench<12, 24, 6>(problems, steps);
   bench<30, 60, 6>(problems, steps);
   bench<60, 120, 12>(problems, steps);
