@@ -103,7 +103,8 @@ LqFactor<T> lq_factorize(T* M, int m, int k, int ld, const T* row_scale, T tol, 
 // Columns are taken in pairs (t, t+1): y has one accumulator per pair position, added at the
 // end, so the summation order is fixed and the same on every target. The paired part is
 // block_pairs_*; on x86 hosts its pair is one SSE2 register (GCC vector extension, overloads
-// below), elsewhere the same arithmetic runs on scalars, so host and target agree to the bit.
+// below), elsewhere the same arithmetic runs on scalars in the same order (the same bits
+// unless the compiler fuses multiply-adds: GCC does on the Cortex-M7, -ffp-contract=fast).
 // Both return the first column left for the scalar tail.
 template <typename T, int B>
 inline int block_pairs_y(const T* z, const T* const* p, int len, T* y0, T* y1) {
