@@ -7,13 +7,9 @@
 // baseline copy and the comparison holds trivially; the SimdCopyInUse test says which.
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <sstream>
-#include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "core/qp/qp_solver.h"
+#include "mm_json.h"
 #include "random_qp.h"
 
 // CppUTest last: its leak-detector macros must not see library headers.
@@ -134,28 +130,7 @@ hqpctl::qp::Solver<double, kN, kM> g_s;
 Snapshot<double, kN, kM> g_a, g_b;
 
 void compare_mm(const char* name) {
-  const std::string path = std::string(HQPCTL_MM_DIR) + "/" + name + ".json";
-  std::ifstream f(path);
-  CHECK_TRUE_TEXT(f.good(), path.c_str());
-  std::stringstream ss;
-  ss << f.rdbuf();
-  const nlohmann::json doc = nlohmann::json::parse(ss.str(), nullptr, false);
-  CHECK_TRUE_TEXT(!doc.is_discarded(), "parse error");
-  const auto& q = doc["q"];
-  const auto& P = doc["P"];
-  const auto& A = doc["A"];
-  const int n = static_cast<int>(q.size());
-  const int m = static_cast<int>(A.size());
-  CHECK_TRUE(g_p.resize(n, m));
-  for (int i = 0; i < n; ++i) {
-    g_p.q(i) = q[static_cast<size_t>(i)].get<double>();
-    for (int j = 0; j < n; ++j) g_p.P(i, j) = P[static_cast<size_t>(i)][static_cast<size_t>(j)].get<double>();
-  }
-  for (int r = 0; r < m; ++r) {
-    for (int j = 0; j < n; ++j) g_p.A(r, j) = A[static_cast<size_t>(r)][static_cast<size_t>(j)].get<double>();
-    g_p.l(r) = doc["l"][static_cast<size_t>(r)].get<double>();
-    g_p.u(r) = doc["u"][static_cast<size_t>(r)].get<double>();
-  }
+  CHECK_TRUE_TEXT(hqpctl::test::load_mm(HQPCTL_MM_DIR, name, g_p).ok, name);
   for (int copy = 0; copy < 2; ++copy) {
     hqpctl::qp::set_host_simd(copy == 1);
     g_s.reset();

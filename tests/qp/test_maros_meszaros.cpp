@@ -16,6 +16,7 @@
 
 #include "core/qp/qp_solver.h"
 #include "kkt_check.h"
+#include "mm_json.h"
 #include "random_qp.h"
 
 // CppUTest last: its leak-detector macros must not see library headers.
@@ -29,30 +30,12 @@ hqpctl::qp::Problem<double, kN, kM> g_p;
 hqpctl::qp::Solver<double, kN, kM> g_s;
 
 void run_problem(const char* name, bool scaled = false) {
-  const std::string path = std::string(HQPCTL_MM_DIR) + "/" + name + ".json";
-  std::ifstream f(path);
-  CHECK_TRUE_TEXT(f.good(), path.c_str());
-  std::stringstream ss;
-  ss << f.rdbuf();
-  const nlohmann::json doc = nlohmann::json::parse(ss.str(), nullptr, false);
-  CHECK_TRUE_TEXT(!doc.is_discarded(), "parse error");
-  const auto& q = doc["q"];
-  const auto& P = doc["P"];
-  const auto& A = doc["A"];
-  const int n = static_cast<int>(q.size());
-  const int m = static_cast<int>(A.size());
-  CHECK_TRUE(g_p.resize(n, m));
-  for (int i = 0; i < n; ++i) {
-    g_p.q(i) = q[static_cast<size_t>(i)].get<double>();
-    for (int j = 0; j < n; ++j) g_p.P(i, j) = P[static_cast<size_t>(i)][static_cast<size_t>(j)].get<double>();
-  }
-  for (int r = 0; r < m; ++r) {
-    for (int j = 0; j < n; ++j) g_p.A(r, j) = A[static_cast<size_t>(r)][static_cast<size_t>(j)].get<double>();
-    g_p.l(r) = doc["l"][static_cast<size_t>(r)].get<double>();
-    g_p.u(r) = doc["u"][static_cast<size_t>(r)].get<double>();
-  }
-  double r0 = doc.contains("r") ? doc["r"].get<double>() : 0.0;
-  double ref = doc["reference"]["objective"].get<double>();
+  const hqpctl::test::MmFile mm = hqpctl::test::load_mm(HQPCTL_MM_DIR, name, g_p);
+  CHECK_TRUE_TEXT(mm.ok, name);
+  const int n = g_p.n();
+  const int m = g_p.m();
+  double r0 = mm.r;
+  double ref = mm.reference;
   double c = 1.0;
   if (scaled) {
     std::uint64_t seed = 0;
