@@ -94,6 +94,7 @@ class SolverCore {
   template <int I>
   Status solve_impl(const ProblemView<T>& p, const Options& opt, Matrices matrices);
   T cert_scale_ = T(1);      ///< finalize: 1 + magnitude of the stationarity terms
+  T comp_scale_ = T(1);      ///< finalize: 1 + magnitude of the complementarity terms
   bool certificate_tight(const Tols& t) const;
   Status validate(const ProblemView<T>& p) const;  // sizes, pointers, q, bounds
   bool p_finite(const ProblemView<T>& p) const;  // only after a failed factorization

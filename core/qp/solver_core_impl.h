@@ -802,12 +802,18 @@ void SolverCore<T>::write_zero_result(int n, int m, Status st) {
 
 // The certificate of an incrementally updated x is as good as a recomputed one would be:
 // stationarity at the rounding level of its terms (16 (n + k) eps relative: the incremental
-// updates add a few eps per step), members on their bounds to the same level (complementarity)
-// and no bound violated beyond primal_tol. Otherwise solve() refines.
+// updates add a few eps per step), complementarity within 4 eps of its own terms'
+// size (|y_j| (|a_j| |x| + |b_j|); tighter, because the members' slacks are what drifts), and
+// no bound violated beyond primal_tol. Otherwise solve() refines. Calibrated on the random
+// family (refines 1% of the runs that took steps) and on an ill-conditioned family
+// (variables scaled 10^+-1, P with a 1e-6 ridge: complementarity 10x above the always-refined
+// answer in 21 of 1,662 solves, all below 1e-10 relative to the objective; 16 (n + k) eps
+// there would have allowed 343).
 template <typename T>
 bool SolverCore<T>::certificate_tight(const Tols& t) const {
-  const T tau = T(16) * T(n_ + k_) * std::numeric_limits<T>::epsilon() * cert_scale_;
-  return kkt_.stationarity <= tau && kkt_.complementarity <= tau && kkt_.primal <= t.primal;
+  const T eps = std::numeric_limits<T>::epsilon();
+  return kkt_.stationarity <= T(16) * T(n_ + k_) * eps * cert_scale_ &&
+         kkt_.complementarity <= T(4) * eps * comp_scale_ && kkt_.primal <= t.primal;
 }
 
 template <typename T>
@@ -849,13 +855,18 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
   } else {
     for (int i = 0; i < m; ++i) w_.s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
   }
-  T yscale = T(0);
+  T yscale = T(0);  // max |y_j| |a_j|: the size of A'y's terms
+  T cscale = T(0);  // max |y_j| (|a_j| |x| + |b_j|): the size of complementarity's terms
+  const T xnorm = std::sqrt(dot(x, x, n));
   for (int j = 0; j < k_; ++j) {
     const int row = w_.ws_row[j];
+    const T yr = tabs(w_.y[row]);
     axpy(w_.y[row], p.A + static_cast<long>(row) * p.lda, g, n);
-    yscale = tmax(yscale, tabs(w_.y[row]) * w_.row_norm[row]);
+    yscale = tmax(yscale, yr * w_.row_norm[row]);
+    cscale = tmax(cscale, yr * (w_.row_norm[row] * xnorm + tabs(bound_of(p, row, w_.ws_sign[j]))));
   }
   cert_scale_ = T(1) + gscale + yscale * T(k_);
+  comp_scale_ = T(1) + cscale;
   KktResiduals<T> kkt;
   for (int i = 0; i < n; ++i) kkt.stationarity = tmax(kkt.stationarity, tabs(g[i]));
   for (int i = 0; i < m; ++i) {
