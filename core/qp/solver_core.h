@@ -93,9 +93,8 @@ class SolverCore {
   // baseline, 1 the AVX2 copy of x86-64 hosts (solver_core_avx2.cpp; see HQPCTL_QP_HOST_SIMD).
   template <int I>
   Status solve_impl(const ProblemView<T>& p, const Options& opt, Matrices matrices);
-  T cert_scale_ = T(1);      ///< finalize: 1 + magnitude of the stationarity terms
-  T comp_scale_ = T(1);      ///< finalize: 1 + magnitude of the complementarity terms
-  bool certificate_tight(const Tols& t) const;
+  T gscale_ = T(0);          ///< finalize: max_i |P x|_i + |q_i| (certificate_tight's reference)
+  bool certificate_tight(const ProblemView<T>& p, const Tols& t) const;
   Status validate(const ProblemView<T>& p) const;  // sizes, pointers, q, bounds
   bool p_finite(const ProblemView<T>& p) const;  // only after a failed factorization
   template <int I>

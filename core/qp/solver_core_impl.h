@@ -809,11 +809,22 @@ void SolverCore<T>::write_zero_result(int n, int m, Status st) {
 // (variables scaled 10^+-1, P with a 1e-6 ridge: complementarity 10x above the always-refined
 // answer in 21 of 1,662 solves, all below 1e-10 relative to the objective; 16 (n + k) eps
 // there would have allowed 343).
+// (Only a deferred run asks, so the scales of the y terms are formed here, not in finalize.)
 template <typename T>
-bool SolverCore<T>::certificate_tight(const Tols& t) const {
+bool SolverCore<T>::certificate_tight(const ProblemView<T>& p, const Tols& t) const {
+  if (!(kkt_.primal <= t.primal)) return false;
+  T yscale = T(0);  // max |y_j| |a_j|: the size of A'y's terms
+  T cscale = T(0);  // max |y_j| (|a_j| |x| + |b_j|): the size of complementarity's terms
+  const T xnorm = std::sqrt(dot(w_.x_out, w_.x_out, p.n));
+  for (int j = 0; j < k_; ++j) {
+    const int row = w_.ws_row[j];
+    const T yr = tabs(w_.y[row]);
+    yscale = tmax(yscale, yr * w_.row_norm[row]);
+    cscale = tmax(cscale, yr * (w_.row_norm[row] * xnorm + tabs(bound_of(p, row, w_.ws_sign[j]))));
+  }
   const T eps = std::numeric_limits<T>::epsilon();
-  return kkt_.stationarity <= T(16) * T(n_ + k_) * eps * cert_scale_ &&
-         kkt_.complementarity <= T(4) * eps * comp_scale_ && kkt_.primal <= t.primal;
+  return kkt_.stationarity <= T(16) * T(n_ + k_) * eps * (T(1) + gscale_ + yscale * T(k_)) &&
+         kkt_.complementarity <= T(4) * eps * (T(1) + cscale);
 }
 
 template <typename T>
@@ -855,18 +866,11 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
   } else {
     for (int i = 0; i < m; ++i) w_.s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
   }
-  T yscale = T(0);  // max |y_j| |a_j|: the size of A'y's terms
-  T cscale = T(0);  // max |y_j| (|a_j| |x| + |b_j|): the size of complementarity's terms
-  const T xnorm = std::sqrt(dot(x, x, n));
   for (int j = 0; j < k_; ++j) {
     const int row = w_.ws_row[j];
-    const T yr = tabs(w_.y[row]);
     axpy(w_.y[row], p.A + static_cast<long>(row) * p.lda, g, n);
-    yscale = tmax(yscale, yr * w_.row_norm[row]);
-    cscale = tmax(cscale, yr * (w_.row_norm[row] * xnorm + tabs(bound_of(p, row, w_.ws_sign[j]))));
   }
-  cert_scale_ = T(1) + gscale + yscale * T(k_);
-  comp_scale_ = T(1) + cscale;
+  gscale_ = gscale;
   KktResiduals<T> kkt;
   for (int i = 0; i < n; ++i) kkt.stationarity = tmax(kkt.stationarity, tabs(g[i]));
   for (int i = 0; i < m; ++i) {
@@ -1128,7 +1132,7 @@ Status SolverCore<T>::solve_impl(const ProblemView<T>& p, const Options& opt, Ma
   }
   have_x_ = true;
   finalize<I>(p, st);
-  if (deferred && status_ == Status::kOptimal && !certificate_tight(t)) {
+  if (deferred && status_ == Status::kOptimal && !certificate_tight(p, t)) {
     recompute_primal_dual<I>(p, p.q);
     drop_negative_multipliers<I>(p, p.q, t.dual);
     st = run_active_set<I>(p, p.q, t, budget);
