@@ -12,6 +12,7 @@ const char* to_string(Status s) {
     case Status::kInvalidInput: return "invalid_input";
     case Status::kNotSolved: return "not_solved";
     case Status::kNumericalError: return "numerical_error";
+    case Status::kInaccurate: return "inaccurate";
   }
   return "unknown";
 }

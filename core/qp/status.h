@@ -14,6 +14,10 @@ enum class Status : std::int8_t {
   kInvalidInput = 5,   ///< NaN/Inf in data, l > u, sizes <= 0 or above capacity, null pointers.
   kNotSolved = 6,      ///< No solve has run yet.
   kNumericalError = 7, ///< Safety net: a non-finite intermediate appeared; outputs zeroed.
+  kInaccurate = 8,     ///< The method ended, but the KKT conditions of the original problem do
+                       ///< not hold to the documented relative tolerances (x, y are the best
+                       ///< iterate found: finite; kkt says how far off). Not an error the caller
+                       ///< can ignore: treat as "not optimal".
 };
 
 /// State of one constraint row in the result / working set.
