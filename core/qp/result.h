@@ -29,6 +29,16 @@ struct ResultView {
   const T* x = nullptr;                ///< n
   const T* y = nullptr;                ///< m
   const ActiveState* active = nullptr; ///< m
+  /// Certificates behind a non-optimal status (checked by the solver before it reports it;
+  /// nullptr for other statuses):
+  /// - kInfeasible: `farkas` (m entries), y with |A'y| ~ 0 and
+  ///   sum_i (u_i max(y_i, 0) - l_i max(-y_i, 0)) < 0 (y_i > 0 only where u_i is finite,
+  ///   y_i < 0 only where l_i is finite): no x can satisfy l <= A x <= u.
+  /// - kUnbounded: `direction` (n), d with P d ~ 0, q'd < 0 and A d inside the recession cone
+  ///   of the bounds (objective -> -inf along x + t d).
+  /// - kNonconvex: `direction` (n), d with d'P d < 0 and A_W d = 0 for the working set W.
+  const T* farkas = nullptr;
+  const T* direction = nullptr;
 };
 
 }  // namespace hqpctl::qp
