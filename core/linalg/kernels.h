@@ -32,6 +32,22 @@ inline T dot(const T* a, const T* b, int n) {
   return (s0 + s1) + (s2 + s3);
 }
 
+/// sum_i |a_i b_i|: the size of the terms of a . b (the scale a relative residual of a . b is
+/// measured against). Same accumulator pattern as dot.
+template <typename T>
+inline T abs_dot(const T* a, const T* b, int n) {
+  T s0 = T(0), s1 = T(0), s2 = T(0), s3 = T(0);
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += std::fabs(a[i] * b[i]);
+    s1 += std::fabs(a[i + 1] * b[i + 1]);
+    s2 += std::fabs(a[i + 2] * b[i + 2]);
+    s3 += std::fabs(a[i + 3] * b[i + 3]);
+  }
+  for (; i < n; ++i) s0 += std::fabs(a[i] * b[i]);
+  return (s0 + s1) + (s2 + s3);
+}
+
 /// s0 = a0 . b, s1 = a1 . b in one pass over b (two accumulators each; a fixed order).
 template <typename T>
 inline void dot_two(const T* a0, const T* a1, const T* b, int n, T& s0, T& s1) {

@@ -16,6 +16,12 @@ struct Options {
   /// primal_tol * (1 + |bound|). Also the primal feasibility tolerance of kOptimal.
   double primal_tol = 1e-9;
 
+  /// An infeasibility certificate y (ResultView::farkas) is accepted when
+  /// |A'y|_inf <= certificate_tol * max_c sum_i |y_i a_ic| (and its bounds are inconsistent
+  /// beyond primal_tol, relative). Looser would call nearly-dependent, consistent rows
+  /// infeasible; tighter would miss certificates of rows dependent only to ~1e-10.
+  double certificate_tol = 1e-9;
+
   /// Multipliers of inequality rows in the working set below -dual_tol are dropped
   /// (warm start / proximal re-entry); tiny negative values from rounding are clipped to 0.
   double dual_tol = 1e-12;

@@ -78,6 +78,8 @@ class Solver {
     w.tmp = tmp_;
     w.prox_d = prox_d_;
     w.rinv = rinv_;
+    w.dir = dir_;
+    w.jn = jn_;
     w.ws_row = ws_row_;
     w.ws_sign = ws_sign_;
     w.ws_eq = ws_eq_;
@@ -103,6 +105,8 @@ class Solver {
   T tmp_[NMax];
   T prox_d_[NMax];
   T rinv_[NMax];
+  T dir_[NMax];
+  T jn_[NMax];
   int ws_row_[NMax];
   std::int8_t ws_sign_[NMax];
   std::uint8_t ws_eq_[NMax];

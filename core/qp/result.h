@@ -14,6 +14,11 @@ struct KktResiduals {
   T primal = T(0);           ///< max bound violation of A x (0 if feasible)
   T dual = T(0);             ///< max wrong-sign part of y (y_i > 0 with u_i infinite, etc.)
   T complementarity = T(0);  ///< max |y_i| * distance of a_i x to the bound y_i acts on
+  // Relative residuals, the ones the status promises (README "Statuses"); each is an upper
+  // bound of the exact ratio (the denominators are formed exactly only where it matters):
+  T rel_stationarity = T(0);  ///< max_i |(P x + q + A'y)_i| / (|q_i| + sum_j |P_ij x_j| + sum_k |A_ki y_k|)
+  T rel_primal = T(0);        ///< max_i violation_i / (|bound_i| + sum_j |a_ij x_j|)
+  T rel_complementarity = T(0);  ///< max over rows with y_i != 0 of |a_i x - bound| / (|bound| + sum_j |a_ij x_j|)
 };
 
 /// Size-erased read-only view of a result (what core/hqp and tools consume).

@@ -8,6 +8,8 @@
 #include "core/qp/status.h"
 #include "core/qp/workspace.h"
 
+#include <limits>
+
 // x86-64 Linux hosts built with GCC (optimized builds): solve() runs a second, AVX2-compiled
 // copy of the algorithm when the CPU has AVX2 (runtime check, bit-identical results; see
 // solver_core_avx2.cpp). Nothing of it exists on the Cortex-M targets, with other compilers, in
@@ -78,8 +80,8 @@ class SolverCore {
   // --- algorithm pieces (solver_core.cpp) ---
   /// Tolerances in the solver's scalar (Options are double; see solve()).
   struct Tols {
-    T primal = T(0);
-    T primal_loose = T(0);  ///< violation of a dependent row still put down to rounding
+    T primal = T(0);        ///< relative: violation <= primal (|b_i| + sum_j |a_ij x_j|)
+    T cert = T(0);          ///< Farkas certificate: |A'y| <= cert * (size of its terms)
     T dual = T(0);
     T dep = T(0);
     T stat = T(0);
@@ -95,6 +97,35 @@ class SolverCore {
   Status solve_impl(const ProblemView<T>& p, const Options& opt, Matrices matrices);
   T gscale_ = T(0);          ///< finalize: max_i |P x|_i + |q_i| (certificate_tight's reference)
   bool certificate_tight(const ProblemView<T>& p, const Tols& t) const;
+  /// Relative KKT residuals of the last finalize() (upper bounds, see README "Statuses").
+  bool accepted(const Tols& t) const;
+  // infeasibility certificate of the last kInfeasible: the violated row, its side, and
+  // r = R^-1 J1' n_p of the k_ members at detection (in w_.r)
+  int infeas_row_ = -1;
+  int infeas_sign_ = 0;
+  T jn_norm_ = T(0);          ///< |jn|_2 = sqrt(trace H^-1)
+  T h_trace_ = T(0);          ///< trace H (H = P or P + D): |x|_H <= |x|_2 sqrt(trace H)
+  T x_hnorm(const ProblemView<T>& p) const;
+  T grad_noise(const ProblemView<T>& p, int i, T xh, T yhat) const;
+  T multiplier_scale(const ProblemView<T>& p) const;
+  static T noise_eps(int n);  ///< c n eps, the rounding allowance (solver_core_impl.h)
+  /// c n eps |x|_H sum_j |a_j| jn_j: the rounding level of a'x given x's own (see README)
+  T row_noise(const T* a, int n, T xh) const {
+    T s = T(0);
+    for (int j = 0; j < n; ++j) s += (a[j] < T(0) ? -a[j] : a[j]) * w_.jn[j];
+    return noise_eps(n) * xh * s;
+  }
+  int n_implied_ = 0;         ///< rows marked kImplied in ws_pos (reset when a member drops)
+  int budget_ = 0;            ///< the one step budget of this solve (all paths, see README)
+  int budget_override_ = -1;  ///< >= 0: the remaining budget, for the safety net's re-solves
+  bool implied_reset_ = false;
+  template <int I>
+  T representation_error(const ProblemView<T>& p, int pr, int sign);
+  template <int I>
+  bool farkas_certificate(const ProblemView<T>& p, int row, int sign, const Tols& t);
+  void write_farkas(const ProblemView<T>& p);
+  template <int I>
+  void relative_residuals(const ProblemView<T>& p, const T* px, const T* aty);
   Status validate(const ProblemView<T>& p) const;  // sizes, pointers, q, bounds
   bool p_finite(const ProblemView<T>& p) const;  // only after a failed factorization
   template <int I>
@@ -114,10 +145,28 @@ class SolverCore {
   template <int I>
   void recompute_primal_dual(const ProblemView<T>& p, const T* q_eff);
   template <int I>
+  void refine_kkt(const ProblemView<T>& p, const T* q_eff);
+  template <int I>
   bool drop_negative_multipliers(const ProblemView<T>& p, const T* q_eff, T tol);
   template <int I>
   Status run_active_set(const ProblemView<T>& p, const T* q_eff, const Tols& t, int budget);
-  bool unbounded_direction(const ProblemView<T>& p, const T* dir, const Tols& t) const;
+  template <int I, typename Violated>
+  int full_pricing_pass(const ProblemView<T>& p, Violated& violated, int* cand, int& ncand, int& sign);
+  template <int I>
+  Status add_row(const ProblemView<T>& p, const Tols& t, int pr, int sign, int budget);
+  bool unbounded_direction(const ProblemView<T>& p, const T* dir) const;
+  void derive_tolerances(const Options& opt);
+  template <int I>
+  Status prepare(const ProblemView<T>& p, const Options& opt, bool reuse);
+  template <int I>
+  Status refine(const ProblemView<T>& p, const T* qv);
+  template <int I>
+  Status subproblem(const ProblemView<T>& p, const T* qv, bool defer);
+  T prox_residual(const ProblemView<T>& p);
+  template <int I>
+  Status run_proximal(const ProblemView<T>& p, const Options& opt, bool start_from_x, int budget);
+  template <int I>
+  void safety_net(const ProblemView<T>& p, const Options& opt);
   template <int I>
   void finalize(const ProblemView<T>& p, Status st);
   void write_zero_result(int n, int m, Status st);

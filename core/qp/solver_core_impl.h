@@ -52,6 +52,8 @@ template <>
 struct Floor<double> {
   static constexpr double primal = 1e-13;
   static constexpr double dual = 1e-15;
+  static constexpr double cert = 1e-14;
+  static constexpr double noise = 64;  ///< rounding allowance: noise n eps (see row_noise)
   static constexpr double dep = 1e-13;
   static constexpr double stat = 1e-14;
   static constexpr double pivot = 1e-14;
@@ -62,6 +64,8 @@ template <>
 struct Floor<float> {
   static constexpr double primal = 1e-5;
   static constexpr double dual = 1e-6;
+  static constexpr double cert = 1e-5;
+  static constexpr double noise = 4;
   static constexpr double dep = 1e-5;
   static constexpr double stat = 1e-5;
   static constexpr double pivot = 1e-4;
@@ -79,6 +83,12 @@ template <typename T>
 inline bool upper_finite(T u) {
   return u < T(kInfinity);
 }
+
+// ws_pos of a row outside the working set: kOutside, or kImplied — dependent on the working
+// set and consistent with it within the primal tolerance (its bound is implied by W's), so it
+// is not selected again until a member leaves (drop_from_working_set resets the marks).
+constexpr int kOutside = -1;
+constexpr int kImplied = -3;
 
 }  // namespace
 
@@ -274,6 +284,24 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, con
     }
     if (pp == 0) y[0] *= inv_diag[0];
   }
+  // Row norms of J: |J_i,:|_2 = sqrt((H^-1)_ii), H = P (+ D), invariant under the orthogonal
+  // updates of J, so formed once per factorization. They carry each variable's own scale:
+  // the rounding level of x_i is ~eps |x|_H |J_i,:| (x = J c with |c|_2 = |x|_H), the noise
+  // floor of the relative residuals (row_noise).
+  T jn2 = T(0);
+  T htr = T(0);
+  for (int i = 0; i < n; ++i) w_.jn[i] = T(0);
+  for (int c = 0; c < n; ++c) {
+    const T* Jc = w_.J + static_cast<long>(c) * ld;
+    for (int i = 0; i <= c; ++i) w_.jn[i] += Jc[i] * Jc[i];
+    htr += p.P[static_cast<long>(c) * p.ldp + c] + (prox_ ? w_.prox_d[c] : T(0));
+  }
+  for (int i = 0; i < n; ++i) {
+    jn2 += w_.jn[i];
+    w_.jn[i] = std::sqrt(w_.jn[i]);
+  }
+  jn_norm_ = std::sqrt(jn2);
+  h_trace_ = htr;
   factor_valid_ = true;
   return Status::kOptimal;
 }
@@ -453,6 +481,14 @@ void SolverCore<T>::drop_from_working_set(int pos) {
   // diagonal entries pos..k-1 moved (shift and rotations): refresh their reciprocals
   // (independent divisions, off the substitutions' dependency chains)
   for (int j = pos; j < k_; ++j) w_.rinv[j] = T(1) / R[static_cast<long>(j) * ld + j];
+  // a row implied by the old W need not be implied by the smaller one
+  if (n_implied_ > 0) {
+    for (int i = 0; i < m_; ++i) {
+      if (w_.ws_pos[i] == kImplied) w_.ws_pos[i] = kOutside;
+    }
+    n_implied_ = 0;
+    implied_reset_ = true;
+  }
 }
 
 // x = J1 R^-T b - J2 J2' q,  u = R^-1 (R^-T b + J1' q): the minimizer with W active.
@@ -481,6 +517,55 @@ void SolverCore<T>::recompute_primal_dual(const ProblemView<T>& p, const T* q_ef
     u[j] *= w_.rinv[j];
     axpy(-u[j], Rj, u, j);
   }
+}
+
+// One step of iterative refinement of the equality-constrained problem on W: the residuals
+// r1 = H x + q_eff - N u (H = P, or P + D in proximal mode) and r2 = b_W - N'x, and the
+// correction (dx, du) solving H dx - N du = -r1, N'dx = r2 from the same factor (the map of
+// recompute_primal_dual with q_eff = r1, b = r2). A fresh solve from the factor repeats its
+// rounding; a correction from the residual removes most of it (Skeel), which is what a
+// component with small terms next to large ones needs (relative residuals, README).
+template <typename T>
+template <int I>
+void SolverCore<T>::refine_kkt(const ProblemView<T>& p, const T* q_eff) {
+  const int n = n_;
+  const int k = k_;
+  const int ld = w_.n_max;
+  T* x = w_.x;
+  T* u = w_.u;
+  T* r1 = w_.z;
+  T* c = w_.tmp;
+  T* v = w_.r;
+  T* dx = w_.d;
+  for (int i = 0; i < n; ++i) {
+    r1[i] = dot(p.P + static_cast<long>(i) * p.ldp, x, n) + q_eff[i] + (prox_ ? w_.prox_d[i] * x[i] : T(0));
+  }
+  for (int j = 0; j < k; ++j) {
+    const T* a = p.A + static_cast<long>(w_.ws_row[j]) * p.lda;
+    const T sg = w_.ws_sign[j] > 0 ? T(1) : T(-1);
+    axpy(-sg * u[j], a, r1, n);
+    v[j] = bound_of(p, w_.ws_row[j], w_.ws_sign[j]) - sg * dot(a, x, n);  // r2, overwritten below
+  }
+  for (int j = 0; j < n; ++j) c[j] = dot(w_.J + static_cast<long>(j) * ld, r1, n);
+  for (int i = 0; i < k; ++i) {  // R' v = r2 in place (forward substitution)
+    const T* Ri = w_.R + static_cast<long>(i) * ld;
+    v[i] = (v[i] - dot(Ri, v, i)) * w_.rinv[i];
+  }
+  for (int i = 0; i < n; ++i) dx[i] = T(0);
+  for (int j = 0; j < k; ++j) axpy(v[j], w_.J + static_cast<long>(j) * ld, dx, n);
+  for (int j = k; j < n; ++j) axpy(-c[j], w_.J + static_cast<long>(j) * ld, dx, n);
+  for (int i = 0; i < n; ++i) x[i] += dx[i];
+  for (int i = 0; i < k; ++i) v[i] += c[i];
+  for (int j = k - 1; j >= 0; --j) {  // R du = v + c1 in place
+    const T* Rj = w_.R + static_cast<long>(j) * ld;
+    v[j] *= w_.rinv[j];
+    axpy(-v[j], Rj, v, j);
+  }
+  for (int j = 0; j < k; ++j) {
+    u[j] += v[j];
+    if (!w_.ws_eq[j] && u[j] < T(0)) u[j] = T(0);
+  }
+  s_fresh_ = false;
 }
 
 template <typename T>
@@ -522,17 +607,13 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
   (void)q_eff;
   const int n = n_;
   const int m = m_;
-  const int ld = w_.n_max;
   T* x = w_.x;
   T* s = w_.s;
-  T* d = w_.d;
-  T* r = w_.r;
-  T* u = w_.u;
-  const T inf = T(kInfinity);
-  const T ratio_slack = T(1) + T(8) * std::numeric_limits<T>::epsilon();
   s_fresh_ = false;
+  implied_reset_ = false;
   // Equality rows never leave W and each is taken at most once per call (added, or marked
-  // redundant / tolerated): the scan for the next one resumes where the last one stopped.
+  // implied): the scan for the next one resumes where the last one stopped (from the start
+  // again when a drop cleared the implied marks).
   int eq_scan = 0;
   // Partial pricing: a full pass keeps its kCand most violated rows (by score) besides the
   // one it adds; the next selections re-test only those (one exact dot product each) and add
@@ -543,19 +624,40 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
   constexpr int kCand = 2;
   int cand[kCand];
   int ncand = 0;
+  // Violation test: v > primal |b| + c n eps sum_j |a_j x_j| + row_noise — beyond the bound's
+  // tolerance and beyond the rounding of a'x, both of its evaluation (c n eps times the size of
+  // its terms) and of x itself (row_noise: c n eps |x|_H sum_j |a_j| |J_j,:|, so a bound
+  // x_j >= 0 met at x_j = -1e-18 is not violated). Invariant under scaling of a row and of the
+  // variables, and stricter than the promise (finalize: primal (|b| + sum_j |a_j x_j|) +
+  // row_noise), which the answer therefore meets; NOT relative to the terms of a'x at the
+  // promise's level: an iterate far away (a proximal step on an LP column) would then satisfy
+  // its subproblem only loosely and the outer iterations would crawl. sum_j |a_j x_j| <= |a| |x|
+  // brackets the test, so the sums are formed only for a row inside the bracket.
+  T xn = T(0);
+  T xh = T(-1);  // |x|_H of this pass, formed on first need (O(n^2), rare)
+  const T neps = noise_eps(n);
+  const T noise_up = neps * (T(1) + std::sqrt(tmax(h_trace_, T(0))) * jn_norm_);
+  auto violated = [&](const T* a, T nrm, T v, T b) -> bool {
+    const T bb = t.primal * tabs(b);
+    if (!(v > bb)) return false;
+    if (v > bb + noise_up * nrm * xn) return true;
+    const T lim = bb + neps * linalg::abs_dot(a, x, n);
+    if (!(v > lim)) return false;
+    if (xh < T(0)) xh = x_hnorm(p);
+    return v > lim + row_noise(a, n, xh);
+  };
   for (;;) {
-    // --- select the row to add -----------------------------------------------------------
-    // Rounding level of a slack: a'x carries an error of ~eps |a| |x|; far from the origin
-    // (a proximal step on an LP column can be ~|q| / rho) that exceeds any fixed tolerance.
-    T noise = T(0);
-    {
-      const T xn = std::sqrt(dot(x, x, n));
-      noise = T(16) * std::numeric_limits<T>::epsilon() * xn;
+    if (implied_reset_) {
+      eq_scan = 0;
+      implied_reset_ = false;
     }
+    // --- select the row to add -----------------------------------------------------------
+    xn = std::sqrt(dot(x, x, n));
+    xh = T(-1);
     int pr = -1;
     int sign = 0;
     for (int i = eq_scan; i < m; ++i) {  // equality rows first (as quadprog)
-      if (w_.ws_pos[i] == -1 && p.l[i] == p.u[i] && w_.row_norm[i] > T(0)) {
+      if (w_.ws_pos[i] == kOutside && p.l[i] == p.u[i] && w_.row_norm[i] > T(0)) {
         pr = i;
         // only this row's slack is needed (a cold start adds all equalities this way, without
         // the O(mn) pass over every row)
@@ -570,15 +672,16 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
       int bi = -1;
       for (int c = 0; c < ncand; ++c) {
         const int i = cand[c];
-        if (w_.ws_pos[i] != -1) continue;  // added meanwhile, or marked redundant/tolerated
-        const T si = dot(p.A + static_cast<long>(i) * p.lda, x, n);
+        if (w_.ws_pos[i] != kOutside) continue;  // added meanwhile, or marked implied
+        const T* a = p.A + static_cast<long>(i) * p.lda;
+        const T si = dot(a, x, n);
         s[i] = si;
         const T nrm = w_.row_norm[i];
         const T l = p.l[i];
         const T uu = p.u[i];
         if (lower_finite(l)) {
           const T v = l - si;
-          if (v > best * nrm && v > t.primal * (T(1) + tabs(l)) + noise * nrm) {
+          if (v > best * nrm && violated(a, nrm, v, l)) {
             best = v / nrm;
             pr = i;
             sign = 1;
@@ -587,7 +690,7 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
         }
         if (upper_finite(uu)) {
           const T v = si - uu;
-          if (v > best * nrm && v > t.primal * (T(1) + tabs(uu)) + noise * nrm) {
+          if (v > best * nrm && violated(a, nrm, v, uu)) {
             best = v / nrm;
             pr = i;
             sign = -1;
@@ -601,180 +704,334 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
         ncand = 0;  // none still violated: a full pass
       }
     }
-    if (pr < 0) {
-      // candidates of this pass: the violated rows with the largest scores, other than pr
-      T cscore[kCand];
-      ncand = 0;
-      T cmin = T(0);  // smallest score kept (valid when ncand == kCand)
-      auto keep = [&](int i, T score) {
-        if (ncand < kCand) {
-          cand[ncand] = i;
-          cscore[ncand++] = score;
-        } else if (score > cmin) {
-          int w = 0;
-          for (int c = 1; c < kCand; ++c) w = cscore[c] < cscore[w] ? c : w;
-          cand[w] = i;
-          cscore[w] = score;
-        } else {
-          return;
-        }
-        if (ncand == kCand) {
-          cmin = cscore[0];
-          for (int c = 1; c < kCand; ++c) cmin = cscore[c] < cmin ? cscore[c] : cmin;
-        }
-      };
-      // Slacks of the rows outside W only (members sit on their bound; finalize() fills them
-      // in), and not for free rows: this product is the largest cost of an iteration. Each
-      // row is tested as soon as its slack is known (one pass over the row data); the score
-      // v / |a| is only divided out when it can beat the best so far.
-      T best = T(0);
-      for (int i = 0; i < m; ++i) {
-        const int pos = w_.ws_pos[i];
-        if (pos >= 0) continue;
-        const T l = p.l[i];
-        const T uu = p.u[i];
-        const bool lf = lower_finite(l);
-        const bool uf = upper_finite(uu);
-        if (!lf && !uf) continue;
-        const T si = dot(p.A + static_cast<long>(i) * p.lda, x, n);
-        s[i] = si;
-        const T nrm = w_.row_norm[i];
-        if (pos == -3 || nrm == T(0)) continue;
-        // a row below the lowest kept candidate (once there are kCand) cannot matter
-        const T floor_score = ncand < kCand ? T(0) : cmin;
-        int side = 0;
-        T v = T(0);
-        if (lf && l - si > floor_score * nrm && l - si > t.primal * (T(1) + tabs(l)) + noise * nrm) {
-          side = 1;
-          v = l - si;
-        } else if (uf && si - uu > floor_score * nrm && si - uu > t.primal * (T(1) + tabs(uu)) + noise * nrm) {
-          side = -1;
-          v = si - uu;
-        }
-        if (side != 0) {
-          const T score = v / nrm;
-          if (score > best) {
-            if (pr >= 0) keep(pr, best);
-            best = score;
-            pr = i;
-            sign = side;
-          } else {
-            keep(i, score);
-          }
-        }
-      }
-    }
+    if (pr < 0) pr = full_pricing_pass<I>(p, violated, cand, ncand, sign);
     if (pr < 0) {
       s_fresh_ = true;
       return Status::kOptimal;
     }
+    const Status st = add_row<I>(p, t, pr, sign, budget);
+    if (st != Status::kOptimal) return st;
+  }
+}
 
-    const bool eq = p.l[pr] == p.u[pr];
-    const T b = bound_of(p, pr, sign);
-    T sv = (sign > 0 ? s[pr] : -s[pr]) - b;  // <= 0: violation of n'x >= b
-    T up = T(0);                              // multiplier being built for row pr
-    const T norm_p = w_.row_norm[pr];
-    // --- add it, dropping blocking members on the way (partial steps) ----------------------
-    normal_times_J<I>(p, pr, sign);  // d = J' n_p; kept valid through drops (rotated along)
-    for (;;) {
-      T nd = T(0);
-      T nd2 = T(0);
-      for (int j = 0; j < k_; ++j) nd += d[j] * d[j];
-      for (int j = k_; j < n; ++j) nd2 += d[j] * d[j];
-      nd += nd2;
-      const bool dependent = nd2 <= t.dep * t.dep * nd;
-      if (eq && dependent && tabs(sv) <= t.primal * (T(1) + tabs(b)) + noise * norm_p) {
-        w_.ws_pos[pr] = -2;  // redundant equality (implied by W); re-checked as a normal row
-        break;
-      }
-      // r = R^-1 d1: the active normals' combination that reproduces n_p.
-      for (int j = 0; j < k_; ++j) r[j] = d[j];
-      for (int j = k_ - 1; j >= 0; --j) {
-        const T* Rj = w_.R + static_cast<long>(j) * ld;
-        r[j] *= w_.rinv[j];
-        axpy(-r[j], Rj, r, j);
-      }
-      T t1 = inf;
-      int drop = -1;
-      for (int j = 0; j < k_; ++j) {
-        if (w_.ws_eq[j]) continue;
-        const int row = w_.ws_row[j];
-        if (r[j] * w_.row_norm[row] > t.r_tiny * norm_p) {
-          // u/r can only be <= t1 if u <= t1 r up to rounding: divide only then
-          if (!(u[j] <= t1 * r[j] * ratio_slack)) continue;
-          const T ratio = u[j] / r[j];
-          // ties: the smaller row index leaves (a Bland-like rule against cycling)
-          if (ratio < t1 || (ratio == t1 && drop >= 0 && row < w_.ws_row[drop])) {
-            t1 = ratio;
-            drop = j;
-          }
-        }
-      }
-      const T t2 = dependent ? inf : -sv / nd2;
-      if (drop < 0 && dependent) {
-        // A row implied by the working set, violated, nothing can leave: infeasible, unless
-        // the violation is at the rounding level of an over-determined (e.g. many consistent
-        // equalities through one point) but ill-conditioned system: then the row is
-        // tolerated for this solve (kkt.primal reports what is left, <= 1e-6 relative).
-        if (tabs(sv) <= t.primal_loose * (T(1) + tabs(b)) + noise * norm_p) {
-          w_.ws_pos[pr] = -3;
-          break;
-        }
-        return Status::kInfeasible;
-      }
-      if (iterations_ >= budget) return Status::kMaxIterations;
-      ++iterations_;
-      // Nothing blocks (drop < 0): the full step, however long. t1 = inf is only the finite
-      // sentinel kInfinity, which a huge t2 (a row with a tiny but independent J'n, e.g. a
-      // projected row at rounding level) exceeds; the partial step would then drop member -1.
-      const bool full = !dependent && (drop < 0 || t2 <= t1);
-      const T step = full ? t2 : t1;
-      if (!dependent) {
-        const T dk = collapse_d2<I>();  // J2 d2 = dk * J(:, k)
-        axpy(step * dk, w_.J + static_cast<long>(k_) * ld, x, n);
-        sv += step * nd2;
-      }
-      for (int j = 0; j < k_; ++j) {
-        u[j] -= step * r[j];
-        if (!w_.ws_eq[j] && u[j] < T(0)) u[j] = T(0);
-      }
-      up += step;
-      if (full) {
-        add_to_working_set<I>(pr, sign, eq);
-        u[k_ - 1] = up;
-        break;
-      }
-      u[drop] = T(0);
-      drop_from_working_set<I>(drop);
+// One pass over every row outside W: slacks (kept for finalize), the most violated row by
+// score v / |a| (returned, with its side in sign; -1 if none), and the kCand next ones as
+// candidates for the following selections.
+template <typename T>
+template <int I, typename Violated>
+int SolverCore<T>::full_pricing_pass(const ProblemView<T>& p, Violated& violated, int* cand,
+                                     int& ncand, int& sign) {
+  constexpr int kCand = 2;
+  const int n = n_;
+  const int m = m_;
+  const T* x = w_.x;
+  T* s = w_.s;
+  T cscore[kCand];
+  ncand = 0;
+  T cmin = T(0);  // smallest score kept (valid when ncand == kCand)
+  auto keep = [&](int i, T score) {
+    if (ncand < kCand) {
+      cand[ncand] = i;
+      cscore[ncand++] = score;
+    } else if (score > cmin) {
+      int w = 0;
+      for (int c = 1; c < kCand; ++c) w = cscore[c] < cscore[w] ? c : w;
+      cand[w] = i;
+      cscore[w] = score;
+    } else {
+      return;
     }
+    if (ncand == kCand) {
+      cmin = cscore[0];
+      for (int c = 1; c < kCand; ++c) cmin = cscore[c] < cmin ? cscore[c] : cmin;
+    }
+  };
+  // Slacks of the rows outside W only (members sit on their bound; finalize() fills them
+  // in), and not for free rows: this product is the largest cost of an iteration. Each
+  // row is tested as soon as its slack is known (one pass over the row data); the score
+  // v / |a| is only divided out when it can beat the best so far.
+  int pr = -1;
+  T best = T(0);
+  for (int i = 0; i < m; ++i) {
+    const int pos = w_.ws_pos[i];
+    if (pos >= 0) continue;
+    const T l = p.l[i];
+    const T uu = p.u[i];
+    const bool lf = lower_finite(l);
+    const bool uf = upper_finite(uu);
+    if (!lf && !uf) continue;
+    const T* a = p.A + static_cast<long>(i) * p.lda;
+    const T si = dot(a, x, n);
+    s[i] = si;
+    const T nrm = w_.row_norm[i];
+    if (pos == kImplied || nrm == T(0)) continue;
+    // a row below the lowest kept candidate (once there are kCand) cannot matter
+    const T floor_score = ncand < kCand ? T(0) : cmin;
+    int side = 0;
+    T v = T(0);
+    if (lf && l - si > floor_score * nrm && violated(a, nrm, l - si, l)) {
+      side = 1;
+      v = l - si;
+    } else if (uf && si - uu > floor_score * nrm && violated(a, nrm, si - uu, uu)) {
+      side = -1;
+      v = si - uu;
+    }
+    if (side != 0) {
+      const T score = v / nrm;
+      if (score > best) {
+        if (pr >= 0) keep(pr, best);
+        best = score;
+        pr = i;
+        sign = side;
+      } else {
+        keep(i, score);
+      }
+    }
+  }
+  return pr;
+}
+
+// Adds row pr (side sign) to W, dropping blocking members on the way (partial steps). A row
+// that turns out dependent on W is decided from the data, not from x: with n_p = N r, every x
+// on W's affine set has n_p'x = sum_j r_j b_j, so the gap b_p - sum_j r_j b_j says whether the
+// row is implied (gap within the primal tolerance of its terms: marked kImplied), or violated
+// by every such x — then a member with r_j > 0 leaves (a partial step), or, with none, the
+// rows {p} + W form a Farkas certificate, checked before kInfeasible is returned.
+// Returns kOptimal to continue the iterations.
+template <typename T>
+template <int I>
+Status SolverCore<T>::add_row(const ProblemView<T>& p, const Tols& t, int pr, int sign, int budget) {
+  const int n = n_;
+  const int ld = w_.n_max;
+  T* x = w_.x;
+  T* d = w_.d;
+  T* r = w_.r;
+  T* u = w_.u;
+  const T inf = T(kInfinity);
+  const T ratio_slack = T(1) + T(8) * std::numeric_limits<T>::epsilon();
+  const bool eq = p.l[pr] == p.u[pr];
+  T b = bound_of(p, pr, sign);
+  T sv = (sign > 0 ? w_.s[pr] : -w_.s[pr]) - b;  // <= 0 (up to rounding): violation of n'x >= b
+  T up = T(0);                                    // multiplier being built for row pr
+  const T norm_p = w_.row_norm[pr];
+  normal_times_J<I>(p, pr, sign);  // d = J' n_p; kept valid through drops (rotated along)
+  for (;;) {
+    T nd = T(0);
+    T nd2 = T(0);
+    for (int j = 0; j < k_; ++j) nd += d[j] * d[j];
+    for (int j = k_; j < n; ++j) nd2 += d[j] * d[j];
+    nd += nd2;
+    const bool dependent = nd2 <= t.dep * t.dep * nd;
+    // r = R^-1 d1: the active normals' combination that reproduces n_p.
+    for (int j = 0; j < k_; ++j) r[j] = d[j];
+    for (int j = k_ - 1; j >= 0; --j) {
+      const T* Rj = w_.R + static_cast<long>(j) * ld;
+      r[j] *= w_.rinv[j];
+      axpy(-r[j], Rj, r, j);
+    }
+    if (dependent) {
+      T gap = b;
+      T gsc = tabs(b);
+      for (int j = 0; j < k_; ++j) {
+        const T tj = r[j] * bound_of(p, w_.ws_row[j], w_.ws_sign[j]);
+        gap -= tj;
+        gsc += tabs(tj);
+      }
+      if (eq && gap < T(0)) {  // an equality may be taken from either side: the violated one
+        sign = -sign;
+        b = -b;
+        sv = -sv;
+        gap = -gap;
+        for (int j = 0; j < n; ++j) d[j] = -d[j];
+        for (int j = 0; j < k_; ++j) r[j] = -r[j];
+      }
+      // The gap is known only up to the representation error e = n_p - N r: r off by dr
+      // (N dr = -e) moves sum_j r_j b_j by e'x_W for a point x_W of W's affine set, so a gap
+      // within primal |terms| + sum_c |e_c x_c| is consistent (duplicate rows with r_j =
+      // 1 + 5e-13 have a "gap" of 1e-9 relative that is only that error).
+      if (!(gap > t.primal * gsc) || !(gap > representation_error<I>(p, pr, sign))) {
+        w_.ws_pos[pr] = kImplied;
+        ++n_implied_;
+        return Status::kOptimal;
+      }
+    }
+    T t1 = inf;
+    int drop = -1;
+    for (int j = 0; j < k_; ++j) {
+      if (w_.ws_eq[j]) continue;
+      const int row = w_.ws_row[j];
+      if (r[j] * w_.row_norm[row] > t.r_tiny * norm_p) {
+        // u/r can only be <= t1 if u <= t1 r up to rounding: divide only then
+        if (!(u[j] <= t1 * r[j] * ratio_slack)) continue;
+        const T ratio = u[j] / r[j];
+        // ties: the smaller row index leaves (a Bland-like rule against cycling)
+        if (ratio < t1 || (ratio == t1 && drop >= 0 && row < w_.ws_row[drop])) {
+          t1 = ratio;
+          drop = j;
+        }
+      }
+    }
+    if (drop < 0 && dependent) {
+      // dependent, violated beyond the tolerance by every point of W, nothing can leave:
+      // infeasible if {p} + W form a certificate that excludes every point of sensible size;
+      // otherwise the gap is within what the representation n_p = N r resolves (duplicate
+      // rows, r off by rounding): the row counts as implied, and finalize's check of x judges
+      // whether the answer meets it (optimal) or not (inaccurate).
+      if (farkas_certificate<I>(p, pr, sign, t)) return Status::kInfeasible;
+      w_.ws_pos[pr] = kImplied;
+      ++n_implied_;
+      return Status::kOptimal;
+    }
+    if (iterations_ >= budget) return Status::kMaxIterations;
+    ++iterations_;
+    // (sv <= 0 in exact arithmetic; a step is never taken backwards)
+    const T t2 = dependent ? inf : tmax(T(0), -sv / nd2);
+    // Nothing blocks (drop < 0): the full step, however long. t1 = inf is only the finite
+    // sentinel kInfinity, which a huge t2 (a row with a tiny but independent J'n, e.g. a
+    // projected row at rounding level) exceeds; the partial step would then drop member -1.
+    const bool full = !dependent && (drop < 0 || t2 <= t1);
+    const T step = full ? t2 : t1;
+    if (!dependent) {
+      const T dk = collapse_d2<I>();  // J2 d2 = dk * J(:, k)
+      axpy(step * dk, w_.J + static_cast<long>(k_) * ld, x, n);
+      sv += step * nd2;
+    }
+    for (int j = 0; j < k_; ++j) {
+      u[j] -= step * r[j];
+      if (!w_.ws_eq[j] && u[j] < T(0)) u[j] = T(0);
+    }
+    up += step;
+    if (full) {
+      add_to_working_set<I>(pr, sign, eq);
+      u[k_ - 1] = up;
+      return Status::kOptimal;
+    }
+    u[drop] = T(0);
+    drop_from_working_set<I>(drop);
+  }
+}
+
+// sum_c |e_c x_c| for e = n_p - N r (r = w_.r, the k_ members): the uncertainty of the gap
+// of a dependent row (add_row). O(k n), formed only for dependent rows.
+template <typename T>
+template <int I>
+T SolverCore<T>::representation_error(const ProblemView<T>& p, int pr, int sign) {
+  const int n = n_;
+  T* e = w_.z;
+  const T* ap = p.A + static_cast<long>(pr) * p.lda;
+  const T sp = sign > 0 ? T(1) : T(-1);
+  for (int c = 0; c < n; ++c) e[c] = sp * ap[c];
+  for (int j = 0; j < k_; ++j) {
+    const T sg = w_.ws_sign[j] > 0 ? T(1) : T(-1);
+    axpy(-w_.r[j] * sg, p.A + static_cast<long>(w_.ws_row[j]) * p.lda, e, n);
+  }
+  return linalg::abs_dot(e, w_.x, n);
+}
+
+// The Farkas certificate of "row pr (side sign) is violated by every point of W's affine set
+// and no member can leave": y_pr = -sign, y_row(j) = r_j sign_j (r_j <= 0 for inequality
+// members; the tiny positive ones the ratio test ignored count as 0). Then
+// sum_i y_i a_i = -(n_p - N r) ~ 0 and sum_i y_i beta_i = -(b_p - sum_j r_j b_j) < 0, with
+// beta_i the bound y_i acts on (u_i for y_i > 0, l_i for y_i < 0). Checked in the solver's
+// scalar: |A'y|_inf <= cert * max_c sum_i |y_i a_ic| and the bound gap > primal * sum_i |y_i beta_i|.
+template <typename T>
+template <int I>
+bool SolverCore<T>::farkas_certificate(const ProblemView<T>& p, int pr, int sign, const Tols& t) {
+  const int n = n_;
+  T* res = w_.z;
+  T* mag = w_.tmp;
+  const T* ap = p.A + static_cast<long>(pr) * p.lda;
+  const T yp = sign > 0 ? T(-1) : T(1);
+  for (int c = 0; c < n; ++c) {
+    res[c] = yp * ap[c];
+    mag[c] = tabs(ap[c]);
+  }
+  T fb = yp * (sign > 0 ? p.l[pr] : p.u[pr]);  // sum_i y_i beta_i
+  T fsc = tabs(fb);
+  for (int j = 0; j < k_; ++j) {
+    const T rj = w_.r[j];
+    if (!w_.ws_eq[j] && rj > T(0)) continue;
+    const int row = w_.ws_row[j];
+    const T yj = rj * T(w_.ws_sign[j]);
+    if (yj == T(0)) continue;
+    const T* a = p.A + static_cast<long>(row) * p.lda;
+    axpy(yj, a, res, n);
+    const T ay = tabs(yj);
+    for (int c = 0; c < n; ++c) mag[c] += ay * tabs(a[c]);
+    const T beta = yj > T(0) ? p.u[row] : p.l[row];
+    fb += yj * beta;
+    fsc += tabs(yj * beta);
+  }
+  // Any x meeting the rows of y within the primal tolerance satisfies
+  // (A'y)'x >= gap - primal (fsc + m1 |x|_inf) with m1 = sum_i |y_i| |a_i|_1, so the
+  // certificate excludes every such x with |x|_inf < X = (gap - primal fsc) / (|A'y|_1 + primal m1).
+  // Accepted when X is at least 100 times the natural scale fsc / m1 of the rows (|b| / |a|):
+  // a relative gap above ~1e-7 with A'y at rounding level.
+  T rmax = T(0);
+  T mmax = T(0);
+  T r1 = T(0);
+  T m1 = T(0);
+  for (int c = 0; c < n; ++c) {
+    rmax = tmax(rmax, tabs(res[c]));
+    mmax = tmax(mmax, mag[c]);
+    r1 += tabs(res[c]);
+    m1 += mag[c];
+  }
+  const T gap = -fb - t.primal * fsc;
+  const bool ok = gap > T(0) && rmax <= t.cert * mmax && gap * m1 >= T(100) * fsc * (r1 + t.primal * m1);
+  if (ok) {
+    infeas_row_ = pr;
+    infeas_sign_ = sign;
+  }
+  return ok;
+}
+
+// After finalize(kInfeasible): y becomes the certificate found by farkas_certificate (or the
+// zero row's unit vector), the form ResultView::farkas documents.
+template <typename T>
+void SolverCore<T>::write_farkas(const ProblemView<T>& p) {
+  for (int i = 0; i < p.m; ++i) w_.y[i] = T(0);
+  if (infeas_row_ < 0 || infeas_row_ >= p.m) return;
+  w_.y[infeas_row_] = infeas_sign_ > 0 ? T(-1) : T(1);
+  for (int j = 0; j < k_; ++j) {
+    const T rj = w_.r[j];
+    if (!w_.ws_eq[j] && rj > T(0)) continue;
+    w_.y[w_.ws_row[j]] = rj * T(w_.ws_sign[j]);
   }
 }
 
 // ------------------------------------------------------------------------------------------
 // Unboundedness certificate: P d ~ 0, q'd < 0, A d inside the recession cone of the bounds.
 // ------------------------------------------------------------------------------------------
+// A direction d certifies unboundedness when, at the rounding level of its own terms,
+// P d = 0 (|P d|_inf <= 8 n eps max|P_ij| |d|_inf), q'd < 0 beyond rounding, and A d lies in
+// the recession cone of the finite bounds (a_i'd <= 8 n eps |a_i|_2 |d|_2 toward a finite
+// upper bound, >= -... toward a finite lower one): then x + t d stays feasible and the
+// objective falls linearly without bound. Rounding level, not a looser tolerance: a definite
+// P with a tiny eigenvalue (1e-12 relative) has a finite minimizer, however far.
 template <typename T>
-bool SolverCore<T>::unbounded_direction(const ProblemView<T>& p, const T* dir, const Tols& t) const {
-  (void)t;
+bool SolverCore<T>::unbounded_direction(const ProblemView<T>& p, const T* dir) const {
   const int n = p.n;
+  const T eps = std::numeric_limits<T>::epsilon();
+  const T lev = T(8) * T(n) * eps;
+  T dmax_abs = T(0);
+  for (int i = 0; i < n; ++i) dmax_abs = tmax(dmax_abs, tabs(dir[i]));
+  if (!(dmax_abs > T(0))) return false;
   const T dn = std::sqrt(dot(dir, dir, n));
-  if (!(dn > T(0))) return false;
-  const T tol = T(1e-8);
-  T qn = T(0);
-  T scale_p = T(0);
+  const T qd = dot(p.q, dir, n);
+  if (!(qd < -lev * linalg::abs_dot(p.q, dir, n))) return false;
+  T pmax = T(0);
   for (int i = 0; i < n; ++i) {
-    qn = tmax(qn, tabs(p.q[i]));
-    scale_p = tmax(scale_p, tabs(p.P[static_cast<long>(i) * p.ldp + i]));
+    const T* Pi = p.P + static_cast<long>(i) * p.ldp;
+    for (int j = 0; j < n; ++j) pmax = tmax(pmax, tabs(Pi[j]));
   }
-  const T qd = dot(p.q, dir, n) / dn;
-  if (!(qd < -tol * qn)) return false;
   for (int i = 0; i < n; ++i) {
-    const T pd = dot(p.P + static_cast<long>(i) * p.ldp, dir, n) / dn;
-    if (tabs(pd) > tol * scale_p) return false;
+    const T pd = dot(p.P + static_cast<long>(i) * p.ldp, dir, n);
+    if (tabs(pd) > lev * pmax * dmax_abs) return false;
   }
   for (int i = 0; i < p.m; ++i) {
-    const T ad = dot(p.A + static_cast<long>(i) * p.lda, dir, n) / dn;
-    const T lim = tol * w_.row_norm[i];
+    const T ad = dot(p.A + static_cast<long>(i) * p.lda, dir, n);
+    const T lim = lev * w_.row_norm[i] * dn;
     if (lower_finite(p.l[i]) && ad < -lim) return false;
     if (upper_finite(p.u[i]) && ad > lim) return false;
   }
@@ -846,14 +1103,17 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
     }
   }
   // Residuals of the original problem: g = P x + q + A'y (rows of P as given; x'Px, hence
-  // the objective, is the same for P and (P + P')/2), then the bounds.
-  T* g = w_.tmp;
+  // the objective, is the same for P and (P + P')/2), then the bounds. tmp = P x, z = A'y
+  // (kept apart: their sizes are the relative residual's reference).
+  T* px = w_.tmp;
+  T* aty = w_.z;
   T obj = T(0);
   T gscale = T(0);  // magnitude of the terms of g (certificate_tight's reference)
   for (int i = 0; i < n; ++i) {
     const T v = dot(p.P + static_cast<long>(i) * p.ldp, x, n);
+    px[i] = v;
+    aty[i] = T(0);
     obj += x[i] * (T(0.5) * v + p.q[i]);
-    g[i] = v + p.q[i];
     gscale = tmax(gscale, tabs(v) + tabs(p.q[i]));
   }
   if (s_fresh_) {
@@ -868,11 +1128,11 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
   }
   for (int j = 0; j < k_; ++j) {
     const int row = w_.ws_row[j];
-    axpy(w_.y[row], p.A + static_cast<long>(row) * p.lda, g, n);
+    axpy(w_.y[row], p.A + static_cast<long>(row) * p.lda, aty, n);
   }
   gscale_ = gscale;
   KktResiduals<T> kkt;
-  for (int i = 0; i < n; ++i) kkt.stationarity = tmax(kkt.stationarity, tabs(g[i]));
+  for (int i = 0; i < n; ++i) kkt.stationarity = tmax(kkt.stationarity, tabs(px[i] + p.q[i] + aty[i]));
   for (int i = 0; i < m; ++i) {
     const bool lf = lower_finite(p.l[i]);
     const bool uf = upper_finite(p.u[i]);
@@ -901,6 +1161,7 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
   objective_ = obj;
   kkt_ = kkt;
   status_ = st;
+  relative_residuals<I>(p, px, aty);
   bool ok = finite(obj) && finite(kkt.stationarity) && finite(kkt.primal);
   for (int i = 0; ok && i < n; ++i) ok = finite(w_.x_out[i]);
   for (int j = 0; ok && j < k_; ++j) ok = finite(w_.u[j]);  // y is 0 outside W
@@ -911,7 +1172,130 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
     factor_valid_ = false;
     k_ = 0;
     have_x_ = false;
+    return;
   }
+  if (st == Status::kInfeasible) write_farkas(p);
+}
+
+// The relative residuals the status promises (kkt_.rel_*), from finalize's P x (px), A'y
+// (aty) and slacks. Each ratio is first formed with a cheap denominator that is a lower bound
+// of the exact one (|P x|_i + |q_i| + |A'y|_i <= |q_i| + sum_j |P_ij x_j| + sum_k |A_ki y_k|;
+// |a_i x| <= sum_j |a_ij x_j|), so it bounds the exact ratio from above; only where that
+// bound exceeds the tolerance is the exact denominator formed (O(n) per entry, rare).
+template <typename T>
+template <int I>
+void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, const T* aty) {
+  const int n = p.n;
+  const T* x = w_.x;
+  const Tols& t = tols_;
+  auto ratio = [](T num, T den) { return num == T(0) ? T(0) : (den > T(0) ? num / den : T(kInfinity)); };
+  // stationarity: beyond its rounding level (grad_noise), relative to the size of its terms
+  T xh_st = T(-1);
+  T yhat = T(0);
+  T st = T(0);
+  for (int i = 0; i < n; ++i) {
+    const T g = tabs(px[i] + p.q[i] + aty[i]);
+    T rel = ratio(g, tabs(px[i]) + tabs(p.q[i]) + tabs(aty[i]));
+    if (rel > t.stat) {
+      T den = tabs(p.q[i]) + linalg::abs_dot(p.P + static_cast<long>(i) * p.ldp, x, n) +
+              (prox_ ? w_.prox_d[i] * tabs(x[i]) : T(0));
+      for (int j = 0; j < k_; ++j) {
+        const int row = w_.ws_row[j];
+        den += tabs(p.A[static_cast<long>(row) * p.lda + i] * w_.y[row]);
+      }
+      if (xh_st < T(0)) {
+        xh_st = x_hnorm(p);
+        yhat = multiplier_scale(p);
+      }
+      rel = ratio(tmax(T(0), g - grad_noise(p, i, xh_st, yhat)), den);
+    }
+    st = tmax(st, rel);
+  }
+  // rows: the violation beyond x's rounding level (row_noise), relative to the row's terms
+  T xh = T(-1);
+  auto row_ratio = [&](int i, T dist, T bound) {
+    T rel = ratio(dist, tabs(bound) + tabs(w_.s[i]));
+    if (rel > t.primal) {
+      const T* a = p.A + static_cast<long>(i) * p.lda;
+      if (xh < T(0)) {
+        T xpx = T(0);
+        for (int j = 0; j < n; ++j) xpx += x[j] * (px[j] + (prox_ ? w_.prox_d[j] * x[j] : T(0)));
+        xh = std::sqrt(tmax(xpx, T(0)));
+      }
+      rel = ratio(tmax(T(0), dist - row_noise(a, n, xh)), tabs(bound) + linalg::abs_dot(a, x, n));
+    }
+    return rel;
+  };
+  T pr = T(0);
+  for (int i = 0; i < p.m; ++i) {
+    const T si = w_.s[i];
+    if (lower_finite(p.l[i]) && si < p.l[i]) pr = tmax(pr, row_ratio(i, p.l[i] - si, p.l[i]));
+    if (upper_finite(p.u[i]) && si > p.u[i]) pr = tmax(pr, row_ratio(i, si - p.u[i], p.u[i]));
+  }
+  T co = T(0);
+  for (int j = 0; j < k_; ++j) {
+    const int i = w_.ws_row[j];
+    if (w_.y[i] == T(0)) continue;
+    const T bound = w_.y[i] > T(0) ? p.u[i] : p.l[i];
+    co = tmax(co, row_ratio(i, tabs(w_.s[i] - bound), bound));
+  }
+  kkt_.rel_stationarity = st;
+  kkt_.rel_primal = pr;
+  kkt_.rel_complementarity = co;
+}
+
+// The rounding allowance c n eps of this scalar (c = Floor<T>::noise: 64 for double, far
+// below any tolerance: 64 n eps = 1.4e-12 at n = 100; 4 for float).
+template <typename T>
+T SolverCore<T>::noise_eps(int n) {
+  return T(Floor<T>::noise) * T(n) * std::numeric_limits<T>::epsilon();
+}
+
+// The rounding level of g_i = (P x + q + A'y)_i: c n eps (sum_j |P_ij| |x|_H jn_j +
+// yhat max_{k in W} |a_ki| / |a_k|), the first from x's own rounding (row_noise's), the second
+// from the multipliers' (yhat = max_{k in W} |y_k| |a_k|_2, each multiplier's rounding
+// measured against the largest term it could take). A component whose terms all vanish at
+// the solution (x_i = 2e-15 where 0 is exact, a multiplier converging to 0) is then zero.
+template <typename T>
+T SolverCore<T>::grad_noise(const ProblemView<T>& p, int i, T xh, T yhat) const {
+  const int n = p.n;
+  const T* Pi = p.P + static_cast<long>(i) * p.ldp;
+  T sx = T(0);
+  for (int j = 0; j < n; ++j) sx += tabs(Pi[j]) * w_.jn[j];
+  T share = T(0);
+  for (int j = 0; j < k_; ++j) {
+    const int row = w_.ws_row[j];
+    const T nrm = w_.row_norm[row];
+    if (nrm > T(0)) share = tmax(share, tabs(p.A[static_cast<long>(row) * p.lda + i]) / nrm);
+  }
+  return noise_eps(n) * (sx * xh + yhat * share);
+}
+
+template <typename T>
+T SolverCore<T>::multiplier_scale(const ProblemView<T>& p) const {
+  (void)p;
+  T y = T(0);
+  for (int j = 0; j < k_; ++j) y = tmax(y, tabs(w_.u[j]) * w_.row_norm[w_.ws_row[j]]);
+  return y;
+}
+
+template <typename T>
+T SolverCore<T>::x_hnorm(const ProblemView<T>& p) const {
+  const int n = p.n;
+  const T* x = w_.x;
+  T xhx = T(0);
+  for (int i = 0; i < n; ++i) {
+    const T v = dot(p.P + static_cast<long>(i) * p.ldp, x, n) + (prox_ ? w_.prox_d[i] * x[i] : T(0));
+    xhx += x[i] * v;
+  }
+  return std::sqrt(tmax(xhx, T(0)));
+}
+
+// "Optimal" is a promise: the relative residuals within the documented tolerances.
+template <typename T>
+bool SolverCore<T>::accepted(const Tols& t) const {
+  return kkt_.rel_stationarity <= t.stat && kkt_.rel_primal <= t.primal &&
+         kkt_.rel_complementarity <= t.primal;
 }
 
 // Re-adds the first old_k members of the ws_row / ws_sign list after a fresh factorization
@@ -923,7 +1307,8 @@ void SolverCore<T>::readd_working_set(const ProblemView<T>& p, int old_k, const 
   const int n = p.n;
   const int m = p.m;
   k_ = 0;
-  for (int i = 0; i < m; ++i) w_.ws_pos[i] = -1;
+  n_implied_ = 0;
+  for (int i = 0; i < m; ++i) w_.ws_pos[i] = kOutside;
   for (int idx = 0; idx < old_k && k_ < n; ++idx) {
     const int row = w_.ws_row[idx];
     const int sign = w_.ws_sign[idx];
@@ -942,12 +1327,214 @@ void SolverCore<T>::readd_working_set(const ProblemView<T>& p, int old_k, const 
 // ------------------------------------------------------------------------------------------
 // solve
 // ------------------------------------------------------------------------------------------
+// Tolerances in T, derived from the (double) Options. For float they are derived only when
+// the Options changed: on an M4F (no double FPU) each derivation is ~10 soft-double helper
+// calls; the Options' bytes are compared instead, which needs no floating point. For double
+// the derivation is cheaper than the comparison.
+template <typename T>
+void SolverCore<T>::derive_tolerances(const Options& opt) {
+  const bool derive = sizeof(T) >= sizeof(double) || !tols_set_ ||
+                      std::memcmp(&opt, &tols_for_, sizeof(Options)) != 0;
+  if (!derive) return;
+  tols_.primal = T(dmax(opt.primal_tol, Floor<T>::primal));
+  tols_.cert = T(dmax(opt.certificate_tol, Floor<T>::cert));
+  tols_.dual = T(dmax(opt.dual_tol, Floor<T>::dual));
+  tols_.dep = T(dmax(opt.dependence_tol, Floor<T>::dep));
+  tols_.stat = T(dmax(opt.stationarity_tol, Floor<T>::stat));
+  tols_.r_tiny = T(Floor<T>::r_tiny);
+  tols_.pivot_rel = T(dmax(opt.singular_pivot_tol, Floor<T>::pivot));
+  if (sizeof(T) < sizeof(double)) std::memcpy(&tols_for_, &opt, sizeof(Options));
+  tols_set_ = true;
+}
+
+// The factor and the initial working set: kept (warm, matrices unchanged: members whose bound
+// became infinite leave, equality flags follow l == u) or rebuilt (factorize, then re-add the
+// previous working set). Returns kOptimal, or the status that ends the solve.
+template <typename T>
+template <int I>
+Status SolverCore<T>::prepare(const ProblemView<T>& p, const Options& opt, bool reuse) {
+  const int m = p.m;
+  for (int i = 0; i < m; ++i) w_.ws_pos[i] = kOutside;
+  if (reuse) {
+    for (int j = 0; j < k_; ++j) w_.ws_pos[w_.ws_row[j]] = j;
+    for (int j = k_ - 1; j >= 0; --j) {
+      const int row = w_.ws_row[j];
+      const bool fin = w_.ws_sign[j] > 0 ? lower_finite(p.l[row]) : upper_finite(p.u[row]);
+      if (!fin) {
+        drop_from_working_set<I>(j);
+      } else {
+        w_.ws_eq[j] = p.l[row] == p.u[row] ? 1 : 0;
+      }
+    }
+    return Status::kOptimal;
+  }
+  const int old_k = (opt.warm_start || pending_ws_) ? k_ : 0;
+  n_ = p.n;
+  m_ = m;
+  const Status fs = factorize<I>(p, opt, tols_, 0);
+  k_ = 0;
+  pending_ws_ = false;
+  if (fs != Status::kOptimal) {
+    factor_valid_ = false;
+    have_x_ = false;
+    write_zero_result(p.n, m, p_finite(p) ? fs : Status::kInvalidInput);
+    return status_;
+  }
+  readd_working_set<I>(p, old_k, tols_);
+  return Status::kOptimal;
+}
+
+// A step that recomputes x and u from the factor of the working set (numerically stable: the
+// two parts of x are P-orthogonal) and continues the iterations: it removes the rounding an
+// incrementally updated x accumulates along a long path. Counts as one step of the budget.
+template <typename T>
+template <int I>
+Status SolverCore<T>::refine(const ProblemView<T>& p, const T* qv) {
+  if (iterations_ >= budget_) return Status::kMaxIterations;
+  ++iterations_;
+  recompute_primal_dual<I>(p, qv);
+  drop_negative_multipliers<I>(p, qv, tols_.dual);
+  return run_active_set<I>(p, qv, tols_, budget_);
+}
+
+// One equality-constrained start from the working set, then the active-set iterations. With
+// defer (direct mode), an optimal run's refinement is left to solve_impl, which decides on the
+// KKT certificate finalize computes anyway (certificate_tight, accepted); "infeasible" is
+// re-checked after a refinement before it is believed.
+template <typename T>
+template <int I>
+Status SolverCore<T>::subproblem(const ProblemView<T>& p, const T* qv, bool defer) {
+  recompute_primal_dual<I>(p, qv);
+  drop_negative_multipliers<I>(p, qv, tols_.dual);
+  const int it0 = iterations_;
+  Status r = run_active_set<I>(p, qv, tols_, budget_);
+  if (iterations_ == it0) return r;
+  if ((r == Status::kOptimal && !defer) || r == Status::kInfeasible) r = refine<I>(p, qv);
+  return r;
+}
+
+// Proximal convergence, on the ORIGINAL problem's stationarity: g = P x + q + A'y at the
+// subproblem's solution (= D (x_c - x) up to rounding), componentwise against the size of its
+// terms: the largest |g_i| / (|q_i| + sum_j |P_ij x_j| + sum_k |A_ki y_k| + d_i |x_i|), which
+// finalize's promise measures too; converged below stat / 2 (room for their different
+// rounding). The proximal term d_i |x_i| (d_i = rho P_ii, rho ~ 1e-6) says "x_i has settled to
+// stat relative": without it a component whose terms all vanish at the solution (a multiplier
+// converging to 0) would never pass; it adds at most stat rho |P_ii x_i| to the tolerance.
+template <typename T>
+T SolverCore<T>::prox_residual(const ProblemView<T>& p) {
+  const int n = p.n;
+  const T* x = w_.x;
+  T* g = w_.z;
+  T* mag = w_.tmp;
+  for (int i = 0; i < n; ++i) {
+    const T* Pi = p.P + static_cast<long>(i) * p.ldp;
+    g[i] = dot(Pi, x, n) + p.q[i];
+    mag[i] = tabs(p.q[i]) + linalg::abs_dot(Pi, x, n) + w_.prox_d[i] * tabs(x[i]);
+  }
+  for (int j = 0; j < k_; ++j) {
+    const T* a = p.A + static_cast<long>(w_.ws_row[j]) * p.lda;
+    const T yj = w_.ws_sign[j] > 0 ? -w_.u[j] : w_.u[j];
+    axpy(yj, a, g, n);
+    const T ay = tabs(yj);
+    for (int i = 0; i < n; ++i) mag[i] += ay * tabs(a[i]);
+  }
+  T worst = T(0);
+  T xh = T(-1);
+  T yhat = T(0);
+  for (int i = 0; i < n; ++i) {
+    T gi = tabs(g[i]);
+    if (!(gi > T(0.5) * tols_.stat * mag[i])) {
+      if (gi > T(0)) worst = tmax(worst, gi / mag[i]);
+      continue;
+    }
+    if (xh < T(0)) {
+      xh = x_hnorm(p);
+      yhat = multiplier_scale(p);
+    }
+    gi = tmax(T(0), gi - grad_noise(p, i, xh, yhat));
+    if (gi == T(0)) continue;
+    worst = tmax(worst, mag[i] > T(0) ? gi / mag[i] : T(kInfinity));
+  }
+  return worst;
+}
+
+// Proximal-point outer iterations: minimize f(x) + 1/2 (x - x_c)' D (x - x_c) from x_c = the
+// previous solution (warm) or 0, each outer iteration re-entering from the previous working
+// set with the same factor of P + D. Each outer iteration is one step of the budget.
+template <typename T>
+template <int I>
+Status SolverCore<T>::run_proximal(const ProblemView<T>& p, const Options& opt, bool start_from_x, int budget) {
+  const int n = p.n;
+  T* xc = w_.x_prox;
+  T* qe = w_.q_eff;
+  for (int i = 0; i < n; ++i) xc[i] = start_from_x ? w_.x_out[i] : T(0);
+  const int max_outer = opt.max_prox_iterations > 0 ? opt.max_prox_iterations : 1;
+  const int saved_budget = budget_;
+  budget_ = budget;
+  Status st = Status::kMaxIterations;
+  int stable = 0;     // outer iterations in a row without a working-set change
+  int level = 1;      // current proximal weight level (rho / 100^(level-1))
+  bool can_refine = true;
+  for (int outer = 0; outer < max_outer; ++outer) {
+    if (iterations_ >= budget_) break;
+    ++iterations_;
+    ++prox_iterations_;
+    const int it_before = iterations_;
+    for (int i = 0; i < n; ++i) qe[i] = p.q[i] - w_.prox_d[i] * xc[i];
+    const Status inner = subproblem<I>(p, qe, false);
+    if (inner != Status::kOptimal) {
+      st = inner;
+      break;
+    }
+    T res = prox_residual(p);
+    int refined = 0;
+    if (res > T(0.5) * tols_.stat && res < T(1e-3)) {
+      // near the fixed point the subproblem's own rounding can be what is left: one step of
+      // iterative refinement of it (counted), then the test again
+      if (iterations_ >= budget_) break;
+      ++iterations_;
+      refined = 1;
+      refine_kkt<I>(p, qe);
+      res = prox_residual(p);
+    }
+    if (res <= T(0.5) * tols_.stat) {
+      st = Status::kOptimal;
+      break;
+    }
+    for (int i = 0; i < n; ++i) w_.dir[i] = w_.x[i] - xc[i];
+    if (unbounded_direction(p, w_.dir)) {
+      st = Status::kUnbounded;
+      break;
+    }
+    // Stalled on a fixed working set (slow linear convergence along directions of small
+    // curvature): divide the proximal weights by 100 and refactor (at most 3 times,
+    // O(n^3 + k n^2) each). If the smaller weights lose definiteness to rounding, go back.
+    stable = iterations_ - refined == it_before ? stable + 1 : 0;
+    if (stable >= 3 && can_refine && level < 4) {
+      const int keep = k_;
+      if (factorize<I>(p, opt, tols_, level + 1) == Status::kOptimal) {
+        ++level;
+      } else {
+        can_refine = false;
+        factorize<I>(p, opt, tols_, level);
+      }
+      readd_working_set<I>(p, keep, tols_);
+      stable = 0;
+    }
+    for (int i = 0; i < n; ++i) xc[i] = w_.x[i];
+  }
+  budget_ = saved_budget;
+  return st;
+}
+
 template <typename T>
 template <int I>
 Status SolverCore<T>::solve_impl(const ProblemView<T>& p, const Options& opt, Matrices matrices) {
   iterations_ = 0;
   s_fresh_ = false;
   prox_iterations_ = 0;
+  infeas_row_ = -1;
+  n_implied_ = 0;
   const bool reuse = opt.warm_start && !pending_ws_ && matrices == Matrices::kUnchanged &&
                      factor_valid_ && p.n == n_ && p.m == m_;
   Status valid = validate(p);
@@ -960,233 +1547,104 @@ Status SolverCore<T>::solve_impl(const ProblemView<T>& p, const Options& opt, Ma
     write_zero_result(p.n, p.m, Status::kInvalidInput);
     return status_;
   }
-  // Tolerances in T, derived from the (double) Options. For float they are derived only when
-  // the Options changed: on an M4F (no double FPU) each derivation is ~10 soft-double helper
-  // calls; the Options' bytes are compared instead, which needs no floating point. For
-  // double the derivation is cheaper than the comparison.
-  const bool derive = sizeof(T) >= sizeof(double) || !tols_set_ ||
-                      std::memcmp(&opt, &tols_for_, sizeof(Options)) != 0;
-  if (derive) {
-    tols_.primal = T(dmax(opt.primal_tol, Floor<T>::primal));
-    tols_.primal_loose = T(dmax(1e3 * opt.primal_tol, 1e3 * Floor<T>::primal));
-    tols_.dual = T(dmax(opt.dual_tol, Floor<T>::dual));
-    tols_.dep = T(dmax(opt.dependence_tol, Floor<T>::dep));
-    tols_.stat = T(dmax(opt.stationarity_tol, Floor<T>::stat));
-    tols_.r_tiny = T(Floor<T>::r_tiny);
-    tols_.pivot_rel = T(dmax(opt.singular_pivot_tol, Floor<T>::pivot));
-    if (sizeof(T) < sizeof(double)) std::memcpy(&tols_for_, &opt, sizeof(Options));
-    tols_set_ = true;
-  }
-  const Tols& t = tols_;
+  derive_tolerances(opt);
   const int n = p.n;
   const int m = p.m;
-  const int budget = opt.max_iterations > 0 ? opt.max_iterations : 4 * (n + m) + 50;
+  budget_ = budget_override_ >= 0 ? budget_override_
+                                  : (opt.max_iterations > 0 ? opt.max_iterations : 4 * (n + m) + 50);
   const bool start_from_x = have_x_ && opt.warm_start && n == n_;
-
-  for (int i = 0; i < m; ++i) w_.ws_pos[i] = -1;
-  if (reuse) {
-    for (int j = 0; j < k_; ++j) w_.ws_pos[w_.ws_row[j]] = j;
-    // Bounds moved: a member whose bound became infinite leaves; equality flags follow l == u.
-    for (int j = k_ - 1; j >= 0; --j) {
-      const int row = w_.ws_row[j];
-      const bool eq = p.l[row] == p.u[row];
-      const bool fin = w_.ws_sign[j] > 0 ? lower_finite(p.l[row]) : upper_finite(p.u[row]);
-      if (!fin) {
-        drop_from_working_set<I>(j);
-      } else {
-        w_.ws_eq[j] = eq ? 1 : 0;
-      }
-    }
-  } else {
-    const int old_k = (opt.warm_start || pending_ws_) ? k_ : 0;
-    n_ = n;
-    m_ = m;
-    const Status fs = factorize<I>(p, opt, t, 0);
-    k_ = 0;
-    pending_ws_ = false;
-    if (fs != Status::kOptimal) {
-      factor_valid_ = false;
-      have_x_ = false;
-      write_zero_result(n, m, p_finite(p) ? fs : Status::kInvalidInput);
-      return status_;
-    }
-    readd_working_set<I>(p, old_k, t);
-  }
+  if (prepare<I>(p, opt, reuse) != Status::kOptimal) return status_;
   n_ = n;
   m_ = m;
 
-  // Zero rows: feasible iff 0 is within the bounds.
+  // Zero rows: feasible iff 0 is within the bounds (the relative violation of a zero row is
+  // |bound| / |bound|: any l > 0 or u < 0 is infeasible, its certificate the unit vector).
   for (int i = 0; i < m; ++i) {
-    if (w_.row_norm[i] == T(0) &&
-        (p.l[i] > t.primal * (T(1) + tabs(p.l[i])) || p.u[i] < -t.primal * (T(1) + tabs(p.u[i])))) {
+    if (w_.row_norm[i] == T(0) && (p.l[i] > T(0) || p.u[i] < T(0))) {
       for (int j = 0; j < n; ++j) w_.x[j] = T(0);
       k_ = 0;
       have_x_ = false;
+      infeas_row_ = i;
+      infeas_sign_ = p.l[i] > T(0) ? 1 : -1;
       finalize<I>(p, Status::kInfeasible);
       return status_;
     }
   }
 
-  Status st = Status::kOptimal;
-  // One subproblem: (x, u) from the working set, then the active-set iterations. x is then
-  // updated incrementally (x += t z), which accumulates rounding when the path is long or
-  // starts far away (a proximal step on an LP column is ~|q| / rho); so if any step was taken,
-  // x and u are recomputed from the final factorization once (numerically stable: the two
-  // parts of x are P-orthogonal) and the selection re-checked.
-  // In direct mode an optimal run defers that refinement to after finalize(): the KKT
-  // certificate finalize computes anyway shows whether the incremental x carries a visible
-  // error (certificate_tight); only then is the refinement done (and finalize repeated). It
-  // was 7% of a cold solve at (12, 24, 6), almost always without effect.
-  bool deferred = false;
-  auto subproblem = [&](const T* qv, bool may_defer) -> Status {
-    recompute_primal_dual<I>(p, qv);
-    drop_negative_multipliers<I>(p, qv, t.dual);
-    const int it0 = iterations_;
-    Status r = run_active_set<I>(p, qv, t, budget);
-    if (r == Status::kOptimal && iterations_ > it0 && may_defer) {
-      deferred = true;
-      return r;
-    }
-    // (also before believing "infeasible": the violated row may be satisfied by an accurate x)
-    if ((r == Status::kOptimal || r == Status::kInfeasible) && iterations_ > it0) {
-      recompute_primal_dual<I>(p, qv);
-      drop_negative_multipliers<I>(p, qv, t.dual);
-      r = run_active_set<I>(p, qv, t, budget);
-    }
-    return r;
-  };
   if (!prox_) {
-    st = subproblem(p.q, true);
-  } else {
-    T* xc = w_.x_prox;
-    T* qe = w_.q_eff;
-    for (int i = 0; i < n; ++i) xc[i] = start_from_x ? w_.x_out[i] : T(0);
-    const int max_outer = opt.max_prox_iterations > 0 ? opt.max_prox_iterations : 1;
-    st = Status::kMaxIterations;
-    int stable = 0;     // outer iterations in a row without a working-set change
-    int level = 1;      // current proximal weight level (rho / 100^(level-1))
-    bool can_refine = true;
-    for (int outer = 0; outer < max_outer; ++outer) {
-      ++prox_iterations_;
-      const int it_before = iterations_;
-      for (int i = 0; i < n; ++i) qe[i] = p.q[i] - w_.prox_d[i] * xc[i];
-      const Status inner = subproblem(qe, false);
-      if (inner != Status::kOptimal) {
-        st = inner;
-        break;
-      }
-      // The original problem's stationarity residual is D (x - x_c). Componentwise test: each
-      // |d_i (x_i - x_c,i)| against the size of the terms of its row of P x + q + A'y, so a
-      // variable of small scale is not hidden behind a large one.
-      T* mag = w_.z;
-      for (int i = 0; i < n; ++i) {
-        const T* Pi = p.P + static_cast<long>(i) * p.ldp;
-        T a = tabs(p.q[i]);
-        for (int j = 0; j < n; ++j) a += tabs(Pi[j] * w_.x[j]);
-        mag[i] = a;
-      }
-      for (int j = 0; j < k_; ++j) {
-        const T* a = p.A + static_cast<long>(w_.ws_row[j]) * p.lda;
-        const T uj = tabs(w_.u[j]);
-        for (int i = 0; i < n; ++i) mag[i] += tabs(a[i]) * uj;
-      }
-      // Normwise floor 1e-4 below the componentwise level: a variable whose row has (almost)
-      // no terms (q_i = 0, no active row touches it) only carries rounding noise.
-      T mag_max = T(0);
-      for (int i = 0; i < n; ++i) mag_max = tmax(mag_max, mag[i]);
-      const T floor = T(1e-4) * t.stat * mag_max;
-      bool converged = true;
-      for (int i = 0; i < n && converged; ++i) {
-        // + d_i (|x_i| + |x_c,i|): the prox term's own size, so that rounding noise in x
-        // (eps |x_i|) can never block convergence; it passes once x_i has settled to ~9 digits.
-        const T di = w_.prox_d[i];
-        const T r = di * tabs(w_.x[i] - xc[i]);
-        converged = r <= t.stat * (mag[i] + di * (tabs(w_.x[i]) + tabs(xc[i]))) + floor;
-      }
-      if (converged) {
-        st = Status::kOptimal;
-        break;
-      }
-      for (int i = 0; i < n; ++i) w_.z[i] = w_.x[i] - xc[i];
-      if (unbounded_direction(p, w_.z, t)) {
-        st = Status::kUnbounded;
-        break;
-      }
-      // Stalled on a fixed working set (slow linear convergence along directions of small
-      // curvature): divide the proximal weights by 100 and refactor (at most 3 times,
-      // O(n^3 + k n^2) each). If the smaller weights lose definiteness to rounding, go back.
-      stable = iterations_ == it_before ? stable + 1 : 0;
-      if (stable >= 3 && can_refine && level < 4) {
-        const int keep = k_;
-        if (factorize<I>(p, opt, t, level + 1) == Status::kOptimal) {
-          ++level;
-        } else {
-          can_refine = false;
-          factorize<I>(p, opt, t, level);
-        }
-        readd_working_set<I>(p, keep, t);
-        stable = 0;
-      }
-      for (int i = 0; i < n; ++i) xc[i] = w_.x[i];
-    }
-  }
-  have_x_ = true;
-  finalize<I>(p, st);
-  if (deferred && status_ == Status::kOptimal && !certificate_tight(p, t)) {
-    recompute_primal_dual<I>(p, p.q);
-    drop_negative_multipliers<I>(p, p.q, t.dual);
-    st = run_active_set<I>(p, p.q, t, budget);
+    Status st = subproblem<I>(p, p.q, true);
+    const bool stepped = iterations_ > 0;
+    have_x_ = true;
     finalize<I>(p, st);
-  }
-  // Safety net for the proximal mode. Jacobi-scaled weights make small-scale variables
-  // converge fast, but they raise the condition of P + D by up to max P_jj / min P_jj: a
-  // weakly curved column coupled to strongly curved ones (or an almost LP-like column with a
-  // large gradient) then costs the subproblem its accuracy, and the stop test, which trusts
-  // D (x_k+1 - x_k) as the residual, cannot see it. So the ORIGINAL problem's certificate is
-  // checked after a fresh factorization: if stationarity or complementarity exceeds
-  // 1e-8 (1 + |q|_max + |P|_max), solve again from cold with uniform weights (better conditioned, LP-friendly) and keep that
-  // answer if its certificate is better; otherwise solve once more the first way (a rare
-  // case: three solves).
-  if (!reuse && prox_ && status_ == Status::kOptimal && !uniform_prox_ && !solve_jacobi_again_) {
-    T pmax = T(0);
-    T qn = T(0);
-    for (int i = 0; i < n; ++i) {
-      qn = tmax(qn, tabs(p.q[i]));
-      const T* Pi = p.P + static_cast<long>(i) * p.ldp;
-      for (int j = 0; j < n; ++j) pmax = tmax(pmax, tabs(Pi[j]));
+    // The deferred refinement: only if the certificate is not at rounding level or the
+    // promise does not hold (once: a second refinement would start from the same factor).
+    if (status_ == Status::kOptimal && stepped && (!certificate_tight(p, tols_) || !accepted(tols_))) {
+      st = refine<I>(p, p.q);
+      finalize<I>(p, st);
     }
-    const T lim = T(1e-8) * (T(1) + qn + pmax);
-    const T first = tmax(kkt_.stationarity, kkt_.complementarity);
-    if (!(first <= lim)) {
-      const int it_first = iterations_;
-      const int prox_first = prox_iterations_;
-      auto fresh = [&]() {
-        k_ = 0;
-        factor_valid_ = false;
-        have_x_ = false;
-        pending_ws_ = false;
-      };
-      uniform_prox_ = true;
-      fresh();
-      solve(p, opt, Matrices::kChanged);
-      uniform_prox_ = false;  // the next fresh factorization tries Jacobi weights again
-      const bool better = status_ == Status::kOptimal && tmax(kkt_.stationarity, kkt_.complementarity) < first;
-      int it_total = it_first + iterations_;
-      int prox_total = prox_first + prox_iterations_;
-      if (!better) {
-        fresh();
-        // Jacobi weights again: same answer as the first solve (deterministic).
-        solve_jacobi_again_ = true;
-        solve(p, opt, Matrices::kChanged);
-        solve_jacobi_again_ = false;
-        it_total += iterations_;
-        prox_total += prox_iterations_;
-      }
-      iterations_ = it_total;
-      prox_iterations_ = prox_total;
+    // Iterative refinement where the promise still does not hold (at most twice; each a step)
+    for (int pass = 0; pass < 2 && status_ == Status::kOptimal && !accepted(tols_); ++pass) {
+      if (iterations_ >= budget_) break;
+      ++iterations_;
+      refine_kkt<I>(p, p.q);
+      st = run_active_set<I>(p, p.q, tols_, budget_);
+      finalize<I>(p, st);
     }
+  } else {
+    // Safety net: Jacobi-scaled weights make small-scale variables converge fast, but they
+    // raise the condition of P + D by up to max P_jj / min P_jj; a weakly curved column coupled
+    // to strongly curved ones then costs the subproblems accuracy and the loop does not meet
+    // its stop test. What the first run leaves of the budget goes to a second run with uniform
+    // weights (better conditioned, LP-friendly) from cold.
+    const bool net = !reuse && !uniform_prox_ && !solve_jacobi_again_;
+    Status st = run_proximal<I>(p, opt, start_from_x, budget_);
+    have_x_ = true;
+    finalize<I>(p, st);
+    const bool done = (status_ == Status::kOptimal && accepted(tols_)) || status_ == Status::kInfeasible ||
+                      status_ == Status::kUnbounded || status_ == Status::kNumericalError;
+    if (net && !done) safety_net<I>(p, opt);
   }
+  if (status_ == Status::kOptimal && !accepted(tols_)) status_ = Status::kInaccurate;
   return status_;
+}
+
+// The safety net's second run (uniform proximal weights, cold, the rest of the budget). Its
+// answer is kept if the promise holds for it; otherwise the first answer is restored by
+// running the first way again, if the budget still allows (deterministic: the same answer).
+template <typename T>
+template <int I>
+void SolverCore<T>::safety_net(const ProblemView<T>& p, const Options& opt) {
+  const int it_first = iterations_;
+  const int prox_first = prox_iterations_;
+  const int total = budget_;
+  auto fresh = [&]() {
+    k_ = 0;
+    factor_valid_ = false;
+    have_x_ = false;
+    pending_ws_ = false;
+  };
+  uniform_prox_ = true;
+  fresh();
+  budget_override_ = total - it_first;
+  solve_impl<I>(p, opt, Matrices::kChanged);
+  budget_override_ = -1;
+  uniform_prox_ = false;  // the next fresh factorization tries Jacobi weights again
+  int it_total = it_first + iterations_;
+  int prox_total = prox_first + prox_iterations_;
+  const bool better = status_ == Status::kOptimal && accepted(tols_);
+  if (!better && total - it_total >= it_first) {
+    fresh();
+    solve_jacobi_again_ = true;
+    budget_override_ = it_first;
+    solve_impl<I>(p, opt, Matrices::kChanged);
+    budget_override_ = -1;
+    solve_jacobi_again_ = false;
+    it_total += iterations_;
+    prox_total += prox_iterations_;
+  }
+  iterations_ = it_total;
+  prox_iterations_ = prox_total;
+  budget_ = total;
 }
 
 template <typename T>
@@ -1254,6 +1712,8 @@ ResultView<T> SolverCore<T>::result() const {
   r.x = w_.x_out;
   r.y = w_.y;
   r.active = w_.active;
+  r.farkas = status_ == Status::kInfeasible ? w_.y : nullptr;
+  r.direction = (status_ == Status::kUnbounded || status_ == Status::kNonconvex) ? w_.dir : nullptr;
   return r;
 }
 

@@ -25,6 +25,8 @@ struct Workspace {
   T* tmp = nullptr;
   T* prox_d = nullptr;  ///< diagonal proximal weights (proximal mode)
   T* rinv = nullptr;    ///< 1 / R_jj of the working set (substitutions multiply, not divide)
+  T* dir = nullptr;     ///< certificate direction (kUnbounded, kNonconvex)
+  T* jn = nullptr;      ///< |J_i,:|_2 = sqrt((H^-1)_ii) of the factorization (noise scale of x_i)
   int* ws_row = nullptr;            ///< row index of working-set member
   std::int8_t* ws_sign = nullptr;   ///< +1: a'x >= l side, -1: -a'x >= -u side
   std::uint8_t* ws_eq = nullptr;    ///< 1 if the member is an equality row (free multiplier)
