@@ -3,6 +3,14 @@
 #include "hal/supervision/supervised_action.h"
 
 namespace hqpctl::firmware {
+namespace {
+template <typename Scalar>
+hal::SupervisorOptions supervisor_options(const ControlLoopOptions<Scalar>& o) {
+  hal::SupervisorOptions s = o.supervision;
+  s.feedback.period_s = static_cast<float>(o.period);  // one source for the period
+  return s;
+}
+}  // namespace
 
 template <typename Scalar>
 ControlLoop<Scalar>::ControlLoop(hal::CanBus& bus, hal::JointDriver* const (&drives)[kNumJoints],
@@ -13,9 +21,15 @@ ControlLoop<Scalar>::ControlLoop(hal::CanBus& bus, hal::JointDriver* const (&dri
       imu_(imu),
       opt_(options),
       cpu_clock_(cpu_clock),
-      sup_(kNumJoints, options.supervision) {
+      sup_(kNumJoints, supervisor_options(options)) {
   for (int i = 0; i < kNumJoints; ++i) drives_[i] = drives[i];
-  sup_.request_enable();
+  config_status_ = sup_.configure_feedback(options.joint_limits.data(), kNumJoints);
+  if (config_status_ == hal::SupervisorConfigStatus::kOk) {
+    sup_.request_enable();
+  } else {
+    report_.faults |= kLoopFaultConfig;
+    report_.phase = LoopPhase::disabled;
+  }
 }
 
 template <typename Scalar>
@@ -97,8 +111,7 @@ const CycleReport<Scalar>& ControlLoop<Scalar>::step(Mode mode) {
       // stale setpoint.
       cmd[i] = hal::damping_command(static_cast<float>(opt_.damping_kd));
     }
-    obs[i] = hal::observe(*drives_[i], replies_before_[i], bus_state, cmd[i]);
-    replies_before_[i] = drives_[i]->state().replies;
+    obs[i] = hal::observe(*drives_[i], seen_[i], bus_state, cmd[i]);
   }
   hal::JointAction act[kNumJoints];
   sup_.step(obs, act);
@@ -125,9 +138,11 @@ const CycleReport<Scalar>& ControlLoop<Scalar>::step(Mode mode) {
   }
 
   const hal::RobotStatus& rs = sup_.status();
-  report_.faults = (report_.faults & 0xFF00u) | rs.faults;
+  report_.faults = (report_.faults & kLoopFaultMask) | rs.faults;
   report_.faulted_joint = rs.first_faulted_joint;
-  if (rs.mode == hal::RobotMode::kRunning && !stop_requested_) {
+  if (config_status_ != hal::SupervisorConfigStatus::kOk) {
+    report_.phase = LoopPhase::disabled;
+  } else if (rs.mode == hal::RobotMode::kRunning && !stop_requested_) {
     report_.phase = LoopPhase::running;
   } else if (any_damp || rs.mode == hal::RobotMode::kStopping) {
     report_.phase = LoopPhase::damping;

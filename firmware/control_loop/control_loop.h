@@ -4,14 +4,18 @@
 //   read drives  : drain the bus; replies go to the joint drivers, IMU frames to the receiver
 //   state        : assemble RobotState from the drivers' states and the base measurement
 //   WBC step     : the controller (whole-body controller or joint-PD stand) → setpoints
-//   supervise    : reply deadlines, drive error codes, bus-off, non-finite commands
-//                  (hal/supervision) → per joint: command, damp, enable or disable
+//   supervise    : reply deadlines, drive error codes, bus-off, non-finite commands,
+//                  implausible joint feedback (hal/supervision) → per joint: command, damp,
+//                  enable or disable
 //   write drives : one frame per drive
 //
 // No heap, no host headers: the bus, the drivers, the controller and the clock are passed in.
 // Start-up: "enter motor mode" to every drive; once all have answered (the supervisor's
 // kRunning) the controller starts from the measured state. A stop is latched: re-enabling
 // after a fault is an explicit request on the robot, never automatic.
+// The joints' feedback limits (ControlLoopOptions::joint_limits) are required: without a valid
+// set the loop enables nothing and reports kLoopFaultConfig.
+#include <array>
 #include <cstdint>
 
 #include "firmware/control_loop/can_imu.h"
@@ -19,6 +23,7 @@
 #include "firmware/control_loop/robot_state.h"
 #include "hal/can/can_bus.h"
 #include "hal/joint/joint_driver.h"
+#include "hal/supervision/supervised_action.h"
 #include "hal/supervision/supervisor.h"
 
 namespace hqpctl::firmware {
@@ -37,7 +42,13 @@ struct ControlLoopOptions {
   // cycles, a drive error code, bus-off or link down, or a non-finite command stops the robot:
   // every drive gets damping for damping_cycles cycles, then disable_repeats disable frames.
   // At 1 kHz with the defaults: damping 3 cycles after a drive's last reply, disabled 206.
+  // Implausible feedback (supervision.feedback: range, jump, velocity, torque, duplicate,
+  // non-finite) stops the robot after supervision.feedback.implausible_cycles cycles (3).
+  // supervision.feedback.period_s is set from `period`.
   hal::SupervisorOptions supervision{};
+  // What each joint can report (range from the robot's description, velocity and torque from
+  // its drive): joint_feedback_limits.h builds them. Default-constructed = not configured.
+  std::array<hal::JointFeedbackLimits, kNumJoints> joint_limits{};
   Scalar damping_kd = Scalar(1.0);            // N m s / rad: slows the fall without fighting it
   std::uint32_t max_frames_per_cycle = 64;    // bounded read loop
   // Cycles without a base measurement before the loop stops the robot (an IMU stand-in that
@@ -45,12 +56,14 @@ struct ControlLoopOptions {
   std::uint32_t imu_deadline_cycles = 3;
 };
 
-// Why the loop stopped the robot: hal's supervision bits (hal::FaultBit, low byte) and the
-// loop's own (high byte).
+// Why the loop stopped the robot: hal's supervision bits (hal::FaultBit, bits 0..15) and the
+// loop's own (bits 16..).
 enum LoopFaultBits : std::uint32_t {
-  kLoopFaultController = 1u << 8,  // the controller reported invalid input / solver failure
-  kLoopFaultImu = 1u << 9,         // no base measurement for imu_deadline_cycles
+  kLoopFaultController = 1u << 16,  // the controller reported invalid input / solver failure
+  kLoopFaultImu = 1u << 17,         // no base measurement for imu_deadline_cycles
+  kLoopFaultConfig = 1u << 18,      // joint_limits or supervision.feedback invalid: nothing enabled
 };
+inline constexpr std::uint32_t kLoopFaultMask = 0xFFFF0000u;
 
 template <typename Scalar>
 struct CycleReport {
@@ -83,6 +96,9 @@ class ControlLoop {
   const JointSetpoints<Scalar>& sent() const { return sent_; }
   const CycleReport<Scalar>& report() const { return report_; }
   const hal::RobotStatus& supervision() const { return sup_.status(); }
+  const hal::SupervisorBase& supervisor() const { return sup_; }
+  // kOk unless the constructor refused the configuration (then kLoopFaultConfig is reported).
+  hal::SupervisorConfigStatus config_status() const { return config_status_; }
   std::uint64_t cycles() const { return cycle_; }
 
  private:
@@ -96,7 +112,7 @@ class ControlLoop {
   ControlLoopOptions<Scalar> opt_;
   CpuClock cpu_clock_;
   hal::Supervisor<kNumJoints> sup_;
-  std::uint32_t replies_before_[kNumJoints] = {};
+  hal::ObservationCursor seen_[kNumJoints] = {};
   RobotState<Scalar> state_{};
   ControllerOutput<Scalar> out_{};
   JointSetpoints<Scalar> sent_{};
@@ -106,6 +122,7 @@ class ControlLoop {
   std::uint32_t cycles_without_imu_ = 0;
   bool started_ = false;
   bool stop_requested_ = false;
+  hal::SupervisorConfigStatus config_status_ = hal::SupervisorConfigStatus::kOk;
 };
 
 extern template class ControlLoop<float>;

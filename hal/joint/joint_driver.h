@@ -27,6 +27,7 @@ enum class CommandStatus : std::uint8_t {
   kClamped = 1,    // frame queued with at least one field clamped to the drive's range
   kNonFinite = 2,  // a NaN/Inf field: nothing sent (the supervisor turns this into damping)
   kBusError = 3,   // the bus refused the frame (see last_tx_status())
+  kBadConfig = 4,  // the driver's configuration is invalid (e.g. MIT limits): nothing sent
 };
 
 class JointDriver {

@@ -57,6 +57,9 @@ struct JointDriverCounters {
   std::uint32_t rejected_long = 0;     // frame for us, payload too long / odd length
   std::uint32_t rejected_wrong_id = 0; // reply-id frame whose payload names another drive
   std::uint32_t rejected_malformed = 0;  // extended/remote id where a data frame was expected
+  std::uint32_t rejected_values = 0;   // well-formed reply whose values, after unit conversion,
+                                       // are non-finite or beyond the driver's sanity bounds
+  std::uint32_t rejected_config = 0;   // commands refused because the driver's configuration is invalid
 };
 
 }  // namespace hqpctl::hal

@@ -14,20 +14,39 @@ bool finite(const JointCommand& c) {
 
 bool outside(float x, float lo, float hi) { return x < lo || x > hi; }
 
+// Arguments for which the scaling is defined: 1..16 bits (the MIT fields use 12 and 16; also
+// keeps 1u << bits defined) and a finite range with a finite, non-zero width.
+bool code_args_ok(float min, float max, unsigned bits) {
+  if (bits < 1u || bits > 16u) return false;
+  if (!std::isfinite(min) || !std::isfinite(max) || !(min < max)) return false;
+  const float width = max - min;
+  return std::isfinite(width) && width > 0.0f;
+}
+
 }  // namespace
 
 std::uint32_t mit_float_to_uint(float x, float min, float max, unsigned bits) {
+  if (!code_args_ok(min, max, bits)) return 0;
   const std::uint32_t top = (1u << bits) - 1u;
-  if (!(x > min)) return 0;  // also catches NaN defensively: lowest code, never garbage
+  if (!(x > min)) return 0;  // also NaN: the lowest code, never garbage
   if (x >= max) return top;
-  const float scaled = (x - min) * static_cast<float>(top) / (max - min);
-  const std::uint32_t u = static_cast<std::uint32_t>(scaled + 0.5f);
-  return u > top ? top : u;
+  // The fraction first: (x - min) <= (max - min) holds in float (rounding is monotonic), so
+  // frac is in [0, 1] and frac * top + 0.5 fits the integer for every finite range. Scaling
+  // by top before dividing overflows to +inf for wide ranges (top * 3e38) and the conversion
+  // of inf to an integer is undefined behaviour.
+  const float frac = (x - min) / (max - min);
+  const float scaled = frac * static_cast<float>(top) + 0.5f;
+  if (!(scaled < static_cast<float>(top))) return top;
+  return scaled > 0.0f ? static_cast<std::uint32_t>(scaled) : 0u;
 }
 
 float mit_uint_to_float(std::uint32_t u, float min, float max, unsigned bits) {
+  if (!code_args_ok(min, max, bits)) return 0.0f;
   const std::uint32_t top = (1u << bits) - 1u;
-  return static_cast<float>(u & top) * (max - min) / static_cast<float>(top) + min;
+  // Fraction first for the same reason: u * (max - min) overflows for wide ranges.
+  const float frac = static_cast<float>(u & top) / static_cast<float>(top);
+  const float x = frac * (max - min) + min;
+  return x < min ? min : (x > max ? max : x);  // exact ends despite rounding
 }
 
 MitEncodeStatus encode_mit_command(const MitLimits& l, std::uint32_t motor_can_id, const JointCommand& c,

@@ -12,7 +12,9 @@
 // tau = Kt * gear * i), so it decodes to N*m.
 // Special 8-byte frames: FF FF FF FF FF FF FF FC enter motor mode, ..FD exit, ..FE set zero.
 //
-// Scaling: u = round((clamp(x) - min) * (2^bits - 1) / (max - min)), x = u (max - min) / (2^bits - 1) + min.
+// Scaling: u = round((clamp(x) - min) / (max - min) * (2^bits - 1)), x = u / (2^bits - 1) * (max - min) + min
+// (fraction first: no intermediate overflows for any finite range with a finite width).
+// Limits: see check_mit_limits (mit_limits.h); an invalid set gives kBadLimits, nothing written.
 // Policies (differ from the reference firmware on purpose):
 // - Clamp before encoding (the reference truncates out-of-range values into wrapped garbage).
 // - Round to nearest instead of truncating: round-trip error <= half a step, symmetric.
@@ -33,7 +35,7 @@ enum class MitEncodeStatus : std::uint8_t {
   kOk = 0,
   kClamped = 1,    // written, with at least one field clamped into range
   kNonFinite = 2,  // NaN/Inf input: nothing written
-  kBadLimits = 3,  // limits not valid: nothing written
+  kBadLimits = 3,  // limits not valid (check_mit_limits): nothing written
 };
 
 enum class MitDecodeStatus : std::uint8_t {
@@ -42,7 +44,7 @@ enum class MitDecodeStatus : std::uint8_t {
   kLong = 2,       // more bytes than the frame type allows (or a reply of 7 bytes)
   kWrongId = 3,    // reply names another motor
   kMalformed = 4,  // extended id, remote or error frame
-  kBadLimits = 5,
+  kBadLimits = 5,  // limits not valid (check_mit_limits): `out` untouched
   kSpecial = 6,    // decode_mit_command: this is an enter/exit/zero frame, not a setpoint
 };
 
@@ -66,9 +68,12 @@ struct MitReply {
   std::uint8_t error_code = 0;
 };
 
-/// x -> code with clamping; x must be finite and min < max.
+/// x -> code in [0, 2^bits - 1], rounded to nearest, clamped: x <= min (and NaN) -> 0,
+/// x >= max (and +Inf) -> 2^bits - 1. Defined for every input; for arguments outside its
+/// domain (bits not in 1..16, min or max not finite, min >= max, max - min not finite) it
+/// returns 0. The codec functions below never get there: they check the limits first.
 std::uint32_t mit_float_to_uint(float x, float min, float max, unsigned bits);
-/// code -> x (codes above 2^bits - 1 are masked).
+/// code -> x in [min, max] (codes above 2^bits - 1 are masked). Outside the domain above: 0.
 float mit_uint_to_float(std::uint32_t u, float min, float max, unsigned bits);
 
 MitEncodeStatus encode_mit_command(const MitLimits& limits, std::uint32_t motor_can_id,

@@ -23,7 +23,11 @@ TxStatus MitJointDriver::set_zero() { return send(make_mit_special(config_.motor
 CommandStatus MitJointDriver::command(const JointCommand& cmd) {
   CanFrame f;
   const MitEncodeStatus e = encode_mit_command(config_.limits, config_.motor_id, cmd, f);
-  if (e == MitEncodeStatus::kNonFinite || e == MitEncodeStatus::kBadLimits) {
+  if (e == MitEncodeStatus::kBadLimits) {
+    ++counters_.rejected_config;
+    return CommandStatus::kBadConfig;
+  }
+  if (e == MitEncodeStatus::kNonFinite) {
     ++counters_.rejected_nonfinite;
     return CommandStatus::kNonFinite;
   }

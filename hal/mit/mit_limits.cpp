@@ -4,7 +4,14 @@
 
 namespace hqpctl::hal {
 namespace {
-bool range_ok(float lo, float hi) { return std::isfinite(lo) && std::isfinite(hi) && lo < hi; }
+MitLimitsStatus check_range(float lo, float hi) {
+  if (!std::isfinite(lo) || !std::isfinite(hi)) return MitLimitsStatus::kNonFinite;
+  if (!(lo < hi)) return MitLimitsStatus::kEmptyRange;
+  const float width = hi - lo;
+  if (!std::isfinite(width)) return MitLimitsStatus::kRangeOverflow;
+  if (!(width > 0.0f)) return MitLimitsStatus::kEmptyRange;  // lo < hi but the difference flushed to 0
+  return MitLimitsStatus::kOk;
+}
 MitLimits make(float v, float t) {
   MitLimits l;
   l.v_min = -v;
@@ -15,9 +22,16 @@ MitLimits make(float v, float t) {
 }
 }  // namespace
 
-bool mit_limits_valid(const MitLimits& l) {
-  return range_ok(l.p_min, l.p_max) && range_ok(l.v_min, l.v_max) && range_ok(l.kp_min, l.kp_max) &&
-         range_ok(l.kd_min, l.kd_max) && range_ok(l.t_min, l.t_max) && std::isfinite(l.temperature_offset_c);
+MitLimitsStatus check_mit_limits(const MitLimits& l) {
+  const float ranges[5][2] = {
+      {l.p_min, l.p_max}, {l.v_min, l.v_max}, {l.kp_min, l.kp_max}, {l.kd_min, l.kd_max}, {l.t_min, l.t_max}};
+  for (const auto& r : ranges) {
+    const MitLimitsStatus s = check_range(r[0], r[1]);
+    if (s != MitLimitsStatus::kOk) return s;
+  }
+  if (!std::isfinite(l.temperature_offset_c)) return MitLimitsStatus::kNonFinite;
+  if (l.kp_min < 0.0f || l.kd_min < 0.0f) return MitLimitsStatus::kNegativeGain;
+  return MitLimitsStatus::kOk;
 }
 
 MitLimits mit_limits_for(MitDriveModel model) {
@@ -27,6 +41,7 @@ MitLimits mit_limits_for(MitDriveModel model) {
     case MitDriveModel::kAk60_6_V2: return make(45.0f, 15.0f);
     case MitDriveModel::kAk70_10: return make(50.0f, 25.0f);
     case MitDriveModel::kMiniCheetah: return make(65.0f, 18.0f);
+    case MitDriveModel::kAk80_6_V2_Belt1_5: return make(76.0f, 18.0f);
   }
   return MitLimits{};
 }

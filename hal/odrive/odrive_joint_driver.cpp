@@ -5,6 +5,19 @@
 namespace hqpctl::hal {
 namespace {
 constexpr float kTwoPi = 6.28318530717958647692f;
+bool positive_finite(float x) { return std::isfinite(x) && x > 0.0f; }
+bool within(float x, float bound) { return std::isfinite(x) && std::fabs(x) <= bound; }
+}  // namespace
+
+bool odrive_config_valid(const OdriveDriverConfig& c) {
+  return positive_finite(c.gear_ratio) && (c.direction == 1.0f || c.direction == -1.0f) &&
+         std::isfinite(c.torque_limit) && c.torque_limit >= 0.0f && positive_finite(c.max_abs_position_rad) &&
+         positive_finite(c.max_abs_velocity_rad_s) && positive_finite(c.max_abs_torque_nm);
+}
+
+FrameMatch OdriveJointDriver::reject_values() {
+  ++counters_.rejected_values;
+  return FrameMatch::kRejected;
 }
 
 TxStatus OdriveJointDriver::send(const CanFrame& f) {
@@ -33,8 +46,12 @@ TxStatus OdriveJointDriver::set_zero() {
 TxStatus OdriveJointDriver::clear_errors() { return send(odrive::clear_errors(config_.node_id)); }
 
 CommandStatus OdriveJointDriver::command(const JointCommand& c) {
+  if (!config_valid_) {
+    ++counters_.rejected_config;
+    return CommandStatus::kBadConfig;
+  }
   const float tau_joint = c.kp * (c.q_des - state_.q) + c.kd * (c.qd_des - state_.qd) + c.tau_ff;
-  if (!std::isfinite(tau_joint) || !(config_.gear_ratio > 0.0f)) {
+  if (!std::isfinite(tau_joint)) {
     ++counters_.rejected_nonfinite;
     return CommandStatus::kNonFinite;
   }
@@ -73,8 +90,13 @@ FrameMatch OdriveJointDriver::on_frame(const CanFrame& f) {
     case odrive::Cmd::kEncoderEstimates: {
       odrive::EncoderEstimates e;
       if (!odrive::decode_encoder_estimates(f, e)) break;
-      state_.q = config_.direction * e.pos_turns * kTwoPi / config_.gear_ratio;
-      state_.qd = config_.direction * e.vel_turns_s * kTwoPi / config_.gear_ratio;
+      const float q = config_.direction * e.pos_turns * kTwoPi / config_.gear_ratio;
+      const float qd = config_.direction * e.vel_turns_s * kTwoPi / config_.gear_ratio;
+      if (!config_valid_ || !within(q, config_.max_abs_position_rad) || !within(qd, config_.max_abs_velocity_rad_s)) {
+        return reject_values();
+      }
+      state_.q = q;
+      state_.qd = qd;
       ++state_.replies;
       state_.last_reply_ns = f.timestamp_ns;
       ++counters_.replies_ok;
@@ -83,7 +105,9 @@ FrameMatch OdriveJointDriver::on_frame(const CanFrame& f) {
     case odrive::Cmd::kGetTorques: {
       odrive::Torques t;
       if (!odrive::decode_torques(f, t)) break;
-      state_.tau = config_.direction * t.estimate * config_.gear_ratio;
+      const float tau = config_.direction * t.estimate * config_.gear_ratio;
+      if (!config_valid_ || !within(tau, config_.max_abs_torque_nm)) return reject_values();
+      state_.tau = tau;
       return FrameMatch::kAccepted;
     }
     case odrive::Cmd::kGetTemperature: {

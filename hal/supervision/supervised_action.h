@@ -36,14 +36,28 @@ inline TxStatus apply_action(JointDriver& d, JointAction action, const JointComm
   return TxStatus::kOk;
 }
 
-/// Observation of one joint for this cycle. replies_before: state().replies at the last step.
-inline JointObservation observe(const JointDriver& d, std::uint32_t replies_before, BusState bus,
-                                const JointCommand& cmd) {
+/// The driver's counts at the last step: what observe() compares against (one per joint).
+struct ObservationCursor {
+  std::uint32_t replies = 0;          // state().replies
+  std::uint32_t rejected_values = 0;  // counters().rejected_values
+};
+
+/// Observation of one joint for this cycle; advances `last` to the driver's current counts.
+inline JointObservation observe(const JointDriver& d, ObservationCursor& last, BusState bus, const JointCommand& cmd) {
+  const JointState& st = d.state();
+  const std::uint32_t rejected = d.counters().rejected_values;
   JointObservation o;
-  o.reply = d.state().replies != replies_before;
-  o.fault = d.state().fault;
+  o.replies = st.replies - last.replies;  // unsigned: correct across wrap-around
+  o.reply = o.replies != 0;
+  o.rejected_values = rejected - last.rejected_values;
+  o.q = st.q;
+  o.qd = st.qd;
+  o.tau = st.tau;
+  o.fault = st.fault;
   o.bus = bus;
   o.command_finite = command_finite(cmd);
+  last.replies = st.replies;
+  last.rejected_values = rejected;
   return o;
 }
 

@@ -9,12 +9,33 @@ void enter(JointSupervision& s, JointMode m) {
 bool running(JointMode m) { return m == JointMode::kEnabling || m == JointMode::kActive; }
 }  // namespace
 
+SupervisorConfigStatus SupervisorBase::configure_feedback(const JointFeedbackLimits* limits, std::size_t n) {
+  config_error_joint_ = -1;
+  if (limits == nullptr || n != count_) return SupervisorConfigStatus::kWrongCount;
+  if (check_feedback_options(options_.feedback) != FeedbackOptionsStatus::kOk) return SupervisorConfigStatus::kBadOptions;
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (joints_[i].mode != JointMode::kDisabled) return SupervisorConfigStatus::kBusy;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (check_feedback_limits(limits[i]) != FeedbackLimitsStatus::kOk) {
+      config_error_joint_ = static_cast<std::int32_t>(i);
+      return SupervisorConfigStatus::kBadLimits;
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) limits_[i] = limits[i];
+  limits_configured_ = true;
+  return SupervisorConfigStatus::kOk;
+}
+
 RequestStatus SupervisorBase::request_enable() {
   for (std::size_t i = 0; i < count_; ++i) {
     if (joints_[i].faults != kFaultNone) return RequestStatus::kRejectedFaulted;
     if (joints_[i].mode != JointMode::kDisabled) return RequestStatus::kRejectedBusy;
   }
-  for (std::size_t i = 0; i < count_; ++i) enter(joints_[i], JointMode::kEnabling);
+  for (std::size_t i = 0; i < count_; ++i) {
+    enter(joints_[i], JointMode::kEnabling);
+    reset_feedback_check(joints_[i].feedback);  // the first reply becomes the jump reference
+  }
   update_status();
   return RequestStatus::kAccepted;
 }
@@ -46,7 +67,8 @@ RequestStatus SupervisorBase::request_recovery() {
   return RequestStatus::kAccepted;
 }
 
-std::uint16_t SupervisorBase::detect(const JointSupervision& s, const JointObservation& o) const {
+std::uint16_t SupervisorBase::detect(std::size_t i, const JointObservation& o) {
+  JointSupervision& s = joints_[i];
   std::uint16_t bits = kFaultNone;
   if (s.mode == JointMode::kActive && s.cycles_since_reply >= options_.reply_deadline_cycles) {
     bits |= kFaultDeadline;
@@ -58,6 +80,15 @@ std::uint16_t SupervisorBase::detect(const JointSupervision& s, const JointObser
   if (o.bus == BusState::kBusOff) bits |= kFaultBusOff;
   if (o.bus == BusState::kLinkDown) bits |= kFaultLinkDown;
   if (s.mode == JointMode::kActive && !o.command_finite) bits |= kFaultNonFiniteCommand;
+  FeedbackSample f;
+  f.replies = o.replies > 0 ? o.replies : (o.reply ? 1u : 0u);
+  f.rejected_values = o.rejected_values;
+  f.q = o.q;
+  f.qd = o.qd;
+  f.tau = o.tau;
+  if (check_feedback(f, limits_configured_ ? &limits_[i] : nullptr, options_.feedback, s.feedback)) {
+    bits |= s.feedback.run_bits;
+  }
   return bits;
 }
 
@@ -110,7 +141,7 @@ void SupervisorBase::step(const JointObservation* obs, JointAction* actions) {
       ++s.cycles_since_reply;
     }
     if (!running(s.mode)) continue;
-    const std::uint16_t bits = detect(s, obs[i]);
+    const std::uint16_t bits = detect(i, obs[i]);
     if (bits == kFaultNone) continue;
     s.faults |= bits;
     enter(s, JointMode::kDamping);

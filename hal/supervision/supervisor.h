@@ -11,10 +11,14 @@
 //   kRecovering --no such reply within recovery_timeout_cycles--> kFaulted
 //   request_disable: kEnabling/kActive -> kDamping -> kDisabling -> kDisabled (no fault)
 //
-// Faults (detected in kEnabling/kActive): no valid reply for D = reply_deadline_cycles
-// consecutive cycles (kEnabling: D cycles after the enable frame), a drive error code, the
-// joint's bus bus-off or link down, a non-finite command. A fault of ANY joint stops the robot:
-// in the same step every other enabling/active joint enters kDamping too (fault kRobotStop).
+// Faults (detected in kEnabling/kActive; bits in fault_bits.h): no valid reply for
+// D = reply_deadline_cycles consecutive cycles (kEnabling: D cycles after the enable frame), a
+// drive error code, the joint's bus bus-off or link down, a non-finite command (kActive), and
+// implausible feedback: N = feedback.implausible_cycles consecutive cycles whose feedback fails
+// a check of feedback_check.h (range, jump, velocity, torque with the joint limits given to
+// configure_feedback(); duplicate replies and non-finite values always). A fault of ANY joint
+// stops the robot: in the same step every other enabling/active joint enters kDamping too
+// (fault kRobotStop).
 //
 // Bounds (1 step = 1 control cycle; D, K, R from Options). If the fault is detected in step n
 // (for a deadline: n = last step with a reply + D):
@@ -24,12 +28,16 @@
 //   step  n+K+R           mode kFaulted (kDisabled for request_disable); nothing more is sent.
 // So a silent drive is commanded to disable at most D+K cycles after its last reply and the
 // robot reports kStopping from step n on. Defaults at 1 kHz: D 3, K 200, R 3 -> 206 ms.
+// Implausible feedback from step m on (every cycle): n = m + N - 1, i.e. damping in the N-th
+// implausible cycle; default N 3.
 // Re-enabling after a fault needs request_recovery() and then request_enable(): never automatic.
 #include <cstddef>
 #include <cstdint>
 
 #include "hal/can/can_status.h"
 #include "hal/joint/joint_types.h"
+#include "hal/supervision/fault_bits.h"
+#include "hal/supervision/feedback_check.h"
 
 namespace hqpctl::hal {
 
@@ -41,17 +49,6 @@ enum class JointMode : std::uint8_t {
   kDisabling = 4,
   kFaulted = 5,
   kRecovering = 6,
-};
-
-/// Fault bits (latched in JointSupervision::faults until a successful recovery).
-enum FaultBit : std::uint16_t {
-  kFaultNone = 0,
-  kFaultDeadline = 1u << 0,
-  kFaultDriveError = 1u << 1,
-  kFaultBusOff = 1u << 2,
-  kFaultLinkDown = 1u << 3,
-  kFaultNonFiniteCommand = 1u << 4,
-  kFaultRobotStop = 1u << 5,  // another joint faulted
 };
 
 /// What the control loop must send for a joint this cycle.
@@ -84,6 +81,10 @@ struct JointObservation {
   DriveFault fault = DriveFault::kNone;  // drive's latest error code
   BusState bus = BusState::kErrorActive; // state of the joint's bus
   bool command_finite = true;            // this cycle's command has no NaN/Inf
+  // Feedback for the plausibility checks (observe() fills them from the driver).
+  std::uint32_t replies = 0;             // valid replies since the last step; 0 with reply = true counts as 1
+  std::uint32_t rejected_values = 0;     // replies the driver refused for their decoded values
+  float q = 0.0f, qd = 0.0f, tau = 0.0f; // driver state after this cycle's replies
 };
 
 struct JointSupervision {
@@ -91,6 +92,7 @@ struct JointSupervision {
   std::uint16_t faults = kFaultNone;
   std::uint32_t cycles_in_mode = 0;     // steps already spent in `mode`
   std::uint32_t cycles_since_reply = 0; // saturating
+  FeedbackCheckState feedback{};        // plausibility state and per-check counters
 };
 
 struct RobotStatus {
@@ -107,6 +109,15 @@ struct SupervisorOptions {
   std::uint32_t damping_cycles = 200;           // K: long enough to brake a swinging leg
   std::uint32_t disable_repeats = 3;            // R
   std::uint32_t recovery_timeout_cycles = 100;  // give up a recovery attempt after this
+  FeedbackCheckOptions feedback{};              // plausibility of joint feedback (N and margins)
+};
+
+enum class SupervisorConfigStatus : std::uint8_t {
+  kOk = 0,
+  kWrongCount = 1,   // not one JointFeedbackLimits per joint
+  kBadLimits = 2,    // a joint's limits fail check_feedback_limits (config_error_joint() says which)
+  kBadOptions = 3,   // options().feedback fails check_feedback_options
+  kBusy = 4,         // some joint is not disabled: limits change only while nothing runs
 };
 
 /// Size-erased supervisor; use Supervisor<N>.
@@ -120,6 +131,15 @@ class SupervisorBase {
   const JointSupervision& joint(std::size_t i) const { return joints_[i]; }
   const RobotStatus& status() const { return status_; }
 
+  /// The joints' limits for the range/jump/velocity/torque checks (copied). Until it returned
+  /// kOk only the duplicate and non-finite checks run. Anything but kOk leaves the previous
+  /// configuration in place.
+  SupervisorConfigStatus configure_feedback(const JointFeedbackLimits* limits, std::size_t n);
+  bool feedback_configured() const { return limits_configured_; }
+  /// Joint whose limits made the last configure_feedback fail with kBadLimits (else -1).
+  std::int32_t config_error_joint() const { return config_error_joint_; }
+  const JointFeedbackLimits& feedback_limits(std::size_t i) const { return limits_[i]; }
+
   RequestStatus request_enable();
   RequestStatus request_disable();
   RequestStatus request_recovery();
@@ -128,20 +148,23 @@ class SupervisorBase {
   void step(const JointObservation* obs, JointAction* actions);
 
  protected:
-  SupervisorBase(JointSupervision* storage, std::size_t capacity, std::size_t count,
+  SupervisorBase(JointSupervision* storage, JointFeedbackLimits* limits, std::size_t capacity, std::size_t count,
                  const SupervisorOptions& options)
-      : joints_(storage), count_(count < capacity ? count : capacity), options_(options) {}
+      : joints_(storage), limits_(limits), count_(count < capacity ? count : capacity), options_(options) {}
   ~SupervisorBase() = default;
 
  private:
-  std::uint16_t detect(const JointSupervision& s, const JointObservation& o) const;
+  std::uint16_t detect(std::size_t i, const JointObservation& o);
   JointAction act(JointSupervision& s, const JointObservation& o);
   void update_status();
 
   JointSupervision* joints_;
+  JointFeedbackLimits* limits_;
   std::size_t count_;
   SupervisorOptions options_;
   RobotStatus status_{};
+  bool limits_configured_ = false;
+  std::int32_t config_error_joint_ = -1;
 };
 
 template <std::size_t N>
@@ -150,10 +173,11 @@ class Supervisor final : public SupervisorBase {
 
  public:
   explicit Supervisor(std::size_t count = N, const SupervisorOptions& options = SupervisorOptions{})
-      : SupervisorBase(storage_, N, count, options) {}
+      : SupervisorBase(storage_, limits_storage_, N, count, options) {}
 
  private:
   JointSupervision storage_[N];
+  JointFeedbackLimits limits_storage_[N];
 };
 
 }  // namespace hqpctl::hal

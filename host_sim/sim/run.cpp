@@ -15,6 +15,7 @@
 
 #include "firmware/control_loop/can_imu.h"
 #include "firmware/control_loop/control_loop.h"
+#include "firmware/control_loop/joint_feedback_limits.h"
 #include "firmware/control_loop/stand_controller.h"
 #include "hal/can/loopback_bus.h"
 #include "hal/mit/mit_joint_driver.h"
@@ -149,6 +150,12 @@ int run_scenario(const RunOptions& o, RunSummary* out) {
   firmware::ControlLoopOptions<double> lo;
   lo.period = dt;
   lo.supervision.reply_deadline_cycles = 3;  // the documented bound: damping 3 cycles after the last reply
+  // Feedback plausibility: the simulated model's joint ranges (the MJCF the robot description
+  // is generated from) and each joint's drive ranges.
+  for (int j = 0; j < firmware::kNumJoints; ++j) {
+    lo.joint_limits[static_cast<std::size_t>(j)] =
+        firmware::joint_feedback_limits(plant.joint_lower(j), plant.joint_upper(j), limits_for_joint(j));
+  }
   firmware::ControlLoop<double> loop(lbus, ptrs, *controller, imu, lo, &thread_cpu_ns);
 
   // --- the robot side, in this process unless sim_drives plays it ---

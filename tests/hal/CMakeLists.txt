@@ -3,9 +3,12 @@
 find_package(Threads REQUIRED)
 hqpctl_add_test(NAME test_hal
   SOURCES test_can_buses.cpp test_mit.cpp test_odrive.cpp test_supervision.cpp test_sim_drive.cpp
-          test_dbc.cpp
+          test_dbc.cpp test_codec_domain.cpp test_feedback_check.cpp
   LIBS hqpctl_hal hqpctl_hal_sim hqpctl_hal_linux Threads::Threads
   TIMEOUT 60)
+if(HQPCTL_SANITIZE)
+  target_compile_options(test_hal PRIVATE -fsanitize=float-cast-overflow)  # see hal/CMakeLists.txt
+endif()
 target_compile_definitions(test_hal PRIVATE HQPCTL_MIT_DBC="${CMAKE_CURRENT_SOURCE_DIR}/../../hal/dbc/mit_ak80_6.dbc")
 
 if(TARGET hqpctl_hal_linux)

@@ -95,14 +95,13 @@ struct Loop {
                     }()};
   JointDriver* drivers[1] = {&driver};
   DispatchCounters dispatch{};
-  std::uint32_t replies_seen = 0;
+  ObservationCursor seen{};
   JointAction last_action = JointAction::kNone;
 
   void cycle(const JointCommand& cmd) {
     // read drives -> supervise -> write drives; then the drive and the plant advance 1 ms.
     dispatch_frames(host, drivers, 1, 16, dispatch);
-    const JointObservation o = observe(driver, replies_seen, host.state(), cmd);
-    replies_seen = driver.state().replies;
+    const JointObservation o = observe(driver, seen, host.state(), cmd);
     sup.step(&o, &last_action);
     apply_action(driver, last_action, cmd, 2.0f);
     drive.service(drive_port);

@@ -6,7 +6,9 @@
 #include <vector>
 
 #include "alloc_counter.h"
+#include "core/model/robots/quadruped.h"
 #include "firmware/control_loop/control_loop.h"
+#include "firmware/control_loop/joint_feedback_limits.h"
 #include "firmware/control_loop/stand_controller.h"
 #include "firmware/control_loop/wbc_stand_controller.h"
 #include "hal/can/loopback_bus.h"
@@ -22,6 +24,18 @@
 using namespace hqpctl;
 
 namespace {
+
+// The loop's configuration as on the robot: feedback limits from the robot description and each
+// joint's drive ranges.
+template <typename Scalar>
+firmware::ControlLoopOptions<Scalar> loop_options() {
+  firmware::ControlLoopOptions<Scalar> o;
+  for (int j = 0; j < 12; ++j) {
+    o.joint_limits[static_cast<std::size_t>(j)] =
+        firmware::joint_feedback_limits<model::robots::Quadruped>(j, sim::limits_for_joint(j));
+  }
+  return o;
+}
 
 // A controller that holds the posture, but can be told to misbehave.
 class ScriptedController final : public firmware::Controller<double> {
@@ -43,11 +57,54 @@ class ScriptedController final : public firmware::Controller<double> {
   int starts = 0, steps = 0, fail_at = -1, nan_at = -1;
 };
 
+// The robot side's bus with a faulty drive on it: `random_joint`'s replies carry random
+// positions inside the joint's range, alternating between its lower and upper quarters (so no
+// single value is out of range, and every one is far from the last); `spoof_joint` gets a
+// second, plausible reply after each of its own (last one wins at the driver).
+class FaultyDriveBus final : public hal::CanBus {
+ public:
+  explicit FaultyDriveBus(hal::CanBus& inner) : inner_(inner) {}
+  hal::TxStatus send(const hal::CanFrame& f) override {
+    const int j = (f.id == 0 && f.len >= 6) ? static_cast<int>(f.data[0]) - 1 : -1;
+    if (j >= 0 && j == random_joint) {
+      hal::MitReply r;
+      hal::decode_mit_reply(sim::limits_for_joint(j), f.data[0], f, r);
+      const auto& jd = model::robots::Quadruped::kJoints[j];
+      const double quarter = (jd.upper - jd.lower) / 4.0;
+      lcg_ = lcg_ * 1664525u + 1013904223u;
+      const double u = static_cast<double>(lcg_ >> 8) / 16777216.0;  // [0, 1)
+      r.q = static_cast<float>(high_ ? jd.upper - u * quarter : jd.lower + u * quarter);
+      high_ = !high_;
+      hal::CanFrame g;
+      hal::encode_mit_reply(sim::limits_for_joint(j), 0, r, f.len == 8, g);
+      return inner_.send(g);
+    }
+    const hal::TxStatus s = inner_.send(f);
+    if (j >= 0 && j == spoof_joint) {
+      hal::CanFrame g = f;
+      g.data[2] = static_cast<std::uint8_t>(g.data[2] ^ 0x10u);  // q moved by 16 codes (6 mrad)
+      inner_.send(g);
+    }
+    return s;
+  }
+  hal::RxStatus receive(hal::CanFrame& out, std::uint32_t timeout_us) override { return inner_.receive(out, timeout_us); }
+  hal::BusState state() const override { return inner_.state(); }
+  hal::BusCounters counters() const override { return inner_.counters(); }
+  int random_joint = -1;
+  int spoof_joint = -1;
+
+ private:
+  hal::CanBus& inner_;
+  std::uint32_t lcg_ = 7u;
+  bool high_ = false;
+};
+
 struct Rig {
   sim::MujocoPlant plant;
   hal::LoopbackHub hub;
   hal::LoopbackBus<256> ctrl_port{hub};
   hal::LoopbackBus<256> robot_port{hub};
+  FaultyDriveBus robot_side{robot_port};
   sim::LockstepControllerBus bus{ctrl_port, 1000};
   std::vector<hal::MitJointDriver> drivers;
   hal::JointDriver* ptrs[12] = {};
@@ -57,7 +114,8 @@ struct Rig {
   std::unique_ptr<sim::SimRobot> robot;
   bool imu_silent = false;
 
-  explicit Rig(firmware::Controller<double>* controller = nullptr) {
+  explicit Rig(firmware::Controller<double>* controller = nullptr,
+               const firmware::ControlLoopOptions<double>& options = loop_options<double>()) {
     plant.load(HQPCTL_QUADRUPED_MJCF);
     std::vector<double> q;
     plant.keyframe_joints("stand", &q);
@@ -70,14 +128,14 @@ struct Rig {
       drivers.emplace_back(bus, c);
     }
     for (int j = 0; j < 12; ++j) ptrs[j] = &drivers[static_cast<std::size_t>(j)];
-    loop = std::make_unique<firmware::ControlLoop<double>>(bus, ptrs, controller ? *controller : ctrl, imu);
+    loop = std::make_unique<firmware::ControlLoop<double>>(bus, ptrs, controller ? *controller : ctrl, imu, options);
     robot = std::make_unique<sim::SimRobot>(plant, sim::SimRobotOptions{});
     bus.start();
   }
   const firmware::CycleReport<double>& cycle() {
     const auto& r = loop->step(firmware::Mode::stand);
     bus.end_cycle();
-    robot->serve_cycle(robot_port, 1000);
+    robot->serve_cycle(robot_side, 1000);
     return r;
   }
 };
@@ -131,6 +189,56 @@ TEST(ControlLoop, ASilentDriveStopsTheRobotWithinTheDeadline) {
   }
 }
 
+TEST(ControlLoop, ADriveReportingRandomPositionsStopsTheRobotInTheThirdCycle) {
+  Rig rig;
+  for (int k = 0; k < 300; ++k) rig.cycle();
+  const double height_before = rig.plant.base().position[2];
+  rig.robot_side.random_joint = 5;  // FR knee: robot cycle 300 answers with a random position
+  int damping_at = -1;
+  double height_at_damping = 0.0;
+  for (int k = 300; k < 400; ++k) {
+    const auto& r = rig.cycle();
+    if (damping_at < 0 && r.phase == firmware::LoopPhase::damping) {
+      damping_at = k;
+      height_at_damping = rig.plant.base().position[2];
+    }
+  }
+  // Read from cycle 301 on; every value is a jump (the knee stands at -1.59 rad: the quarters
+  // [-2.7, -2.15] and [-1.05, -0.5] are >= 0.54 rad from it, more than the 0.354 rad three
+  // cycles allow): damping in the 3rd implausible cycle, 303.
+  LONGS_EQUAL(303, damping_at);
+  LONGS_EQUAL(5, rig.loop->report().faulted_joint);
+  LONGS_EQUAL(hal::kFaultFeedbackJump | hal::kFaultRobotStop, rig.loop->report().faults);
+  LONGS_EQUAL(3, rig.loop->supervisor().joint(5).feedback.counts[static_cast<int>(hal::FeedbackCheck::kJump)]);
+  DOUBLES_EQUAL(height_before, height_at_damping, 0.002);  // stopped before the base moved
+}
+
+TEST(ControlLoop, ASpoofedSecondReplyStopsTheRobotInTheThirdCycle) {
+  Rig rig;
+  for (int k = 0; k < 300; ++k) rig.cycle();
+  rig.robot_side.spoof_joint = 2;  // FL knee
+  int damping_at = -1;
+  for (int k = 300; k < 400; ++k) {
+    const auto& r = rig.cycle();
+    if (damping_at < 0 && r.phase == firmware::LoopPhase::damping) damping_at = k;
+  }
+  LONGS_EQUAL(303, damping_at);
+  LONGS_EQUAL(2, rig.loop->report().faulted_joint);
+  LONGS_EQUAL(hal::kFaultFeedbackDuplicate | hal::kFaultRobotStop, rig.loop->report().faults);
+}
+
+TEST(ControlLoop, WithoutFeedbackLimitsNothingIsEnabled) {
+  Rig rig(nullptr, firmware::ControlLoopOptions<double>{});
+  CHECK(rig.loop->config_status() == hal::SupervisorConfigStatus::kBadLimits);
+  for (int k = 0; k < 20; ++k) {
+    const auto& r = rig.cycle();
+    LONGS_EQUAL(static_cast<int>(firmware::LoopPhase::disabled), static_cast<int>(r.phase));
+    LONGS_EQUAL(firmware::kLoopFaultConfig, r.faults);
+  }
+  for (int j = 0; j < 12; ++j) CHECK_FALSE(rig.robot->drive(j).motor_mode());
+  LONGS_EQUAL(0, rig.ctrl.starts);
+}
+
 TEST(ControlLoop, SolverFailureAndNaNCommandsEndInDamping) {
   {
     Rig rig;
@@ -163,7 +271,7 @@ TEST(ControlLoop, StepAllocatesNothing) {
     rig.loop->step(firmware::Mode::stand);
     in_loop += counter.allocations();
     rig.bus.end_cycle();
-    rig.robot->serve_cycle(rig.robot_port, 1000);
+    rig.robot->serve_cycle(rig.robot_side, 1000);
   }
   LONGS_EQUAL(0, in_loop);
   LONGS_EQUAL(static_cast<int>(firmware::LoopPhase::running), static_cast<int>(rig.loop->report().phase));
@@ -186,7 +294,7 @@ TEST(ControlLoop, StepWithTheWholeBodyControllerAllocatesNothing) {
     rig.loop->step(k >= 100 ? firmware::Mode::three_legs : firmware::Mode::stand);  // contact switch too
     in_loop += counter.allocations();
     rig.bus.end_cycle();
-    rig.robot->serve_cycle(rig.robot_port, 1000);
+    rig.robot->serve_cycle(rig.robot_side, 1000);
   }
   LONGS_EQUAL(0, in_loop);
   LONGS_EQUAL(static_cast<int>(firmware::LoopPhase::running), static_cast<int>(rig.loop->report().phase));
@@ -217,7 +325,7 @@ double float_loop_final_height(Ctrl& controller, int cycles, std::uint32_t* faul
   }
   for (int j = 0; j < 12; ++j) ptrs[j] = &drivers[static_cast<std::size_t>(j)];
   firmware::CanImuReceiver<float> imu;
-  firmware::ControlLoop<float> loop(bus, ptrs, controller, imu);
+  firmware::ControlLoop<float> loop(bus, ptrs, controller, imu, loop_options<float>());
   sim::SimRobot robot(plant, sim::SimRobotOptions{});
   bus.start();
   for (int k = 0; k < cycles; ++k) {
