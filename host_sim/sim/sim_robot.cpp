@@ -4,14 +4,11 @@
 
 namespace hqpctl::sim {
 
-hal::MitLimits limits_for_joint(int joint) {
-  hal::MitLimits l = hal::mit_limits_for(hal::MitDriveModel::kAk80_6_V2);
-  if (joint % 3 == 2) {
-    l.t_min = -18.0f;
-    l.t_max = 18.0f;
-  }
-  return l;
+hal::MitDriveModel drive_model_for_joint(int joint) {
+  return joint % 3 == 2 ? hal::MitDriveModel::kAk80_6_V2_Belt1_5 : hal::MitDriveModel::kAk80_6_V2;
 }
+
+hal::MitLimits limits_for_joint(int joint) { return hal::mit_limits_for(drive_model_for_joint(joint)); }
 
 SimRobot::SimRobot(MujocoPlant& plant, const SimRobotOptions& options)
     : plant_(plant),

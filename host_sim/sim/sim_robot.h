@@ -32,8 +32,10 @@ struct SimRobotOptions {
   std::uint32_t reply_delay_cycles = 0;
 };
 
-// Drive limits for the bundled quadruped: AK80-6-class drives; the knee's 1.5:1 belt gives
-// +-18 N m at the joint (the Mini Cheetah actuator's table has the same torque range).
+// Drives of the bundled quadruped: AK80-6 V2 on the hips; on the knees the AK80-6 V2 behind a
+// 1.5:1 belt with its torque range set to +-18 N m at the joint (hal::MitDriveModel). The DBC
+// (hal/dbc/quadruped_mit.dbc) declares the same type per motor id (joint + 1).
+hal::MitDriveModel drive_model_for_joint(int joint);
 hal::MitLimits limits_for_joint(int joint);
 
 class SimRobot {

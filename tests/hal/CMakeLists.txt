@@ -9,7 +9,7 @@ hqpctl_add_test(NAME test_hal
 if(HQPCTL_SANITIZE)
   target_compile_options(test_hal PRIVATE -fsanitize=float-cast-overflow)  # see hal/CMakeLists.txt
 endif()
-target_compile_definitions(test_hal PRIVATE HQPCTL_MIT_DBC="${CMAKE_CURRENT_SOURCE_DIR}/../../hal/dbc/mit_ak80_6.dbc")
+target_compile_definitions(test_hal PRIVATE HQPCTL_MIT_DBC="${CMAKE_CURRENT_SOURCE_DIR}/../../hal/dbc/quadruped_mit.dbc")
 
 if(TARGET hqpctl_hal_linux)
   # Not hqpctl_add_test: every ctest entry would boot its own UML (~5 s each). One binary does

@@ -9,7 +9,7 @@ if(NOT TARGET hqpctl_sim)
 endif()
 
 hqpctl_add_test(NAME test_host_sim
-  SOURCES test_plant.cpp test_lockstep.cpp test_control_loop.cpp test_scenarios.cpp
+  SOURCES test_plant.cpp test_lockstep.cpp test_control_loop.cpp test_scenarios.cpp test_robot_drives.cpp
   LIBS hqpctl_sim
   LABELS mujoco
   TIMEOUT 300)
@@ -21,6 +21,7 @@ if(TARGET hqpctl_plant_render)
 endif()
 target_compile_definitions(test_host_sim PRIVATE
   HQPCTL_QUADRUPED_MJCF="${PROJECT_SOURCE_DIR}/host_sim/models/quadruped.xml"
+  HQPCTL_MIT_DBC="${PROJECT_SOURCE_DIR}/hal/dbc/quadruped_mit.dbc"
   HQPCTL_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
 
 # vcan0: natively where it exists, else inside User-Mode Linux (the runner decides; 77 = skip).
