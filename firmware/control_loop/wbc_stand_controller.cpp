@@ -40,7 +40,10 @@ void WbcStandController<Scalar>::step(const RobotState<Scalar>& state, Mode mode
     out.status = ControllerStatus::invalid_input;
     return;
   }
+  // Three legs requested: start the lift (retried while the generator is still busy putting the
+  // foot back). Four legs requested: put the foot back down (from any phase of the lift).
   if (mode == Mode::three_legs && !lifting_) lifting_ = gen_.lift_foot(state.time, opt_.lift_foot);
+  if (mode == Mode::stand && lifting_) lifting_ = !gen_.lower_foot(state.time);
   gen_.update(state.time, refs_, contacts_);
   for (int j = 0; j < kNumJoints; ++j) refs_.joint_position(j) = opt_.stand_q[static_cast<std::size_t>(j)];
   last_status_ = wbc_.step(mq_, ws_, refs_, contacts_, cmd_);

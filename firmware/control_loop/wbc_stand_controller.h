@@ -8,7 +8,10 @@
 //   stand      : rise from the start pose to the stand height (min-jerk over rise_time) and
 //                hold the base pose over the four feet; posture = the stand keyframe.
 //   three_legs : on entering, shift the base over the other three feet, unload and lift the
-//                front-left foot, hold (the reference generator's lift sequence).
+//                front-left foot, hold (the reference generator's lift sequence; requested
+//                during the rise, the shift runs while the base finishes rising).
+//   back to stand from three_legs: the foot is lowered, reloaded and the base shifted back
+//                (the generator's lower_foot, from whichever phase the lift is in).
 // Big (the WBC keeps ~150 KB of fixed-size working storage): make it static or a member.
 #include <array>
 

@@ -132,8 +132,8 @@ struct Rig {
     robot = std::make_unique<sim::SimRobot>(plant, sim::SimRobotOptions{});
     bus.start();
   }
-  const firmware::CycleReport<double>& cycle() {
-    const auto& r = loop->step(firmware::Mode::stand);
+  const firmware::CycleReport<double>& cycle(firmware::Mode mode = firmware::Mode::stand) {
+    const auto& r = loop->step(mode);
     bus.end_cycle();
     robot->serve_cycle(robot_side, 1000);
     return r;
@@ -300,6 +300,33 @@ TEST(ControlLoop, StepWithTheWholeBodyControllerAllocatesNothing) {
   LONGS_EQUAL(static_cast<int>(firmware::LoopPhase::running), static_cast<int>(rig.loop->report().phase));
   CHECK_TRUE(wbc->last_status() == hqpctl::wbc::WbcStatus::kOk ||
              wbc->last_status() == hqpctl::wbc::WbcStatus::kLowerLevelNotOptimal);
+}
+
+TEST(ControlLoop, WholeBodyControllerPutsTheFootBackWhenFourLegsAreRequestedAgain) {
+  sim::MujocoPlant p;
+  p.load(HQPCTL_QUADRUPED_MJCF);
+  std::vector<double> stand;
+  p.keyframe_joints("stand", &stand);
+  firmware::WbcStandOptions<double> o;
+  for (std::size_t j = 0; j < 12; ++j) o.stand_q[j] = stand[j];
+  auto wbc = std::make_unique<firmware::WbcStandController<double>>(o);
+  Rig rig(wbc.get());
+  const double mg = rig.plant.total_mass() * 9.81;
+  // Three legs from 0.1 s: shift 1 s, unload 0.3 s, lift 0.5 s: held from ~1.9 s.
+  for (int k = 0; k < 3000; ++k) rig.cycle(k >= 100 ? firmware::Mode::three_legs : firmware::Mode::stand);
+  DOUBLES_EQUAL(0.0, rig.plant.leg_contact_force(0)[2], 0.0);  // FL in the air
+  // Four legs again: lower 0.5 s, reload 0.3 s, shift back 1 s.
+  for (int k = 3000; k < 6000; ++k) {
+    rig.cycle(firmware::Mode::stand);
+    if (k == 3200) DOUBLES_EQUAL(0.0, rig.plant.leg_contact_force(0)[2], 0.0);  // still coming down
+  }
+  LONGS_EQUAL(0u, rig.loop->report().faults);
+  LONGS_EQUAL(static_cast<int>(firmware::LoopPhase::running), static_cast<int>(rig.loop->report().phase));
+  double fz = 0.0;
+  for (int l = 0; l < 4; ++l) fz += rig.plant.leg_contact_force(l)[2];
+  DOUBLES_EQUAL(mg, fz, 0.03 * mg);
+  CHECK(rig.plant.leg_contact_force(0)[2] > 0.15 * mg);  // FL carries its share again
+  DOUBLES_EQUAL(0.30, rig.plant.base().position[2], 0.005);
 }
 
 namespace {

@@ -156,6 +156,29 @@ TEST(Scenarios, WbcLiftsOneFootAndHoldsOnThreeLegs) {
   }
 }
 
+TEST(Scenarios, WbcThreeLegsRequestedDuringTheRiseFromTheCrouchEndsAtTheStandHeight) {
+  // The stand scenario's crouched start, with three legs requested half-way through the 1 s rise.
+  RunOptions o = options("three-legs", ControllerKind::wbc, "wbc_three_from_crouch");
+  o.scenario.start_crouched = true;
+  o.scenario.three_legs_at = 0.5;
+  o.scenario.settle_time = 2.5;
+  RunSummary s;
+  LONGS_EQUAL(0, run_scenario(o, &s));
+  CHECK_TRUE(s.completed);
+  CHECK_FALSE(s.fell);
+  const std::string csv = slurp(s.csv_path);
+  const std::vector<double> z = column(csv, "base_z"), f0 = column(csv, "f0_z"), f1 = column(csv, "f1_z"),
+                            f2 = column(csv, "f2_z"), f3 = column(csv, "f3_z");
+  // The last second: on three legs at the stand height (the rise did not stop at the request).
+  const double mg = 13.68 * 9.81;
+  for (std::size_t k = z.size() - 1000; k < z.size(); ++k) {
+    DOUBLES_EQUAL(s.stand_height_m, z[k], 0.01);
+    DOUBLES_EQUAL(0.0, f0[k], 0.0);
+    DOUBLES_EQUAL(mg, f1[k] + f2[k] + f3[k], 0.03 * mg);
+  }
+  LONGS_EQUAL(0, s.faults_seen);
+}
+
 TEST(Scenarios, WbcDriveFaultReachesDampingWithinTheDeadline) {
   RunOptions o = options("drive-fault", ControllerKind::wbc, "wbc_fault");
   RunSummary s;

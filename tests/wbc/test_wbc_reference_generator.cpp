@@ -108,3 +108,140 @@ TEST(ReferenceGenerator, BaseMoveReachesGoalWithConsistentDerivatives) {
   CHECK(b.base.orientation.angularDistance(goal) < 1e-9);
   CHECK(b.base.velocity.norm() == 0.0 && b.base.angular_velocity.norm() == 0.0);
 }
+
+namespace {
+// Min-jerk fraction from its polynomial (the reference of these tests, written out here).
+double mj(double t, double T) {
+  if (t <= 0.0) return 0.0;
+  if (t >= T) return 1.0;
+  const double x = t / T;
+  return x * x * x * (10.0 - 15.0 * x + 6.0 * x * x);
+}
+
+// Runs gen from t0 to t1 (1 ms steps), checking on every step that each reference is
+// continuous and that the lifted foot is a stance foot only on its ground position. f(t, r, c)
+// sees every step.
+template <class F>
+void run_checked(Gen& gen, double t0, double t1, double ground_z, F f) {
+  WbcReferences<double> prev;
+  ContactSchedule<double> prev_c;
+  const double dt = 1e-3;
+  const int n = static_cast<int>(std::lround((t1 - t0) / dt));
+  for (int i = 0; i <= n; ++i) {
+    const double t = t0 + i * dt;
+    WbcReferences<double> r;
+    ContactSchedule<double> c;
+    gen.update(t, r, c);
+    if (i > 0) {
+      CHECK((r.base.position - prev.base.position).norm() < 1e-3);
+      CHECK((r.base.velocity - prev.base.velocity).norm() < 1e-2);
+      for (int k = 0; k < kNumFeet; ++k) {
+        CHECK((r.feet[k].position - prev.feet[k].position).norm() < 1e-3);
+        CHECK((r.feet[k].velocity - prev.feet[k].velocity).norm() < 1e-2);
+        CHECK(std::abs(c.load_scale[k] - prev_c.load_scale[k]) < 0.02);
+      }
+    }
+    for (int k = 0; k < kNumFeet; ++k) {
+      if (c.stance[k]) CHECK(std::abs(r.feet[k].position.z() - ground_z) < 1e-12);
+      if (r.feet[k].position.z() > ground_z + 1e-12) CHECK_FALSE(c.stance[k]);
+    }
+    f(t, r, c);
+    prev = r;
+    prev_c = c;
+  }
+}
+}  // namespace
+
+TEST(ReferenceGenerator, ThreeLegsRequestedDuringTheRiseStillReachesTheStandHeight) {
+  // As the controller starts: captured crouched (0.20 m), rise to 0.30 m over 1 s; three legs
+  // requested at 0.5 s, half-way up.
+  Gen gen;
+  Eigen::Matrix<double, kNq, 1> q;
+  std::array<Eigen::Vector3d, kNumFeet> feet;
+  stand_pose(q, feet);
+  q(2) = 0.20;
+  gen.reset(0.0, q, feet);
+  gen.move_base(0.0, 0.30, Eigen::Quaterniond::Identity(), 1.0);
+  const double dx = -0.22 / 3, dy = -0.16 / 3;  // centroid of FR, RL, RR from the centre
+  double unload_from = -1.0;
+  bool requested = false;
+  run_checked(gen, 0.0, 4.0, 0.02, [&](double t, const WbcReferences<double>& r, const ContactSchedule<double>& c) {
+    if (!requested && t >= 0.5 - 1e-9) {
+      CHECK(gen.lift_foot(t, 0));
+      requested = true;
+    }
+    // Height: the rise's own profile, request or not.
+    DOUBLES_EQUAL(0.20 + 0.10 * mj(t, 1.0), r.base.position.z(), 1e-12);
+    // Horizontal: the shift from the request on.
+    DOUBLES_EQUAL(dx * mj(t - 0.5, 1.0), r.base.position.x(), 1e-12);
+    DOUBLES_EQUAL(dy * mj(t - 0.5, 1.0), r.base.position.y(), 1e-12);
+    if (unload_from < 0 && gen.phase() == Gen::Phase::kUnload) unload_from = t;
+    if (t < 1.5 - 1e-9) CHECK(c.stance[0] && c.load_scale[0] == 1.0);
+  });
+  DOUBLES_EQUAL(1.5, unload_from, 1e-9);  // shift done (the rise ended at 1.0)
+  LONGS_EQUAL(static_cast<int>(Gen::Phase::kHold), static_cast<int>(gen.phase()));
+}
+
+TEST(ReferenceGenerator, TheFootIsUnloadedOnlyOnceTheRiseHasEnded) {
+  Gen gen;
+  Eigen::Matrix<double, kNq, 1> q;
+  std::array<Eigen::Vector3d, kNumFeet> feet;
+  stand_pose(q, feet);
+  q(2) = 0.20;
+  gen.reset(0.0, q, feet);
+  gen.move_base(0.0, 0.30, Eigen::Quaterniond::Identity(), 2.0);  // slower than the shift
+  CHECK(gen.lift_foot(0.2, 0));
+  double unload_from = -1.0;
+  run_checked(gen, 0.2, 4.0, 0.02, [&](double t, const WbcReferences<double>& r, const ContactSchedule<double>& c) {
+    DOUBLES_EQUAL(0.20 + 0.10 * mj(t, 2.0), r.base.position.z(), 1e-12);
+    if (unload_from < 0 && gen.phase() == Gen::Phase::kUnload) unload_from = t;
+    if (t < 2.0 - 1e-9) CHECK(c.stance[0] && c.load_scale[0] == 1.0);
+  });
+  DOUBLES_EQUAL(2.0, unload_from, 1e-9);
+}
+
+TEST(ReferenceGenerator, BackToFourLegsFromEveryLiftPhaseLowersTheFootBeforeItBearsLoad) {
+  // Shift 0..1 s, unload 1..1.3, lift 1.3..1.8, hold from 1.8 (defaults).
+  struct Case {
+    double request_at;
+    Gen::Phase phase;
+    double max_foot_z;  // how high the foot got: it never leaves the ground before the lift
+  };
+  const Case cases[] = {{0.5, Gen::Phase::kShift, 0.02}, {1.15, Gen::Phase::kUnload, 0.02},
+                        {1.55, Gen::Phase::kLift, 0.08}, {2.2, Gen::Phase::kHold, 0.08}};
+  for (const Case& k : cases) {
+    Gen gen;
+    Eigen::Matrix<double, kNq, 1> q;
+    std::array<Eigen::Vector3d, kNumFeet> feet;
+    stand_pose(q, feet);
+    gen.reset(0.0, q, feet);
+    CHECK_FALSE(gen.lower_foot(0.0));  // nothing lifted
+    CHECK(gen.lift_foot(0.0, 0));
+    bool requested = false, held_after = false;
+    double max_z = 0.0;
+    run_checked(gen, 0.0, 8.0, 0.02, [&](double t, const WbcReferences<double>& r, const ContactSchedule<double>&) {
+      if (!requested && t >= k.request_at - 1e-9) {
+        LONGS_EQUAL(static_cast<int>(k.phase), static_cast<int>(gen.phase()));
+        CHECK(gen.lower_foot(t));
+        CHECK(gen.lower_foot(t));  // asking again changes nothing
+        CHECK_FALSE(gen.lift_foot(t, 1));  // busy
+        requested = true;
+      } else if (requested && gen.phase() == Gen::Phase::kHold && k.phase != Gen::Phase::kHold) {
+        held_after = true;
+      }
+      max_z = std::max(max_z, r.feet[0].position.z());
+    });
+    CHECK_FALSE(held_after);  // the reversal does not stop in the hold
+    DOUBLES_EQUAL(k.max_foot_z, max_z, 1e-12);
+    // Back on four feet where it started.
+    LONGS_EQUAL(static_cast<int>(Gen::Phase::kStand), static_cast<int>(gen.phase()));
+    LONGS_EQUAL(-1, gen.lifted_foot());
+    WbcReferences<double> r;
+    ContactSchedule<double> c;
+    gen.update(8.0, r, c);
+    CHECK((r.base.position - q.head<3>()).norm() < 1e-12);
+    for (int f = 0; f < kNumFeet; ++f) CHECK(c.stance[f] && c.load_scale[f] == 1.0);
+    CHECK((r.feet[0].position - feet[0]).norm() < 1e-12);
+    CHECK(gen.lift_foot(8.0, 1));  // free again
+  }
+}
