@@ -23,30 +23,35 @@ bool code_args_ok(float min, float max, unsigned bits) {
   return std::isfinite(width) && width > 0.0f;
 }
 
+// The scaling itself, for arguments known to be in the domain (the codec functions check the
+// whole limit set once). top = 2^bits - 1; a constant at the codec's call sites.
+inline std::uint32_t to_code(float x, float min, float max, std::uint32_t top) {
+  if (!(x > min)) return 0;  // also NaN: the lowest code, never garbage
+  if (x >= max) return top;
+  // The fraction first: x < max gives (x - min) <= (max - min) in float (rounding is
+  // monotonic), so frac is in [0, 1] and frac * top + 0.5 is in [0.5, top + 0.5] for every
+  // finite range. Scaling by top before dividing overflows to +inf for wide ranges (top * 3e38),
+  // and converting inf to an integer is undefined behaviour.
+  const float scaled = (x - min) / (max - min) * static_cast<float>(top) + 0.5f;
+  return scaled < static_cast<float>(top) ? static_cast<std::uint32_t>(scaled) : top;
+}
+
+inline float from_code(std::uint32_t u, float min, float max, std::uint32_t top) {
+  // Fraction first for the same reason: u * (max - min) overflows for wide ranges.
+  const float x = static_cast<float>(u & top) / static_cast<float>(top) * (max - min) + min;
+  return x < min ? min : (x > max ? max : x);  // exact ends despite rounding
+}
+
 }  // namespace
 
 std::uint32_t mit_float_to_uint(float x, float min, float max, unsigned bits) {
   if (!code_args_ok(min, max, bits)) return 0;
-  const std::uint32_t top = (1u << bits) - 1u;
-  if (!(x > min)) return 0;  // also NaN: the lowest code, never garbage
-  if (x >= max) return top;
-  // The fraction first: (x - min) <= (max - min) holds in float (rounding is monotonic), so
-  // frac is in [0, 1] and frac * top + 0.5 fits the integer for every finite range. Scaling
-  // by top before dividing overflows to +inf for wide ranges (top * 3e38) and the conversion
-  // of inf to an integer is undefined behaviour.
-  const float frac = (x - min) / (max - min);
-  const float scaled = frac * static_cast<float>(top) + 0.5f;
-  if (!(scaled < static_cast<float>(top))) return top;
-  return scaled > 0.0f ? static_cast<std::uint32_t>(scaled) : 0u;
+  return to_code(x, min, max, (1u << bits) - 1u);
 }
 
 float mit_uint_to_float(std::uint32_t u, float min, float max, unsigned bits) {
   if (!code_args_ok(min, max, bits)) return 0.0f;
-  const std::uint32_t top = (1u << bits) - 1u;
-  // Fraction first for the same reason: u * (max - min) overflows for wide ranges.
-  const float frac = static_cast<float>(u & top) / static_cast<float>(top);
-  const float x = frac * (max - min) + min;
-  return x < min ? min : (x > max ? max : x);  // exact ends despite rounding
+  return from_code(u, min, max, (1u << bits) - 1u);
 }
 
 MitEncodeStatus encode_mit_command(const MitLimits& l, std::uint32_t motor_can_id, const JointCommand& c,
@@ -56,11 +61,11 @@ MitEncodeStatus encode_mit_command(const MitLimits& l, std::uint32_t motor_can_i
   bool clamped = outside(c.q_des, l.p_min, l.p_max) || outside(c.qd_des, l.v_min, l.v_max) ||
                  outside(c.kp, l.kp_min, l.kp_max) || outside(c.kd, l.kd_min, l.kd_max) ||
                  outside(c.tau_ff, l.t_min, l.t_max);
-  const std::uint32_t p = mit_float_to_uint(c.q_des, l.p_min, l.p_max, 16);
-  const std::uint32_t v = mit_float_to_uint(c.qd_des, l.v_min, l.v_max, 12);
-  const std::uint32_t kp = mit_float_to_uint(c.kp, l.kp_min, l.kp_max, 12);
-  const std::uint32_t kd = mit_float_to_uint(c.kd, l.kd_min, l.kd_max, 12);
-  std::uint32_t t = mit_float_to_uint(c.tau_ff, l.t_min, l.t_max, 12);
+  const std::uint32_t p = to_code(c.q_des, l.p_min, l.p_max, 0xFFFFu);
+  const std::uint32_t v = to_code(c.qd_des, l.v_min, l.v_max, 0xFFFu);
+  const std::uint32_t kp = to_code(c.kp, l.kp_min, l.kp_max, 0xFFFu);
+  const std::uint32_t kd = to_code(c.kd, l.kd_min, l.kd_max, 0xFFFu);
+  std::uint32_t t = to_code(c.tau_ff, l.t_min, l.t_max, 0xFFFu);
   // Never emit a special frame by accident (see header).
   if (p == 0xFFFFu && v == 0xFFFu && kp == 0xFFFu && kd == 0xFFFu && t >= 0xFFCu && t <= 0xFFEu) {
     t = 0xFFBu;
@@ -98,11 +103,11 @@ MitDecodeStatus decode_mit_command(const MitLimits& l, const CanFrame& f, JointC
   if (f.len > 8) return MitDecodeStatus::kLong;
   if (classify_mit_frame(f) != MitFrameKind::kCommand) return MitDecodeStatus::kSpecial;
   const MitCommandCodes c = unpack_mit_command_codes(f);
-  out.q_des = mit_uint_to_float(c.p, l.p_min, l.p_max, 16);
-  out.qd_des = mit_uint_to_float(c.v, l.v_min, l.v_max, 12);
-  out.kp = mit_uint_to_float(c.kp, l.kp_min, l.kp_max, 12);
-  out.kd = mit_uint_to_float(c.kd, l.kd_min, l.kd_max, 12);
-  out.tau_ff = mit_uint_to_float(c.t, l.t_min, l.t_max, 12);
+  out.q_des = from_code(c.p, l.p_min, l.p_max, 0xFFFFu);
+  out.qd_des = from_code(c.v, l.v_min, l.v_max, 0xFFFu);
+  out.kp = from_code(c.kp, l.kp_min, l.kp_max, 0xFFFu);
+  out.kd = from_code(c.kd, l.kd_min, l.kd_max, 0xFFFu);
+  out.tau_ff = from_code(c.t, l.t_min, l.t_max, 0xFFFu);
   return MitDecodeStatus::kOk;
 }
 
@@ -142,9 +147,9 @@ MitEncodeStatus encode_mit_reply(const MitLimits& l, std::uint32_t reply_can_id,
   }
   const bool clamped = outside(r.q, l.p_min, l.p_max) || outside(r.qd, l.v_min, l.v_max) ||
                        outside(r.tau, l.t_min, l.t_max);
-  const std::uint32_t p = mit_float_to_uint(r.q, l.p_min, l.p_max, 16);
-  const std::uint32_t v = mit_float_to_uint(r.qd, l.v_min, l.v_max, 12);
-  const std::uint32_t t = mit_float_to_uint(r.tau, l.t_min, l.t_max, 12);
+  const std::uint32_t p = to_code(r.q, l.p_min, l.p_max, 0xFFFFu);
+  const std::uint32_t v = to_code(r.qd, l.v_min, l.v_max, 0xFFFu);
+  const std::uint32_t t = to_code(r.tau, l.t_min, l.t_max, 0xFFFu);
   CanFrame f;
   f.id = reply_can_id;
   f.len = with_extras ? 8 : 6;
@@ -176,9 +181,9 @@ MitDecodeStatus decode_mit_reply(const MitLimits& l, std::uint8_t expected_motor
   const std::uint32_t t = ((static_cast<std::uint32_t>(f.data[4]) & 0xFu) << 8) | f.data[5];
   MitReply r;
   r.motor_id = f.data[0];
-  r.q = mit_uint_to_float(p, l.p_min, l.p_max, 16);
-  r.qd = mit_uint_to_float(v, l.v_min, l.v_max, 12);
-  r.tau = mit_uint_to_float(t, l.t_min, l.t_max, 12);
+  r.q = from_code(p, l.p_min, l.p_max, 0xFFFFu);
+  r.qd = from_code(v, l.v_min, l.v_max, 0xFFFu);
+  r.tau = from_code(t, l.t_min, l.t_max, 0xFFFu);
   if (f.len == 8) {
     r.has_temperature = true;
     r.temperature_c = static_cast<float>(f.data[6]) - l.temperature_offset_c;

@@ -23,12 +23,12 @@ MitLimits make(float v, float t) {
 }  // namespace
 
 MitLimitsStatus check_mit_limits(const MitLimits& l) {
-  const float ranges[5][2] = {
-      {l.p_min, l.p_max}, {l.v_min, l.v_max}, {l.kp_min, l.kp_max}, {l.kd_min, l.kd_max}, {l.t_min, l.t_max}};
-  for (const auto& r : ranges) {
-    const MitLimitsStatus s = check_range(r[0], r[1]);
-    if (s != MitLimitsStatus::kOk) return s;
-  }
+  MitLimitsStatus s = check_range(l.p_min, l.p_max);
+  if (s == MitLimitsStatus::kOk) s = check_range(l.v_min, l.v_max);
+  if (s == MitLimitsStatus::kOk) s = check_range(l.kp_min, l.kp_max);
+  if (s == MitLimitsStatus::kOk) s = check_range(l.kd_min, l.kd_max);
+  if (s == MitLimitsStatus::kOk) s = check_range(l.t_min, l.t_max);
+  if (s != MitLimitsStatus::kOk) return s;
   if (!std::isfinite(l.temperature_offset_c)) return MitLimitsStatus::kNonFinite;
   if (l.kp_min < 0.0f || l.kd_min < 0.0f) return MitLimitsStatus::kNegativeGain;
   return MitLimitsStatus::kOk;

@@ -73,7 +73,6 @@ bool check_feedback(const FeedbackSample& s, const JointFeedbackLimits* limits, 
   if (finite && s.replies > 0 && limits != nullptr) bits |= limit_checks(s, *limits, o, st);
 
   st.last_bits = bits;
-  count(st, bits);
   if (bits == kFaultNone) {
     st.run = 0;
     st.run_bits = kFaultNone;
@@ -82,6 +81,7 @@ bool check_feedback(const FeedbackSample& s, const JointFeedbackLimits* limits, 
     st.cycles_since_reference = 0;
     return false;
   }
+  count(st, bits);
   if (st.run < UINT32_MAX) ++st.run;
   st.run_bits = static_cast<std::uint16_t>(st.run_bits | bits);
   const std::uint32_t n = o.implausible_cycles > 0 ? o.implausible_cycles : 1u;

@@ -1,6 +1,7 @@
 // hal on the emulated Cortex-M (QEMU mps2-an500 = M7 double FPU, mps2-an386 = M4F): the same
 // hand-computed byte vectors as the host tests, in the target's float arithmetic, the
-// supervisor's documented cycle counts, the MCU ring-buffer bus; then the cost of each frame
+// supervisor's documented cycle counts (deadline and implausible feedback), the codec's domain
+// at extreme limits, ODrive feedback after the gear ratio, the MCU ring-buffer bus; then the cost of each frame
 // operation in executed instructions (SysTick with -icount shift=0: exact to 40 instructions
 // per measurement, averaged over many repetitions). Heap use traps (exit 3), faults exit 1.
 // Exit 0 = all checks pass, 16 + k = check k failed.
@@ -13,6 +14,7 @@
 #include "hal/can/mcu_can_bus.h"
 #include "hal/mit/mit_codec.h"
 #include "hal/mit/mit_joint_driver.h"
+#include "hal/odrive/odrive_joint_driver.h"
 #include "hal/odrive/odrive_protocol.h"
 #include "hal/supervision/supervisor.h"
 
@@ -98,6 +100,62 @@ bool check_supervisor_cycles() {
   return sup.status().mode == RobotMode::kFaulted && sup.request_enable() == RequestStatus::kRejectedFaulted;
 }
 
+// Implausible feedback from step m on: damping in step m + N - 1 (N = 3), for a jump and for a
+// value out of range, with the target's float arithmetic.
+bool check_feedback_plausibility() {
+  const JointFeedbackLimits lim[2] = {{-2.7f, -0.5f, 76.0f, 18.0f}, {-0.8f, 0.8f, 76.0f, 12.0f}};
+  for (int variant = 0; variant < 2; ++variant) {
+    SupervisorOptions o;
+    o.reply_deadline_cycles = 10;
+    Supervisor<2> sup(2, o);
+    if (sup.configure_feedback(lim, 2) != SupervisorConfigStatus::kOk) return false;
+    sup.request_enable();
+    JointObservation obs[2];
+    JointAction act[2];
+    sup.step(obs, act);
+    int damping_at = -1;
+    for (int k = 0; k < 60 && damping_at < 0; ++k) {
+      for (auto& ob : obs) {
+        ob.reply = true;
+        ob.replies = 1;
+        ob.q = -1.6f;
+      }
+      obs[1].q = 0.1f;
+      if (k >= 20) obs[0].q = variant == 0 ? -1.1f : 0.0f;  // a 0.5 rad jump / out of range (and a jump)
+      sup.step(obs, act);
+      if (act[0] == JointAction::kDamp) damping_at = k;
+    }
+    const std::uint16_t want = variant == 0 ? kFaultFeedbackJump : (kFaultFeedbackRange | kFaultFeedbackJump);
+    if (damping_at != 22 || act[1] != JointAction::kDamp || sup.joint(0).faults != want) return false;
+  }
+  return true;
+}
+
+// No undefined behaviour at the ends of the codec's domain; ODrive values checked in joint units.
+bool check_codec_domain() {
+  // (1.35 + 1.5) / 3 * 65535 = 62258.25: fraction first, no overflow to inf on the way.
+  const std::uint32_t wide = mit_float_to_uint(1.35e38f, -1.5e38f, 1.5e38f, 16);
+  if (wide < 62257u || wide > 62259u) return false;
+  if (mit_float_to_uint(1.0f, -2.0f, 2.0f, 33) != 0 || mit_float_to_uint(std::nanf(""), -2.0f, 2.0f, 12) != 0) {
+    return false;
+  }
+  if (!std::isfinite(mit_uint_to_float(65535, -1.5e38f, 1.5e38f, 16))) return false;
+  MitLimits l = mit_limits_for(MitDriveModel::kAk80_6_V2);
+  l.p_min = -3.0e38f;
+  l.p_max = 3.0e38f;
+  if (check_mit_limits(l) != MitLimitsStatus::kRangeOverflow) return false;
+  static LoopbackHub hub;
+  static LoopbackBus<4> bus(hub);
+  OdriveDriverConfig c;
+  c.node_id = 1;
+  OdriveJointDriver d(bus, c);
+  std::uint8_t b[8];
+  odrive::put_f32(b, 3e38f);
+  odrive::put_f32(b + 4, 0.0f);
+  return d.on_frame(make_frame(odrive::make_id(1, odrive::Cmd::kEncoderEstimates), b, 8)) == FrameMatch::kRejected &&
+         d.counters().rejected_values == 1 && d.state().q == 0.0f;
+}
+
 bool check_mcu_bus() {
   static McuCanBus<8, 4> bus;  // static: 8+4 frames do not belong on the stack of main
   const std::uint8_t b[2] = {1, 2};
@@ -136,6 +194,8 @@ int main() {
   record(check_odrive_vectors(), 2, "ODrive little-endian float/int16 vectors, NaN");
   record(check_supervisor_cycles(), 3, "supervisor: deadline D=3 -> 5 damping -> 2 disable -> faulted");
   record(check_mcu_bus(), 4, "MCU ring-buffer bus: TX full, ISR paths, bus-off");
+  record(check_feedback_plausibility(), 5, "supervisor: implausible feedback (jump, range) -> damping in the 3rd cycle");
+  record(check_codec_domain(), 6, "codec domain: wide limits, bits, NaN, overflowing range; ODrive 3e38 turns rejected");
 
   const MitLimits lim = mit_limits_for(MitDriveModel::kAk80_6_V2);
   JointCommand c;
@@ -180,12 +240,22 @@ int main() {
     drv.on_frame(rf);
     g_sink = g_sink + drv.state().replies;
   })).newline();
+  // With feedback limits configured: every plausibility check runs on every joint.
   static Supervisor<12> sup(12);
   static JointObservation obs[12];
   static JointAction act[12];
-  for (auto& o : obs) o.reply = true;
+  static JointFeedbackLimits limits[12];
+  for (int j = 0; j < 12; ++j) {
+    limits[j] = j % 3 == 2 ? JointFeedbackLimits{-2.7f, -0.5f, 76.0f, 18.0f} : JointFeedbackLimits{-1.6f, 3.0f, 76.0f, 12.0f};
+    obs[j].reply = true;
+    obs[j].replies = 1;
+    obs[j].q = j % 3 == 2 ? -1.6f : 0.5f;
+    obs[j].qd = 0.2f;
+    obs[j].tau = 3.0f;
+  }
+  sup.configure_feedback(limits, 12);
   sup.request_enable();
-  out.text("  Supervisor step, 12 joints: ").unsigned_integer(per_op([&](std::uint32_t) {
+  out.text("  Supervisor step, 12 joints, feedback checked: ").unsigned_integer(per_op([&](std::uint32_t) {
     sup.step(obs, act);
     g_sink = g_sink + static_cast<std::uint32_t>(act[0]);
   })).newline();

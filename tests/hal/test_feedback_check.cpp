@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 
 #include "hal/can/loopback_bus.h"
@@ -399,4 +400,52 @@ TEST(FeedbackCheck, OdriveReporting3e38TurnsIsStoppedWithoutEverReachingTheState
   LONGS_EQUAL(kFaultFeedbackNonFinite, sup.joint(0).faults);
   LONGS_EQUAL(3, d.counters().rejected_values);
   DOUBLES_EQUAL(0.01 * 6.283185307 / 9.0, d.state().q, 1e-6);
+}
+
+TEST(FeedbackCheck, RandomPositionsAreStoppedWithinAFewCycles) {
+  // A drive whose positions are uniformly random, (a) inside the knee's range (only the jump
+  // check can see it) and (b) over the whole MIT position range (+-12.5 rad). 1000 seeded runs
+  // each; the number of implausible-feed cycles until damping: 3 at best (N), its distribution
+  // printed. Asserted: every run stops, within the bound below (fixed seeds: no flakes).
+  struct Feed {
+    const char* name;
+    float lo, hi;
+    int bound;
+  };
+  const Feed feeds[] = {{"in range", -2.7f, -0.5f, 40}, {"whole MIT range", -12.5f, 12.5f, 10}};
+  for (const Feed& feed : feeds) {
+    int hist[64] = {};
+    int worst = 0;
+    long sum = 0;
+    for (std::uint32_t seed = 1; seed <= 1000; ++seed) {
+      Rig r;
+      std::uint32_t lcg = seed * 2654435761u;
+      const int at = first_damping(r, kM + 200, [&](int k) {
+        if (k < kM) return fb(-1.6f);
+        lcg = lcg * 1664525u + 1013904223u;
+        const float u = static_cast<float>(lcg >> 8) / 16777216.0f;
+        return fb(feed.lo + (feed.hi - feed.lo) * u);
+      });
+      CHECK_TEXT(at >= kM + 2, feed.name);
+      const int cycles = at - kM + 1;
+      CHECK_TEXT(at >= 0 && cycles <= feed.bound, feed.name);
+      if (cycles > worst) worst = cycles;
+      sum += cycles;
+      ++hist[cycles < 63 ? cycles : 63];
+    }
+    int median = 0;
+    for (int c = 0, seen = 0; c < 64; ++c) {
+      seen += hist[c];
+      if (seen >= 500) {
+        median = c;
+        break;
+      }
+    }
+    {
+      std::printf("\n  random positions %s: cycles to damping median %d, mean %.2f, max %d; first bins:", feed.name,
+                  median, static_cast<double>(sum) / 1000.0, worst);
+      for (int c = 3; c <= 10; ++c) std::printf(" %d:%d", c, hist[c]);
+      std::printf("\n");
+    }
+  }
 }

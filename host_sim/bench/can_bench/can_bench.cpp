@@ -120,12 +120,22 @@ int main() {
     drv.on_frame(rep_frame);
     g_sink = g_sink + drv.state().replies;
   });
+  // Feedback limits configured: every plausibility check runs on every joint (as on the robot).
   Supervisor<12> sup(12);
   JointObservation obs[12];
   JointAction act[12];
-  for (auto& o : obs) o.reply = true;
+  JointFeedbackLimits limits[12];
+  for (int j = 0; j < 12; ++j) {
+    limits[j] = j % 3 == 2 ? JointFeedbackLimits{-2.7f, -0.5f, 76.0f, 18.0f} : JointFeedbackLimits{-1.6f, 3.0f, 76.0f, 12.0f};
+    obs[j].reply = true;
+    obs[j].replies = 1;
+    obs[j].q = j % 3 == 2 ? -1.6f : 0.5f;
+    obs[j].qd = 0.2f;
+    obs[j].tau = 3.0f;
+  }
+  sup.configure_feedback(limits, 12);
   sup.request_enable();
-  bench("Supervisor step, 12 joints", [&](int) {
+  bench("Supervisor step, 12 joints, feedback checked", [&](int) {
     sup.step(obs, act);
     g_sink = g_sink + static_cast<std::uint32_t>(act[0]);
   });
