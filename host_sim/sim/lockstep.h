@@ -90,7 +90,12 @@ class LockstepControllerBus final : public hal::CanBus {
   hal::BusCounters counters() const override { return inner_.counters(); }
 
   // Sends SYNC(cycle) after the cycle's commands; the next receive()s wait for STEP_DONE(cycle).
+  // Frames of this cycle the control step did not read (its read loop is bounded: a flood can
+  // exceed it) are discarded first and counted, as an overrun receive FIFO loses them: each
+  // cycle starts with the robot side's frames of the cycle before, never older ones.
   hal::TxStatus end_cycle() {
+    hal::CanFrame f;
+    while (!cycle_done_ && receive(f, 0) == hal::RxStatus::kOk) ++unread_;
     const hal::TxStatus s = inner_.send(make_lockstep_frame(kSyncId, cycle_));
     expected_done_ = cycle_;
     ++cycle_;
@@ -104,6 +109,8 @@ class LockstepControllerBus final : public hal::CanBus {
 
   LockstepStatus status() const { return status_; }
   std::uint32_t cycle() const { return cycle_; }
+  // Frames discarded unread at the end of their cycle (see end_cycle), in all.
+  std::uint64_t unread() const { return unread_; }
 
  private:
   hal::CanBus& inner_;
@@ -112,6 +119,7 @@ class LockstepControllerBus final : public hal::CanBus {
   std::uint32_t expected_done_ = 0;
   bool cycle_done_ = true;
   std::int64_t now_ns_ = 0;
+  std::uint64_t unread_ = 0;
   LockstepStatus status_ = LockstepStatus::ok;
 };
 

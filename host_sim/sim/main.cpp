@@ -7,6 +7,9 @@
 #include <cstring>
 #include <string>
 
+#include "firmware/control_loop/robot_state.h"
+#include "host_sim/sim/fault_spec.h"
+#include "host_sim/sim/fault_table.h"
 #include "host_sim/sim/run.h"
 
 namespace {
@@ -14,8 +17,10 @@ namespace {
 void usage(std::FILE* f) {
   std::fprintf(f,
                "usage: hqp_sim --scenario NAME [options]\n"
-               "  --scenario NAME     stand | push | three-legs | drive-fault\n"
+               "  --scenario NAME     stand | push | three-legs | drive-fault | hold\n"
                "  --list              list the scenarios and exit\n"
+               "  --fault-table       run every row of the documented fault table, print it as\n"
+               "                      measured (markdown); exit 1 if a row differs from the documented one\n"
                "  --controller K      wbc (whole-body controller, default) | pd (joint-PD stand)\n"
                "  --can IFACE         SocketCAN interface (e.g. vcan0); default: in-process loopback\n"
                "  --external-drives   the drives and physics run in sim_drives (needs --can)\n"
@@ -31,6 +36,7 @@ void usage(std::FILE* f) {
                "  --no-timing         solve_us column 0: the CSV is bit-reproducible\n"
                "  --model FILE        MJCF (default: the bundled quadruped)\n"
                "  --timeout-ms N      lockstep wait for the other side (default 2000)\n");
+  std::fputs(hqpctl::sim::fault_syntax_help(), f);
 }
 
 std::string default_out_root() {
@@ -41,6 +47,26 @@ std::string default_out_root() {
   const std::size_t slash = exe.rfind('/');
   const std::string bin = slash == std::string::npos ? "." : exe.substr(0, slash);
   return bin + "/../out";
+}
+
+// Runs every documented fault case and prints the README table as measured.
+int print_fault_table() {
+  using namespace hqpctl::sim;
+  std::vector<FaultResult> measured;
+  int rc = 0;
+  for (const FaultCase& c : fault_cases()) {
+    const FaultRun run = run_fault_case(c);
+    measured.push_back(run.measured);
+    const std::string diff = compare_results(c.expected, run.measured);
+    const CommandCheckStats& k = run.summary.commands;
+    if (run.rc != 0 || !diff.empty() || k.non_finite != 0 || k.over_limit != 0 || run.summary.nonfinite_commands != 0) {
+      std::fprintf(stderr, "hqp_sim: %s: %s%s%s\n", c.faults.c_str(), run.summary.error.c_str(), diff.c_str(),
+                   k.first_bad.c_str());
+      rc = 1;
+    }
+  }
+  std::fputs(fault_table_markdown(fault_cases(), measured).c_str(), stdout);
+  return rc;
 }
 
 bool parse_double(const char* s, double* v) {
@@ -76,6 +102,8 @@ int main(int argc, char** argv) {
         std::printf("%-12s %s\n", n.c_str(), s.description.c_str());
       }
       return 0;
+    } else if (a == "--fault-table") {
+      return print_fault_table();
     } else if (a == "--scenario") {
       scenario = next("--scenario");
     } else if (a == "--controller") {
@@ -108,6 +136,14 @@ int main(int argc, char** argv) {
       o.plot = false;
     } else if (a == "--no-timing") {
       o.log_timing = false;
+    } else if (a == "--fault") {
+      FaultSpec spec;
+      std::string err;
+      if (!parse_fault_spec(next("--fault"), hqpctl::firmware::kNumJoints, &spec, &err)) {
+        std::fprintf(stderr, "hqp_sim: --fault: %s\n", err.c_str());
+        return 2;
+      }
+      o.faults.push_back(spec);
     } else if (a == "--model") {
       o.model_path = next("--model");
     } else if (a == "--timeout-ms") {

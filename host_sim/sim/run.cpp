@@ -45,6 +45,7 @@ std::int64_t thread_cpu_ns() {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kGravity = 9.81;
+constexpr int kNj = firmware::kNumJoints;
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -77,8 +78,382 @@ std::vector<std::string> log_columns(int nj, int nl) {
     for (const char* a : {"_x", "_y", "_z"}) c.push_back("f" + s + a);
   }
   for (int l = 0; l < nl; ++l) c.push_back("fplan" + std::to_string(l) + "_z");
-  c.insert(c.end(), {"push_x", "push_y", "push_z", "iterations", "solve_us"});
+  c.insert(c.end(), {"push_x", "push_y", "push_z", "iterations", "solve_us", "bus_faults", "bus_state"});
   return c;
+}
+
+// Rendered snapshots: 6 tiles (3 x 2) in one PNG.
+constexpr int kTiles = 6, kTileW = 400, kTileH = 300;
+
+// Everything one run holds; the phases below (setup, cycles, summary) fill and read it.
+struct Run {
+  Run(const RunOptions& options, RunSummary& summary) : o(options), s(summary) {}
+  const RunOptions& o;
+  RunSummary& s;
+  MujocoPlant plant;
+  std::vector<double> stand_q, crouch_q;
+  double dt = 1e-3;
+  long long cycles = 0;
+  SimBuses buses;
+  std::unique_ptr<FaultBus> wire;  // only with --fault
+  std::unique_ptr<LockstepControllerBus> lbus;
+  hal::CanBus* robot_bus = nullptr;
+  std::vector<hal::MitJointDriver> drivers;
+  hal::JointDriver* ptrs[kNj] = {};
+  firmware::CanImuReceiver<double> imu{firmware::kDefaultImuBaseId};
+  std::unique_ptr<firmware::StandController<double>> pd;
+  std::unique_ptr<WbcSetup> wbc;
+  firmware::Controller<double>* controller = nullptr;
+  std::unique_ptr<firmware::ControlLoop<double>> loop;
+  std::unique_ptr<SimRobot> robot;
+  CsvLog log;
+#if HQPCTL_HAVE_RENDER
+  std::unique_ptr<OffscreenRenderer> renderer;
+#endif
+  std::vector<unsigned char> sheet;
+  std::vector<long long> snap_cycles;
+  // Summary accumulators.
+  std::vector<double> solve_us;
+  double fz_ratio_sum = 0.0;
+  long long fz_ratio_n = 0;
+  long long settle_cycle = 0;
+  std::uint32_t last_faults = 0;
+};
+
+// ---- setup ----
+
+int setup_plant(Run& r) {
+  RunSummary& s = r.s;
+  const std::string model = r.o.model_path.empty() ? default_model_path() : r.o.model_path;
+  if (r.plant.load(model) != PlantStatus::ok) {
+    s.error = r.plant.error();
+    return 2;
+  }
+  if (r.plant.num_joints() != kNj || r.plant.num_legs() != firmware::kNumLegs) {
+    s.error = "the model must have 4 legs with 3 joints each";
+    return 2;
+  }
+  if (!r.plant.keyframe_joints("stand", &r.stand_q) || !r.plant.keyframe_joints("crouch", &r.crouch_q)) {
+    s.error = "the model needs keyframes named \"stand\" and \"crouch\"";
+    return 2;
+  }
+  if (!r.o.faults.empty() && r.o.external_drives) {
+    s.error = "--fault needs the robot side in this process (not --external-drives)";
+    return 2;
+  }
+  r.plant.reset(r.stand_q.data());
+  s.stand_height_m = r.plant.base().position[2];
+  r.plant.reset(r.o.scenario.start_crouched ? r.crouch_q.data() : r.stand_q.data());
+  r.dt = r.plant.timestep();
+  const double duration = r.o.duration > 0.0 ? r.o.duration : r.o.scenario.duration;
+  r.cycles = static_cast<long long>(std::llround(duration / r.dt));
+  return 0;
+}
+
+FaultBusOptions fault_bus_options(const Run& r) {
+  FaultBusOptions fo;
+  fo.dt = r.dt;
+  fo.seed = r.o.seed;
+  for (int j = 0; j < kNj; ++j) {
+    fo.joint_limits.push_back(limits_for_joint(j));
+    JointCommandLimits cl;
+    cl.drive = limits_for_joint(j);
+    cl.q_min = r.plant.joint_lower(j);
+    cl.q_max = r.plant.joint_upper(j);
+    cl.tau_max = r.plant.joint_torque_limit(j);
+    fo.command_limits.push_back(cl);
+  }
+  return fo;
+}
+
+// The two ends of the bus, with the faulty wire between them when faults are asked for.
+int setup_buses(Run& r) {
+  if (!open_sim_buses(r.o.can_interface, !r.o.external_drives, &r.buses, &r.s.error)) return 1;
+  r.s.bus = r.buses.description + (r.o.external_drives ? " (drives in sim_drives)" : "");
+  hal::CanBus* controller_bus = r.buses.controller;
+  r.robot_bus = r.buses.robot;
+  if (!r.o.faults.empty()) {
+    r.wire = std::make_unique<FaultBus>(*r.buses.controller, *r.buses.robot, r.o.faults, fault_bus_options(r));
+    controller_bus = &r.wire->controller_end();
+    r.robot_bus = &r.wire->robot_end();
+    r.s.bus += ", faults:";
+    for (const FaultSpec& f : r.o.faults) r.s.bus += " " + f.text;
+  }
+  r.lbus = std::make_unique<LockstepControllerBus>(*controller_bus, r.o.wall_timeout_ms * 1000u);
+  return 0;
+}
+
+// The controller side: MIT drivers, the controller, the control loop.
+int setup_controller(Run& r) {
+  r.drivers.reserve(kNj);
+  for (int j = 0; j < kNj; ++j) {
+    hal::MitDriverConfig c;
+    c.motor_id = static_cast<std::uint8_t>(1 + j);
+    c.reply_can_id = 0;
+    c.limits = limits_for_joint(j);
+    r.drivers.emplace_back(*r.lbus, c);
+  }
+  for (int j = 0; j < kNj; ++j) r.ptrs[j] = &r.drivers[static_cast<std::size_t>(j)];
+  firmware::StandControllerOptions<double> pd_opt;
+  for (std::size_t j = 0; j < kNj; ++j) pd_opt.stand_q[j] = r.stand_q[j];
+  r.pd = std::make_unique<firmware::StandController<double>>(pd_opt);
+  r.controller = r.pd.get();
+  if (r.o.controller == ControllerKind::wbc) {
+    r.wbc = make_wbc_setup(r.stand_q, r.s.stand_height_m, &r.s.error);
+    if (!r.wbc) return 1;
+    r.controller = r.wbc->controller();
+  }
+  r.s.controller = r.controller->name();
+  firmware::ControlLoopOptions<double> lo;
+  lo.period = r.dt;
+  lo.supervision.reply_deadline_cycles = 3;  // the documented bound: damping 3 cycles after the last reply
+  r.loop = std::make_unique<firmware::ControlLoop<double>>(*r.lbus, r.ptrs, *r.controller, r.imu, lo, &thread_cpu_ns);
+  return 0;
+}
+
+// The robot side (in this process unless sim_drives plays it), the log and the snapshots.
+int setup_robot_and_log(Run& r) {
+  SimRobotOptions ro;
+  ro.seed = r.o.seed;
+  ro.noise_q = r.o.noise_q;
+  ro.noise_qd = r.o.noise_qd;
+  ro.reply_delay_cycles = r.o.reply_delay_cycles;
+  if (!r.o.external_drives) r.robot = std::make_unique<SimRobot>(r.plant, ro);
+  if (r.o.out_dir.empty()) return 0;
+  if (!make_dirs(r.o.out_dir)) {
+    r.s.error = "cannot create " + r.o.out_dir;
+    return 1;
+  }
+  r.s.csv_path = r.o.out_dir + "/" + r.o.scenario.name + ".csv";
+  if (!r.log.open(r.s.csv_path, log_columns(kNj, firmware::kNumLegs))) {
+    r.s.error = "cannot write " + r.s.csv_path;
+    return 1;
+  }
+#if HQPCTL_HAVE_RENDER
+  if (r.o.render && r.robot) {
+    r.renderer = std::make_unique<OffscreenRenderer>();
+    std::string rerr;
+    if (!r.renderer->init(r.plant, kTileW, kTileH, &rerr)) {
+      std::fprintf(stderr, "hqp_sim: no rendering: %s\n", rerr.c_str());
+      r.renderer.reset();
+      return 0;
+    }
+    r.sheet.assign(static_cast<std::size_t>(3 * kTileW) * (2 * kTileH) * 3, 255);
+    const std::vector<double>& given = r.o.scenario.snapshots;
+    for (int i = 0; i < kTiles; ++i) {
+      const long long c = given.size() == static_cast<std::size_t>(kTiles)
+                              ? std::llround(given[static_cast<std::size_t>(i)] / r.dt)
+                              : i * (r.cycles - 1) / (kTiles - 1);
+      r.snap_cycles.push_back(std::min(c, r.cycles - 1));
+    }
+  }
+#else
+  if (r.o.render) std::fprintf(stderr, "hqp_sim: built without EGL/libOpenGL: no --render\n");
+#endif
+  return 0;
+}
+
+int setup_run(Run& r) {
+  r.s = RunSummary{};
+  r.s.scenario = r.o.scenario.name;
+  if (const int rc = setup_plant(r)) return rc;
+  if (const int rc = setup_buses(r)) return rc;
+  if (const int rc = setup_controller(r)) return rc;
+  if (const int rc = setup_robot_and_log(r)) return rc;
+  const Scenario& sc = r.o.scenario;
+  r.s.fault_cycle = sc.fault_at >= 0.0 ? std::llround(sc.fault_at / r.dt) : -1;
+  r.settle_cycle = std::llround(sc.settle_time / r.dt);
+  return 0;
+}
+
+// ---- one cycle ----
+
+// Controller step, SYNC, robot step. False (and s.error) when the lockstep broke.
+bool step_cycle(Run& r, long long k) {
+  const Scenario& sc = r.o.scenario;
+  const double t = static_cast<double>(k) * r.dt;
+  const std::int64_t now_ns = k * static_cast<std::int64_t>(std::llround(r.dt * 1e9));
+  if (r.robot) {
+    r.robot->set_push(push_at(sc, t));
+    if (k == r.s.fault_cycle) r.robot->set_drive_silent(sc.fault_joint, true);
+  }
+  if (r.wire) r.wire->begin_cycle(k);
+  const firmware::Mode mode =
+      sc.three_legs_at >= 0.0 && t >= sc.three_legs_at - 1e-9 ? firmware::Mode::three_legs : firmware::Mode::stand;
+  r.buses.set_time_ns(now_ns);
+  r.lbus->set_time_ns(now_ns);
+  r.loop->step(mode);
+  if (r.lbus->status() != LockstepStatus::ok) {
+    r.s.error = std::string("controller side: ") + to_string(r.lbus->status());
+    return false;
+  }
+  if (r.lbus->end_cycle() != hal::TxStatus::kOk) {
+    r.s.error = "controller side: cannot send SYNC";
+    return false;
+  }
+  if (r.robot) {
+    const LockstepStatus rs = r.robot->serve_cycle(*r.robot_bus, r.o.wall_timeout_ms * 1000u);
+    if (rs != LockstepStatus::ok) {
+      r.s.error = std::string("robot side: ") + to_string(rs) +
+                  (rs == LockstepStatus::plant_failed ? ": " + r.plant.error() : "");
+      return false;
+    }
+  }
+  return true;
+}
+
+// Drives on the robot side that hold the damping setpoint (kp 0, tau_ff 0 to within one code
+// step: 12-bit torque codes have no exact zero) or left motor mode.
+int drives_damped(const SimRobot& robot) {
+  int n = 0;
+  for (int j = 0; j < kNj; ++j) {
+    const hal::SimMitDrive& d = robot.drive(j);
+    const hal::MitLimits& l = d.config().limits;
+    const float step = (l.t_max - l.t_min) / 4095.0f;
+    n += !d.motor_mode() || (d.setpoint().kp == 0.0f && std::fabs(d.setpoint().tau_ff) <= step);
+  }
+  return n;
+}
+
+// The summary's per-cycle part: faults, damping, tilt, height, forces, fall.
+void account_cycle(Run& r, long long k, const BaseState& truth, double tilt) {
+  RunSummary& s = r.s;
+  const firmware::CycleReport<double>& rep = r.loop->report();
+  if (rep.faults != r.last_faults) {
+    for (std::uint32_t b = rep.faults & ~r.last_faults; b; b &= b - 1) ++s.faults_seen;
+    r.last_faults = rep.faults;
+  }
+  if (s.damping_cycle < 0 && rep.phase >= firmware::LoopPhase::damping) s.damping_cycle = k;
+  if (r.robot && s.damping_cycle >= 0) {
+    const int n = drives_damped(*r.robot);
+    s.max_drives_damped = std::max(s.max_drives_damped, n);
+    if (n == kNj && s.drives_damped_cycle < 0) s.drives_damped_cycle = k;
+  }
+  if (rep.phase == firmware::LoopPhase::running && rep.controller_ns > 0) {
+    r.solve_us.push_back(1e-3 * static_cast<double>(rep.controller_ns));
+  }
+  double fz = 0.0;
+  for (int l = 0; l < firmware::kNumLegs; ++l) {
+    const auto f = r.plant.leg_contact_force(l);
+    fz += f[2];
+    s.max_foot_force_n = std::max(s.max_foot_force_n, std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]));
+  }
+  if (k >= r.settle_cycle && r.robot) {
+    s.max_tilt_deg = std::max(s.max_tilt_deg, tilt * 180.0 / kPi);
+    s.max_height_error_m = std::max(s.max_height_error_m, std::fabs(truth.position[2] - s.stand_height_m));
+    r.fz_ratio_sum += fz / (r.plant.total_mass() * kGravity);
+    ++r.fz_ratio_n;
+  }
+  if (r.robot && (r.plant.base_ground_contact() || tilt > kPi / 4)) s.fell = true;
+  s.final_height_m = truth.position[2];
+}
+
+void log_row(Run& r, long long k, const BaseState& truth, double tilt) {
+  CsvLog& log = r.log;
+  const firmware::CycleReport<double>& rep = r.loop->report();
+  const firmware::RobotState<double>& st = r.loop->state();
+  log.add(static_cast<double>(k) * r.dt);
+  log.add_int(static_cast<int>(rep.phase));
+  log.add_int(rep.faults);
+  for (double v : truth.position) log.add(v);
+  for (double v : truth.quat_wxyz) log.add(v);
+  log.add(tilt * 180.0 / kPi);
+  for (int j = 0; j < kNj; ++j) {
+    const auto i = static_cast<std::size_t>(j);
+    const firmware::JointSetpoint<double>& sp = r.loop->sent()[i];
+    for (double v : {st.q[i], st.qd[i], sp.q_des, sp.qd_des, sp.kp, sp.kd, sp.tau_ff, st.tau[i]}) log.add(v);
+    log.add(r.robot ? r.robot->applied_torque(j) : st.tau[i]);
+  }
+  for (int l = 0; l < firmware::kNumLegs; ++l) {
+    for (double v : r.plant.leg_contact_force(l)) log.add(r.robot ? v : 0.0);
+  }
+  for (int l = 0; l < firmware::kNumLegs; ++l) log.add(r.loop->output().contact_force[static_cast<std::size_t>(l)][2]);
+  for (double v : push_at(r.o.scenario, static_cast<double>(k) * r.dt)) log.add(v);
+  log.add_int(rep.solver_iterations);
+  log.add(r.o.log_timing ? 1e-3 * static_cast<double>(rep.controller_ns) : 0.0);
+  log.add_int(r.wire ? r.wire->acted_in_cycle() : 0);
+  log.add_int(static_cast<int>(r.lbus->state()));
+  log.end_row();
+}
+
+void render_snapshot(Run& r, long long k) {
+#if HQPCTL_HAVE_RENDER
+  for (int i = 0; r.renderer && i < kTiles; ++i) {
+    if (r.snap_cycles[static_cast<std::size_t>(i)] != k) continue;
+    std::vector<unsigned char> img;
+    if (!r.renderer->render(r.plant, &img)) continue;
+    const int w = r.renderer->width(), h = r.renderer->height();
+    const std::size_t x0 = static_cast<std::size_t>((i % 3) * kTileW), y0 = static_cast<std::size_t>((i / 3) * kTileH);
+    for (int y = 0; y < h; ++y) {
+      std::memcpy(&r.sheet[((y0 + static_cast<std::size_t>(y)) * 3 * kTileW + x0) * 3],
+                  &img[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) * 3], static_cast<std::size_t>(w) * 3);
+    }
+  }
+#else
+  (void)r;
+  (void)k;
+#endif
+}
+
+void run_cycles(Run& r) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0 = process_cpu_s();
+  r.lbus->start();
+  for (long long k = 0; k < r.cycles; ++k) {
+    if (!step_cycle(r, k)) break;
+    BaseState truth;
+    if (r.robot) {
+      truth = r.plant.base();
+    } else {
+      truth.position = r.loop->state().base.position;
+      truth.quat_wxyz = r.loop->state().base.quat_wxyz;
+    }
+    const double tilt = base_tilt(truth);
+    account_cycle(r, k, truth, tilt);
+    if (r.log.is_open()) log_row(r, k, truth, tilt);
+    render_snapshot(r, k);
+    ++r.s.cycles;
+    if (r.o.realtime) {
+      const auto next = std::chrono::nanoseconds(std::llround(static_cast<double>(k + 1) * r.dt * 1e9));
+      std::this_thread::sleep_until(wall0 + next);
+    }
+  }
+  r.s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.s.cpu_seconds = process_cpu_s() - cpu0;
+}
+
+// ---- summary ----
+
+void finish_run(Run& r) {
+  RunSummary& s = r.s;
+  const Scenario& sc = r.o.scenario;
+  r.log.close();
+  s.sim_seconds = static_cast<double>(s.cycles) * r.dt;
+  s.solve_us_median = median(r.solve_us);
+  s.solve_us_max = r.solve_us.empty() ? 0.0 : *std::max_element(r.solve_us.begin(), r.solve_us.end());
+  s.mean_vertical_force_ratio = r.fz_ratio_n ? r.fz_ratio_sum / static_cast<double>(r.fz_ratio_n) : 0.0;
+  s.completed = s.error.empty() && s.cycles == r.cycles;
+  s.fault_bits = r.loop->report().faults;
+  s.unread_frames = static_cast<long long>(r.lbus->unread());
+  for (const hal::MitJointDriver& d : r.drivers) s.nonfinite_commands += d.counters().rejected_nonfinite;
+  if (r.wire) {
+    s.bus_fault_cycle = r.wire->first_fault_cycle();
+    s.wire = r.wire->stats();
+    s.commands = r.wire->commands();
+  }
+#if HQPCTL_HAVE_RENDER
+  if (r.renderer && !r.sheet.empty()) {
+    s.frames_path = r.o.out_dir + "/" + sc.name + "_frames.png";
+    if (!write_png(s.frames_path, 3 * kTileW, 2 * kTileH, r.sheet)) s.frames_path = "(cannot write frames)";
+  }
+#endif
+  if (s.completed && r.log.columns() > 0 && r.o.plot && !s.csv_path.empty()) {
+    s.png_path = r.o.out_dir + "/" + sc.name + ".png";
+    const std::string cmd = "gnuplot -e \"csv='" + s.csv_path + "'; png='" + s.png_path + "'; title='hqp_sim " +
+                            sc.name + " (" + s.controller + ", " + r.buses.description + ")'\" " + HQPCTL_PLOT_SCRIPT +
+                            " 2> " + r.o.out_dir + "/gnuplot.log";
+    if (std::system(cmd.c_str()) != 0) s.png_path = "(gnuplot failed: see " + r.o.out_dir + "/gnuplot.log)";
+  }
 }
 
 }  // namespace
@@ -86,254 +461,11 @@ std::vector<std::string> log_columns(int nj, int nl) {
 std::string default_model_path() { return HQPCTL_DEFAULT_MODEL; }
 
 int run_scenario(const RunOptions& o, RunSummary* out) {
-  RunSummary& s = *out;
-  s = RunSummary{};
-  const Scenario& sc = o.scenario;
-  s.scenario = sc.name;
-  const double duration = o.duration > 0.0 ? o.duration : sc.duration;
-
-  // --- the plant (also on the controller side when the drives run elsewhere: it gives the
-  // model's keyframes and the stand height for the summary) ---
-  MujocoPlant plant;
-  const std::string model = o.model_path.empty() ? default_model_path() : o.model_path;
-  if (plant.load(model) != PlantStatus::ok) {
-    s.error = plant.error();
-    return 2;
-  }
-  if (plant.num_joints() != firmware::kNumJoints || plant.num_legs() != firmware::kNumLegs) {
-    s.error = "the model must have 4 legs with 3 joints each";
-    return 2;
-  }
-  std::vector<double> stand_q, crouch_q;
-  if (!plant.keyframe_joints("stand", &stand_q) || !plant.keyframe_joints("crouch", &crouch_q)) {
-    s.error = "the model needs keyframes named \"stand\" and \"crouch\"";
-    return 2;
-  }
-  plant.reset(stand_q.data());
-  s.stand_height_m = plant.base().position[2];
-  plant.reset(sc.start_crouched ? crouch_q.data() : stand_q.data());
-  const double dt = plant.timestep();
-  const long long cycles = static_cast<long long>(std::llround(duration / dt));
-
-  // --- the buses: the controller's and the robot side's ends ---
-  SimBuses buses;
-  if (!open_sim_buses(o.can_interface, !o.external_drives, &buses, &s.error)) return 1;
-  s.bus = buses.description + (o.external_drives ? " (drives in sim_drives)" : "");
-  LockstepControllerBus lbus(*buses.controller, o.wall_timeout_ms * 1000u);
-
-  // --- the controller side: MIT drivers, IMU receiver, controller, control loop ---
-  std::vector<hal::MitJointDriver> drivers;
-  drivers.reserve(firmware::kNumJoints);
-  hal::JointDriver* ptrs[firmware::kNumJoints];
-  for (int j = 0; j < firmware::kNumJoints; ++j) {
-    hal::MitDriverConfig c;
-    c.motor_id = static_cast<std::uint8_t>(1 + j);
-    c.reply_can_id = 0;
-    c.limits = limits_for_joint(j);
-    drivers.emplace_back(lbus, c);
-  }
-  for (int j = 0; j < firmware::kNumJoints; ++j) ptrs[j] = &drivers[static_cast<std::size_t>(j)];
-  firmware::CanImuReceiver<double> imu(firmware::kDefaultImuBaseId);
-
-  firmware::StandControllerOptions<double> pd_opt;
-  for (int j = 0; j < firmware::kNumJoints; ++j) pd_opt.stand_q[static_cast<std::size_t>(j)] = stand_q[static_cast<std::size_t>(j)];
-  firmware::StandController<double> pd(pd_opt);
-  std::unique_ptr<WbcSetup> wbc;
-  firmware::Controller<double>* controller = &pd;
-  if (o.controller == ControllerKind::wbc) {
-    wbc = make_wbc_setup(stand_q, s.stand_height_m, &s.error);
-    if (!wbc) return 1;
-    controller = wbc->controller();
-  }
-  s.controller = controller->name();
-  firmware::ControlLoopOptions<double> lo;
-  lo.period = dt;
-  lo.supervision.reply_deadline_cycles = 3;  // the documented bound: damping 3 cycles after the last reply
-  firmware::ControlLoop<double> loop(lbus, ptrs, *controller, imu, lo, &thread_cpu_ns);
-
-  // --- the robot side, in this process unless sim_drives plays it ---
-  SimRobotOptions ro;
-  ro.seed = o.seed;
-  ro.noise_q = o.noise_q;
-  ro.noise_qd = o.noise_qd;
-  ro.reply_delay_cycles = o.reply_delay_cycles;
-  std::unique_ptr<SimRobot> robot;
-  if (!o.external_drives) robot = std::make_unique<SimRobot>(plant, ro);
-
-  CsvLog log;
-  if (!o.out_dir.empty()) {
-    if (!make_dirs(o.out_dir)) {
-      s.error = "cannot create " + o.out_dir;
-      return 1;
-    }
-    s.csv_path = o.out_dir + "/" + sc.name + ".csv";
-    if (!log.open(s.csv_path, log_columns(firmware::kNumJoints, firmware::kNumLegs))) {
-      s.error = "cannot write " + s.csv_path;
-      return 1;
-    }
-  }
-
-  // Rendered snapshots: 6 tiles (3 x 2) at evenly spaced times, in one PNG.
-  constexpr int kTiles = 6, kTileW = 400, kTileH = 300;
-  std::vector<unsigned char> sheet;
-  std::vector<long long> snap_cycles;
-#if HQPCTL_HAVE_RENDER
-  std::unique_ptr<OffscreenRenderer> renderer;
-  if (o.render && robot && !o.out_dir.empty()) {
-    renderer = std::make_unique<OffscreenRenderer>();
-    std::string rerr;
-    if (!renderer->init(plant, kTileW, kTileH, &rerr)) {
-      std::fprintf(stderr, "hqp_sim: no rendering: %s\n", rerr.c_str());
-      renderer.reset();
-    } else {
-      sheet.assign(static_cast<std::size_t>(3 * kTileW) * (2 * kTileH) * 3, 255);
-      for (int i = 0; i < kTiles; ++i) {
-        const bool given = sc.snapshots.size() == static_cast<std::size_t>(kTiles);
-        const long long c = given ? std::llround(sc.snapshots[static_cast<std::size_t>(i)] / dt)
-                                  : i * (cycles - 1) / (kTiles - 1);
-        snap_cycles.push_back(std::min(c, cycles - 1));
-      }
-    }
-  }
-#else
-  if (o.render) std::fprintf(stderr, "hqp_sim: built without EGL/libOpenGL: no --render\n");
-#endif
-  std::vector<double> solve_us;
-  double fz_ratio_sum = 0.0;
-  long long fz_ratio_n = 0;
-  const double mg = plant.total_mass() * kGravity;
-  const long long fault_cycle = sc.fault_at >= 0.0 ? std::llround(sc.fault_at / dt) : -1;
-  const long long settle_cycle = std::llround(sc.settle_time / dt);
-  s.fault_cycle = fault_cycle;
-  const auto wall0 = std::chrono::steady_clock::now();
-  const double cpu0 = process_cpu_s();
-  lbus.start();
-  std::uint32_t last_faults = 0;
-  for (long long k = 0; k < cycles; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    const std::int64_t now_ns = k * static_cast<std::int64_t>(std::llround(dt * 1e9));
-    const std::array<double, 3> push = push_at(sc, t);
-    if (robot) {
-      robot->set_push(push);
-      if (k == fault_cycle) robot->set_drive_silent(sc.fault_joint, true);
-    }
-    const firmware::Mode mode = sc.three_legs_at >= 0.0 && t >= sc.three_legs_at - 1e-9 ? firmware::Mode::three_legs
-                                                                                          : firmware::Mode::stand;
-    buses.set_time_ns(now_ns);
-    lbus.set_time_ns(now_ns);
-    const firmware::CycleReport<double>& rep = loop.step(mode);
-    if (lbus.status() != LockstepStatus::ok) {
-      s.error = std::string("controller side: ") + to_string(lbus.status());
-      break;
-    }
-    if (lbus.end_cycle() != hal::TxStatus::kOk) {
-      s.error = "controller side: cannot send SYNC";
-      break;
-    }
-    if (robot) {
-      const LockstepStatus rs = robot->serve_cycle(*buses.robot, o.wall_timeout_ms * 1000u);
-      if (rs != LockstepStatus::ok) {
-        s.error = std::string("robot side: ") + to_string(rs) + (rs == LockstepStatus::plant_failed ? ": " + plant.error() : "");
-        break;
-      }
-    }
-    // --- bookkeeping: the log row and the summary ---
-    const firmware::RobotState<double>& st = loop.state();
-    BaseState truth;
-    if (robot) {
-      truth = plant.base();
-    } else {
-      truth.position = st.base.position;
-      truth.quat_wxyz = st.base.quat_wxyz;
-    }
-    const double tilt = base_tilt(truth);
-    if (rep.faults != last_faults) {
-      for (std::uint32_t b = rep.faults & ~last_faults; b; b &= b - 1) ++s.faults_seen;
-      last_faults = rep.faults;
-    }
-    if (s.damping_cycle < 0 && rep.phase >= firmware::LoopPhase::damping) s.damping_cycle = k;
-    if (rep.phase == firmware::LoopPhase::running && rep.controller_ns > 0) solve_us.push_back(1e-3 * static_cast<double>(rep.controller_ns));
-    double fz = 0.0;
-    for (int l = 0; l < firmware::kNumLegs; ++l) {
-      const auto f = plant.leg_contact_force(l);
-      fz += f[2];
-      s.max_foot_force_n = std::max(s.max_foot_force_n, std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]));
-    }
-    if (k >= settle_cycle && robot) {
-      s.max_tilt_deg = std::max(s.max_tilt_deg, tilt * 180.0 / kPi);
-      s.max_height_error_m = std::max(s.max_height_error_m, std::fabs(truth.position[2] - s.stand_height_m));
-      fz_ratio_sum += fz / mg;
-      ++fz_ratio_n;
-    }
-    if (robot && (plant.base_ground_contact() || tilt > kPi / 4)) s.fell = true;
-    s.final_height_m = truth.position[2];
-    if (log.is_open()) {
-      log.add(t);
-      log.add_int(static_cast<int>(rep.phase));
-      log.add_int(rep.faults);
-      for (double v : truth.position) log.add(v);
-      for (double v : truth.quat_wxyz) log.add(v);
-      log.add(tilt * 180.0 / kPi);
-      for (int j = 0; j < firmware::kNumJoints; ++j) {
-        const auto i = static_cast<std::size_t>(j);
-        const firmware::JointSetpoint<double>& sp = loop.sent()[i];
-        log.add(st.q[i]);
-        log.add(st.qd[i]);
-        log.add(sp.q_des);
-        log.add(sp.qd_des);
-        log.add(sp.kp);
-        log.add(sp.kd);
-        log.add(sp.tau_ff);
-        log.add(st.tau[i]);
-        log.add(robot ? robot->applied_torque(j) : st.tau[i]);
-      }
-      for (int l = 0; l < firmware::kNumLegs; ++l) {
-        for (double v : plant.leg_contact_force(l)) log.add(robot ? v : 0.0);
-      }
-      for (int l = 0; l < firmware::kNumLegs; ++l) log.add(loop.output().contact_force[static_cast<std::size_t>(l)][2]);
-      for (double v : push) log.add(v);
-      log.add_int(rep.solver_iterations);
-      log.add(o.log_timing ? 1e-3 * static_cast<double>(rep.controller_ns) : 0.0);
-      log.end_row();
-    }
-#if HQPCTL_HAVE_RENDER
-    for (int i = 0; renderer && i < kTiles; ++i) {
-      if (snap_cycles[static_cast<std::size_t>(i)] != k) continue;
-      std::vector<unsigned char> img;
-      if (!renderer->render(plant, &img)) continue;
-      const int w = renderer->width(), h = renderer->height();
-      const std::size_t x0 = static_cast<std::size_t>((i % 3) * kTileW), y0 = static_cast<std::size_t>((i / 3) * kTileH);
-      for (int y = 0; y < h; ++y) {
-        std::memcpy(&sheet[((y0 + static_cast<std::size_t>(y)) * 3 * kTileW + x0) * 3],
-                    &img[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) * 3], static_cast<std::size_t>(w) * 3);
-      }
-    }
-#endif
-    ++s.cycles;
-    if (o.realtime) std::this_thread::sleep_until(wall0 + std::chrono::nanoseconds(now_ns + static_cast<std::int64_t>(dt * 1e9)));
-  }
-  log.close();
-  s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  s.cpu_seconds = process_cpu_s() - cpu0;
-  s.sim_seconds = static_cast<double>(s.cycles) * dt;
-  s.solve_us_median = median(solve_us);
-  s.solve_us_max = solve_us.empty() ? 0.0 : *std::max_element(solve_us.begin(), solve_us.end());
-  s.mean_vertical_force_ratio = fz_ratio_n ? fz_ratio_sum / static_cast<double>(fz_ratio_n) : 0.0;
-  s.completed = s.error.empty() && s.cycles == cycles;
-#if HQPCTL_HAVE_RENDER
-  if (renderer && !sheet.empty()) {
-    s.frames_path = o.out_dir + "/" + sc.name + "_frames.png";
-    if (!write_png(s.frames_path, 3 * kTileW, 2 * kTileH, sheet)) s.frames_path = "(cannot write frames)";
-  }
-#endif
-  if (s.completed && log.columns() > 0 && o.plot && !s.csv_path.empty()) {
-    s.png_path = o.out_dir + "/" + sc.name + ".png";
-    const std::string cmd = "gnuplot -e \"csv='" + s.csv_path + "'; png='" + s.png_path + "'; title='hqp_sim " +
-                            sc.name + " (" + s.controller + ", " + buses.description + ")'\" " + HQPCTL_PLOT_SCRIPT +
-                            " 2> " + o.out_dir + "/gnuplot.log";
-    if (std::system(cmd.c_str()) != 0) s.png_path = "(gnuplot failed: see " + o.out_dir + "/gnuplot.log)";
-  }
-  return s.completed ? 0 : 1;
+  Run r(o, *out);
+  if (const int rc = setup_run(r)) return rc;
+  run_cycles(r);
+  finish_run(r);
+  return out->completed ? 0 : 1;
 }
 
 std::string format_summary(const RunSummary& s) {
@@ -350,8 +482,7 @@ std::string format_summary(const RunSummary& s) {
       "contact forces  sum f_z / (m g) = %.3f (mean after settling), max single foot %.1f N\n"
       "controller step %.1f us median, %.1f us max (thread CPU time)\n"
       "faults seen     %lld%s\n"
-      "fell            %s\n"
-      "result          %s%s\n",
+      "fell            %s\n",
       s.scenario.c_str(), s.controller.c_str(), s.bus.c_str(), s.sim_seconds, s.wall_seconds,
       s.wall_seconds > 0 ? s.sim_seconds / s.wall_seconds : 0.0, s.cycles, s.cpu_seconds,
       s.cpu_seconds > 0 ? s.sim_seconds / s.cpu_seconds : 0.0, s.max_tilt_deg, 1e3 * s.max_height_error_m,
@@ -362,8 +493,30 @@ std::string format_summary(const RunSummary& s) {
                             std::to_string(s.damping_cycle - s.fault_cycle) + " cycles)")
                                .c_str()
                          : "",
-      s.fell ? "yes" : "no", s.completed ? "completed" : "FAILED: ", s.error.c_str());
+      s.fell ? "yes" : "no");
   std::string r = buf;
+  if (s.bus_fault_cycle >= 0 || !s.commands.first_bad.empty() || s.commands.commands > 0) {
+    std::snprintf(buf, sizeof(buf),
+                  "bus faults      first acted in cycle %lld; damping from cycle %lld (%s); every drive damped %s\n"
+                  "                dropped %lld, delayed %lld, duplicated %lld, altered %lld, spoofed %lld, flood %lld,\n"
+                  "                CRC errors %lld (retransmitted), corrupted frames delivered %lld, lost to bus-off %lld,\n"
+                  "                bus-off events %lld, controller TEC/REC max %d/%d, frames left unread %lld\n"
+                  "commands        %lld checked on the robot side: %lld non-finite, %lld over a limit%s%s; %lld saturated;\n"
+                  "                %lld NaN/Inf commands refused by the drivers\n",
+                  s.bus_fault_cycle, s.damping_cycle,
+                  s.damping_cycle >= 0 && s.bus_fault_cycle >= 0
+                      ? ("+" + std::to_string(s.damping_cycle - s.bus_fault_cycle) + " cycles").c_str()
+                      : "-",
+                  s.drives_damped_cycle >= 0 ? ("from cycle " + std::to_string(s.drives_damped_cycle)).c_str()
+                                             : ("never (at most " + std::to_string(s.max_drives_damped) + " of 12)").c_str(),
+                  s.wire.dropped, s.wire.delayed, s.wire.duplicated, s.wire.altered, s.wire.spoofed, s.wire.flood_frames,
+                  s.wire.crc_errors, s.wire.corrupted_delivered, s.wire.lost_bus_off, s.wire.bus_off_events,
+                  s.wire.max_controller_tec, s.wire.max_controller_rec, s.unread_frames, s.commands.commands,
+                  s.commands.non_finite, s.commands.over_limit, s.commands.first_bad.empty() ? "" : ": first ",
+                  s.commands.first_bad.c_str(), s.commands.saturated, s.nonfinite_commands);
+    r += buf;
+  }
+  r += std::string("result          ") + (s.completed ? "completed" : "FAILED: ") + s.error + "\n";
   if (!s.csv_path.empty()) r += "log             " + s.csv_path + "\n";
   if (!s.png_path.empty()) r += "plot            " + s.png_path + "\n";
   if (!s.frames_path.empty()) r += "frames          " + s.frames_path + " (6 snapshots, left to right, top to bottom)\n";

@@ -4,7 +4,11 @@
 // lockstep on simulated time, over the loopback bus or SocketCAN. Host only.
 #include <cstdint>
 #include <string>
+#include <vector>
 
+#include "host_sim/sim/command_check.h"
+#include "host_sim/sim/fault_bus.h"
+#include "host_sim/sim/fault_spec.h"
 #include "host_sim/sim/scenario.h"
 
 namespace hqpctl::sim {
@@ -29,6 +33,8 @@ struct RunOptions {
   bool render = false;              // 6 rendered snapshots in one PNG (EGL, headless)
   bool quiet = false;
   std::uint32_t wall_timeout_ms = 2000;  // a silent peer ends the run (lockstep waits)
+  std::vector<FaultSpec> faults;    // bus faults between the two sides (fault_bus.h); needs the
+                                    // robot side in this process (not with external_drives)
 };
 
 struct RunSummary {
@@ -48,8 +54,18 @@ struct RunSummary {
   double solve_us_median = 0.0;       // controller step, thread CPU time
   double solve_us_max = 0.0;
   long long faults_seen = 0;          // supervision events
-  long long fault_cycle = -1;         // cycle the fault was injected
-  long long damping_cycle = -1;       // first cycle with every drive in damping
+  long long fault_cycle = -1;         // cycle the scenario's drive fault was injected
+  long long damping_cycle = -1;       // first cycle the loop is stopping (supervision's damping)
+  std::uint32_t fault_bits = 0;       // latched at the end: hal::FaultBit | firmware::LoopFaultBits
+  // Bus faults (--fault): the first cycle one acted, what the wire did, what the drives got.
+  long long bus_fault_cycle = -1;
+  long long drives_damped_cycle = -1; // first cycle from which every simulated drive holds the
+                                      // damping setpoint (kp 0, tau_ff 0) or is out of motor mode
+  int max_drives_damped = 0;          // most drives in that state at once (after damping began)
+  BusFaultStats wire;
+  CommandCheckStats commands;         // every command frame the drives received, checked
+  long long nonfinite_commands = 0;   // NaN/Inf commands the drivers refused to encode
+  long long unread_frames = 0;        // frames the bounded read loop left (discarded at cycle end)
   bool fell = false;                  // the trunk touched the floor or tilt > 45 deg
   bool completed = false;             // ran the whole duration without an error
   std::string error;

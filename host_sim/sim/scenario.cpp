@@ -53,6 +53,15 @@ std::vector<Scenario> all_scenarios() {
     s.snapshots = {0.9, 1.05, 1.1, 1.2, 1.3, 1.999};
     v.push_back(s);
   }
+  {
+    Scenario s;
+    s.name = "hold";
+    s.description = "standing, nothing happens: the base scenario of the --fault runs (faults from 0.5 s)";
+    s.duration = 1.5;
+    s.settle_time = 0.3;
+    s.snapshots = {0.4, 0.55, 0.7, 0.9, 1.1, 1.499};
+    v.push_back(s);
+  }
   return v;
 }
 

@@ -29,7 +29,7 @@ struct Scenario {
 // Sum of the pushes active at time t (the robot side applies it during that cycle's step).
 std::array<double, 3> push_at(const Scenario& s, double t);
 
-// stand, push, three-legs, drive-fault. False when the name is unknown.
+// stand, push, three-legs, drive-fault, hold. False when the name is unknown.
 bool find_scenario(const std::string& name, Scenario* out);
 std::vector<std::string> scenario_names();
 

@@ -7,21 +7,28 @@
 namespace hqpctl::sim {
 namespace {
 
-// Room for two cycles of traffic (12 commands + SYNC or 12 replies + 7 IMU + STEP_DONE).
+// Room for one cycle's traffic with a flood (fault_spec.h caps a flood at 200 frames per cycle)
+// on top of the 20 frames of a cycle (12 replies + 7 IMU + STEP_DONE).
 constexpr std::size_t kQueue = 256;
 
-struct LoopbackPair {
-  hal::LoopbackHub hub;
-  hal::LoopbackBus<kQueue> controller{hub};
-  hal::LoopbackBus<kQueue> robot{hub};
-};
-
-// Kernel-side filters, so each socket wakes only for its own traffic.
-// Controller: MIT replies (master id 0), the IMU stand-in's 7 frames, STEP_DONE.
+// Acceptance filters, so each end sees only its own traffic: kernel-side on SocketCAN, and the
+// same table on the loopback ports (as an MCU's CAN peripheral filters in hardware), so a
+// foreign frame is dropped or delivered alike on every bus.
+// Controller: MIT replies (master id 0), the IMU stand-in's window 0x090-0x097, STEP_DONE.
 const hal::CanFilter kControllerFilters[] = {
     {0x000, 0x7FF, false}, {0x090, 0x7F8, false}, {kStepDoneId, 0x7FF, false}};
 // Robot side: commands to motor ids 1..15 and SYNC.
 const hal::CanFilter kRobotFilters[] = {{0x000, 0x7F0, false}, {kSyncId, 0x7FF, false}};
+
+struct LoopbackPair {
+  LoopbackPair() {
+    controller.set_filters(hal::CanFilterList{kControllerFilters, 3});
+    robot.set_filters(hal::CanFilterList{kRobotFilters, 2});
+  }
+  hal::LoopbackHub hub;
+  hal::LoopbackBus<kQueue> controller{hub};
+  hal::LoopbackBus<kQueue> robot{hub};
+};
 
 struct SocketPair {
   hal::SocketCanBus controller;
