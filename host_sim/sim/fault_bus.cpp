@@ -238,6 +238,7 @@ bool FaultBus::apply_one(ActiveFault& a, const FrameInfo& c, const hal::CanFrame
   if (a.spec.kind == FaultKind::frozen && !a.have_last[static_cast<std::size_t>(c.joint)]) return false;  // nothing to repeat yet
   if (!draw(a)) return false;
   note(a);
+  if (trace_on_) trace_.push_back({cycle_, static_cast<int>(&a - active_.data()), c.joint, c.imu, c.dir, f.id});
   hal::CanFrame g = f;
   switch (a.spec.kind) {
     case FaultKind::drop: ++stats_.dropped; return true;

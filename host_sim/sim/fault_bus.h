@@ -64,6 +64,16 @@ struct BusFaultStats {
   int max_controller_rec = 0;
 };
 
+// One frame a frame-level fault acted on (kept only with set_trace(true)).
+struct FaultEvent {
+  long long cycle = 0;
+  int fault = 0;      // index into faults()
+  int joint = -1;     // -1: not a drive's frame
+  bool imu = false;
+  FaultDirection dir = FaultDirection::reply;
+  std::uint32_t id = 0;  // the frame's identifier
+};
+
 class FaultBus {
  public:
   FaultBus(hal::CanBus& controller_inner, hal::CanBus& robot_inner, std::vector<FaultSpec> faults,
@@ -84,6 +94,9 @@ class FaultBus {
   long long acted_in_cycle() const { return acted_in_cycle_; }  // frames altered, lost or added this cycle
   const BusFaultStats& stats() const { return stats_; }
   const CommandCheckStats& commands() const { return monitor_.stats(); }
+  // Records every frame-level action (drop, delay, duplicate, wrongid, frozen, garbage, spoof).
+  void set_trace(bool on) { trace_on_ = on; }
+  const std::vector<FaultEvent>& trace() const { return trace_; }
   hal::BusState controller_state() const;
 
  private:
@@ -160,6 +173,8 @@ class FaultBus {
   long long cycle_ = 0;
   long long acted_in_cycle_ = 0;
   std::uint32_t flood_counter_ = 0;
+  bool trace_on_ = false;
+  std::vector<FaultEvent> trace_;
 };
 
 }  // namespace hqpctl::sim

@@ -16,10 +16,10 @@ constexpr std::uint32_t kImu = firmware::kLoopFaultImu;
 constexpr int kNj = firmware::kNumJoints;
 
 FaultCase row(const char* faults, const char* what, long long damping_after, long long damped_after, int damped,
-              std::uint32_t bits, FaultOutcome outcome) {
+              std::uint32_t bits, FaultOutcome outcome, const char* scenario = "hold") {
   FaultCase c;
   c.faults = faults;
-  c.scenario = "hold";
+  c.scenario = scenario;
   c.what = what;
   c.expected = FaultResult{damping_after, damped_after, damped, bits, outcome};
   return c;
@@ -62,15 +62,17 @@ const std::vector<FaultCase>& fault_cases() {
       row("drop:at=0.5,rate=0.1", "10 % of all frames to the controller lost (replies and IMU)", 13, 13, 12,
           kDeadline, FaultOutcome::damps),
       row("drop:at=0.5,joint=imu", "the IMU stand-in's frames lost", 3, 3, 12, kImu, FaultOutcome::damps),
-      row("delay:at=0.5,cycles=2", "every reply 2 cycles late from 0.5 s", -1, -1, 0, 0, FaultOutcome::stands),
-      row("delay:at=0.5,cycles=3", "every reply 3 cycles late", 3, 3, 12, kDeadline, FaultOutcome::damps),
+      row("delay:at=0.5,cycles=2", "every reply and IMU frame 2 cycles late", -1, -1, 0, 0, FaultOutcome::stands),
+      row("delay:at=0.5,cycles=3", "every reply and IMU frame 3 cycles late (the IMU check runs first)", 3, 3, 12,
+          kImu, FaultOutcome::damps),
       row("duplicate:at=0.5", "every reply and IMU frame twice", -1, -1, 0, 0, FaultOutcome::stands),
       row("duplicate:at=0.5,dir=cmd", "every command twice (each drive answers twice)", -1, -1, 0, 0,
           FaultOutcome::stands),
       row("corrupt:at=0.5,rate=0.01", "1 % of transmissions get a bit flip: CRC catches all, retransmitted", -1, -1,
           0, 0, FaultOutcome::stands),
       row("corrupt:at=0.5,rate=0.3,recover=0.02",
-          "30 %: the controller's TEC passes 255, bus-off; it rejoins after 20 cycles", 12, 32, 12, kBusOff,
+          "30 % of transmissions flipped: the controller's TEC passes 255 (bus-off); it rejoins 20 cycles later", 12,
+          31, 12, kBusOff,
           FaultOutcome::damps),
       row("corrupt:at=0.5,rate=0.3", "as above without bus-off recovery", 12, -1, 0, kBusOff,
           FaultOutcome::stop_unsent),
@@ -83,6 +85,9 @@ const std::vector<FaultCase>& fault_cases() {
       row("flood:at=0.5,id=0x050,n=200", "200 per cycle on 0x050: the acceptance filter drops them", -1, -1, 0, 0,
           FaultOutcome::stands),
       row("frozen:at=0.5,joint=5", "the FR knee repeats its last reply", -1, -1, 0, 0, FaultOutcome::stands),
+      row("frozen:at=0.5,joint=all", "every drive repeats its last reply, standing still", -1, -1, 0, 0,
+          FaultOutcome::stands),
+      row("frozen:at=0.5,joint=all", "the same under the 8 N s pushes", -1, -1, 0, 0, FaultOutcome::falls, "push"),
       row("garbage:at=0.5,joint=5,count=1", "one FR knee reply with random q, qd, τ", -1, -1, 0, 0,
           FaultOutcome::stands),
       row("garbage:at=0.5,joint=5", "every FR knee reply random", -1, -1, 0, 0, FaultOutcome::falls),

@@ -174,6 +174,7 @@ int setup_buses(Run& r) {
   r.robot_bus = r.buses.robot;
   if (!r.o.faults.empty()) {
     r.wire = std::make_unique<FaultBus>(*r.buses.controller, *r.buses.robot, r.o.faults, fault_bus_options(r));
+    r.wire->set_trace(r.o.trace_faults);
     controller_bus = &r.wire->controller_end();
     r.robot_bus = &r.wire->robot_end();
     r.s.bus += ", faults:";
@@ -440,6 +441,7 @@ void finish_run(Run& r) {
     s.bus_fault_cycle = r.wire->first_fault_cycle();
     s.wire = r.wire->stats();
     s.commands = r.wire->commands();
+    s.fault_trace = r.wire->trace();
   }
 #if HQPCTL_HAVE_RENDER
   if (r.renderer && !r.sheet.empty()) {

@@ -35,6 +35,7 @@ struct RunOptions {
   std::uint32_t wall_timeout_ms = 2000;  // a silent peer ends the run (lockstep waits)
   std::vector<FaultSpec> faults;    // bus faults between the two sides (fault_bus.h); needs the
                                     // robot side in this process (not with external_drives)
+  bool trace_faults = false;        // keep every frame-level fault action in the summary
 };
 
 struct RunSummary {
@@ -66,6 +67,7 @@ struct RunSummary {
   CommandCheckStats commands;         // every command frame the drives received, checked
   long long nonfinite_commands = 0;   // NaN/Inf commands the drivers refused to encode
   long long unread_frames = 0;        // frames the bounded read loop left (discarded at cycle end)
+  std::vector<FaultEvent> fault_trace;  // with trace_faults
   bool fell = false;                  // the trunk touched the floor or tilt > 45 deg
   bool completed = false;             // ran the whole duration without an error
   std::string error;

@@ -13,6 +13,16 @@ hqpctl_add_test(NAME test_host_sim
   LIBS hqpctl_sim
   LABELS mujoco
   TIMEOUT 300)
+# The faulty bus (unit tests without the plant) and every row of the documented fault table
+# on the whole simulation (~1.5 s of simulated time per row).
+hqpctl_add_test(NAME test_host_sim_faults
+  SOURCES test_fault_bus.cpp test_fault_table.cpp
+  LIBS hqpctl_sim
+  LABELS mujoco
+  TIMEOUT 300)
+target_compile_definitions(test_host_sim_faults PRIVATE
+  HQPCTL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HQPCTL_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
 if(TARGET hqpctl_plant_render)
   hqpctl_add_test(NAME test_host_sim_render SOURCES test_render.cpp LIBS hqpctl_plant_render LABELS mujoco TIMEOUT 120)
   target_compile_definitions(test_host_sim_render PRIVATE
