@@ -13,6 +13,9 @@ namespace {
 constexpr std::uint32_t kDeadline = hal::kFaultDeadline;
 constexpr std::uint32_t kBusOff = hal::kFaultBusOff;
 constexpr std::uint32_t kImu = firmware::kLoopFaultImu;
+constexpr std::uint32_t kJump = hal::kFaultFeedbackJump;
+constexpr std::uint32_t kRange = hal::kFaultFeedbackRange;
+constexpr std::uint32_t kDuplicate = hal::kFaultFeedbackDuplicate;
 constexpr int kNj = firmware::kNumJoints;
 
 FaultCase row(const char* faults, const char* what, long long damping_after, long long damped_after, int damped,
@@ -50,7 +53,9 @@ const char* to_string(FaultOutcome o) {
 // Seed 1, whole-body controller, scenario hold (standing), every fault from 0.5 s (cycle 500).
 // The deadline rows follow from D = 3 (hal/supervision): the last reply is read in the cycle
 // the fault starts, so cycles_since_reply reaches 3 three cycles later; the IMU deadline is 3
-// too; bus-off is seen in the cycle it happens.
+// too; bus-off is seen in the cycle it happens. The feedback rows (range, jump, duplicate) from
+// N = 3 (hal/supervision/feedback_check.h): the first implausible reply, sent in the fault's
+// first cycle, is read one cycle later, and damping comes N - 1 = 2 cycles after that.
 const std::vector<FaultCase>& fault_cases() {
   static const std::vector<FaultCase> rows = {
       row("drop:at=0.5,joint=5,count=1", "one reply of the FR knee lost", -1, -1, 0, 0, FaultOutcome::stands),
@@ -65,9 +70,12 @@ const std::vector<FaultCase>& fault_cases() {
       row("delay:at=0.5,cycles=2", "every reply and IMU frame 2 cycles late", -1, -1, 0, 0, FaultOutcome::stands),
       row("delay:at=0.5,cycles=3", "every reply and IMU frame 3 cycles late (the IMU check runs first)", 3, 3, 12,
           kImu, FaultOutcome::damps),
-      row("duplicate:at=0.5", "every reply and IMU frame twice", -1, -1, 0, 0, FaultOutcome::stands),
-      row("duplicate:at=0.5,dir=cmd", "every command twice (each drive answers twice)", -1, -1, 0, 0,
-          FaultOutcome::stands),
+      row("duplicate:at=0.5,joint=5,count=2", "the FR knee replies of two consecutive cycles arrive twice (N = 3 tolerates 2)", -1, -1, 0,
+          0, FaultOutcome::stands),
+      row("duplicate:at=0.5", "every reply and IMU frame twice: two replies per drive and cycle", 3, 3, 12,
+          kDuplicate, FaultOutcome::damps),
+      row("duplicate:at=0.5,dir=cmd", "every command twice (each drive answers twice)", 3, 3, 12, kDuplicate,
+          FaultOutcome::damps),
       row("corrupt:at=0.5,rate=0.01", "1 % of transmissions get a bit flip: CRC catches all, retransmitted", -1, -1,
           0, 0, FaultOutcome::stands),
       row("corrupt:at=0.5,rate=0.3,recover=0.02",
@@ -76,8 +84,8 @@ const std::vector<FaultCase>& fault_cases() {
           FaultOutcome::damps),
       row("corrupt:at=0.5,rate=0.3", "as above without bus-off recovery", 12, -1, 0, kBusOff,
           FaultOutcome::stop_unsent),
-      row("wrongid:at=0.5,joint=5,as=4", "FR knee replies name the FR hip flexion drive", 3, 3, 12, kDeadline,
-          FaultOutcome::damps),
+      row("wrongid:at=0.5,joint=5,as=4", "FR knee replies name the FR hip flexion drive", 3, 3, 12,
+          kDeadline | kJump | kDuplicate, FaultOutcome::damps),
       row("flood:at=0.5,id=0x000,n=60", "60 foreign frames per cycle on the reply id: the IMU frames are not read",
           3, 3, 12, kImu, FaultOutcome::damps),
       row("flood:at=0.5,id=0x097,n=100", "100 per cycle on 0x097 (after the IMU frames in priority)", -1, -1, 0, 0,
@@ -90,9 +98,9 @@ const std::vector<FaultCase>& fault_cases() {
       row("frozen:at=0.5,joint=all", "the same under the 8 N s pushes", -1, -1, 0, 0, FaultOutcome::falls, "push"),
       row("garbage:at=0.5,joint=5,count=1", "one FR knee reply with random q, qd, τ", -1, -1, 0, 0,
           FaultOutcome::stands),
-      row("garbage:at=0.5,joint=5", "every FR knee reply random", -1, -1, 0, 0, FaultOutcome::falls),
-      row("spoof:at=0.5,joint=5", "a second FR knee reply each cycle, q + 0.2 rad", -1, -1, 0, 0,
-          FaultOutcome::stands),
+      row("garbage:at=0.5,joint=5", "every FR knee reply random", 3, 3, 12, kRange | kJump, FaultOutcome::damps),
+      row("spoof:at=0.5,joint=5", "a second FR knee reply each cycle, q + 0.2 rad", 3, 3, 12, kJump | kDuplicate,
+          FaultOutcome::damps),
       row("busoff:at=0.5,for=0.02", "the controller bus-off for 20 cycles", 0, 20, 12, kBusOff, FaultOutcome::damps),
       row("busoff:at=0.5,node=5", "the FR knee drive bus-off", 3, -1, 11, kDeadline, FaultOutcome::damps_partly),
   };
@@ -108,7 +116,11 @@ std::string fault_bit_names(std::uint32_t bits) {
       {hal::kFaultDeadline, "deadline"},          {hal::kFaultDriveError, "drive error"},
       {hal::kFaultBusOff, "bus-off"},             {hal::kFaultLinkDown, "link down"},
       {hal::kFaultNonFiniteCommand, "non-finite command"}, {hal::kFaultRobotStop, "robot stop"},
+      {hal::kFaultFeedbackRange, "feedback range"}, {hal::kFaultFeedbackJump, "feedback jump"},
+      {hal::kFaultFeedbackVelocity, "feedback velocity"}, {hal::kFaultFeedbackTorque, "feedback torque"},
+      {hal::kFaultFeedbackDuplicate, "duplicate reply"}, {hal::kFaultFeedbackNonFinite, "non-finite feedback"},
       {firmware::kLoopFaultController, "controller"}, {firmware::kLoopFaultImu, "IMU deadline"},
+      {firmware::kLoopFaultConfig, "configuration"},
   };
   std::string s;
   std::uint32_t known = 0;

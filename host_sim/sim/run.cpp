@@ -15,6 +15,7 @@
 
 #include "firmware/control_loop/can_imu.h"
 #include "firmware/control_loop/control_loop.h"
+#include "firmware/control_loop/joint_feedback_limits.h"
 #include "firmware/control_loop/stand_controller.h"
 #include "hal/can/loopback_bus.h"
 #include "hal/mit/mit_joint_driver.h"
@@ -208,6 +209,12 @@ int setup_controller(Run& r) {
   firmware::ControlLoopOptions<double> lo;
   lo.period = r.dt;
   lo.supervision.reply_deadline_cycles = 3;  // the documented bound: damping 3 cycles after the last reply
+  // Feedback plausibility: the simulated model's joint ranges (the MJCF the robot description
+  // is generated from) and each joint's drive ranges.
+  for (int j = 0; j < kNj; ++j) {
+    lo.joint_limits[static_cast<std::size_t>(j)] =
+        firmware::joint_feedback_limits(r.plant.joint_lower(j), r.plant.joint_upper(j), limits_for_joint(j));
+  }
   r.loop = std::make_unique<firmware::ControlLoop<double>>(*r.lbus, r.ptrs, *r.controller, r.imu, lo, &thread_cpu_ns);
   return 0;
 }

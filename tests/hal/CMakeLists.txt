@@ -3,10 +3,13 @@
 find_package(Threads REQUIRED)
 hqpctl_add_test(NAME test_hal
   SOURCES test_can_buses.cpp test_mit.cpp test_odrive.cpp test_supervision.cpp test_sim_drive.cpp
-          test_dbc.cpp
+          test_dbc.cpp test_codec_domain.cpp test_feedback_check.cpp
   LIBS hqpctl_hal hqpctl_hal_sim hqpctl_hal_linux Threads::Threads
   TIMEOUT 60)
-target_compile_definitions(test_hal PRIVATE HQPCTL_MIT_DBC="${CMAKE_CURRENT_SOURCE_DIR}/../../hal/dbc/mit_ak80_6.dbc")
+if(HQPCTL_SANITIZE)
+  target_compile_options(test_hal PRIVATE -fsanitize=float-cast-overflow)  # see hal/CMakeLists.txt
+endif()
+target_compile_definitions(test_hal PRIVATE HQPCTL_MIT_DBC="${CMAKE_CURRENT_SOURCE_DIR}/../../hal/dbc/quadruped_mit.dbc")
 
 if(TARGET hqpctl_hal_linux)
   # Not hqpctl_add_test: every ctest entry would boot its own UML (~5 s each). One binary does
