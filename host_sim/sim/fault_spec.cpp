@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <sstream>
 
 namespace hqpctl::sim {
 namespace {
@@ -156,7 +157,10 @@ bool parse_fault_spec(const std::string& text, int num_joints, FaultSpec* out, s
     const std::string key = item.substr(0, eq), val = item.substr(eq + 1);
     const bool common = key == "at" || key == "for";
     if (!common && std::string(info->keys).find(" " + key + " ") == std::string::npos) {
-      *error = std::string("'") + key + "' is not a parameter of " + info->name + " (it takes at, for," + info->keys + ")";
+      std::string keys = "at, for";
+      std::istringstream in(info->keys);
+      for (std::string k; in >> k;) keys += ", " + k;
+      *error = std::string("'") + key + "' is not a parameter of " + info->name + " (it takes " + keys + ")";
       return false;
     }
     if (!apply_key(key, val, num_joints, &f, error)) return false;

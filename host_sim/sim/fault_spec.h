@@ -54,7 +54,7 @@ struct FaultSpec {
   double duration = -1.0;   // s; < 0: until the end of the run
   int joint = kAllJoints;   // 0..11, kAllJoints or kImuTarget (drive-level kinds: a joint)
   FaultDirection direction = FaultDirection::reply;
-  long long count = -1;     // at most this many frames acted on; < 0: no limit
+  long long count = -1;     // at most this many frames acted on (corrupt: attempts); < 0: no limit
   unsigned cycles = 1;      // delay
   unsigned bits = 1;        // corrupt: bit flips per corrupted attempt
   double recover = -1.0;    // corrupt: s a node stays bus-off after its TEC passed 255; < 0: never
