@@ -115,6 +115,14 @@ class SolverCore {
     for (int j = 0; j < n; ++j) s += (a[j] < T(0) ? -a[j] : a[j]) * w_.jn[j];
     return noise_eps(n) * xh * s;
   }
+  bool convexified_ = false;  ///< P not PSD: proximal weights raised until P + D is definite
+  int boost_ = 0;             ///< how far (100^boost_, or Gershgorin past kMaxBoost)
+  template <typename Weights, typename Cholesky>
+  bool convexify(const ProblemView<T>& p, const Tols& t, double rho_d, Weights& weights, Cholesky& cholesky);
+  template <int I>
+  bool negative_curvature(const ProblemView<T>& p);
+  template <int I>
+  Status escape_along_direction(const ProblemView<T>& p);
   int n_implied_ = 0;         ///< rows marked kImplied in ws_pos (reset when a member drops)
   int budget_ = 0;            ///< the one step budget of this solve (all paths, see README)
   int budget_override_ = -1;  ///< >= 0: the remaining budget, for the safety net's re-solves

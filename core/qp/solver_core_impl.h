@@ -243,15 +243,22 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, con
     // rho by 100 (down to the scalar's floor), see solve().
     double rho_d = dmax(opt.prox_rho, Floor<T>::rho);
     for (int lv = 1; lv < prox_level; ++lv) rho_d = dmax(rho_d * 1e-2, Floor<T>::rho);
-    const T rho = T(rho_d);
     const T big = tmax(scale_p, T(1));
-    for (int j = 0; j < n; ++j) {
-      const T pjj = p.P[static_cast<long>(j) * p.ldp + j];
-      w_.prox_d[j] = rho * (!uniform_prox_ && pjj >= T(1e-10) * big ? pjj : big);
-    }
+    auto weights = [&](double r) {
+      const T rho = T(r);
+      for (int j = 0; j < n; ++j) {
+        const T pjj = p.P[static_cast<long>(j) * p.ldp + j];
+        w_.prox_d[j] = rho * (!uniform_prox_ && pjj >= T(1e-10) * big ? pjj : big);
+      }
+    };
     // PSD P: every pivot of P + D is >= the matching d_j (D^-1/2 (P + D) D^-1/2 = I + PSD has
     // pivots >= 1); a pivot below d_j / 2 proves P has a clearly negative direction.
-    if (!cholesky(w_.prox_d, T(0), T(0), T(0.5))) {
+    bool ok = false;
+    if (!convexified_) {
+      weights(rho_d);
+      ok = cholesky(w_.prox_d, T(0), T(0), T(0.5));
+    }
+    if (!ok && !convexify(p, t, rho_d, weights, cholesky)) {
       factor_valid_ = false;
       return Status::kNonconvex;
     }
@@ -304,6 +311,42 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, con
   h_trace_ = htr;
   factor_valid_ = true;
   return Status::kOptimal;
+}
+
+// P is not positive semidefinite: proximal weights large enough that P + D is definite, so
+// every proximal subproblem is a strictly convex QP and the outer iterations descend to a KKT
+// point of the nonconvex problem (a proximal point method for a weakly convex objective);
+// run_proximal then decides on the reduced Hessian there. The weights grow by 100 per try
+// (at most kMaxBoost times, to rho P_jj ~ P_jj), then Gershgorin's bound (diagonal dominance:
+// definite whatever P). Fails only for a non-finite P.
+template <typename T>
+template <typename Weights, typename Cholesky>
+bool SolverCore<T>::convexify(const ProblemView<T>& p, const Tols& t, double rho_d, Weights& weights,
+                              Cholesky& cholesky) {
+  constexpr int kMaxBoost = 3;
+  const int n = p.n;
+  if (!convexified_) boost_ = 1;
+  convexified_ = true;
+  for (;;) {
+    if (boost_ <= kMaxBoost) {
+      double r = rho_d;
+      for (int b = 0; b < boost_; ++b) r *= 100.0;
+      weights(r);
+    } else {
+      weights(rho_d);
+      for (int j = 0; j < n; ++j) {
+        const T* Pj = p.P + static_cast<long>(j) * p.ldp;
+        T off = T(0);
+        for (int c = 0; c < n; ++c) {
+          if (c != j) off += tabs(T(0.5) * (Pj[c] + p.P[static_cast<long>(c) * p.ldp + j]));
+        }
+        w_.prox_d[j] = tmax(w_.prox_d[j], off - Pj[j] + w_.prox_d[j]);
+      }
+    }
+    if (cholesky(w_.prox_d, t.pivot_rel, T(0), T(0))) return true;
+    if (boost_ > kMaxBoost) return false;
+    ++boost_;
+  }
 }
 
 // ------------------------------------------------------------------------------------------
@@ -1371,6 +1414,8 @@ Status SolverCore<T>::prepare(const ProblemView<T>& p, const Options& opt, bool 
   const int old_k = (opt.warm_start || pending_ws_) ? k_ : 0;
   n_ = p.n;
   m_ = m;
+  convexified_ = false;
+  boost_ = 0;
   const Status fs = factorize<I>(p, opt, tols_, 0);
   k_ = 0;
   pending_ws_ = false;
@@ -1458,6 +1503,112 @@ T SolverCore<T>::prox_residual(const ProblemView<T>& p) {
   return worst;
 }
 
+// The reduced Hessian on the working set: Z = J(:, k..n-1) spans the null space of W's
+// normals with Z'(P + D)Z = I, so Z'PZ = I - Z'DZ =: C ((n-k)^2, built in the unused lower
+// right block of R's storage). A Cholesky of C with a pivot below -1e-8 (C is I-scaled: that
+// is d'Pd < -1e-8 d'(P + D)d) gives d = Z w with C's Schur complement as d'Pd < 0, A_W d = 0:
+// written to w_.dir, oriented so that it descends (g'd <= 0). Pivots within 1e-8 of zero count
+// as flat directions (convex, not strictly). O(n (n-k)^2); only in convexified mode.
+template <typename T>
+template <int I>
+bool SolverCore<T>::negative_curvature(const ProblemView<T>& p) {
+  const int n = n_;
+  const int k = k_;
+  const int r = n - k;
+  if (r <= 0) return false;
+  const int ld = w_.n_max;
+  const T tau = sizeof(T) >= sizeof(double) ? T(1e-8) : T(1e-3);
+  auto C = [&](int a, int b) -> T& { return w_.R[static_cast<long>(k + a) + static_cast<long>(k + b) * ld]; };
+  auto Z = [&](int a) { return w_.J + static_cast<long>(k + a) * ld; };
+  for (int b = 0; b < r; ++b) {
+    const T* zb = Z(b);
+    for (int a = b; a < r; ++a) {
+      const T* za = Z(a);
+      T sdz = T(0);
+      for (int i = 0; i < n; ++i) sdz += w_.prox_d[i] * za[i] * zb[i];
+      C(a, b) = (a == b ? T(1) : T(0)) - sdz;
+    }
+  }
+  int neg = -1;
+  T negpiv = T(0);
+  for (int c = 0; c < r && neg < 0; ++c) {
+    T piv = C(c, c);
+    for (int j = 0; j < c; ++j) piv -= C(c, j) * C(c, j);
+    if (piv < -tau) {
+      neg = c;
+      negpiv = piv;
+      break;
+    }
+    if (piv <= tau) {  // flat: no curvature to factor, the column leaves the factor
+      for (int a = c; a < r; ++a) C(a, c) = T(0);
+      continue;
+    }
+    const T lc = std::sqrt(piv);
+    C(c, c) = lc;
+    for (int a = c + 1; a < r; ++a) {
+      T v = C(a, c);
+      for (int j = 0; j < c; ++j) v -= C(a, j) * C(c, j);
+      C(a, c) = v / lc;
+    }
+  }
+  if (neg < 0) return false;
+  (void)negpiv;
+  // w = [-L11^-T l; 1; 0]: w'Cw = the negative pivot (zero columns of L11 give w_j = 0)
+  T* w = w_.tmp;
+  for (int a = 0; a < r; ++a) w[a] = T(0);
+  w[neg] = T(1);
+  for (int j = neg - 1; j >= 0; --j) {
+    const T ljj = C(j, j);
+    if (ljj == T(0)) continue;
+    T v = -C(neg, j);
+    for (int a = j + 1; a < neg; ++a) v -= C(a, j) * w[a];
+    w[j] = v / ljj;
+  }
+  T* d = w_.dir;
+  for (int i = 0; i < n; ++i) d[i] = T(0);
+  for (int a = 0; a < r; ++a) {
+    if (w[a] != T(0)) axpy(w[a], Z(a), d, n);
+  }
+  // confirm on P itself (d'Pd < 0), and orient d downhill: g = P x + q (A_W d = 0)
+  T dpd = T(0);
+  T gd = T(0);
+  for (int i = 0; i < n; ++i) {
+    const T* Pi = p.P + static_cast<long>(i) * p.ldp;
+    dpd += d[i] * dot(Pi, d, n);
+    gd += d[i] * (dot(Pi, w_.x, n) + p.q[i]);
+  }
+  if (!(dpd < T(0))) return false;
+  if (gd > T(0)) {
+    for (int i = 0; i < n; ++i) d[i] = -d[i];
+  }
+  return true;
+}
+
+// At a point with negative curvature d on its working set (negative_curvature): move along d,
+// which keeps W's rows and lowers the objective, to the first row outside W it meets; the
+// proximal iterations go on from there (x_c). With no row in the way the objective is
+// unbounded below along d: kNonconvex, d the certificate. Counts as one step.
+template <typename T>
+template <int I>
+Status SolverCore<T>::escape_along_direction(const ProblemView<T>& p) {
+  const int n = n_;
+  const T* d = w_.dir;
+  const T dn = std::sqrt(dot(d, d, n));
+  T tmin = T(kInfinity);
+  for (int i = 0; i < p.m; ++i) {
+    if (w_.ws_pos[i] >= 0) continue;
+    const T* a = p.A + static_cast<long>(i) * p.lda;
+    const T ad = dot(a, d, n);
+    const T lim = noise_eps(n) * w_.row_norm[i] * dn;
+    const T s = dot(a, w_.x, n);
+    if (ad > lim && upper_finite(p.u[i])) tmin = tmin < (p.u[i] - s) / ad ? tmin : tmax(T(0), (p.u[i] - s) / ad);
+    if (ad < -lim && lower_finite(p.l[i])) tmin = tmin < (p.l[i] - s) / ad ? tmin : tmax(T(0), (p.l[i] - s) / ad);
+  }
+  if (!(tmin < T(kInfinity))) return Status::kNonconvex;
+  for (int i = 0; i < n; ++i) w_.x_prox[i] = w_.x[i] + tmin * d[i];
+  return Status::kOptimal;
+}
+
 // Proximal-point outer iterations: minimize f(x) + 1/2 (x - x_c)' D (x - x_c) from x_c = the
 // previous solution (warm) or 0, each outer iteration re-entering from the previous working
 // set with the same factor of P + D. Each outer iteration is one step of the budget.
@@ -1497,7 +1648,20 @@ Status SolverCore<T>::run_proximal(const ProblemView<T>& p, const Options& opt, 
       refine_kkt<I>(p, qe);
       res = prox_residual(p);
     }
-    if (res <= T(0.5) * tols_.stat) {
+    // Nonconvex P: a converged or stalled point with negative curvature on its working set is
+    // a saddle or worse; leave it along that direction (or report kNonconvex if nothing stops it).
+    stable = iterations_ - refined == it_before ? stable + 1 : 0;
+    const bool converged = res <= T(0.5) * tols_.stat;
+    if (convexified_ && (converged || stable >= 2) && negative_curvature<I>(p)) {
+      if (iterations_ >= budget_) break;
+      ++iterations_;
+      st = escape_along_direction<I>(p);
+      if (st != Status::kOptimal) break;
+      st = Status::kMaxIterations;
+      stable = 0;
+      continue;
+    }
+    if (converged) {
       st = Status::kOptimal;
       break;
     }
@@ -1509,8 +1673,7 @@ Status SolverCore<T>::run_proximal(const ProblemView<T>& p, const Options& opt, 
     // Stalled on a fixed working set (slow linear convergence along directions of small
     // curvature): divide the proximal weights by 100 and refactor (at most 3 times,
     // O(n^3 + k n^2) each). If the smaller weights lose definiteness to rounding, go back.
-    stable = iterations_ - refined == it_before ? stable + 1 : 0;
-    if (stable >= 3 && can_refine && level < 4) {
+    if (stable >= 3 && can_refine && !convexified_ && level < 4) {
       const int keep = k_;
       if (factorize<I>(p, opt, tols_, level + 1) == Status::kOptimal) {
         ++level;

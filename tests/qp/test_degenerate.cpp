@@ -346,7 +346,14 @@ TEST(QpDegenerate, FloatStatuses) {
   p.u(1) = 0.0f;
   s.reset();
   expect(Status::kInfeasible, s.solve(p));
+  p.P(1, 1) = -1.0f;  // infeasible whatever P: the certificate is about the rows
+  s.reset();
+  expect(Status::kInfeasible, s.solve(p));
+  p.resize(2, 1);  // P = diag(1, -1), x0 <= 1: unbounded below along x1 (negative curvature)
+  p.P(0, 0) = 1.0f;
   p.P(1, 1) = -1.0f;
+  p.A(0, 0) = 1.0f;
+  p.u(0) = 1.0f;
   s.reset();
   expect(Status::kNonconvex, s.solve(p));
   for (int i = 0; i < 2; ++i) CHECK_TRUE(std::isfinite(s.x()[i]));
