@@ -79,7 +79,11 @@ class Solver {
     w.prox_d = prox_d_;
     w.rinv = rinv_;
     w.dir = dir_;
-    w.jn = jn_;
+    w.dv = dv_;
+    w.pmax = pmax_;
+    w.acol = acol_;
+    w.er = er_;
+    w.amax = amax_;
     w.ws_row = ws_row_;
     w.ws_sign = ws_sign_;
     w.ws_eq = ws_eq_;
@@ -106,7 +110,11 @@ class Solver {
   T prox_d_[NMax];
   T rinv_[NMax];
   T dir_[NMax];
-  T jn_[NMax];
+  T dv_[NMax];
+  T pmax_[NMax];
+  T acol_[NMax];
+  T er_[MMax];
+  T amax_[MMax];
   int ws_row_[NMax];
   std::int8_t ws_sign_[NMax];
   std::uint8_t ws_eq_[NMax];

@@ -103,18 +103,11 @@ class SolverCore {
   // r = R^-1 J1' n_p of the k_ members at detection (in w_.r)
   int infeas_row_ = -1;
   int infeas_sign_ = 0;
-  T jn_norm_ = T(0);          ///< |jn|_2 = sqrt(trace H^-1)
-  T h_trace_ = T(0);          ///< trace H (H = P or P + D): |x|_H <= |x|_2 sqrt(trace H)
-  T x_hnorm(const ProblemView<T>& p) const;
-  T grad_noise(const ProblemView<T>& p, int i, T xh, T yhat) const;
-  T multiplier_scale(const ProblemView<T>& p) const;
+  void natural_scales(const ProblemView<T>& p);
+  T natural_size(const T* v, int n) const;
+  T multiplier_size() const;
   static T noise_eps(int n);  ///< c n eps, the rounding allowance (solver_core_impl.h)
-  /// c n eps |x|_H sum_j |a_j| jn_j: the rounding level of a'x given x's own (see README)
-  T row_noise(const T* a, int n, T xh) const {
-    T s = T(0);
-    for (int j = 0; j < n; ++j) s += (a[j] < T(0) ? -a[j] : a[j]) * w_.jn[j];
-    return noise_eps(n) * xh * s;
-  }
+  T floor_eps(int n, T tol) const;
   bool convexified_ = false;  ///< P not PSD: proximal weights raised until P + D is definite
   int boost_ = 0;             ///< how far (100^boost_, or Gershgorin past kMaxBoost)
   template <typename Weights, typename Cholesky>

@@ -53,7 +53,7 @@ struct Floor<double> {
   static constexpr double primal = 1e-13;
   static constexpr double dual = 1e-15;
   static constexpr double cert = 1e-14;
-  static constexpr double noise = 64;  ///< rounding allowance: noise n eps (see row_noise)
+  static constexpr double noise = 64;  ///< rounding allowance: noise n eps (see noise_eps)
   static constexpr double dep = 1e-13;
   static constexpr double stat = 1e-14;
   static constexpr double pivot = 1e-14;
@@ -158,6 +158,73 @@ Status SolverCore<T>::check_matrices_and_row_norms(const ProblemView<T>& p) {
   return Status::kOptimal;
 }
 
+// Natural units of the variables and rows (dv, er): two sweeps of Ruiz's equilibration of
+// K = [P A'; A 0] (each variable's and row's largest entry of D K D brought to ~1). They make
+// the solver's few normwise quantities — the rounding floors of the relative tests, the
+// certificates' "sensible size", the proximal weights of columns without curvature —
+// covariant with any diagonal scaling of variables and rows, so a variable scaled by 1e-11 or
+// a row by 1e-83 is judged in its own units. Also: amax_i = max_j |a_ij| dv_j,
+// pmax_j = max_k |P_jk| dv_k, acol_j = max_i |a_ij| er_i (the floors' per-entry scales).
+// O(n^2 + m n) per sweep; only where P or A may have changed.
+template <typename T>
+void SolverCore<T>::natural_scales(const ProblemView<T>& p) {
+  const int n = p.n;
+  const int m = p.m;
+  T* dv = w_.dv;
+  T* er = w_.er;
+  T* cmax = w_.tmp;  // per variable: max_i |a_ij| er_i
+  for (int j = 0; j < n; ++j) dv[j] = T(1);
+  for (int i = 0; i < m; ++i) er[i] = T(1);
+  auto inv_sqrt = [](T c) { return c > T(0) && c < T(kInfinity) ? T(1) / std::sqrt(c) : T(1); };
+  for (int sweep = 0; sweep < 2; ++sweep) {
+    for (int j = 0; j < n; ++j) cmax[j] = T(0);
+    for (int i = 0; i < m; ++i) {
+      const T* a = p.A + static_cast<long>(i) * p.lda;
+      T rmax = T(0);
+      for (int j = 0; j < n; ++j) {
+        const T v = tabs(a[j]);
+        rmax = tmax(rmax, v * dv[j]);
+        cmax[j] = tmax(cmax[j], v * er[i]);
+      }
+      w_.amax[i] = rmax;  // with this sweep's dv: max_j |a_ij| dv_j (row factor update below)
+    }
+    for (int j = 0; j < n; ++j) {
+      const T* Pj = p.P + static_cast<long>(j) * p.ldp;
+      T c = cmax[j];
+      for (int k = 0; k < n; ++k) c = tmax(c, tabs(Pj[k]) * dv[k]);
+      w_.pmax[j] = c * dv[j];
+    }
+    for (int i = 0; i < m; ++i) er[i] *= inv_sqrt(er[i] * w_.amax[i]);
+    for (int j = 0; j < n; ++j) dv[j] *= inv_sqrt(w_.pmax[j]);
+  }
+  // the per-entry scales with the final factors
+  for (int j = 0; j < n; ++j) w_.acol[j] = T(0);
+  for (int i = 0; i < m; ++i) {
+    const T* a = p.A + static_cast<long>(i) * p.lda;
+    T rmax = T(0);
+    for (int j = 0; j < n; ++j) {
+      const T v = tabs(a[j]);
+      rmax = tmax(rmax, v * dv[j]);
+      w_.acol[j] = tmax(w_.acol[j], v * er[i]);
+    }
+    w_.amax[i] = rmax;
+  }
+  for (int j = 0; j < n; ++j) {
+    const T* Pj = p.P + static_cast<long>(j) * p.ldp;
+    T c = T(0);
+    for (int k = 0; k < n; ++k) c = tmax(c, tabs(Pj[k]) * dv[k]);
+    w_.pmax[j] = c;
+  }
+}
+
+// Z = max_k |v_k| / dv_k: the size of a vector of the variables' space in natural units.
+template <typename T>
+T SolverCore<T>::natural_size(const T* v, int n) const {
+  T z = T(0);
+  for (int k = 0; k < n; ++k) z = tmax(z, tabs(v[k]) / w_.dv[k]);
+  return z;
+}
+
 // ------------------------------------------------------------------------------------------
 // Factorization: P (+ rho I) = L L', J = L^-T. Chooses direct or proximal mode.
 // ------------------------------------------------------------------------------------------
@@ -229,7 +296,7 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, con
   bool direct = false;
   if (!opt.force_proximal && prox_level == 0 && scale_p > T(0)) {
     const T rel = t.pivot_rel;
-    direct = cholesky(nullptr, rel, T(Floor<T>::pivot) * scale_p, T(0));
+    direct = cholesky(nullptr, rel, T(0), T(0));
   }
   if (direct) {
     prox_ = false;
@@ -243,12 +310,14 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, con
     // rho by 100 (down to the scalar's floor), see solve().
     double rho_d = dmax(opt.prox_rho, Floor<T>::rho);
     for (int lv = 1; lv < prox_level; ++lv) rho_d = dmax(rho_d * 1e-2, Floor<T>::rho);
-    const T big = tmax(scale_p, T(1));
+    // A column's curvature counts when P_jj dv_j^2 >= 1e-10 (in its natural units); the
+    // others (and all, with uniform_prox_) get the weight rho / dv_j^2: uniform in natural units.
     auto weights = [&](double r) {
       const T rho = T(r);
       for (int j = 0; j < n; ++j) {
         const T pjj = p.P[static_cast<long>(j) * p.ldp + j];
-        w_.prox_d[j] = rho * (!uniform_prox_ && pjj >= T(1e-10) * big ? pjj : big);
+        const T unit = T(1) / (w_.dv[j] * w_.dv[j]);
+        w_.prox_d[j] = rho * (!uniform_prox_ && pjj >= T(1e-10) * unit ? pjj : unit);
       }
     };
     // PSD P: every pivot of P + D is >= the matching d_j (D^-1/2 (P + D) D^-1/2 = I + PSD has
@@ -291,24 +360,6 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, con
     }
     if (pp == 0) y[0] *= inv_diag[0];
   }
-  // Row norms of J: |J_i,:|_2 = sqrt((H^-1)_ii), H = P (+ D), invariant under the orthogonal
-  // updates of J, so formed once per factorization. They carry each variable's own scale:
-  // the rounding level of x_i is ~eps |x|_H |J_i,:| (x = J c with |c|_2 = |x|_H), the noise
-  // floor of the relative residuals (row_noise).
-  T jn2 = T(0);
-  T htr = T(0);
-  for (int i = 0; i < n; ++i) w_.jn[i] = T(0);
-  for (int c = 0; c < n; ++c) {
-    const T* Jc = w_.J + static_cast<long>(c) * ld;
-    for (int i = 0; i <= c; ++i) w_.jn[i] += Jc[i] * Jc[i];
-    htr += p.P[static_cast<long>(c) * p.ldp + c] + (prox_ ? w_.prox_d[c] : T(0));
-  }
-  for (int i = 0; i < n; ++i) {
-    jn2 += w_.jn[i];
-    w_.jn[i] = std::sqrt(w_.jn[i]);
-  }
-  jn_norm_ = std::sqrt(jn2);
-  h_trace_ = htr;
   factor_valid_ = true;
   return Status::kOptimal;
 }
@@ -667,27 +718,25 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
   constexpr int kCand = 2;
   int cand[kCand];
   int ncand = 0;
-  // Violation test: v > primal |b| + c n eps sum_j |a_j x_j| + row_noise — beyond the bound's
-  // tolerance and beyond the rounding of a'x, both of its evaluation (c n eps times the size of
-  // its terms) and of x itself (row_noise: c n eps |x|_H sum_j |a_j| |J_j,:|, so a bound
-  // x_j >= 0 met at x_j = -1e-18 is not violated). Invariant under scaling of a row and of the
-  // variables, and stricter than the promise (finalize: primal (|b| + sum_j |a_j x_j|) +
-  // row_noise), which the answer therefore meets; NOT relative to the terms of a'x at the
-  // promise's level: an iterate far away (a proximal step on an LP column) would then satisfy
-  // its subproblem only loosely and the outer iterations would crawl. sum_j |a_j x_j| <= |a| |x|
-  // brackets the test, so the sums are formed only for a row inside the bracket.
+  // Violation test: v > primal |b| + c n eps (sum_j |a_j x_j| + Z amax_i) — beyond the bound's
+  // tolerance and beyond the rounding of a'x: of its evaluation (c n eps times the size of its
+  // terms) and of x itself, whose components carry ~eps of x's size in natural units
+  // (Z = max_k |x_k| / dv_k; amax_i = max_j |a_ij| dv_j): a bound x_j >= 0 met at
+  // x_j = -1e-18 is not violated. Invariant under scaling of a row and of the variables, and
+  // stricter than the promise (finalize: primal (|b| + sum_j |a_j x_j|) + the same floor),
+  // which the answer therefore meets; NOT relative to the terms of a'x at the promise's
+  // level: an iterate far away (a proximal step on an LP column) would then satisfy its
+  // subproblem only loosely and the outer iterations would crawl. sum_j |a_j x_j| <= |a| |x|
+  // brackets the test, so the sum is formed only for a row inside the bracket.
   T xn = T(0);
-  T xh = T(-1);  // |x|_H of this pass, formed on first need (O(n^2), rare)
+  T zx = T(0);
   const T neps = noise_eps(n);
-  const T noise_up = neps * (T(1) + std::sqrt(tmax(h_trace_, T(0))) * jn_norm_);
-  auto violated = [&](const T* a, T nrm, T v, T b) -> bool {
-    const T bb = t.primal * tabs(b);
+  const T pfl = floor_eps(n, t.primal);
+  auto violated = [&](const T* a, int i, T nrm, T v, T b) -> bool {
+    const T bb = t.primal * tabs(b) + pfl * zx * w_.amax[i];
     if (!(v > bb)) return false;
-    if (v > bb + noise_up * nrm * xn) return true;
-    const T lim = bb + neps * linalg::abs_dot(a, x, n);
-    if (!(v > lim)) return false;
-    if (xh < T(0)) xh = x_hnorm(p);
-    return v > lim + row_noise(a, n, xh);
+    if (v > bb + neps * nrm * xn) return true;
+    return v > bb + neps * linalg::abs_dot(a, x, n);
   };
   for (;;) {
     if (implied_reset_) {
@@ -696,7 +745,7 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
     }
     // --- select the row to add -----------------------------------------------------------
     xn = std::sqrt(dot(x, x, n));
-    xh = T(-1);
+    zx = natural_size(x, n);
     int pr = -1;
     int sign = 0;
     for (int i = eq_scan; i < m; ++i) {  // equality rows first (as quadprog)
@@ -724,7 +773,7 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
         const T uu = p.u[i];
         if (lower_finite(l)) {
           const T v = l - si;
-          if (v > best * nrm && violated(a, nrm, v, l)) {
+          if (v > best * nrm && violated(a, i, nrm, v, l)) {
             best = v / nrm;
             pr = i;
             sign = 1;
@@ -733,7 +782,7 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
         }
         if (upper_finite(uu)) {
           const T v = si - uu;
-          if (v > best * nrm && violated(a, nrm, v, uu)) {
+          if (v > best * nrm && violated(a, i, nrm, v, uu)) {
             best = v / nrm;
             pr = i;
             sign = -1;
@@ -812,10 +861,10 @@ int SolverCore<T>::full_pricing_pass(const ProblemView<T>& p, Violated& violated
     const T floor_score = ncand < kCand ? T(0) : cmin;
     int side = 0;
     T v = T(0);
-    if (lf && l - si > floor_score * nrm && violated(a, nrm, l - si, l)) {
+    if (lf && l - si > floor_score * nrm && violated(a, i, nrm, l - si, l)) {
       side = 1;
       v = l - si;
-    } else if (uf && si - uu > floor_score * nrm && violated(a, nrm, si - uu, uu)) {
+    } else if (uf && si - uu > floor_score * nrm && violated(a, i, nrm, si - uu, uu)) {
       side = -1;
       v = si - uu;
     }
@@ -1005,11 +1054,11 @@ bool SolverCore<T>::farkas_certificate(const ProblemView<T>& p, int pr, int sign
     fb += yj * beta;
     fsc += tabs(yj * beta);
   }
-  // Any x meeting the rows of y within the primal tolerance satisfies
-  // (A'y)'x >= gap - primal (fsc + m1 |x|_inf) with m1 = sum_i |y_i| |a_i|_1, so the
-  // certificate excludes every such x with |x|_inf < X = (gap - primal fsc) / (|A'y|_1 + primal m1).
-  // Accepted when X is at least 100 times the natural scale fsc / m1 of the rows (|b| / |a|):
-  // a relative gap above ~1e-7 with A'y at rounding level.
+  // In natural units (|x_c| <= Z dv_c), any x meeting the rows of y within the primal
+  // tolerance satisfies (A'y)'x >= gap - primal (fsc + Z m1) with m1 = sum_c mag_c dv_c, so
+  // the certificate excludes every such x with Z < X = (gap - primal fsc) / (r1 + primal m1),
+  // r1 = sum_c |(A'y)_c| dv_c. Accepted when X is at least 100 times the rows' own scale
+  // fsc / m1 (|b| / |a| in natural units): a relative gap above ~1e-7 with A'y small.
   T rmax = T(0);
   T mmax = T(0);
   T r1 = T(0);
@@ -1017,8 +1066,8 @@ bool SolverCore<T>::farkas_certificate(const ProblemView<T>& p, int pr, int sign
   for (int c = 0; c < n; ++c) {
     rmax = tmax(rmax, tabs(res[c]));
     mmax = tmax(mmax, mag[c]);
-    r1 += tabs(res[c]);
-    m1 += mag[c];
+    r1 += tabs(res[c]) * w_.dv[c];
+    m1 += mag[c] * w_.dv[c];
   }
   const T gap = -fb - t.primal * fsc;
   const bool ok = gap > T(0) && rmax <= t.cert * mmax && gap * m1 >= T(100) * fsc * (r1 + t.primal * m1);
@@ -1046,35 +1095,28 @@ void SolverCore<T>::write_farkas(const ProblemView<T>& p) {
 // ------------------------------------------------------------------------------------------
 // Unboundedness certificate: P d ~ 0, q'd < 0, A d inside the recession cone of the bounds.
 // ------------------------------------------------------------------------------------------
-// A direction d certifies unboundedness when, at the rounding level of its own terms,
-// P d = 0 (|P d|_inf <= 8 n eps max|P_ij| |d|_inf), q'd < 0 beyond rounding, and A d lies in
-// the recession cone of the finite bounds (a_i'd <= 8 n eps |a_i|_2 |d|_2 toward a finite
-// upper bound, >= -... toward a finite lower one): then x + t d stays feasible and the
-// objective falls linearly without bound. Rounding level, not a looser tolerance: a definite
-// P with a tiny eigenvalue (1e-12 relative) has a finite minimizer, however far.
+// A direction d certifies unboundedness when, at the rounding level of its own terms (and of
+// d's size in natural units, Zd = max_k |d_k| / dv_k), P d = 0, q'd < 0, and A d lies in the
+// recession cone of the finite bounds: then x + t d stays feasible and the objective falls
+// linearly without bound. Rounding level (8 n eps), not a looser tolerance: a definite P with
+// a tiny eigenvalue (1e-12 relative) has a finite minimizer, however far.
 template <typename T>
 bool SolverCore<T>::unbounded_direction(const ProblemView<T>& p, const T* dir) const {
   const int n = p.n;
-  const T eps = std::numeric_limits<T>::epsilon();
-  const T lev = T(8) * T(n) * eps;
-  T dmax_abs = T(0);
-  for (int i = 0; i < n; ++i) dmax_abs = tmax(dmax_abs, tabs(dir[i]));
-  if (!(dmax_abs > T(0))) return false;
-  const T dn = std::sqrt(dot(dir, dir, n));
+  const T lev = T(8) * T(n) * std::numeric_limits<T>::epsilon();
+  const T zd = natural_size(dir, n);
+  if (!(zd > T(0))) return false;
   const T qd = dot(p.q, dir, n);
   if (!(qd < -lev * linalg::abs_dot(p.q, dir, n))) return false;
-  T pmax = T(0);
   for (int i = 0; i < n; ++i) {
     const T* Pi = p.P + static_cast<long>(i) * p.ldp;
-    for (int j = 0; j < n; ++j) pmax = tmax(pmax, tabs(Pi[j]));
-  }
-  for (int i = 0; i < n; ++i) {
-    const T pd = dot(p.P + static_cast<long>(i) * p.ldp, dir, n);
-    if (tabs(pd) > lev * pmax * dmax_abs) return false;
+    const T pd = dot(Pi, dir, n);
+    if (tabs(pd) > lev * (linalg::abs_dot(Pi, dir, n) + zd * w_.pmax[i])) return false;
   }
   for (int i = 0; i < p.m; ++i) {
-    const T ad = dot(p.A + static_cast<long>(i) * p.lda, dir, n);
-    const T lim = lev * w_.row_norm[i] * dn;
+    const T* a = p.A + static_cast<long>(i) * p.lda;
+    const T ad = dot(a, dir, n);
+    const T lim = lev * (linalg::abs_dot(a, dir, n) + zd * w_.amax[i]);
     if (lower_finite(p.l[i]) && ad < -lim) return false;
     if (upper_finite(p.u[i]) && ad > lim) return false;
   }
@@ -1232,9 +1274,12 @@ void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, con
   const T* x = w_.x;
   const Tols& t = tols_;
   auto ratio = [](T num, T den) { return num == T(0) ? T(0) : (den > T(0) ? num / den : T(kInfinity)); };
-  // stationarity: beyond its rounding level (grad_noise), relative to the size of its terms
-  T xh_st = T(-1);
-  T yhat = T(0);
+  // stationarity and rows: beyond their rounding level (grad_floor, row floor), relative to
+  // the size of their terms
+  const T zx = natural_size(x, n);
+  const T yz = multiplier_size();
+  const T sfl = noise_eps(n);
+  const T pfl = floor_eps(n, t.primal);
   T st = T(0);
   for (int i = 0; i < n; ++i) {
     const T g = tabs(px[i] + p.q[i] + aty[i]);
@@ -1246,26 +1291,15 @@ void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, con
         const int row = w_.ws_row[j];
         den += tabs(p.A[static_cast<long>(row) * p.lda + i] * w_.y[row]);
       }
-      if (xh_st < T(0)) {
-        xh_st = x_hnorm(p);
-        yhat = multiplier_scale(p);
-      }
-      rel = ratio(tmax(T(0), g - grad_noise(p, i, xh_st, yhat)), den);
+      rel = ratio(tmax(T(0), g - sfl * (zx * w_.pmax[i] + yz * w_.acol[i])), den);
     }
     st = tmax(st, rel);
   }
-  // rows: the violation beyond x's rounding level (row_noise), relative to the row's terms
-  T xh = T(-1);
   auto row_ratio = [&](int i, T dist, T bound) {
     T rel = ratio(dist, tabs(bound) + tabs(w_.s[i]));
     if (rel > t.primal) {
       const T* a = p.A + static_cast<long>(i) * p.lda;
-      if (xh < T(0)) {
-        T xpx = T(0);
-        for (int j = 0; j < n; ++j) xpx += x[j] * (px[j] + (prox_ ? w_.prox_d[j] * x[j] : T(0)));
-        xh = std::sqrt(tmax(xpx, T(0)));
-      }
-      rel = ratio(tmax(T(0), dist - row_noise(a, n, xh)), tabs(bound) + linalg::abs_dot(a, x, n));
+      rel = ratio(tmax(T(0), dist - pfl * zx * w_.amax[i]), tabs(bound) + linalg::abs_dot(a, x, n));
     }
     return rel;
   };
@@ -1294,44 +1328,23 @@ T SolverCore<T>::noise_eps(int n) {
   return T(Floor<T>::noise) * T(n) * std::numeric_limits<T>::epsilon();
 }
 
-// The rounding level of g_i = (P x + q + A'y)_i: c n eps (sum_j |P_ij| |x|_H jn_j +
-// yhat max_{k in W} |a_ki| / |a_k|), the first from x's own rounding (row_noise's), the second
-// from the multipliers' (yhat = max_{k in W} |y_k| |a_k|_2, each multiplier's rounding
-// measured against the largest term it could take). A component whose terms all vanish at
-// the solution (x_i = 2e-15 where 0 is exact, a multiplier converging to 0) is then zero.
+// The rounding floor of the relative tests, per unit of natural size: c n eps in direct mode;
+// in proximal mode tol / 10 — the subproblems work with P + D, whose factor carries entries up
+// to 1 / sqrt(rho) in natural units, so x's rounding there is ~1e3 larger (the mode's
+// accuracy is its tolerance, README).
 template <typename T>
-T SolverCore<T>::grad_noise(const ProblemView<T>& p, int i, T xh, T yhat) const {
-  const int n = p.n;
-  const T* Pi = p.P + static_cast<long>(i) * p.ldp;
-  T sx = T(0);
-  for (int j = 0; j < n; ++j) sx += tabs(Pi[j]) * w_.jn[j];
-  T share = T(0);
-  for (int j = 0; j < k_; ++j) {
-    const int row = w_.ws_row[j];
-    const T nrm = w_.row_norm[row];
-    if (nrm > T(0)) share = tmax(share, tabs(p.A[static_cast<long>(row) * p.lda + i]) / nrm);
-  }
-  return noise_eps(n) * (sx * xh + yhat * share);
+T SolverCore<T>::floor_eps(int n, T tol) const {
+  const T ne = noise_eps(n);
+  return prox_ ? tmax(ne, T(0.1) * tol) : ne;
 }
 
+// Y = max_{k in W} |y_k| / er_k: the multipliers' size in natural units (the rounding floor
+// of stationarity carries it to component i by acol_i = max_k |a_ki| er_k).
 template <typename T>
-T SolverCore<T>::multiplier_scale(const ProblemView<T>& p) const {
-  (void)p;
+T SolverCore<T>::multiplier_size() const {
   T y = T(0);
-  for (int j = 0; j < k_; ++j) y = tmax(y, tabs(w_.u[j]) * w_.row_norm[w_.ws_row[j]]);
+  for (int j = 0; j < k_; ++j) y = tmax(y, tabs(w_.u[j]) / w_.er[w_.ws_row[j]]);
   return y;
-}
-
-template <typename T>
-T SolverCore<T>::x_hnorm(const ProblemView<T>& p) const {
-  const int n = p.n;
-  const T* x = w_.x;
-  T xhx = T(0);
-  for (int i = 0; i < n; ++i) {
-    const T v = dot(p.P + static_cast<long>(i) * p.ldp, x, n) + (prox_ ? w_.prox_d[i] * x[i] : T(0));
-    xhx += x[i] * v;
-  }
-  return std::sqrt(tmax(xhx, T(0)));
 }
 
 // "Optimal" is a promise: the relative residuals within the documented tolerances.
@@ -1484,19 +1497,19 @@ T SolverCore<T>::prox_residual(const ProblemView<T>& p) {
     for (int i = 0; i < n; ++i) mag[i] += ay * tabs(a[i]);
   }
   T worst = T(0);
-  T xh = T(-1);
-  T yhat = T(0);
+  T zx = T(-1);
+  T yz = T(0);
   for (int i = 0; i < n; ++i) {
     T gi = tabs(g[i]);
     if (!(gi > T(0.5) * tols_.stat * mag[i])) {
       if (gi > T(0)) worst = tmax(worst, gi / mag[i]);
       continue;
     }
-    if (xh < T(0)) {
-      xh = x_hnorm(p);
-      yhat = multiplier_scale(p);
+    if (zx < T(0)) {
+      zx = natural_size(x, n);
+      yz = multiplier_size();
     }
-    gi = tmax(T(0), gi - grad_noise(p, i, xh, yhat));
+    gi = tmax(T(0), gi - noise_eps(n) * (zx * w_.pmax[i] + yz * w_.acol[i]));
     if (gi == T(0)) continue;
     worst = tmax(worst, mag[i] > T(0) ? gi / mag[i] : T(kInfinity));
   }
@@ -1593,13 +1606,13 @@ template <int I>
 Status SolverCore<T>::escape_along_direction(const ProblemView<T>& p) {
   const int n = n_;
   const T* d = w_.dir;
-  const T dn = std::sqrt(dot(d, d, n));
+  const T zd = natural_size(d, n);
   T tmin = T(kInfinity);
   for (int i = 0; i < p.m; ++i) {
     if (w_.ws_pos[i] >= 0) continue;
     const T* a = p.A + static_cast<long>(i) * p.lda;
     const T ad = dot(a, d, n);
-    const T lim = noise_eps(n) * w_.row_norm[i] * dn;
+    const T lim = noise_eps(n) * (linalg::abs_dot(a, d, n) + zd * w_.amax[i]);
     const T s = dot(a, w_.x, n);
     if (ad > lim && upper_finite(p.u[i])) tmin = tmin < (p.u[i] - s) / ad ? tmin : tmax(T(0), (p.u[i] - s) / ad);
     if (ad < -lim && lower_finite(p.l[i])) tmin = tmin < (p.l[i] - s) / ad ? tmin : tmax(T(0), (p.l[i] - s) / ad);
@@ -1702,6 +1715,7 @@ Status SolverCore<T>::solve_impl(const ProblemView<T>& p, const Options& opt, Ma
                      factor_valid_ && p.n == n_ && p.m == m_;
   Status valid = validate(p);
   if (valid == Status::kOptimal && !reuse) valid = check_matrices_and_row_norms<I>(p);
+  if (valid == Status::kOptimal && !reuse) natural_scales(p);
   if (valid != Status::kOptimal) {
     factor_valid_ = false;
     k_ = 0;

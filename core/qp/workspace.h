@@ -26,13 +26,17 @@ struct Workspace {
   T* prox_d = nullptr;  ///< diagonal proximal weights (proximal mode)
   T* rinv = nullptr;    ///< 1 / R_jj of the working set (substitutions multiply, not divide)
   T* dir = nullptr;     ///< certificate direction (kUnbounded, kNonconvex)
-  T* jn = nullptr;      ///< |J_i,:|_2 = sqrt((H^-1)_ii) of the factorization (noise scale of x_i)
+  T* dv = nullptr;      ///< natural unit of variable j (Ruiz factor, natural_scales)
+  T* pmax = nullptr;    ///< max_k |P_jk| dv_k
+  T* acol = nullptr;    ///< max_i |a_ij| er_i
   int* ws_row = nullptr;            ///< row index of working-set member
   std::int8_t* ws_sign = nullptr;   ///< +1: a'x >= l side, -1: -a'x >= -u side
   std::uint8_t* ws_eq = nullptr;    ///< 1 if the member is an equality row (free multiplier)
   // m_max vectors
   T* s = nullptr;        ///< A x
   T* row_norm = nullptr; ///< |a_i|_2
+  T* er = nullptr;       ///< natural unit of row i (Ruiz factor)
+  T* amax = nullptr;     ///< max_j |a_ij| dv_j
   int* ws_pos = nullptr; ///< position of row i in the working set, -1 if not in it
   T* y = nullptr;        ///< result multipliers
   ActiveState* active = nullptr;

@@ -60,8 +60,11 @@ void run_problem(const char* name, bool scaled = false) {
   const auto st = g_s.solve(g_p);
   const double obj = g_s.objective() + r0;
   const auto rep = hqpctl::test::kkt_check(g_p.view(), g_s.x(), g_s.y());
-  std::printf("\n  %-9s %s obj %.10g ref %.10g iters %d prox %d kkt %.1Le", name, hqpctl::qp::to_string(st), obj,
-              c * ref, g_s.iterations(), g_s.result().prox_iterations, rep.worst());
+  const auto& kr = g_s.result().kkt;
+  std::printf("\n  %-9s %s obj %.10g ref %.10g iters %d prox %d kkt %.1Le rel st %.1e pr %.1e co %.1e", name,
+              hqpctl::qp::to_string(st), obj, c * ref, g_s.iterations(), g_s.result().prox_iterations, rep.worst(),
+              static_cast<double>(kr.rel_stationarity), static_cast<double>(kr.rel_primal),
+              static_cast<double>(kr.rel_complementarity));
   LONGS_EQUAL(static_cast<int>(hqpctl::qp::Status::kOptimal), static_cast<int>(st));
   CHECK_TRUE(rep.finite);
   const double tol = std::fabs(ref) < 1e-5 ? 1e-6 : 1e-6 * std::fabs(ref);
