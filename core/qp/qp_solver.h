@@ -84,6 +84,8 @@ class Solver {
     w.acol = acol_;
     w.er = er_;
     w.amax = amax_;
+    w.xi = xi_;
+    w.eta = eta_;
     w.ws_row = ws_row_;
     w.ws_sign = ws_sign_;
     w.ws_eq = ws_eq_;
@@ -115,6 +117,8 @@ class Solver {
   T acol_[NMax];
   T er_[MMax];
   T amax_[MMax];
+  T xi_[NMax];
+  T eta_[NMax];
   int ws_row_[NMax];
   std::int8_t ws_sign_[NMax];
   std::uint8_t ws_eq_[NMax];

@@ -103,11 +103,13 @@ class SolverCore {
   // r = R^-1 J1' n_p of the k_ members at detection (in w_.r)
   int infeas_row_ = -1;
   int infeas_sign_ = 0;
-  void natural_scales(const ProblemView<T>& p);
-  T natural_size(const T* v, int n) const;
+  void ensure_scales(const ProblemView<T>& p);
+  bool scales_valid_ = false;  ///< dv, er, amax, pmax, acol are those of the current P, A
   T multiplier_size() const;
+  T natural_size(const T* v, int n) const;
   static T noise_eps(int n);  ///< c n eps, the rounding allowance (solver_core_impl.h)
-  T floor_eps(int n, T tol) const;
+  T grad_floor(const ProblemView<T>& p, int i) const;
+  void multiplier_noise();
   bool convexified_ = false;  ///< P not PSD: proximal weights raised until P + D is definite
   int boost_ = 0;             ///< how far (100^boost_, or Gershgorin past kMaxBoost)
   template <typename Weights, typename Cholesky>
@@ -166,6 +168,8 @@ class SolverCore {
   T prox_residual(const ProblemView<T>& p);
   template <int I>
   Status run_proximal(const ProblemView<T>& p, const Options& opt, bool start_from_x, int budget);
+  template <int I>
+  void polish(const ProblemView<T>& p, const T* q_eff);
   template <int I>
   void safety_net(const ProblemView<T>& p, const Options& opt);
   template <int I>

@@ -158,25 +158,28 @@ Status SolverCore<T>::check_matrices_and_row_norms(const ProblemView<T>& p) {
   return Status::kOptimal;
 }
 
-// Natural units of the variables and rows (dv, er): two sweeps of Ruiz's equilibration of
-// K = [P A'; A 0] (each variable's and row's largest entry of D K D brought to ~1). They make
-// the solver's few normwise quantities — the rounding floors of the relative tests, the
-// certificates' "sensible size", the proximal weights of columns without curvature —
-// covariant with any diagonal scaling of variables and rows, so a variable scaled by 1e-11 or
-// a row by 1e-83 is judged in its own units. Also: amax_i = max_j |a_ij| dv_j,
-// pmax_j = max_k |P_jk| dv_k, acol_j = max_i |a_ij| er_i (the floors' per-entry scales).
-// O(n^2 + m n) per sweep; only where P or A may have changed.
+// Natural units of the variables (dv) and rows (er): Ruiz's equilibration of
+// K = [P A'; A 0] (each variable's and row's largest entry of D K D brought to ~1; 8 sweeps,
+// each halving the spread of the scales' exponents: 1e+-11 ends within a factor 1.1). They
+// set the proximal weights of columns without curvature, the scale of an infeasibility
+// certificate's excluded region, and the finalize floors (the rounding of a component whose
+// terms all vanish at the solution is judged against the solution's size in these units), so
+// all of those follow a diagonal scaling of variables and rows. Formed lazily, once per P and A
+// (kUnchanged solves reuse them): O(8 (n^2 + m n)). Also amax_i = max_j |a_ij| dv_j,
+// pmax_j = max_k |P_jk| dv_k, acol_j = max_i |a_ij| er_i, the floors' per-entry scales.
 template <typename T>
-void SolverCore<T>::natural_scales(const ProblemView<T>& p) {
+void SolverCore<T>::ensure_scales(const ProblemView<T>& p) {
+  if (scales_valid_) return;
+  scales_valid_ = true;
   const int n = p.n;
   const int m = p.m;
   T* dv = w_.dv;
   T* er = w_.er;
-  T* cmax = w_.tmp;  // per variable: max_i |a_ij| er_i
+  T* cmax = w_.acol;  // per variable during the sweeps: max(max_i |a_ij| er_i, max_k |P_jk| dv_k)
   for (int j = 0; j < n; ++j) dv[j] = T(1);
   for (int i = 0; i < m; ++i) er[i] = T(1);
   auto inv_sqrt = [](T c) { return c > T(0) && c < T(kInfinity) ? T(1) / std::sqrt(c) : T(1); };
-  for (int sweep = 0; sweep < 2; ++sweep) {
+  for (int sweep = 0; sweep < 8; ++sweep) {
     for (int j = 0; j < n; ++j) cmax[j] = T(0);
     for (int i = 0; i < m; ++i) {
       const T* a = p.A + static_cast<long>(i) * p.lda;
@@ -186,18 +189,17 @@ void SolverCore<T>::natural_scales(const ProblemView<T>& p) {
         rmax = tmax(rmax, v * dv[j]);
         cmax[j] = tmax(cmax[j], v * er[i]);
       }
-      w_.amax[i] = rmax;  // with this sweep's dv: max_j |a_ij| dv_j (row factor update below)
+      w_.amax[i] = er[i] * rmax;
     }
     for (int j = 0; j < n; ++j) {
       const T* Pj = p.P + static_cast<long>(j) * p.ldp;
       T c = cmax[j];
       for (int k = 0; k < n; ++k) c = tmax(c, tabs(Pj[k]) * dv[k]);
-      w_.pmax[j] = c * dv[j];
+      cmax[j] = c * dv[j];
     }
-    for (int i = 0; i < m; ++i) er[i] *= inv_sqrt(er[i] * w_.amax[i]);
-    for (int j = 0; j < n; ++j) dv[j] *= inv_sqrt(w_.pmax[j]);
+    for (int i = 0; i < m; ++i) er[i] *= inv_sqrt(w_.amax[i]);
+    for (int j = 0; j < n; ++j) dv[j] *= inv_sqrt(cmax[j]);
   }
-  // the per-entry scales with the final factors
   for (int j = 0; j < n; ++j) w_.acol[j] = T(0);
   for (int i = 0; i < m; ++i) {
     const T* a = p.A + static_cast<long>(i) * p.lda;
@@ -310,6 +312,7 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, con
     // rho by 100 (down to the scalar's floor), see solve().
     double rho_d = dmax(opt.prox_rho, Floor<T>::rho);
     for (int lv = 1; lv < prox_level; ++lv) rho_d = dmax(rho_d * 1e-2, Floor<T>::rho);
+    ensure_scales(p);
     // A column's curvature counts when P_jj dv_j^2 >= 1e-10 (in its natural units); the
     // others (and all, with uniform_prox_) get the weight rho / dv_j^2: uniform in natural units.
     auto weights = [&](double r) {
@@ -601,9 +604,16 @@ void SolverCore<T>::recompute_primal_dual(const ProblemView<T>& p, const T* q_ef
     v[i] = (b - dot(Ri, v, i)) * w_.rinv[i];
   }
   T* x = w_.x;
+  T* xi = w_.xi;  // the magnitudes summed into x (its rounding scale, see run_active_set)
   for (int i = 0; i < n; ++i) x[i] = T(0);
-  for (int j = 0; j < k; ++j) axpy(v[j], w_.J + static_cast<long>(j) * ld, x, n);
-  for (int j = k; j < n; ++j) axpy(-c[j], w_.J + static_cast<long>(j) * ld, x, n);
+  for (int i = 0; i < n; ++i) xi[i] = T(0);
+  for (int j = 0; j < n; ++j) {
+    const T cj = j < k ? v[j] : -c[j];
+    const T* Jj = w_.J + static_cast<long>(j) * ld;
+    axpy(cj, Jj, x, n);
+    const T ac = tabs(cj);
+    for (int i = 0; i < n; ++i) xi[i] += ac * tabs(Jj[i]);
+  }
   T* u = w_.u;
   for (int i = 0; i < k; ++i) u[i] = v[i] + c[i];
   for (int j = k - 1; j >= 0; --j) {  // R u = v + c1 (column-oriented back substitution)
@@ -646,8 +656,13 @@ void SolverCore<T>::refine_kkt(const ProblemView<T>& p, const T* q_eff) {
     v[i] = (v[i] - dot(Ri, v, i)) * w_.rinv[i];
   }
   for (int i = 0; i < n; ++i) dx[i] = T(0);
-  for (int j = 0; j < k; ++j) axpy(v[j], w_.J + static_cast<long>(j) * ld, dx, n);
-  for (int j = k; j < n; ++j) axpy(-c[j], w_.J + static_cast<long>(j) * ld, dx, n);
+  for (int j = 0; j < n; ++j) {  // dx, and the magnitudes summed into it (xi, as in recompute)
+    const T cj = j < k ? v[j] : -c[j];
+    const T* Jj = w_.J + static_cast<long>(j) * ld;
+    axpy(cj, Jj, dx, n);
+    const T ac = tabs(cj);
+    for (int i = 0; i < n; ++i) w_.xi[i] += ac * tabs(Jj[i]);
+  }
   for (int i = 0; i < n; ++i) x[i] += dx[i];
   for (int i = 0; i < k; ++i) v[i] += c[i];
   for (int j = k - 1; j >= 0; --j) {  // R du = v + c1 in place
@@ -718,25 +733,23 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
   constexpr int kCand = 2;
   int cand[kCand];
   int ncand = 0;
-  // Violation test: v > primal |b| + c n eps (sum_j |a_j x_j| + Z amax_i) — beyond the bound's
+  // Violation test: v > primal |b| + c n eps sum_j |a_j| (|x_j| + xi_j) — beyond the bound's
   // tolerance and beyond the rounding of a'x: of its evaluation (c n eps times the size of its
-  // terms) and of x itself, whose components carry ~eps of x's size in natural units
-  // (Z = max_k |x_k| / dv_k; amax_i = max_j |a_ij| dv_j): a bound x_j >= 0 met at
-  // x_j = -1e-18 is not violated. Invariant under scaling of a row and of the variables, and
-  // stricter than the promise (finalize: primal (|b| + sum_j |a_j x_j|) + the same floor),
-  // which the answer therefore meets; NOT relative to the terms of a'x at the promise's
-  // level: an iterate far away (a proximal step on an LP column) would then satisfy its
-  // subproblem only loosely and the outer iterations would crawl. sum_j |a_j x_j| <= |a| |x|
-  // brackets the test, so the sum is formed only for a row inside the bracket.
+  // terms) and of x itself (xi: the magnitudes summed into each x_j since its last recompute,
+  // so a bound x_j >= 0 met at x_j = -1e-18 after cancellation is not violated). Invariant
+  // under scaling of a row and of the variables, and stricter than the promise (finalize:
+  // primal (|b| + sum_j |a_j x_j|) + the same floor), which the answer therefore meets; NOT
+  // relative to the terms of a'x at the promise's level: an iterate far away (a proximal step
+  // on an LP column) would then satisfy its subproblem only loosely and the outer iterations
+  // would crawl. sum_j |a_j| (|x_j| + xi_j) <= |a| (|x| + |xi|) brackets the test, so the sums
+  // are formed only for a row inside the bracket.
   T xn = T(0);
-  T zx = T(0);
   const T neps = noise_eps(n);
-  const T pfl = floor_eps(n, t.primal);
-  auto violated = [&](const T* a, int i, T nrm, T v, T b) -> bool {
-    const T bb = t.primal * tabs(b) + pfl * zx * w_.amax[i];
+  auto violated = [&](const T* a, T nrm, T v, T b) -> bool {
+    const T bb = t.primal * tabs(b);
     if (!(v > bb)) return false;
     if (v > bb + neps * nrm * xn) return true;
-    return v > bb + neps * linalg::abs_dot(a, x, n);
+    return v > bb + neps * (linalg::abs_dot(a, x, n) + linalg::abs_dot(a, w_.xi, n));
   };
   for (;;) {
     if (implied_reset_) {
@@ -744,8 +757,7 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
       implied_reset_ = false;
     }
     // --- select the row to add -----------------------------------------------------------
-    xn = std::sqrt(dot(x, x, n));
-    zx = natural_size(x, n);
+    xn = std::sqrt(dot(x, x, n)) + std::sqrt(dot(w_.xi, w_.xi, n));
     int pr = -1;
     int sign = 0;
     for (int i = eq_scan; i < m; ++i) {  // equality rows first (as quadprog)
@@ -773,7 +785,7 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
         const T uu = p.u[i];
         if (lower_finite(l)) {
           const T v = l - si;
-          if (v > best * nrm && violated(a, i, nrm, v, l)) {
+          if (v > best * nrm && violated(a, nrm, v, l)) {
             best = v / nrm;
             pr = i;
             sign = 1;
@@ -782,7 +794,7 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
         }
         if (upper_finite(uu)) {
           const T v = si - uu;
-          if (v > best * nrm && violated(a, i, nrm, v, uu)) {
+          if (v > best * nrm && violated(a, nrm, v, uu)) {
             best = v / nrm;
             pr = i;
             sign = -1;
@@ -861,10 +873,10 @@ int SolverCore<T>::full_pricing_pass(const ProblemView<T>& p, Violated& violated
     const T floor_score = ncand < kCand ? T(0) : cmin;
     int side = 0;
     T v = T(0);
-    if (lf && l - si > floor_score * nrm && violated(a, i, nrm, l - si, l)) {
+    if (lf && l - si > floor_score * nrm && violated(a, nrm, l - si, l)) {
       side = 1;
       v = l - si;
-    } else if (uf && si - uu > floor_score * nrm && violated(a, i, nrm, si - uu, uu)) {
+    } else if (uf && si - uu > floor_score * nrm && violated(a, nrm, si - uu, uu)) {
       side = -1;
       v = si - uu;
     }
@@ -985,7 +997,10 @@ Status SolverCore<T>::add_row(const ProblemView<T>& p, const Tols& t, int pr, in
     const T step = full ? t2 : t1;
     if (!dependent) {
       const T dk = collapse_d2<I>();  // J2 d2 = dk * J(:, k)
-      axpy(step * dk, w_.J + static_cast<long>(k_) * ld, x, n);
+      const T* Jk = w_.J + static_cast<long>(k_) * ld;
+      axpy(step * dk, Jk, x, n);
+      const T as = tabs(step * dk);
+      for (int i = 0; i < n; ++i) w_.xi[i] += as * tabs(Jk[i]);
       sv += step * nd2;
     }
     for (int j = 0; j < k_; ++j) {
@@ -1030,6 +1045,7 @@ template <typename T>
 template <int I>
 bool SolverCore<T>::farkas_certificate(const ProblemView<T>& p, int pr, int sign, const Tols& t) {
   const int n = n_;
+  ensure_scales(p);
   T* res = w_.z;
   T* mag = w_.tmp;
   const T* ap = p.A + static_cast<long>(pr) * p.lda;
@@ -1095,8 +1111,8 @@ void SolverCore<T>::write_farkas(const ProblemView<T>& p) {
 // ------------------------------------------------------------------------------------------
 // Unboundedness certificate: P d ~ 0, q'd < 0, A d inside the recession cone of the bounds.
 // ------------------------------------------------------------------------------------------
-// A direction d certifies unboundedness when, at the rounding level of its own terms (and of
-// d's size in natural units, Zd = max_k |d_k| / dv_k), P d = 0, q'd < 0, and A d lies in the
+// A direction d certifies unboundedness when, at the rounding level of its own terms,
+// P d = 0, q'd < 0, and A d lies in the
 // recession cone of the finite bounds: then x + t d stays feasible and the objective falls
 // linearly without bound. Rounding level (8 n eps), not a looser tolerance: a definite P with
 // a tiny eigenvalue (1e-12 relative) has a finite minimizer, however far.
@@ -1104,19 +1120,20 @@ template <typename T>
 bool SolverCore<T>::unbounded_direction(const ProblemView<T>& p, const T* dir) const {
   const int n = p.n;
   const T lev = T(8) * T(n) * std::numeric_limits<T>::epsilon();
-  const T zd = natural_size(dir, n);
-  if (!(zd > T(0))) return false;
+  T dmax_abs = T(0);
+  for (int i = 0; i < n; ++i) dmax_abs = tmax(dmax_abs, tabs(dir[i]));
+  if (!(dmax_abs > T(0))) return false;
   const T qd = dot(p.q, dir, n);
   if (!(qd < -lev * linalg::abs_dot(p.q, dir, n))) return false;
   for (int i = 0; i < n; ++i) {
     const T* Pi = p.P + static_cast<long>(i) * p.ldp;
     const T pd = dot(Pi, dir, n);
-    if (tabs(pd) > lev * (linalg::abs_dot(Pi, dir, n) + zd * w_.pmax[i])) return false;
+    if (tabs(pd) > lev * linalg::abs_dot(Pi, dir, n)) return false;
   }
   for (int i = 0; i < p.m; ++i) {
     const T* a = p.A + static_cast<long>(i) * p.lda;
     const T ad = dot(a, dir, n);
-    const T lim = lev * (linalg::abs_dot(a, dir, n) + zd * w_.amax[i]);
+    const T lim = lev * linalg::abs_dot(a, dir, n);
     if (lower_finite(p.l[i]) && ad < -lim) return false;
     if (upper_finite(p.u[i]) && ad > lim) return false;
   }
@@ -1276,10 +1293,10 @@ void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, con
   auto ratio = [](T num, T den) { return num == T(0) ? T(0) : (den > T(0) ? num / den : T(kInfinity)); };
   // stationarity and rows: beyond their rounding level (grad_floor, row floor), relative to
   // the size of their terms
-  const T zx = natural_size(x, n);
-  const T yz = multiplier_size();
-  const T sfl = noise_eps(n);
-  const T pfl = floor_eps(n, t.primal);
+  const T neps = noise_eps(n);
+  bool eta_ready = false;
+  T zx = T(0);
+  T yz = T(0);
   T st = T(0);
   for (int i = 0; i < n; ++i) {
     const T g = tabs(px[i] + p.q[i] + aty[i]);
@@ -1291,7 +1308,14 @@ void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, con
         const int row = w_.ws_row[j];
         den += tabs(p.A[static_cast<long>(row) * p.lda + i] * w_.y[row]);
       }
-      rel = ratio(tmax(T(0), g - sfl * (zx * w_.pmax[i] + yz * w_.acol[i])), den);
+      if (!eta_ready) {
+        multiplier_noise();
+        ensure_scales(p);
+        zx = natural_size(x, n);
+        yz = multiplier_size();
+        eta_ready = true;
+      }
+      rel = ratio(tmax(T(0), g - neps * (grad_floor(p, i) + zx * w_.pmax[i] + yz * w_.acol[i])), den);
     }
     st = tmax(st, rel);
   }
@@ -1299,7 +1323,10 @@ void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, con
     T rel = ratio(dist, tabs(bound) + tabs(w_.s[i]));
     if (rel > t.primal) {
       const T* a = p.A + static_cast<long>(i) * p.lda;
-      rel = ratio(tmax(T(0), dist - pfl * zx * w_.amax[i]), tabs(bound) + linalg::abs_dot(a, x, n));
+      ensure_scales(p);
+      const T zr = natural_size(x, n);
+      rel = ratio(tmax(T(0), dist - neps * (linalg::abs_dot(a, w_.xi, n) + zr * w_.amax[i])),
+                  tabs(bound) + linalg::abs_dot(a, x, n));
     }
     return rel;
   };
@@ -1328,23 +1355,54 @@ T SolverCore<T>::noise_eps(int n) {
   return T(Floor<T>::noise) * T(n) * std::numeric_limits<T>::epsilon();
 }
 
-// The rounding floor of the relative tests, per unit of natural size: c n eps in direct mode;
-// in proximal mode tol / 10 — the subproblems work with P + D, whose factor carries entries up
-// to 1 / sqrt(rho) in natural units, so x's rounding there is ~1e3 larger (the mode's
-// accuracy is its tolerance, README).
+// sum_j |P_ij| xi_j + sum_{k in W} |a_ki| eta_k: the size of the rounding that x (xi) and
+// the multipliers (eta, multiplier_noise) carry into g_i = (P x + q + A'y)_i, per unit of
+// c n eps. A component whose terms all vanish at the solution (a multiplier converging to 0,
+// x_i = 2e-15 where 0 is exact) is then judged against that, not against its own noise.
 template <typename T>
-T SolverCore<T>::floor_eps(int n, T tol) const {
-  const T ne = noise_eps(n);
-  return prox_ ? tmax(ne, T(0.1) * tol) : ne;
+T SolverCore<T>::grad_floor(const ProblemView<T>& p, int i) const {
+  T f = linalg::abs_dot(p.P + static_cast<long>(i) * p.ldp, w_.xi, p.n);
+  for (int j = 0; j < k_; ++j) f += tabs(p.A[static_cast<long>(w_.ws_row[j]) * p.lda + i]) * w_.eta[j];
+  return f;
 }
 
-// Y = max_{k in W} |y_k| / er_k: the multipliers' size in natural units (the rounding floor
-// of stationarity carries it to component i by acol_i = max_k |a_ki| er_k).
+// Y = max_{k in W} |y_k| / er_k: the multipliers' size in natural units.
 template <typename T>
 T SolverCore<T>::multiplier_size() const {
   T y = T(0);
   for (int j = 0; j < k_; ++j) y = tmax(y, tabs(w_.u[j]) / w_.er[w_.ws_row[j]]);
   return y;
+}
+
+// eta = |R^-1| |R| |u|: the componentwise bound of the rounding of u = R^-1 w (Skeel), which
+// carries R's conditioning. R^-1 is formed explicitly into the strictly lower triangle of R's
+// storage (transposed; R itself is upper), O(k^3 / 6): only when a stationarity component
+// failed its cheap test.
+template <typename T>
+void SolverCore<T>::multiplier_noise() {
+  const int k = k_;
+  const int ld = w_.n_max;
+  T* R = w_.R;
+  auto Rij = [&](int i, int j) { return R[static_cast<long>(j) * ld + i]; };  // i <= j
+  auto X = [&](int i, int j) -> T& { return R[static_cast<long>(i) * ld + j]; };  // i < j: (R^-1)_ij
+  for (int c = 0; c < k; ++c) {
+    for (int i = c - 1; i >= 0; --i) {
+      T v = Rij(i, c) * w_.rinv[c];
+      for (int j = i + 1; j < c; ++j) v += Rij(i, j) * X(j, c);
+      X(i, c) = -v * w_.rinv[i];
+    }
+  }
+  T* tt = w_.d;  // (tmp and z hold the callers' P x / gradient and magnitudes)
+  for (int i = 0; i < k; ++i) {
+    T v = T(0);
+    for (int j = i; j < k; ++j) v += tabs(Rij(i, j)) * tabs(w_.u[j]);
+    tt[i] = v;
+  }
+  for (int i = 0; i < k; ++i) {
+    T v = tabs(w_.rinv[i]) * tt[i];
+    for (int j = i + 1; j < k; ++j) v += tabs(X(i, j)) * tt[j];
+    w_.eta[i] = v;
+  }
 }
 
 // "Optimal" is a promise: the relative residuals within the documented tolerances.
@@ -1497,7 +1555,8 @@ T SolverCore<T>::prox_residual(const ProblemView<T>& p) {
     for (int i = 0; i < n; ++i) mag[i] += ay * tabs(a[i]);
   }
   T worst = T(0);
-  T zx = T(-1);
+  bool eta_ready = false;
+  T zx = T(0);
   T yz = T(0);
   for (int i = 0; i < n; ++i) {
     T gi = tabs(g[i]);
@@ -1505,11 +1564,13 @@ T SolverCore<T>::prox_residual(const ProblemView<T>& p) {
       if (gi > T(0)) worst = tmax(worst, gi / mag[i]);
       continue;
     }
-    if (zx < T(0)) {
+    if (!eta_ready) {
+      multiplier_noise();
       zx = natural_size(x, n);
       yz = multiplier_size();
+      eta_ready = true;
     }
-    gi = tmax(T(0), gi - noise_eps(n) * (zx * w_.pmax[i] + yz * w_.acol[i]));
+    gi = tmax(T(0), gi - noise_eps(n) * (grad_floor(p, i) + zx * w_.pmax[i] + yz * w_.acol[i]));
     if (gi == T(0)) continue;
     worst = tmax(worst, mag[i] > T(0) ? gi / mag[i] : T(kInfinity));
   }
@@ -1606,13 +1667,12 @@ template <int I>
 Status SolverCore<T>::escape_along_direction(const ProblemView<T>& p) {
   const int n = n_;
   const T* d = w_.dir;
-  const T zd = natural_size(d, n);
   T tmin = T(kInfinity);
   for (int i = 0; i < p.m; ++i) {
     if (w_.ws_pos[i] >= 0) continue;
     const T* a = p.A + static_cast<long>(i) * p.lda;
     const T ad = dot(a, d, n);
-    const T lim = noise_eps(n) * (linalg::abs_dot(a, d, n) + zd * w_.amax[i]);
+    const T lim = noise_eps(n) * linalg::abs_dot(a, d, n);
     const T s = dot(a, w_.x, n);
     if (ad > lim && upper_finite(p.u[i])) tmin = tmin < (p.u[i] - s) / ad ? tmin : tmax(T(0), (p.u[i] - s) / ad);
     if (ad < -lim && lower_finite(p.l[i])) tmin = tmin < (p.l[i] - s) / ad ? tmin : tmax(T(0), (p.l[i] - s) / ad);
@@ -1652,7 +1712,7 @@ Status SolverCore<T>::run_proximal(const ProblemView<T>& p, const Options& opt, 
     }
     T res = prox_residual(p);
     int refined = 0;
-    if (res > T(0.5) * tols_.stat && res < T(1e-3)) {
+    if (res > T(0.5) * tols_.stat) {
       // near the fixed point the subproblem's own rounding can be what is left: one step of
       // iterative refinement of it (counted), then the test again
       if (iterations_ >= budget_) break;
@@ -1715,7 +1775,7 @@ Status SolverCore<T>::solve_impl(const ProblemView<T>& p, const Options& opt, Ma
                      factor_valid_ && p.n == n_ && p.m == m_;
   Status valid = validate(p);
   if (valid == Status::kOptimal && !reuse) valid = check_matrices_and_row_norms<I>(p);
-  if (valid == Status::kOptimal && !reuse) natural_scales(p);
+  if (!reuse) scales_valid_ = false;
   if (valid != Status::kOptimal) {
     factor_valid_ = false;
     k_ = 0;
@@ -1738,7 +1798,7 @@ Status SolverCore<T>::solve_impl(const ProblemView<T>& p, const Options& opt, Ma
   // |bound| / |bound|: any l > 0 or u < 0 is infeasible, its certificate the unit vector).
   for (int i = 0; i < m; ++i) {
     if (w_.row_norm[i] == T(0) && (p.l[i] > T(0) || p.u[i] < T(0))) {
-      for (int j = 0; j < n; ++j) w_.x[j] = T(0);
+      for (int j = 0; j < n; ++j) w_.x[j] = w_.xi[j] = T(0);
       k_ = 0;
       have_x_ = false;
       infeas_row_ = i;
@@ -1759,14 +1819,7 @@ Status SolverCore<T>::solve_impl(const ProblemView<T>& p, const Options& opt, Ma
       st = refine<I>(p, p.q);
       finalize<I>(p, st);
     }
-    // Iterative refinement where the promise still does not hold (at most twice; each a step)
-    for (int pass = 0; pass < 2 && status_ == Status::kOptimal && !accepted(tols_); ++pass) {
-      if (iterations_ >= budget_) break;
-      ++iterations_;
-      refine_kkt<I>(p, p.q);
-      st = run_active_set<I>(p, p.q, tols_, budget_);
-      finalize<I>(p, st);
-    }
+    polish<I>(p, p.q);
   } else {
     // Safety net: Jacobi-scaled weights make small-scale variables converge fast, but they
     // raise the condition of P + D by up to max P_jj / min P_jj; a weakly curved column coupled
@@ -1777,12 +1830,29 @@ Status SolverCore<T>::solve_impl(const ProblemView<T>& p, const Options& opt, Ma
     Status st = run_proximal<I>(p, opt, start_from_x, budget_);
     have_x_ = true;
     finalize<I>(p, st);
+    polish<I>(p, w_.q_eff);
     const bool done = (status_ == Status::kOptimal && accepted(tols_)) || status_ == Status::kInfeasible ||
                       status_ == Status::kUnbounded || status_ == Status::kNumericalError;
     if (net && !done) safety_net<I>(p, opt);
   }
   if (status_ == Status::kOptimal && !accepted(tols_)) status_ = Status::kInaccurate;
   return status_;
+}
+
+// Iterative refinement where the promise does not hold yet (at most twice; each a step): the
+// factor's own backward error (a member row met to 1e-16 where its terms are 1e-15) is what a
+// fresh solve from the factor repeats and a correction from the residual removes. q_eff: the
+// last subproblem's linear term (proximal mode; its solution is the answer's x).
+template <typename T>
+template <int I>
+void SolverCore<T>::polish(const ProblemView<T>& p, const T* q_eff) {
+  for (int pass = 0; pass < 2 && status_ == Status::kOptimal && !accepted(tols_); ++pass) {
+    if (iterations_ >= budget_) return;
+    ++iterations_;
+    refine_kkt<I>(p, q_eff);
+    const Status st = run_active_set<I>(p, q_eff, tols_, budget_);
+    finalize<I>(p, st);
+  }
 }
 
 // The safety net's second run (uniform proximal weights, cold, the rest of the budget). Its

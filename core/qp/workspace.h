@@ -29,6 +29,8 @@ struct Workspace {
   T* dv = nullptr;      ///< natural unit of variable j (Ruiz factor, natural_scales)
   T* pmax = nullptr;    ///< max_k |P_jk| dv_k
   T* acol = nullptr;    ///< max_i |a_ij| er_i
+  T* xi = nullptr;      ///< magnitudes summed into x_j since its last recompute (its rounding scale)
+  T* eta = nullptr;     ///< rounding scale of the multipliers u (multiplier_noise)
   int* ws_row = nullptr;            ///< row index of working-set member
   std::int8_t* ws_sign = nullptr;   ///< +1: a'x >= l side, -1: -a'x >= -u side
   std::uint8_t* ws_eq = nullptr;    ///< 1 if the member is an equality row (free multiplier)
