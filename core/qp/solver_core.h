@@ -110,6 +110,9 @@ class SolverCore {
   static T noise_eps(int n);  ///< c n eps, the rounding allowance (solver_core_impl.h)
   T grad_floor(const ProblemView<T>& p, int i) const;
   void multiplier_noise();
+  T aug_mu_ = T(0);           ///< > 0: the factor is of P + mu A_E'A_E (equality_augmentation)
+  template <typename Cholesky>
+  bool equality_augmentation(const ProblemView<T>& p, const Tols& t, Cholesky& cholesky);
   bool convexified_ = false;  ///< P not PSD: proximal weights raised until P + D is definite
   int boost_ = 0;             ///< how far (100^boost_, or Gershgorin past kMaxBoost)
   template <typename Weights, typename Cholesky>

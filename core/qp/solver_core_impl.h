@@ -257,7 +257,7 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, con
     }
   }
   auto cholesky = [&](const T* shift, T rel, T abs_min, T abs_rel_shift) -> bool {
-    if (diag_p) {
+    if (diag_p && aug_mu_ == T(0)) {
       for (int j = 0; j < n; ++j) {
         const T sh = shift != nullptr ? shift[j] : T(0);
         const T v = p.P[static_cast<long>(j) * p.ldp + j] + sh;
@@ -268,7 +268,13 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, con
     }
     // symmetrized entry (P is read as (P + P') / 2)
     auto sym = [&](int i, int j) {
-      return T(0.5) * (p.P[static_cast<long>(i) * p.ldp + j] + p.P[static_cast<long>(j) * p.ldp + i]);
+      T v = T(0.5) * (p.P[static_cast<long>(i) * p.ldp + j] + p.P[static_cast<long>(j) * p.ldp + i]);
+      if (aug_mu_ != T(0)) {  // + mu A_E'A_E (equality_augmentation)
+        for (int e = 0; e < p.m; ++e) {
+          if (p.l[e] == p.u[e]) v += aug_mu_ * p.A[static_cast<long>(e) * p.lda + i] * p.A[static_cast<long>(e) * p.lda + j];
+        }
+      }
+      return v;
     };
     for (int j = 0; j < n; ++j) {
       T* Lj = L + static_cast<long>(j) * ld;
@@ -330,11 +336,18 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, con
       weights(rho_d);
       ok = cholesky(w_.prox_d, T(0), T(0), T(0.5));
     }
-    if (!ok && !convexify(p, t, rho_d, weights, cholesky)) {
-      factor_valid_ = false;
-      return Status::kNonconvex;
+    if (!ok && !convexified_ && prox_level == 0 && !opt.force_proximal && equality_augmentation(p, t, cholesky)) {
+      // P is not PSD but P + mu A_E'A_E is definite: convex on the equalities' affine set, and
+      // the same problem there (the added term and its gradient vanish on it): direct mode.
+      prox_ = false;
+      diag_p = false;
+    } else {
+      if (!ok && !convexify(p, t, rho_d, weights, cholesky)) {
+        factor_valid_ = false;
+        return Status::kNonconvex;
+      }
+      prox_ = true;
     }
-    prox_ = true;
   }
   // J = L^-T, column by column: L' J_j = e_j (upper-triangular back substitution, using
   // rows of L, which are contiguous). The n reciprocals of diag(L) are formed once: a division
@@ -365,6 +378,39 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, con
   }
   factor_valid_ = true;
   return Status::kOptimal;
+}
+
+// P is not positive semidefinite. If the equality rows E make P + mu A_E'A_E definite (Finsler:
+// P is then definite on their null space), the QP with P~ = P + mu A_E'A_E and
+// q~ = q - mu A_E'b_E is the same problem on the equalities' affine set — the added term
+// mu/2 |A_E x - b_E|^2 and its gradient vanish there — and has the same x and y: solved in
+// direct mode, exactly. mu = 100^k max|P_ij| / max_e |a_e|^2 for k = 0..3 (the smallest
+// that works: a larger one only worsens the conditioning). Returns false when no equality
+// rows exist or none of the mu makes P~ definite.
+template <typename T>
+template <typename Cholesky>
+bool SolverCore<T>::equality_augmentation(const ProblemView<T>& p, const Tols& t, Cholesky& cholesky) {
+  const int n = p.n;
+  T pm = T(0);
+  for (int i = 0; i < n; ++i) {
+    const T* Pi = p.P + static_cast<long>(i) * p.ldp;
+    for (int j = 0; j < n; ++j) pm = tmax(pm, tabs(Pi[j]));
+  }
+  T am = T(0);
+  int ne = 0;
+  for (int e = 0; e < p.m; ++e) {
+    if (p.l[e] != p.u[e] || w_.row_norm[e] == T(0)) continue;
+    ++ne;
+    am = tmax(am, w_.row_norm[e] * w_.row_norm[e]);
+  }
+  if (ne == 0 || !(pm > T(0)) || !(am > T(0))) return false;
+  T mu = pm / am;
+  for (int k = 0; k < 4; ++k, mu *= T(100)) {
+    aug_mu_ = mu;
+    if (cholesky(nullptr, t.pivot_rel, T(0), T(0))) return true;
+  }
+  aug_mu_ = T(0);
+  return false;
 }
 
 // P is not positive semidefinite: proximal weights large enough that P + D is definite, so
@@ -643,6 +689,13 @@ void SolverCore<T>::refine_kkt(const ProblemView<T>& p, const T* q_eff) {
   T* dx = w_.d;
   for (int i = 0; i < n; ++i) {
     r1[i] = dot(p.P + static_cast<long>(i) * p.ldp, x, n) + q_eff[i] + (prox_ ? w_.prox_d[i] * x[i] : T(0));
+  }
+  if (aug_mu_ != T(0)) {  // P~ x = P x + mu A_E'(A_E x) (equality_augmentation; q_eff is q~)
+    for (int e = 0; e < p.m; ++e) {
+      if (p.l[e] != p.u[e]) continue;
+      const T* a = p.A + static_cast<long>(e) * p.lda;
+      axpy(aug_mu_ * dot(a, x, n), a, r1, n);
+    }
   }
   for (int j = 0; j < k; ++j) {
     const T* a = p.A + static_cast<long>(w_.ws_row[j]) * p.lda;
@@ -1302,8 +1355,7 @@ void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, con
     const T g = tabs(px[i] + p.q[i] + aty[i]);
     T rel = ratio(g, tabs(px[i]) + tabs(p.q[i]) + tabs(aty[i]));
     if (rel > t.stat) {
-      T den = tabs(p.q[i]) + linalg::abs_dot(p.P + static_cast<long>(i) * p.ldp, x, n) +
-              (prox_ ? w_.prox_d[i] * tabs(x[i]) : T(0));
+      T den = tabs(p.q[i]) + linalg::abs_dot(p.P + static_cast<long>(i) * p.ldp, x, n);
       for (int j = 0; j < k_; ++j) {
         const int row = w_.ws_row[j];
         den += tabs(p.A[static_cast<long>(row) * p.lda + i] * w_.y[row]);
@@ -1487,6 +1539,7 @@ Status SolverCore<T>::prepare(const ProblemView<T>& p, const Options& opt, bool 
   m_ = m;
   convexified_ = false;
   boost_ = 0;
+  aug_mu_ = T(0);
   const Status fs = factorize<I>(p, opt, tols_, 0);
   k_ = 0;
   pending_ws_ = false;
@@ -1531,11 +1584,9 @@ Status SolverCore<T>::subproblem(const ProblemView<T>& p, const T* qv, bool defe
 
 // Proximal convergence, on the ORIGINAL problem's stationarity: g = P x + q + A'y at the
 // subproblem's solution (= D (x_c - x) up to rounding), componentwise against the size of its
-// terms: the largest |g_i| / (|q_i| + sum_j |P_ij x_j| + sum_k |A_ki y_k| + d_i |x_i|), which
-// finalize's promise measures too; converged below stat / 2 (room for their different
-// rounding). The proximal term d_i |x_i| (d_i = rho P_ii, rho ~ 1e-6) says "x_i has settled to
-// stat relative": without it a component whose terms all vanish at the solution (a multiplier
-// converging to 0) would never pass; it adds at most stat rho |P_ii x_i| to the tolerance.
+// terms: the largest |g_i| / (|q_i| + sum_j |P_ij x_j| + sum_k |A_ki y_k|) beyond the
+// rounding floor, which finalize's promise measures too; converged below stat / 2 (room for
+// their different rounding).
 template <typename T>
 T SolverCore<T>::prox_residual(const ProblemView<T>& p) {
   const int n = p.n;
@@ -1545,7 +1596,7 @@ T SolverCore<T>::prox_residual(const ProblemView<T>& p) {
   for (int i = 0; i < n; ++i) {
     const T* Pi = p.P + static_cast<long>(i) * p.ldp;
     g[i] = dot(Pi, x, n) + p.q[i];
-    mag[i] = tabs(p.q[i]) + linalg::abs_dot(Pi, x, n) + w_.prox_d[i] * tabs(x[i]);
+    mag[i] = tabs(p.q[i]) + linalg::abs_dot(Pi, x, n);
   }
   for (int j = 0; j < k_; ++j) {
     const T* a = p.A + static_cast<long>(w_.ws_row[j]) * p.lda;
@@ -1771,8 +1822,9 @@ Status SolverCore<T>::solve_impl(const ProblemView<T>& p, const Options& opt, Ma
   prox_iterations_ = 0;
   infeas_row_ = -1;
   n_implied_ = 0;
+  // (an equality-augmented factor depends on which rows are equalities: refactor)
   const bool reuse = opt.warm_start && !pending_ws_ && matrices == Matrices::kUnchanged &&
-                     factor_valid_ && p.n == n_ && p.m == m_;
+                     factor_valid_ && p.n == n_ && p.m == m_ && aug_mu_ == T(0);
   Status valid = validate(p);
   if (valid == Status::kOptimal && !reuse) valid = check_matrices_and_row_norms<I>(p);
   if (!reuse) scales_valid_ = false;
@@ -1809,17 +1861,27 @@ Status SolverCore<T>::solve_impl(const ProblemView<T>& p, const Options& opt, Ma
   }
 
   if (!prox_) {
-    Status st = subproblem<I>(p, p.q, true);
+    // q, or q~ = q - mu A_E'b_E of an equality-augmented factor
+    const T* qd = p.q;
+    if (aug_mu_ != T(0)) {
+      T* qt = w_.q_eff;
+      for (int i = 0; i < n; ++i) qt[i] = p.q[i];
+      for (int e = 0; e < m; ++e) {
+        if (p.l[e] == p.u[e]) axpy(-aug_mu_ * p.l[e], p.A + static_cast<long>(e) * p.lda, qt, n);
+      }
+      qd = qt;
+    }
+    Status st = subproblem<I>(p, qd, true);
     const bool stepped = iterations_ > 0;
     have_x_ = true;
     finalize<I>(p, st);
     // The deferred refinement: only if the certificate is not at rounding level or the
     // promise does not hold (once: a second refinement would start from the same factor).
     if (status_ == Status::kOptimal && stepped && (!certificate_tight(p, tols_) || !accepted(tols_))) {
-      st = refine<I>(p, p.q);
+      st = refine<I>(p, qd);
       finalize<I>(p, st);
     }
-    polish<I>(p, p.q);
+    polish<I>(p, qd);
   } else {
     // Safety net: Jacobi-scaled weights make small-scale variables converge fast, but they
     // raise the condition of P + D by up to max P_jj / min P_jj; a weakly curved column coupled
