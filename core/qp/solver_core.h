@@ -105,7 +105,7 @@ class SolverCore {
   int infeas_sign_ = 0;
   void ensure_scales(const ProblemView<T>& p);
   bool scales_valid_ = false;  ///< dv, er, amax, pmax, acol are those of the current P, A
-  T multiplier_size() const;
+  T multiplier_size(const ProblemView<T>& p, T zx) const;
   T natural_size(const T* v, int n) const;
   static T noise_eps(int n);  ///< c n eps, the rounding allowance (solver_core_impl.h)
   T grad_floor(const ProblemView<T>& p, int i) const;

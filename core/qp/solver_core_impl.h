@@ -1364,7 +1364,7 @@ void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, con
         multiplier_noise();
         ensure_scales(p);
         zx = natural_size(x, n);
-        yz = multiplier_size();
+        yz = multiplier_size(p, zx);
         eta_ready = true;
       }
       rel = ratio(tmax(T(0), g - neps * (grad_floor(p, i) + zx * w_.pmax[i] + yz * w_.acol[i])), den);
@@ -1418,11 +1418,15 @@ T SolverCore<T>::grad_floor(const ProblemView<T>& p, int i) const {
   return f;
 }
 
-// Y = max_{k in W} |y_k| / er_k: the multipliers' size in natural units.
+// Y = max(max_{k in W} |y_k| / er_k, G): the multipliers' size in natural units, at least the
+// problem's natural gradient size G = max(max_j |q_j| dv_j, Z max_j pmax_j dv_j) (Z: x's size
+// in natural units): where every term of the gradient vanishes at the solution (q = 0, the
+// curved variables at 0) the multipliers are noise of that size, not of their own.
 template <typename T>
-T SolverCore<T>::multiplier_size() const {
+T SolverCore<T>::multiplier_size(const ProblemView<T>& p, T zx) const {
   T y = T(0);
   for (int j = 0; j < k_; ++j) y = tmax(y, tabs(w_.u[j]) / w_.er[w_.ws_row[j]]);
+  for (int j = 0; j < p.n; ++j) y = tmax(y, tmax(tabs(p.q[j]), zx * w_.pmax[j]) * w_.dv[j]);
   return y;
 }
 
@@ -1618,7 +1622,7 @@ T SolverCore<T>::prox_residual(const ProblemView<T>& p) {
     if (!eta_ready) {
       multiplier_noise();
       zx = natural_size(x, n);
-      yz = multiplier_size();
+      yz = multiplier_size(p, zx);
       eta_ready = true;
     }
     gi = tmax(T(0), gi - noise_eps(n) * (grad_floor(p, i) + zx * w_.pmax[i] + yz * w_.acol[i]));
