@@ -38,3 +38,6 @@ if(TARGET hqpctl_qp AND CMAKE_NM)
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_host_simd_symbols.sh ${CMAKE_NM}
             "$<TARGET_OBJECTS:hqpctl_qp>")
 endif()
+
+# The adversarial campaign (generator, independent oracle, CI test, long-run driver).
+add_subdirectory(adversarial)
