@@ -68,13 +68,41 @@ void tiny_eig_multiple_eq(Case& c, Rng& rng, int n, LD lmin, LD lmax, double f, 
   build_from_kkt(c, plan, xstar);
 }
 
+/// The issue's case as a user meets it: the second equality row and its right-hand side are
+/// f times the first one, both rounded to double (a2 = fl(f a1), b2 = fl(f b1)); q random of
+/// size 1e8 * lmin, so the unconstrained minimizer has |x| ~ 1e8. The optimum is not built;
+/// the truth is "optimal" (P definite, and x0 = a1 b1 / |a1|^2 satisfies both rows to
+/// rounding: a point feasible to 1e-12 relative).
+void issue_rhs(Case& c, Rng& rng, int n, LD lmin, LD lmax, double f) {
+  c.n = n;
+  c.m = 2;
+  const LdMat Q = random_orthogonal(n, rng);
+  c.P = from_spectrum(Q, log_spectrum(n, lmax, lmin / lmax));
+  c.A = gaussian_matrix(2, n, rng);
+  for (int j = 0; j < n; ++j) row(c.A, n, 1)[j] = f * row(c.A, n, 0)[j];
+  const double b1 = rng.normal();
+  c.l = {b1, f * b1};
+  c.u = c.l;
+  c.q = random_point(n, static_cast<double>(1e8L * lmin), rng);
+  LD aa = 0;
+  for (int j = 0; j < n; ++j) aa += static_cast<LD>(c.A[j]) * c.A[j];
+  c.x0.resize(static_cast<size_t>(n));
+  for (int j = 0; j < n; ++j) c.x0[j] = static_cast<double>(c.A[j] * static_cast<LD>(b1) / aa);
+  c.truth = Truth::kOptimal;
+}
+
 }  // namespace
 
 void gen_ill_conditioned(Case& c, Rng& rng) {
   const double r = rng.unit();
-  if (r < 0.15) {
+  if (r < 0.08) {
     c.variant = "issue_n15";
     tiny_eig_multiple_eq(c, rng, 15, 6.6e-7L, 4.8L, 2.0572, 0);
+    return;
+  }
+  if (r < 0.15) {
+    c.variant = "issue_n15_rhs";
+    issue_rhs(c, rng, 15, 6.6e-7L, 4.8L, 2.0572);
     return;
   }
   if (r < 0.35) {
