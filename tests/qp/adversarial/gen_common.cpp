@@ -304,7 +304,10 @@ std::vector<LD> random_direction(int n, Rng& rng) {
     nn = 1;
   }
   const LD s = 1 / std::sqrt(nn);
-  for (auto& x : v) x *= s;
+  // Rounded to double: the vector the case stores is exactly the one P and A are built
+  // around (a unit vector in long double rounds to -1 + 1 ulp, and a row projected against
+  // that would keep a 1e-19 residue where an exact 0 belongs).
+  for (auto& x : v) x = static_cast<LD>(static_cast<double>(x * s));
   return v;
 }
 

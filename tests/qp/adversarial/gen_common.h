@@ -95,7 +95,8 @@ void permute_rows(Case& c, Rng& rng);
 /// Positive definite P = Q diag(log-spaced lmax .. lmax / cond) Q'.
 std::vector<double> random_definite(int n, LD lmax, LD cond, Rng& rng);
 
-/// Unit vector (long double) of length n: dense Gaussian, sparse (1..3 nonzeros) or an axis.
+/// Unit vector of length n (entries rounded to double, so |v| = 1 to rounding): dense
+/// Gaussian, sparse (1..3 nonzeros) or an axis.
 std::vector<LD> random_direction(int n, Rng& rng);
 
 /// Orthogonal Q whose first column is the unit vector v (a Householder reflection mapping
