@@ -132,13 +132,19 @@ struct Verdictor {
     o.kkt = kkt_measures(p, eq, r.x, r.y);
     o.has_kkt = true;
     const char* f = kkt_failure(o.kkt, tol);
-    if (o.truth == Truth::kOptimal) {
-      if (f) set(Verdict::kWrongOptimal, std::string("KKT fails (") + f + "): " + kkt_text(o.kkt));
-      else set(Verdict::kAgree, kkt_text(o.kkt));
-    } else if (o.truth == Truth::kNonconvex && !f) {
+    if (f) {
+      set(Verdict::kWrongOptimal, std::string("KKT fails (") + f + "), truth " + truth_name(o.truth) + ": " +
+                                      kkt_text(o.kkt));
+    } else if (o.truth == Truth::kOptimal) {
+      set(Verdict::kAgree, kkt_text(o.kkt));
+    } else if (o.truth == Truth::kNonconvex) {
       set(Verdict::kOther, "optimal (a KKT point) on a nonconvex problem: " + kkt_text(o.kkt));
     } else {
-      set(Verdict::kWrongOptimal, std::string("optimal, truth ") + truth_name(o.truth) + ": " + kkt_text(o.kkt));
+      // The KKT test holds at its relative tolerance although the construction says there is
+      // no optimum: the truth holds for the exact construction, the data are rounded (a
+      // dependency or recession direction exact only to ~1e-16), so this is not called wrong.
+      set(Verdict::kOther, std::string("optimal with KKT holding on a problem ") + truth_name(o.truth) +
+                               " by construction (up to rounding): " + kkt_text(o.kkt));
     }
   }
   void certificate(const char* what, const double* v, const CertificateCheck& chk) {

@@ -23,7 +23,7 @@ inline constexpr int kProxIterationBound = 2000;
 
 enum class Verdict : int {
   kAgree = 0,
-  kWrongOptimal,        ///< kOptimal, but the KKT conditions fail (or the problem has no optimum)
+  kWrongOptimal,        ///< kOptimal, but the oracle's KKT test fails
   kFalseInfeasible,     ///< kInfeasible, but a feasible point exists
   kFalseUnbounded,      ///< kUnbounded, but the objective is bounded below (or infeasible)
   kFalseNonconvex,      ///< kNonconvex, but the problem is convex on its feasible set

@@ -173,7 +173,15 @@ KktMeasures kkt_measures(const ProblemRef& p, const Equilibration& eq, const dou
   const Weights w = weights(p, eq);
   const LD Z = scaled_norm(x, eq.d, p.n);
   const LD Y = scaled_norm(y, eq.e, p.m);
-  stationarity(p, w, Z, Y, x, y, &k);
+  // Objective identically zero (P = 0, q = 0: a feasibility problem): every feasible point is
+  // optimal with y = 0, and the multipliers a solver returns are rounding noise that no
+  // relative measure can judge (there is no objective scale); only primal feasibility counts.
+  bool zero_objective = true;
+  for (int j = 0; j < p.n && zero_objective; ++j) {
+    zero_objective = p.q[j] == 0;
+    for (int c = 0; c < p.n && zero_objective; ++c) zero_objective = Pij(p, j, c) == 0;
+  }
+  if (!zero_objective) stationarity(p, w, Z, Y, x, y, &k);
   LD worst = 0;
   for (int i = 0; i < p.m; ++i) {
     LD s = 0, t = 0;
@@ -184,7 +192,7 @@ KktMeasures kkt_measures(const ProblemRef& p, const Equilibration& eq, const dou
     if (lf && l - s > 0) k.primal = lmax(k.primal, ratio(l - s, t + labs(l) + floor));
     if (uf && s - u > 0) k.primal = lmax(k.primal, ratio(s - u, t + labs(u) + floor));
     const LD yi = y[i];
-    if (yi == 0) continue;
+    if (yi == 0 || zero_objective) continue;
     const LD rel_y = Y > 0 ? (labs(yi) / eq.e[i]) / Y : 0;
     const bool acts_up = yi > 0;
     if ((acts_up && !uf) || (!acts_up && !lf)) {

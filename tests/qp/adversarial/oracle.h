@@ -14,7 +14,8 @@
 //   primal_i       = violation of row i / (sum_j |a_ij x_j| + |bound| + Z max_j |a_ij| d_j)
 //   dual_i         = (|y_i| / e_i) / Y  for y_i > 0 with u_i infinite or y_i < 0 with l_i infinite
 //   compl_i        = (|y_i| / e_i) / Y  *  |a_i x - bound y_i acts on| / (row i's primal scale)
-// with Z = max_j |x_j| / d_j and Y = max_i |y_i| / e_i.
+// with Z = max_j |x_j| / d_j and Y = max_i |y_i| / e_i. When the objective is identically zero
+// (P = 0, q = 0) only the primal measure is formed: every feasible point is optimal with y = 0.
 #include <cstdint>
 #include <vector>
 
