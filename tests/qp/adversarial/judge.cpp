@@ -138,7 +138,17 @@ struct Verdictor {
     } else if (o.truth == Truth::kOptimal) {
       set(Verdict::kAgree, kkt_text(o.kkt));
     } else if (o.truth == Truth::kNonconvex) {
-      set(Verdict::kOther, "optimal (a KKT point) on a nonconvex problem: " + kkt_text(o.kkt));
+      // Nonconvex, but the answer may be a local minimizer: convex on its working set.
+      std::vector<std::uint8_t> in_w(static_cast<size_t>(p.m), 0);
+      for (int i = 0; r.active && i < p.m; ++i) in_w[i] = r.active[i] != qp::ActiveState::kInactive;
+      const LD ev = reduced_hessian_min_eigenvalue(p, in_w.data());
+      if (ev >= -tol.certificate) {
+        set(Verdict::kAgree, "local minimizer (reduced Hessian on W: min eigenvalue " +
+                                 sci(static_cast<double>(ev)) + " relative): " + kkt_text(o.kkt));
+      } else {
+        set(Verdict::kOther, "optimal at a KKT point with negative curvature on its working set (" +
+                                 sci(static_cast<double>(ev)) + " relative): " + kkt_text(o.kkt));
+      }
     } else {
       // The KKT test holds at its relative tolerance although the construction says there is
       // no optimum: the truth holds for the exact construction, the data are rounded (a

@@ -281,6 +281,81 @@ std::vector<LD> symmetric_eigenvalues(std::vector<LD> M, int n) {
   return ev;
 }
 
+namespace {
+
+/// v minus its projection on the orthonormal vectors in B (twice, for orthogonality).
+void orthogonalize(std::vector<LD>& v, const std::vector<std::vector<LD>>& B) {
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const auto& b : B) {
+      LD d = 0;
+      for (size_t j = 0; j < v.size(); ++j) d += b[j] * v[j];
+      for (size_t j = 0; j < v.size(); ++j) v[j] -= d * b[j];
+    }
+  }
+}
+
+LD norm2(const std::vector<LD>& v) {
+  LD s = 0;
+  for (LD x : v) s += x * x;
+  return std::sqrt(s);
+}
+
+}  // namespace
+
+LD reduced_hessian_min_eigenvalue(const ProblemRef& p, const std::uint8_t* in_w) {
+  const int n = p.n;
+  std::vector<std::vector<LD>> span, null;
+  for (int i = 0; i < p.m; ++i) {
+    if (!(p.l[i] == p.u[i] || (in_w && in_w[i]))) continue;
+    std::vector<LD> a(static_cast<size_t>(n));
+    for (int j = 0; j < n; ++j) a[j] = Aij(p, i, j);
+    const LD a0 = norm2(a);
+    orthogonalize(a, span);
+    const LD a1 = norm2(a);
+    if (a0 == 0 || a1 <= 1e-10L * a0) continue;
+    for (auto& x : a) x /= a1;
+    span.push_back(std::move(a));
+  }
+  for (int k = 0; k < n && static_cast<int>(span.size() + null.size()) < n; ++k) {
+    std::vector<LD> e(static_cast<size_t>(n), 0);
+    e[k] = 1;
+    orthogonalize(e, span);
+    orthogonalize(e, null);
+    const LD nn = norm2(e);
+    if (nn < 1e-3L) continue;
+    for (auto& x : e) x /= nn;
+    null.push_back(std::move(e));
+  }
+  const int r = static_cast<int>(null.size());
+  if (r == 0) return std::numeric_limits<LD>::infinity();
+  LD pmax = 0;
+  std::vector<LD> H(static_cast<size_t>(r) * r, 0);
+  std::vector<LD> pz(static_cast<size_t>(n));
+  for (int b = 0; b < r; ++b) {
+    for (int i = 0; i < n; ++i) {
+      LD s2 = 0;
+      for (int j = 0; j < n; ++j) {
+        s2 += Pij(p, i, j) * null[b][j];
+        pmax = lmax(pmax, labs(Pij(p, i, j)));
+      }
+      pz[i] = s2;
+    }
+    for (int a = 0; a < r; ++a) {
+      LD s2 = 0;
+      for (int i = 0; i < n; ++i) s2 += null[a][i] * pz[i];
+      H[static_cast<size_t>(a) * r + b] = s2;
+    }
+  }
+  for (int a = 0; a < r; ++a) {  // exact symmetry for the Jacobi sweeps
+    for (int b = a + 1; b < r; ++b) {
+      const LD v = (H[static_cast<size_t>(a) * r + b] + H[static_cast<size_t>(b) * r + a]) / 2;
+      H[static_cast<size_t>(a) * r + b] = H[static_cast<size_t>(b) * r + a] = v;
+    }
+  }
+  if (pmax == 0) return 0;
+  return symmetric_eigenvalues(H, r).front() / pmax;
+}
+
 // ---- certificates ----------------------------------------------------------------------
 
 CertificateCheck check_farkas(const ProblemRef& p, const Equilibration& eq, const double* y, LD tol) {

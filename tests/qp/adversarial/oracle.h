@@ -86,6 +86,13 @@ CertificateCheck check_nonconvex(const ProblemRef& p, const Equilibration& eq, c
 /// For the harness's own checks of the generated Hessians (O(n^3) per sweep).
 std::vector<LD> symmetric_eigenvalues(std::vector<LD> M, int n);
 
+/// Smallest eigenvalue of Z'PZ relative to max |P_ij|, Z an orthonormal basis of the null
+/// space of the rows in W (in_w, m flags; may be null) and of every equality row (modified
+/// Gram-Schmidt twice, rows dependent to 1e-10 dropped). +inf when the null space is {0}.
+/// Second-order test of a KKT point on a nonconvex problem: >= -tol means a local minimizer
+/// on its working set ("convex on the optimal face").
+LD reduced_hessian_min_eigenvalue(const ProblemRef& p, const std::uint8_t* in_w);
+
 /// Objective 1/2 x'Px + q'x in long double.
 LD objective(const ProblemRef& p, const double* x);
 

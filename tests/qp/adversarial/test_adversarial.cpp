@@ -243,9 +243,11 @@ TEST(AdversarialHarness, GeneratedHessiansHaveTheClaimedCurvature) {
         }
       }
       const LD lmin = symmetric_eigenvalues(M, c.n).front();
-      if (c.variant == "indefinite_convex_on_eq") CHECK_TRUE(lmin > 0);
-      if (c.variant == "indefinite_lp_on_eq") CHECK_TRUE(lmin > -1e-9L * max_abs(M));
-      if (c.truth == Truth::kNonconvex) CHECK_TRUE(lmin < -1e-6L * pmax);
+      // The same curvature from the null-space basis (the judge's second-order test).
+      const LD zmin = reduced_hessian_min_eigenvalue(ref_of(c), nullptr);
+      if (c.variant == "indefinite_convex_on_eq") CHECK_TRUE(lmin > 0 && zmin > 0);
+      if (c.variant == "indefinite_lp_on_eq") CHECK_TRUE(lmin > -1e-9L * max_abs(M) && std::fabs(zmin) < 1e-12L);
+      if (c.truth == Truth::kNonconvex) CHECK_TRUE(lmin < -1e-6L * pmax && zmin < -1e-6L);
       ++checked;
     }
   }
