@@ -112,19 +112,33 @@ T shifted(T bound, T g) {
   return bound - g;
 }
 
+// Whether a row's part in the current freedom, cz (cnt entries), is at most tol_rank times the
+// row's norm: the rank decision of step 1 applied to an inequality row. Such a row cannot
+// change within that freedom; given to a QP as it is (rounding-level entries) it would be
+// "met" by a step of 1/eps.
 template <typename T>
-struct Tolerances {
-  T rank;
-  T feas;
-  T fix;
-  T reg;  ///< slack-QP Tikhonov weight (relative)
-};
+bool negligible_in_freedom(const T* cz, int cnt, T row_norm, T tol_rank) {
+  const T lim = tol_rank * row_norm;
+  return dot(cz, cz, cnt) <= lim * lim;
+}
 
 template <typename T>
-Tolerances<T> tolerances(const Options& opt) {
-  Tolerances<T> t{T(opt.rank_tolerance), T(opt.feasibility_tolerance),
-                  T(opt.slack_fix_tolerance), T(opt.slack_regularization)};
+bool all_finite(const T* v, int n) {
+  for (int j = 0; j < n; ++j)
+    if (!finite(v[j])) return false;
+  return true;
+}
+
+}  // namespace
+
+template <typename T>
+typename HqpCore<T>::Tolerances HqpCore<T>::tolerances(const Options& opt) {
+  Tolerances t{T(opt.rank_tolerance), T(opt.feasibility_tolerance),
+               T(opt.slack_fix_tolerance), T(opt.slack_regularization),
+               T(opt.slack_stationarity_tolerance), T(10.0 * opt.slack_stationarity_tolerance)};
   if (sizeof(T) < sizeof(double)) {
+    if (t.bias < T(1e-3)) t.bias = T(1e-3);
+    if (t.cert < T(1e-2)) t.cert = T(1e-2);
     // float resolves ~1e-7 relative; rounding in Z after a few levels is ~1e-5.
     if (t.rank < T(1e-4)) t.rank = T(1e-4);
     if (t.feas < T(1e-5)) t.feas = T(1e-5);
@@ -136,14 +150,12 @@ Tolerances<T> tolerances(const Options& opt) {
   return t;
 }
 
-}  // namespace
-
 template <typename T>
 void HqpCore<T>::forget_warm_start() {
   for (int i = 0; i <= 2 * w_.nl_max; ++i) {
     w_.ws_m[i] = -1;
     w_.ws_n[i] = -1;
-    w_.ws_path[i] = 0;
+    w_.ws_path[i] = LevelPath::kSkipped;
   }
   for (int p = 0; p < kMaxTrackedLevels; ++p) last_path_[p] = LevelPath::kSkipped;
 }
@@ -193,7 +205,7 @@ Status HqpCore<T>::validate(const StackView<T>& s) const {
 }
 
 template <typename T>
-qp::Status HqpCore<T>::run_qp(int slot, int path, const qp::ProblemView<T>& p,
+qp::Status HqpCore<T>::run_qp(int slot, LevelPath path, const qp::ProblemView<T>& p,
                               const Options& opt, int* iterations) {
   qp_->options().max_iterations = opt.max_qp_iterations;
   qp_->reset();
@@ -210,7 +222,7 @@ qp::Status HqpCore<T>::run_qp(int slot, int path, const qp::ProblemView<T>& p,
     for (int i = 0; i < p.m; ++i) ws[i] = r.active[i];
     w_.ws_m[slot] = p.m;
     w_.ws_n[slot] = p.n;
-    w_.ws_path[slot] = static_cast<std::uint8_t>(path);
+    w_.ws_path[slot] = path;
   } else {
     w_.ws_m[slot] = -1;
   }
@@ -242,13 +254,12 @@ Status HqpCore<T>::solve(const StackView<T>& s, const Options& opt) {
       status_ = solve_hierarchical(s, opt);
       break;
   }
-  // Never hand out a non-finite x (a QP that failed numerically could leave one).
-  for (int j = 0; j < nx_; ++j) {
-    if (!finite(w_.x[j])) {
-      for (int i = 0; i < nx_; ++i) w_.x[i] = T(0);
-      status_ = Status::kQpFailure;
-      break;
-    }
+  // Never hand out a non-finite x. Every point the cascade accepts is checked, so this is a
+  // last line of defence.
+  if (!all_finite(w_.x, nx_)) {
+    for (int i = 0; i < nx_; ++i) w_.x[i] = T(0);
+    status_ = Status::kQpFailure;
+    for (int p = 0; p < num_levels_; ++p) w_.levels[p].status = Status::kQpFailure;
   }
   finish_residuals(s);
   return status_;
@@ -293,16 +304,36 @@ T HqpCore<T>::level_objective(const StackView<T>& s, int p, const T* x) const {
 
 template <typename T>
 bool HqpCore<T>::higher_rows_met(const StackView<T>& s, int i0, const T* x, T tol_feas,
-                                 T* g_out) const {
+                                 T* g_out, const T* g_ref) const {
   for (int i = 0; i < i0; ++i) {
-    if (w_.fixed[i]) continue;
+    if (w_.fixed[i] != RowState::kFree) continue;
     const T g = dot(s.C + i * s.ldc, x, nx_);
     if (g_out != nullptr) g_out[i] = g;
     const T lo = w_.elo[i];
     const T hi = w_.ehi[i];
-    if ((!is_inf_hi(hi) && g > hi + tol_feas * (T(1) + std::fabs(hi))) ||
-        (!is_inf_lo(lo) && g < lo - tol_feas * (T(1) + std::fabs(lo))))
+    const T size = g_ref != nullptr ? T(1) + std::fabs(g_ref[i]) : T(1);
+    // negated "within" tests: a NaN g fails them
+    if ((!is_inf_hi(hi) && !(g <= hi + tol_feas * (size + std::fabs(hi)))) ||
+        (!is_inf_lo(lo) && !(g >= lo - tol_feas * (size + std::fabs(lo)))))
       return false;
+  }
+  return true;
+}
+
+template <typename T>
+bool HqpCore<T>::higher_equalities_kept(const StackView<T>& s, int e0, const T* x_new,
+                                        T tol) const {
+  const T* x = w_.x;
+  for (int i = 0; i < e0; ++i) {
+    if (s.eq_weight != nullptr && !(s.eq_weight[i] > T(0))) continue;  // counts in no level
+    const T* a = s.A + i * s.lda;
+    T change = T(0);
+    T size = T(0);
+    for (int j = 0; j < nx_; ++j) {
+      change += a[j] * (x_new[j] - x[j]);
+      size += std::fabs(a[j] * x[j]);
+    }
+    if (!(std::fabs(change) <= tol * (T(1) + std::fabs(s.b[i]) + size))) return false;
   }
   return true;
 }
@@ -322,7 +353,8 @@ bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, int m, int r, int k, int
   const int ld = w_.nx_max;
   const qp::ResultView<T> res = qp_->result();
   if (res.active == nullptr) return false;
-  // objective rows: [L 0] and the active rows of this level
+  // objective rows: [L 0] and the active rows of this level (row_scale[0, m) and perm[0, m)
+  // still hold step 1's scales and pivoting; the constraint rows below use row_scale[m, ...))
   int no = 0;
   for (int i = 0; i < m; ++i) {
     const T* lrow = w_.M + i * ld;
@@ -330,6 +362,7 @@ bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, int m, int r, int k, int
     T* g = w_.G + no * ld;
     for (int c = 0; c < k; ++c) g[c] = c <= last ? lrow[c] : T(0);
     w_.rhs2[no] = T(0);
+    w_.ref_scale[no] = w_.row_scale[w_.perm[i]];  // step 1's scale of its row: sqrt(w) |a|
     ++no;
   }
   int na = 0;
@@ -347,12 +380,14 @@ bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, int m, int r, int k, int
       T* g = w_.G + no * ld;
       for (int c = 0; c < k; ++c) g[c] = sw * cz[c];
       w_.rhs2[no] = sw * beta;
+      w_.ref_scale[no] = sw * linalg::scaled_norm2(s.C + i * s.ldc, n);
       ++no;
     } else {
       T* row = Mc + na * ld;
       for (int c = 0; c < k; ++c) row[c] = cz[c];
       w_.rhs[m + na] = beta;
       w_.row_scale[m + na] = linalg::scaled_norm2(s.C + i * s.ldc, n);
+      w_.act_row[na] = qi;
       ++na;
     }
   }
@@ -375,11 +410,16 @@ bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, int m, int r, int k, int
     }
   }
   const int r1 = f1.rank;
+  polish_f1_ = f1;  // the certificate below reuses the constraints' factor
   // objective in the null space of the constraints: columns r1..k-1
   for (int i = 0; i < no; ++i) {
     const T* g = w_.G + i * ld;
     w_.rhs2[i] -= dot(g, w_.d, r1);
-    w_.row_scale[i] = linalg::scaled_norm2(g, k);
+    // The rank test is relative to the ORIGINAL row, as in step 1: a row (nearly) in the span
+    // of the higher equalities has a tiny C Z, and measured against its own norm it would pass
+    // as independent and be inverted (a 1e-16 row amplifies its target by 1e16, which wrecks
+    // the higher levels through rounding).
+    w_.row_scale[i] = w_.ref_scale[i];
   }
   if (k - r1 > 0 && no > 0) {
     T* Gf = w_.G + r1;
@@ -402,330 +442,553 @@ bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, int m, int r, int k, int
   return true;
 }
 
+// KKT certificate of the polished point for the slack QP WITHOUT its Tikhonov term (the
+// polish is exact for the QP's active set; this says whether that set is the right one). In
+// null-space coordinates, with s_i the true violation of this level's row i at the point:
+//   (L'L) d + sum_own wi s_i (C_i Z)' + sum_{active higher j} y_j (C_j Z)' = 0,
+//   y_j >= 0 at an upper bound, <= 0 at a lower one (any sign for lo == hi).
+// The y_j come from the polish's factor of the active higher rows (Pi M Q = [L11 0; L21 ~0]):
+// Q' r splits into L11' (Pi y)_1 = -(Q' g0)_1 and the residual (Q' g0)_2. Returns the larger of
+// the residual and the wrong-sign part, relative to the size of the terms.
+template <typename T>
+T HqpCore<T>::polish_certificate(const StackView<T>& s, const Level& lv, T reg) const {
+  const int ld = w_.nx_max;
+  const int ldq = w_.nq_max;
+  const int k = lv.k;
+  const T* d = w_.d;
+  T* g0 = w_.tau2;  // scratch (k entries): the polish is done with its second factor
+  T size = T(0);
+  for (int a = 0; a < k; ++a) {
+    const T* prow = w_.P + a * ldq;
+    g0[a] = dot(prow, d, k) - reg * d[a];  // (L'L + reg I) d - reg d
+  }
+  size += linalg::scaled_norm2(g0, k);
+  for (int i = lv.i0; i < lv.i1; ++i) {
+    const T* cz = w_.CZ + i * ld;
+    const T v = signed_violation(w_.g[i] + dot(cz, d, k), s.lo[i], s.hi[i]);
+    if (v == T(0)) continue;
+    const T ws = (s.in_weight ? s.in_weight[i] : T(1)) * v;
+    for (int a = 0; a < k; ++a) g0[a] += ws * cz[a];
+    size += std::fabs(ws) * linalg::scaled_norm2(cz, k);
+  }
+  const qp::ResultView<T> res = qp_->result();
+  const LqFactor<T>& f1 = polish_f1_;
+  const int r1 = f1.rank;
+  T wrong = T(0);
+  if (r1 > 0) {
+    const T* Mc = w_.M + lv.m * ld;
+    lq_apply_qt(Mc, ld, w_.tau, f1, g0);
+    T* u = w_.y;  // scratch (r1 <= k entries): multipliers of the pivoted rows
+    for (int i = r1 - 1; i >= 0; --i) {
+      T acc = -g0[i];
+      for (int j = i + 1; j < r1; ++j) acc -= Mc[j * ld + i] * u[j];
+      u[i] = acc / Mc[i * ld + i];
+    }
+    for (int i = 0; i < r1; ++i) {
+      const T* row = Mc + i * ld;  // factored: its norm is the row's (Q orthogonal)
+      const T term = std::fabs(u[i]) * linalg::scaled_norm2(row, i + 1);
+      size += term;
+      const qp::ActiveState st = res.active[w_.act_row[w_.perm[lv.m + i]]];
+      if ((st == qp::ActiveState::kUpper && u[i] < T(0)) ||
+          (st == qp::ActiveState::kLower && u[i] > T(0)))
+        wrong = std::fmax(wrong, term);
+    }
+  }
+  const T resid = linalg::scaled_norm2(g0 + r1, k - r1);
+  if (!(size > T(0))) return resid > T(0) ? T(1) : T(0);
+  return std::fmax(resid, wrong) / size;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Hierarchical mode. Per level p, with x = x_{p-1} and Z (n x k) an orthonormal basis of the
-// freedom the higher levels left (x_{p-1} + Z z keeps every higher level optimal):
-//  1. Rank-revealing LQ of M = W^1/2 A_p Z: M Q = Pi' [L 0], r = rank. Rotate Z <- Z Q.
-//     Least squares: xc = x + Z[:, :r] y_ls, |v|^2 minimal = e2.
-//  2. Closed form: if xc meets every inequality (this level's hard, higher levels' with their
-//     optimal slacks), it is optimal (|v|^2 = e2 is the lower bound, |w|^2 = 0).
-//  3. Feasibility QP: min 1/2|t|^2 over x = xc + Z[:, r:] t (keeps |v|^2 = e2) with all
-//     inequalities hard. Feasible => optimal for the same reason.
-//  4. Slack QP in (d, s): min 1/2 |L d_y|^2 + 1/2 sum wi s_i^2, x = xc + Z d,
+// freedom the higher levels left (x_{p-1} + Z z keeps every higher level's equalities):
+//  1. factor_equalities: rank-revealing LQ of M = W^1/2 A_p Z: M Q = Pi' [L 0], r = rank.
+//     Rotate Z <- Z Q. Least squares: xc = x + Z[:, :r] y_ls, |v|^2 minimal.
+//  2. try_closed_form: if xc meets every inequality (this level's hard, higher levels' with
+//     their optimal slacks), it is optimal (|v|^2 minimal, |w|^2 = 0).
+//  3. try_feasibility_qp: min 1/2|t|^2 over x = xc + Z[:, r:] t (keeps |v|^2 minimal) with all
+//     inequalities hard. Feasible => optimal for the same reason. Its point is verified.
+//  4. solve_slack_qp: in (d, s): min 1/2 |L d_y|^2 + 1/2 sum wi s_i^2, x = xc + Z d,
 //     this level's rows lo <= C x - s <= hi, higher rows elo <= C x <= ehi. (The linear term
-//     vanishes: the least-squares residual is orthogonal to range(L).)
-//  5. Z <- Z[:, r:], then rows with slack != 0 become equalities (exact: every optimum of the
-//     level has C_i x = bound + s_i) and leave the QPs of the lower levels.
+//     vanishes: the least-squares residual is orthogonal to range(L).) take_slack_answer
+//     accepts only points that keep every higher row: a QP that stops early or fails leaves x
+//     at x_{p-1}, which is optimal for every higher level.
+//  5. update_effective_bounds, eliminate_level: Z <- Z[:, r:], then rows with slack != 0
+//     become equalities (exact: every optimum of the level has C_i x = bound + s_i) and leave
+//     the QPs of the lower levels.
 // ---------------------------------------------------------------------------------------------
 template <typename T>
 Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt) {
-  const Tolerances<T> tol = tolerances<T>(opt);
-  const int n = nx_;
-  const int ld = w_.nx_max;
-  const int ldq = w_.nq_max;
-  T* Z = w_.Z;
-  T* x = w_.x;
-  set_identity(Z, n, ld);
-  k_ = n;
-  bool z_identity = true;  // until the first level with rank > 0 rotates Z
-  const int mi_total = s.total_in();
-  // CZ holds every inequality row in the current null-space coordinates, C_i Z, updated with
-  // the same reflectors as Z (r k per row and level instead of a fresh n k projection).
-  T* CZ = w_.CZ;
-  for (int i = 0; i < mi_total; ++i) {
-    w_.fixed[i] = 0;
-    w_.elo[i] = s.lo[i];
-    w_.ehi[i] = s.hi[i];
-    const T* c = s.C + i * s.ldc;
-    for (int j = 0; j < n; ++j) CZ[i * ld + j] = c[j];
-  }
+  const Tolerances tol = tolerances(opt);
+  begin_cascade(s);
   Status overall = Status::kOptimal;
-
   for (int p = 0; p < s.num_levels; ++p) {
     LevelResult<T>& L = w_.levels[p];
     L.status = Status::kOptimal;
-    const int e0 = s.eq_begin[p];
-    const int e1 = s.eq_begin[p + 1];
-    const int i0 = s.in_begin[p];
-    const int i1 = s.in_begin[p + 1];
-    const int k = k_;
-
-    // ---- 1. equalities: rank-revealing LQ in the current null space
-    int m = 0;
-    int nonzero_rows = 0;
-    for (int i = e0; i < e1; ++i) {
-      const T wt = s.eq_weight ? s.eq_weight[i] : T(1);
-      const T sw = std::sqrt(wt);
-      const T* a = s.A + i * s.lda;
-      T* row = w_.M + m * ld;
-      project_row(a, Z, n, k, ld, row, z_identity);
-      for (int c = 0; c < k; ++c) row[c] *= sw;
-      w_.rhs[m] = sw * (s.b[i] - dot(a, x, n));
-      w_.row_scale[m] = sw * linalg::scaled_norm2(a, n);
-      if (w_.row_scale[m] > T(0)) ++nonzero_rows;
-      ++m;
+    Level lv;
+    lv.p = p;
+    lv.e0 = s.eq_begin[p];
+    lv.e1 = s.eq_begin[p + 1];
+    lv.i0 = s.in_begin[p];
+    lv.i1 = s.in_begin[p + 1];
+    lv.k = k_;
+    factor_equalities(s, tol, lv, L);
+    if (!try_closed_form(s, tol, lv, L)) {
+      collect_qp_rows(lv);
+      if (!try_feasibility_qp(s, opt, tol, lv, L)) solve_slack_qp(s, opt, tol, lv, L);
     }
-    int r = 0;
-    T e2 = T(0);
-    for (int j = 0; j < n; ++j) w_.xc[j] = x[j];
-    if (m > 0 && k > 0) {
-      const LqFactor<T> f =
-          lq_factorize(w_.M, m, k, ld, w_.row_scale, tol.rank, w_.tau, w_.perm, w_.lq_work);
-      r = f.rank;
-      if (r > 0) {
-        lq_apply_q_right(w_.M, ld, w_.tau, f, Z, n, ld);
-        lq_apply_q_right(w_.M, ld, w_.tau, f, CZ, mi_total, ld);
-        z_identity = false;
-      }
-      e2 = lq_least_squares(w_.M, ld, w_.perm, f, w_.rhs, w_.y, w_.lq_work);
-      if (r > 0) add_basis_combination(w_.xc, Z, n, ld, 0, r, w_.y);
-    }
-    L.rank = r;
-    L.rank_deficient = r < nonzero_rows;
-    (void)e2;
-
-    // ---- 2. closed form: does xc meet every inequality?
-    bool all_met = true;
-    for (int i = 0; i < i1; ++i) {
-      if (w_.fixed[i]) continue;
-      const T g = dot(s.C + i * s.ldc, w_.xc, n);
-      w_.g[i] = g;
-      const T lo = i >= i0 ? s.lo[i] : w_.elo[i];
-      const T hi = i >= i0 ? s.hi[i] : w_.ehi[i];
-      if ((!is_inf_hi(hi) && g > hi + tol.feas * (T(1) + std::fabs(hi))) ||
-          (!is_inf_lo(lo) && g < lo - tol.feas * (T(1) + std::fabs(lo)))) {
-        all_met = false;
-      }
-    }
-
-    bool done = false;
-    // C_i x of the level's final x for 5a when a check already computed it (closed form: the
-    // loop above, over every non-fixed row < i1; feasibility QP: its verification)
-    const T* g_of_x = nullptr;
-    if (all_met || k == 0) {
-      for (int j = 0; j < n; ++j) x[j] = w_.xc[j];
-      L.path = k == 0 ? LevelPath::kSkipped : LevelPath::kClosedForm;
-      done = true;
-      g_of_x = w_.g;
-    }
-
-    int nrows = 0;
-    if (!done) {
-      // rows of the level QPs: every inequality row of levels <= p that is not an equality yet
-      for (int i = 0; i < i1; ++i) {
-        if (w_.fixed[i]) continue;
-        w_.qp_row[nrows] = i;
-        ++nrows;
-      }
-    }
-
-    // ---- 3. feasibility QP in the least-squares solution set. Skipped (warm start) when this
-    //      level needed the slack QP last cycle: the slack QP is exact on its own, the
-    //      feasibility QP is only a shortcut, and proving it infeasible costs a full QP.
-    const int nt = k - r;
-    const bool skip_feasibility =
-        opt.warm_start && p < kMaxTrackedLevels && last_path_[p] == LevelPath::kSlackQp;
-    if (!done && nt > 0 && !skip_feasibility) {
-      for (int a = 0; a < nt; ++a) {
-        T* prow = w_.P + a * ldq;
-        for (int b = 0; b < nt; ++b) prow[b] = T(0);
-        prow[a] = T(1);
-        w_.q[a] = T(0);
-      }
-      for (int qi = 0; qi < nrows; ++qi) {
-        const int i = w_.qp_row[qi];
-        const T* cz = CZ + i * ld + r;
-        T* arow = w_.A + qi * ldq;
-        for (int a = 0; a < nt; ++a) arow[a] = cz[a];
-        const T lo = i >= i0 ? s.lo[i] : w_.elo[i];
-        const T hi = i >= i0 ? s.hi[i] : w_.ehi[i];
-        w_.l[qi] = shifted(lo, w_.g[i]);
-        w_.u[qi] = shifted(hi, w_.g[i]);
-      }
-      qp::ProblemView<T> pv;
-      pv.n = nt;
-      pv.m = nrows;
-      pv.P = w_.P;
-      pv.ldp = ldq;
-      pv.q = w_.q;
-      pv.A = w_.A;
-      pv.lda = ldq;
-      pv.l = w_.l;
-      pv.u = w_.u;
-      const qp::Status st = run_qp(2 * p, 2, pv, opt, &L.iterations);
-      L.prox_iterations += last_prox_;
-      L.qp_status = st;
-      if (st == qp::Status::kOptimal) {
-        // Trust, but verify: the point must meet every row (this level's hard), or the
-        // level goes on to the slack QP. Costs one dot product per row.
-        const T* t = qp_->result().x;
-        for (int j = 0; j < n; ++j) w_.xalt[j] = w_.xc[j];
-        add_basis_combination(w_.xalt, Z, n, ld, r, nt, t);
-        bool met = higher_rows_met(s, i0, w_.xalt, T(10) * tol.feas, w_.gx);
-        for (int i = i0; i < i1 && met; ++i) {
-          const T g = dot(s.C + i * s.ldc, w_.xalt, n);
-          w_.gx[i] = g;
-          const T lo = s.lo[i];
-          const T hi = s.hi[i];
-          if ((!is_inf_hi(hi) && g > hi + T(10) * tol.feas * (T(1) + std::fabs(hi))) ||
-              (!is_inf_lo(lo) && g < lo - T(10) * tol.feas * (T(1) + std::fabs(lo))))
-            met = false;
-        }
-        if (met) {
-          for (int j = 0; j < n; ++j) x[j] = w_.xalt[j];
-          L.path = LevelPath::kFeasibilityQp;
-          done = true;
-          g_of_x = w_.gx;  // every non-fixed row < i1 was evaluated at this x
-        }
-      }
-    }
-
-    // ---- 4. slack QP
-    if (!done) {
-      const int mc = i1 - i0;  // this level's rows (none of them fixed yet)
-      const int nq = k + mc;
-      for (int a = 0; a < nq; ++a) {
-        T* prow = w_.P + a * ldq;
-        for (int b = 0; b < nq; ++b) prow[b] = T(0);
-        w_.q[a] = T(0);
-      }
-      // L' L from the factor rows (row i of [L11; L21] has entries 0..min(i, r-1)).
-      for (int i = 0; i < m; ++i) {
-        const T* lrow = w_.M + i * ld;
-        const int last = i < r ? i : r - 1;
-        for (int a = 0; a <= last; ++a) {
-          const T la = lrow[a];
-          if (la == T(0)) continue;
-          T* prow = w_.P + a * ldq;
-          for (int b = 0; b <= last; ++b) prow[b] += la * lrow[b];
-        }
-      }
-      T pmax = T(1);
-      for (int a = 0; a < k; ++a) pmax = std::fmax(pmax, w_.P[a * ldq + a]);
-      for (int j = 0; j < mc; ++j) {
-        const T wt = s.in_weight ? s.in_weight[i0 + j] : T(1);
-        w_.P[(k + j) * ldq + (k + j)] = wt;
-        pmax = std::fmax(pmax, wt);
-      }
-      // Tikhonov term on the null-space step: makes the QP positive definite (no proximal
-      // iterations); the polish below removes its bias exactly.
-      const T reg = tol.reg * pmax;
-      for (int a = 0; a < k; ++a) w_.P[a * ldq + a] += reg;
-      for (int qi = 0; qi < nrows; ++qi) {
-        const int i = w_.qp_row[qi];
-        const T* cz = CZ + i * ld;
-        T* arow = w_.A + qi * ldq;
-        for (int a = 0; a < k; ++a) arow[a] = cz[a];
-        for (int a = k; a < nq; ++a) arow[a] = T(0);
-        if (i >= i0) arow[k + (i - i0)] = T(-1);
-        const T lo = i >= i0 ? s.lo[i] : w_.elo[i];
-        const T hi = i >= i0 ? s.hi[i] : w_.ehi[i];
-        w_.l[qi] = shifted(lo, w_.g[i]);
-        w_.u[qi] = shifted(hi, w_.g[i]);
-      }
-      qp::ProblemView<T> pv;
-      pv.n = nq;
-      pv.m = nrows;
-      pv.P = w_.P;
-      pv.ldp = ldq;
-      pv.q = w_.q;
-      pv.A = w_.A;
-      pv.lda = ldq;
-      pv.l = w_.l;
-      pv.u = w_.u;
-      qp::Status st = run_qp(2 * p + 1, 3, pv, opt, &L.iterations);
-      if (st == qp::Status::kInfeasible) {
-        // Cannot be true (d = 0, s = violation is feasible by construction); it is rounding of
-        // nearly dependent higher rows (float). Retry once with the higher rows' bounds widened
-        // by 100x the feasibility tolerance and a stronger Tikhonov term (better conditioned);
-        // the polish below removes the bias again.
-        for (int a = 0; a < k; ++a) w_.P[a * ldq + a] += T(1e4) * reg;
-        for (int qi = 0; qi < nrows; ++qi) {
-          if (w_.qp_row[qi] >= i0) continue;
-          if (!is_inf_lo(w_.l[qi])) w_.l[qi] -= T(100) * tol.feas * (T(1) + std::fabs(w_.l[qi]));
-          if (!is_inf_hi(w_.u[qi])) w_.u[qi] += T(100) * tol.feas * (T(1) + std::fabs(w_.u[qi]));
-        }
-        st = run_qp(2 * p + 1, 3, pv, opt, &L.iterations);
-      }
-      L.prox_iterations += last_prox_;
-      L.qp_status = st;
-      L.path = LevelPath::kSlackQp;
-      if (st == qp::Status::kOptimal || st == qp::Status::kMaxIterations) {
-        const T* d = qp_->result().x;
-        for (int j = 0; j < n; ++j) x[j] = w_.xc[j];
-        add_basis_combination(x, Z, n, ld, 0, k, d);
-        if (st == qp::Status::kMaxIterations) L.status = Status::kMaxIterations;
-        // The polished point is exact for its active set and feasible; the QP's may gain up
-        // to its primal tolerance by being slightly infeasible, hence the relative slack.
-        if (st == qp::Status::kOptimal && polish_slack_qp(s, m, r, k, nrows, i0, tol.rank) &&
-            higher_rows_met(s, i0, w_.xalt, tol.feas)) {
-          const T obj_qp = level_objective(s, p, x);
-          const T obj_pol = level_objective(s, p, w_.xalt);
-          if (obj_pol <= obj_qp + T(opt.polish_acceptance) * (T(1) + obj_qp)) {
-            for (int j = 0; j < n; ++j) x[j] = w_.xalt[j];
-            L.polished = true;
-          }
-        }
-      } else {
-        // keep x_{p-1}: still optimal for every higher level, and finite
-        L.status = Status::kQpFailure;
-      }
-      if (L.status != Status::kOptimal && overall == Status::kOptimal) overall = L.status;
-    }
-
-    // ---- 5a. effective bounds of this level's rows for the lower levels; widen every row's
-    //      bounds to contain x (rounding-level moves) so the lower QPs stay feasible at z = 0.
-    int newly_fixed = 0;
-    for (int i = 0; i < i1; ++i) {
-      if (w_.fixed[i]) continue;
-      const T g = g_of_x != nullptr ? g_of_x[i] : dot(s.C + i * s.ldc, x, n);
-      if (i >= i0) {
-        const T v = signed_violation(g, s.lo[i], s.hi[i]);
-        const T bound = v > T(0) ? s.hi[i] : s.lo[i];
-        if (v != T(0) && std::fabs(v) > tol.fix * (T(1) + std::fabs(bound)) && L.path != LevelPath::kSkipped) {
-          w_.fixed[i] = 2;  // new equality, eliminated below
-          ++newly_fixed;
-        }
-      }
-      if (!is_inf_lo(w_.elo[i]) && g < w_.elo[i]) w_.elo[i] = g;
-      if (!is_inf_hi(w_.ehi[i]) && g > w_.ehi[i]) w_.ehi[i] = g;
-    }
-
-    // ---- 5b. null space of this level's equalities
-    drop_columns(Z, n, k, ld, r);
-    drop_columns(CZ, mi_total, k, ld, r);
-    k_ = k - r;
-
-    // ---- 5c. rows whose slack is nonzero: equalities C_i x = C_i x_p for all lower levels
-    if (newly_fixed > 0 && k_ > 0) {
-      int mf = 0;
-      for (int i = i0; i < i1; ++i) {
-        if (w_.fixed[i] != 2) continue;
-        const T* cz = CZ + i * ld;
-        T* row = w_.M + mf * ld;
-        for (int c = 0; c < k_; ++c) row[c] = cz[c];
-        w_.rhs[mf] = T(0);
-        w_.row_scale[mf] = linalg::scaled_norm2(s.C + i * s.ldc, n);
-        ++mf;
-      }
-      const LqFactor<T> f =
-          lq_factorize(w_.M, mf, k_, ld, w_.row_scale, tol.rank, w_.tau, w_.perm, w_.lq_work);
-      if (f.rank > 0) {
-        lq_apply_q_right(w_.M, ld, w_.tau, f, Z, n, ld);
-        lq_apply_q_right(w_.M, ld, w_.tau, f, CZ, mi_total, ld);
-        z_identity = false;
-        drop_columns(Z, n, k_, ld, f.rank);
-        drop_columns(CZ, mi_total, k_, ld, f.rank);
-        k_ -= f.rank;
-      }
-    }
-    for (int i = i0; i < i1; ++i)
-      if (w_.fixed[i] == 2) w_.fixed[i] = 1;
+    if (L.status != Status::kOptimal && overall == Status::kOptimal) overall = L.status;
+    const int newly_fixed = update_effective_bounds(s, tol, lv, L);
+    eliminate_level(s, tol, lv, newly_fixed);
     L.fixed_rows = newly_fixed;
     L.nullspace_dim = k_;
     if (p < kMaxTrackedLevels) last_path_[p] = L.path;
   }
   return overall;
+}
+
+template <typename T>
+void HqpCore<T>::begin_cascade(const StackView<T>& s) {
+  const int n = nx_;
+  const int ld = w_.nx_max;
+  set_identity(w_.Z, n, ld);
+  k_ = n;
+  z_identity_ = true;  // until the first level with rank > 0 rotates Z
+  mi_total_ = s.total_in();
+  // CZ holds every inequality row in the current null-space coordinates, C_i Z, updated with
+  // the same reflectors as Z (r k per row and level instead of a fresh n k projection).
+  for (int i = 0; i < mi_total_; ++i) {
+    w_.fixed[i] = RowState::kFree;
+    w_.elo[i] = s.lo[i];
+    w_.ehi[i] = s.hi[i];
+    const T* c = s.C + i * s.ldc;
+    for (int j = 0; j < n; ++j) w_.CZ[i * ld + j] = c[j];
+    w_.c_norm[i] = linalg::scaled_norm2(c, n);
+  }
+}
+
+// Step 1: the level's equalities in the current null space; xc = their least-squares point.
+template <typename T>
+void HqpCore<T>::factor_equalities(const StackView<T>& s, const Tolerances& tol, Level& lv,
+                                   LevelResult<T>& L) {
+  const int n = nx_;
+  const int ld = w_.nx_max;
+  const int k = lv.k;
+  const T* x = w_.x;
+  int m = 0;
+  int nonzero_rows = 0;
+  for (int i = lv.e0; i < lv.e1; ++i) {
+    const T wt = s.eq_weight ? s.eq_weight[i] : T(1);
+    const T sw = std::sqrt(wt);
+    const T* a = s.A + i * s.lda;
+    T* row = w_.M + m * ld;
+    project_row(a, w_.Z, n, k, ld, row, z_identity_);
+    for (int c = 0; c < k; ++c) row[c] *= sw;
+    w_.rhs[m] = sw * (s.b[i] - dot(a, x, n));
+    w_.row_scale[m] = sw * linalg::scaled_norm2(a, n);
+    if (w_.row_scale[m] > T(0)) ++nonzero_rows;
+    ++m;
+  }
+  int r = 0;
+  for (int j = 0; j < n; ++j) w_.xc[j] = x[j];
+  if (m > 0 && k > 0) {
+    const LqFactor<T> f =
+        lq_factorize(w_.M, m, k, ld, w_.row_scale, tol.rank, w_.tau, w_.perm, w_.lq_work);
+    r = f.rank;
+    if (r > 0) {
+      lq_apply_q_right(w_.M, ld, w_.tau, f, w_.Z, n, ld);
+      lq_apply_q_right(w_.M, ld, w_.tau, f, w_.CZ, mi_total_, ld);
+      z_identity_ = false;
+      // (its returned squared residual, the least |v|^2, is not needed: the reported
+      // residuals are recomputed from the final x)
+      lq_least_squares(w_.M, ld, w_.perm, f, w_.rhs, w_.y, w_.lq_work);
+      add_basis_combination(w_.xc, w_.Z, n, ld, 0, r, w_.y);
+    }
+  }
+  lv.m = m;
+  lv.r = r;
+  L.rank = r;
+  L.rank_deficient = r < nonzero_rows;
+}
+
+// Step 2: xc is optimal if it meets every inequality. Evaluates C_i xc for every unfixed row
+// < i1 either way (the QPs' bounds are shifted by it).
+template <typename T>
+bool HqpCore<T>::try_closed_form(const StackView<T>& s, const Tolerances& tol, Level& lv,
+                                 LevelResult<T>& L) {
+  const int n = nx_;
+  bool all_met = true;
+  for (int i = 0; i < lv.i1; ++i) {
+    if (w_.fixed[i] != RowState::kFree) continue;
+    const T g = dot(s.C + i * s.ldc, w_.xc, n);
+    w_.g[i] = g;
+    const T lo = i >= lv.i0 ? s.lo[i] : w_.elo[i];
+    const T hi = i >= lv.i0 ? s.hi[i] : w_.ehi[i];
+    if ((!is_inf_hi(hi) && g > hi + tol.feas * (T(1) + std::fabs(hi))) ||
+        (!is_inf_lo(lo) && g < lo - tol.feas * (T(1) + std::fabs(lo)))) {
+      all_met = false;
+    }
+  }
+  if (!all_met && lv.k != 0) return false;
+  for (int j = 0; j < n; ++j) w_.x[j] = w_.xc[j];
+  L.path = lv.k == 0 ? LevelPath::kSkipped : LevelPath::kClosedForm;
+  lv.g_of_x = w_.g;  // every unfixed row < i1 was evaluated at this x
+  return true;
+}
+
+// Rows of the level QPs: every inequality row of levels <= p that is not an equality yet.
+template <typename T>
+void HqpCore<T>::collect_qp_rows(Level& lv) {
+  int nrows = 0;
+  for (int i = 0; i < lv.i1; ++i) {
+    if (w_.fixed[i] != RowState::kFree) continue;
+    w_.qp_row[nrows] = i;
+    ++nrows;
+  }
+  lv.nrows = nrows;
+}
+
+// Step 3: feasibility QP in the least-squares solution set. Skipped (warm start) when this
+// level needed the slack QP last cycle: the slack QP is exact on its own, the feasibility QP
+// is only a shortcut, and proving it infeasible costs a full QP. Any outcome but a verified
+// point sends the level on to the slack QP.
+template <typename T>
+bool HqpCore<T>::try_feasibility_qp(const StackView<T>& s, const Options& opt,
+                                    const Tolerances& tol, Level& lv, LevelResult<T>& L) {
+  const int n = nx_;
+  const int ld = w_.nx_max;
+  const int ldq = w_.nq_max;
+  const int r = lv.r;
+  const int nt = lv.k - r;
+  const bool skip =
+      opt.warm_start && lv.p < kMaxTrackedLevels && last_path_[lv.p] == LevelPath::kSlackQp;
+  if (nt <= 0 || skip) return false;
+  for (int a = 0; a < nt; ++a) {
+    T* prow = w_.P + a * ldq;
+    for (int b = 0; b < nt; ++b) prow[b] = T(0);
+    prow[a] = T(1);
+    w_.q[a] = T(0);
+  }
+  for (int qi = 0; qi < lv.nrows; ++qi) {
+    const int i = w_.qp_row[qi];
+    const T* cz = w_.CZ + i * ld + r;
+    T* arow = w_.A + qi * ldq;
+    // a row t cannot move is a zero row: feasible iff C_i xc already meets it
+    const bool fixed_here =
+        !z_identity_ && negligible_in_freedom(cz, nt, w_.c_norm[i], tol.rank);
+    for (int a = 0; a < nt; ++a) arow[a] = fixed_here ? T(0) : cz[a];
+    const T lo = i >= lv.i0 ? s.lo[i] : w_.elo[i];
+    const T hi = i >= lv.i0 ? s.hi[i] : w_.ehi[i];
+    w_.l[qi] = shifted(lo, w_.g[i]);
+    w_.u[qi] = shifted(hi, w_.g[i]);
+  }
+  qp::ProblemView<T> pv;
+  pv.n = nt;
+  pv.m = lv.nrows;
+  pv.P = w_.P;
+  pv.ldp = ldq;
+  pv.q = w_.q;
+  pv.A = w_.A;
+  pv.lda = ldq;
+  pv.l = w_.l;
+  pv.u = w_.u;
+  const qp::Status st =
+      run_qp(feasibility_slot(lv.p), LevelPath::kFeasibilityQp, pv, opt, &L.iterations);
+  L.prox_iterations += last_prox_;
+  L.qp_status = st;
+  const T* t = qp_->result().x;
+  if (st != qp::Status::kOptimal || t == nullptr) return false;
+  // Trust, but verify: the point must meet every row (this level's hard), or the level goes
+  // on to the slack QP. Costs one dot product per row.
+  for (int j = 0; j < n; ++j) w_.xalt[j] = w_.xc[j];
+  add_basis_combination(w_.xalt, w_.Z, n, ld, r, nt, t);
+  if (!all_finite(w_.xalt, n) || !higher_equalities_kept(s, lv.e0, w_.xalt, T(10) * tol.feas))
+    return false;
+  bool met = higher_rows_met(s, lv.i0, w_.xalt, T(10) * tol.feas, w_.gx);
+  for (int i = lv.i0; i < lv.i1 && met; ++i) {
+    const T g = dot(s.C + i * s.ldc, w_.xalt, n);
+    w_.gx[i] = g;
+    const T lo = s.lo[i];
+    const T hi = s.hi[i];
+    if ((!is_inf_hi(hi) && g > hi + T(10) * tol.feas * (T(1) + std::fabs(hi))) ||
+        (!is_inf_lo(lo) && g < lo - T(10) * tol.feas * (T(1) + std::fabs(lo))))
+      met = false;
+  }
+  if (!met) return false;
+  for (int j = 0; j < n; ++j) w_.x[j] = w_.xalt[j];
+  L.path = LevelPath::kFeasibilityQp;
+  lv.g_of_x = w_.gx;  // every unfixed row < i1 was evaluated at this x
+  return true;
+}
+
+// Step 4, the QP: P = [L'L + reg I, 0; 0, diag(wi)] in (d, s); rows C_i Z d - s_i for this
+// level, C_j Z d for the higher rows, bounds shifted by C xc. Returns the Tikhonov weight.
+template <typename T>
+T HqpCore<T>::build_slack_qp(const StackView<T>& s, const Tolerances& tol, const Level& lv,
+                             qp::ProblemView<T>& pv) {
+  const int ld = w_.nx_max;
+  const int ldq = w_.nq_max;
+  const int k = lv.k;
+  const int mc = lv.i1 - lv.i0;  // this level's rows (none of them fixed yet)
+  const int nq = k + mc;
+  for (int a = 0; a < nq; ++a) {
+    T* prow = w_.P + a * ldq;
+    for (int b = 0; b < nq; ++b) prow[b] = T(0);
+    w_.q[a] = T(0);
+  }
+  // L' L from the factor rows (row i of [L11; L21] has entries 0..min(i, r-1)).
+  for (int i = 0; i < lv.m; ++i) {
+    const T* lrow = w_.M + i * ld;
+    const int last = i < lv.r ? i : lv.r - 1;
+    for (int a = 0; a <= last; ++a) {
+      const T la = lrow[a];
+      if (la == T(0)) continue;
+      T* prow = w_.P + a * ldq;
+      for (int b = 0; b <= last; ++b) prow[b] += la * lrow[b];
+    }
+  }
+  T pmax = T(1);
+  for (int a = 0; a < k; ++a) pmax = std::fmax(pmax, w_.P[a * ldq + a]);
+  for (int j = 0; j < mc; ++j) {
+    const T wt = s.in_weight ? s.in_weight[lv.i0 + j] : T(1);
+    w_.P[(k + j) * ldq + (k + j)] = wt;
+    pmax = std::fmax(pmax, wt);
+  }
+  // Tikhonov term on the null-space step: makes the QP positive definite (no proximal
+  // iterations); the polish removes its bias exactly.
+  const T reg = tol.reg * pmax;
+  for (int a = 0; a < k; ++a) w_.P[a * ldq + a] += reg;
+  for (int qi = 0; qi < lv.nrows; ++qi) {
+    const int i = w_.qp_row[qi];
+    const T* cz = w_.CZ + i * ld;
+    T* arow = w_.A + qi * ldq;
+    // a row d cannot move keeps its value: its slack (own row) takes the violation, a higher
+    // row (met at x_{p-1}, and C_i xc = C_i x_{p-1} up to rounding) constrains nothing
+    const bool fixed_here =
+        !z_identity_ && negligible_in_freedom(cz, k, w_.c_norm[i], tol.rank);
+    for (int a = 0; a < k; ++a) arow[a] = fixed_here ? T(0) : cz[a];
+    for (int a = k; a < nq; ++a) arow[a] = T(0);
+    if (i >= lv.i0) arow[k + (i - lv.i0)] = T(-1);
+    const T lo = i >= lv.i0 ? s.lo[i] : w_.elo[i];
+    const T hi = i >= lv.i0 ? s.hi[i] : w_.ehi[i];
+    w_.l[qi] = shifted(lo, w_.g[i]);
+    w_.u[qi] = shifted(hi, w_.g[i]);
+    if (fixed_here && i < lv.i0) {
+      if (w_.l[qi] > T(0)) w_.l[qi] = T(0);
+      if (w_.u[qi] < T(0)) w_.u[qi] = T(0);
+    }
+  }
+  pv.n = nq;
+  pv.m = lv.nrows;
+  pv.P = w_.P;
+  pv.ldp = ldq;
+  pv.q = w_.q;
+  pv.A = w_.A;
+  pv.lda = ldq;
+  pv.l = w_.l;
+  pv.u = w_.u;
+  return reg;
+}
+
+// Step 4: the slack QP, and what its answer is allowed to become. An answer the polish does
+// not make exact still carries the Tikhonov term's bias; when that bias is above
+// slack_stationarity_tolerance the term is re-centred at the answer and the QP solved again
+// (a proximal step, warm-started from the working set just stored), at most slack_refinements
+// times. Only happens when the QP's active set was not the exact problem's.
+template <typename T>
+void HqpCore<T>::solve_slack_qp(const StackView<T>& s, const Options& opt,
+                                const Tolerances& tol, Level& lv, LevelResult<T>& L) {
+  const int ldq = w_.nq_max;
+  qp::ProblemView<T> pv;
+  T reg = build_slack_qp(s, tol, lv, pv);
+  qp::Status st = run_qp(slack_slot(lv.p), LevelPath::kSlackQp, pv, opt, &L.iterations);
+  if (st == qp::Status::kInfeasible) {
+    // Cannot be true (x_{p-1} with s = its violation is feasible by construction); it is
+    // rounding of nearly dependent higher rows (float). Retry once with the higher rows'
+    // bounds widened by 100x the feasibility tolerance and a stronger Tikhonov term (better
+    // conditioned); the polish or the refinement removes the bias again, and the answer is
+    // checked against the unwidened rows before it is taken.
+    for (int a = 0; a < lv.k; ++a) w_.P[a * ldq + a] += T(1e4) * reg;
+    reg += T(1e4) * reg;
+    for (int qi = 0; qi < lv.nrows; ++qi) {
+      if (w_.qp_row[qi] >= lv.i0) continue;
+      if (!is_inf_lo(w_.l[qi])) w_.l[qi] -= T(100) * tol.feas * (T(1) + std::fabs(w_.l[qi]));
+      if (!is_inf_hi(w_.u[qi])) w_.u[qi] += T(100) * tol.feas * (T(1) + std::fabs(w_.u[qi]));
+    }
+    st = run_qp(slack_slot(lv.p), LevelPath::kSlackQp, pv, opt, &L.iterations);
+  }
+  L.path = LevelPath::kSlackQp;
+  const int rounds = opt.slack_refinements > 0 ? opt.slack_refinements : 0;
+  for (int round = 0;; ++round) {
+    L.prox_iterations += last_prox_;
+    L.qp_status = st;
+    if (take_slack_answer(s, opt, tol, lv, st, reg, round == rounds, L)) return;
+    // proximal step: the Tikhonov term centred at this answer, (reg/2)|d - d_prev|^2
+    const T* d = qp_->result().x;
+    for (int a = 0; a < lv.k; ++a) w_.q[a] = -reg * d[a];
+    st = run_qp(slack_slot(lv.p), LevelPath::kSlackQp, pv, opt, &L.iterations);
+  }
+}
+
+// Largest component of the Tikhonov term's gradient, reg (d - centre) = reg d + q on the null-
+// space step, relative to the largest sum of |terms| of the QP's gradient P d + q: the
+// stationarity residual of the unregularized slack QP at the answer, scale-free.
+template <typename T>
+T HqpCore<T>::tikhonov_bias(const T* d, T reg, int k, int nq) const {
+  const int ldq = w_.nq_max;
+  T bias = T(0);
+  T size = T(0);
+  for (int a = 0; a < nq; ++a) {
+    const T* prow = w_.P + a * ldq;
+    T mag = std::fabs(w_.q[a]);
+    for (int b = 0; b < nq; ++b) mag += std::fabs(prow[b] * d[b]);
+    size = std::fmax(size, mag);
+    if (a < k) bias = std::fmax(bias, std::fabs(reg * d[a] + w_.q[a]));
+  }
+  return size > T(0) ? bias / size : T(0);
+}
+
+// A point becomes x only if it keeps every higher level: finite, every higher inequality row
+// within 10 feasibility_tolerance (1 + |bound| + |C_i xc|) of its effective bounds (the QP's
+// own primal tolerance is relative to its bounds, which are shifted by C_i xc), every higher
+// equality row's value kept to the same relative tolerance (true by construction, the point
+// moves in Z, unless the step is so large that rounding spills over). In order:
+//  - QP optimal: its exact polish (checked, not worse); else its own point, if checked and its
+//    Tikhonov bias is below slack_stationarity_tolerance; else (false: refine) or, after the
+//    last refinement, kInaccurate with the point if checked and better than x_{p-1};
+//  - QP stopped (max iterations, inaccurate): its last point if checked and better for the
+//    level than x_{p-1};
+//  - otherwise, or if the checks fail: x_{p-1} (path kKeptPrevious).
+// The level's status says which outcome it was; the whole stack reports the first such level.
+template <typename T>
+bool HqpCore<T>::take_slack_answer(const StackView<T>& s, const Options& opt,
+                                   const Tolerances& tol, const Level& lv, qp::Status st, T reg,
+                                   bool last_round, LevelResult<T>& L) {
+  const int n = nx_;
+  T* x = w_.x;
+  const T* d = qp_->result().x;
+  const bool optimal = st == qp::Status::kOptimal;
+  const bool stopped = st == qp::Status::kMaxIterations || st == qp::Status::kInaccurate;
+  Status outcome = Status::kQpFailure;
+  if (optimal) outcome = Status::kOptimal;
+  if (st == qp::Status::kMaxIterations) outcome = Status::kMaxIterations;
+  if (st == qp::Status::kInaccurate) outcome = Status::kInaccurate;
+  if ((optimal || stopped) && d != nullptr) {
+    T* xq = w_.xqp;
+    for (int j = 0; j < n; ++j) xq[j] = w_.xc[j];
+    add_basis_combination(xq, w_.Z, n, w_.nx_max, 0, lv.k, d);
+    const T check = T(10) * tol.feas;
+    const bool usable = all_finite(xq, n) && higher_rows_met(s, lv.i0, xq, check, nullptr, w_.g) &&
+                        higher_equalities_kept(s, lv.e0, xq, check);
+    bool polish_taken = false;  // a checked polish, not certified: the last resort below
+    if (optimal && all_finite(xq, n)) {
+      // The polished point is exact for its active set and feasible; the QP's may gain up to
+      // its primal tolerance by being slightly infeasible, hence the relative slack. It is the
+      // level's optimum if that active set is the unregularized problem's (its certificate).
+      if (polish_slack_qp(s, lv.m, lv.r, lv.k, lv.nrows, lv.i0, tol.rank) &&
+          higher_rows_met(s, lv.i0, w_.xalt, tol.feas, nullptr, w_.g) &&
+          higher_equalities_kept(s, lv.e0, w_.xalt, check)) {
+        const T obj_qp = level_objective(s, lv.p, xq);
+        const T obj_pol = level_objective(s, lv.p, w_.xalt);
+        if (obj_pol <= obj_qp + T(opt.polish_acceptance) * (T(1) + obj_qp)) {
+          polish_taken = true;
+          if (polish_certificate(s, lv, reg) <= tol.cert) {
+            for (int j = 0; j < n; ++j) x[j] = w_.xalt[j];
+            L.polished = true;
+            L.status = Status::kOptimal;
+            return true;
+          }
+        }
+      }
+      if (usable && tikhonov_bias(d, reg, lv.k, lv.k + lv.i1 - lv.i0) <= tol.bias) {
+        for (int j = 0; j < n; ++j) x[j] = xq[j];
+        L.status = Status::kOptimal;
+        return true;
+      }
+      if (!last_round) return false;
+      outcome = Status::kInaccurate;  // "optimal", but not certified or leaving a higher row
+    }
+    // not optimal: the better checked point, if it improves on x_{p-1}
+    const T obj_prev = level_objective(s, lv.p, x);
+    if (polish_taken && level_objective(s, lv.p, w_.xalt) < obj_prev) {
+      for (int j = 0; j < n; ++j) x[j] = w_.xalt[j];
+      L.polished = true;
+      L.status = outcome;
+      return true;
+    }
+    if (usable && level_objective(s, lv.p, xq) < obj_prev) {
+      for (int j = 0; j < n; ++j) x[j] = xq[j];
+      L.status = outcome;
+      return true;
+    }
+  }
+  L.status = outcome;
+  L.path = LevelPath::kKeptPrevious;  // x_{p-1}: optimal for every higher level, and finite
+  return true;
+}
+
+// Step 5a: effective bounds of this level's rows for the lower levels (a row with a nonzero
+// slack becomes an equality); every row's bounds widened to contain x (x was checked: moves of
+// at most the check's tolerance) so the lower QPs stay feasible at z = 0.
+template <typename T>
+int HqpCore<T>::update_effective_bounds(const StackView<T>& s, const Tolerances& tol,
+                                        const Level& lv, const LevelResult<T>& L) {
+  const T* x = w_.x;
+  int newly_fixed = 0;
+  for (int i = 0; i < lv.i1; ++i) {
+    if (w_.fixed[i] != RowState::kFree) continue;
+    const T g = lv.g_of_x != nullptr ? lv.g_of_x[i] : dot(s.C + i * s.ldc, x, nx_);
+    if (i >= lv.i0) {
+      const T v = signed_violation(g, s.lo[i], s.hi[i]);
+      const T bound = v > T(0) ? s.hi[i] : s.lo[i];
+      if (v != T(0) && std::fabs(v) > tol.fix * (T(1) + std::fabs(bound)) &&
+          L.path != LevelPath::kSkipped) {
+        w_.fixed[i] = RowState::kNewlyFixed;
+        ++newly_fixed;
+      }
+    }
+    if (!is_inf_lo(w_.elo[i]) && g < w_.elo[i]) w_.elo[i] = g;
+    if (!is_inf_hi(w_.ehi[i]) && g > w_.ehi[i]) w_.ehi[i] = g;
+  }
+  return newly_fixed;
+}
+
+// Step 5b, 5c: the null space of this level's equalities, then of its newly fixed rows
+// (C_i x = C_i x_p for all lower levels).
+template <typename T>
+void HqpCore<T>::eliminate_level(const StackView<T>& s, const Tolerances& tol, const Level& lv,
+                                 int newly_fixed) {
+  const int n = nx_;
+  const int ld = w_.nx_max;
+  T* Z = w_.Z;
+  T* CZ = w_.CZ;
+  drop_columns(Z, n, lv.k, ld, lv.r);
+  drop_columns(CZ, mi_total_, lv.k, ld, lv.r);
+  k_ = lv.k - lv.r;
+  if (newly_fixed > 0 && k_ > 0) {
+    int mf = 0;
+    for (int i = lv.i0; i < lv.i1; ++i) {
+      if (w_.fixed[i] != RowState::kNewlyFixed) continue;
+      const T* cz = CZ + i * ld;
+      T* row = w_.M + mf * ld;
+      for (int c = 0; c < k_; ++c) row[c] = cz[c];
+      w_.rhs[mf] = T(0);
+      w_.row_scale[mf] = linalg::scaled_norm2(s.C + i * s.ldc, n);
+      ++mf;
+    }
+    const LqFactor<T> f =
+        lq_factorize(w_.M, mf, k_, ld, w_.row_scale, tol.rank, w_.tau, w_.perm, w_.lq_work);
+    if (f.rank > 0) {
+      lq_apply_q_right(w_.M, ld, w_.tau, f, Z, n, ld);
+      lq_apply_q_right(w_.M, ld, w_.tau, f, CZ, mi_total_, ld);
+      z_identity_ = false;
+      drop_columns(Z, n, k_, ld, f.rank);
+      drop_columns(CZ, mi_total_, k_, ld, f.rank);
+      k_ -= f.rank;
+    }
+  }
+  for (int i = lv.i0; i < lv.i1; ++i)
+    if (w_.fixed[i] == RowState::kNewlyFixed) w_.fixed[i] = RowState::kFixed;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -780,12 +1043,15 @@ Status HqpCore<T>::solve_weighted(const StackView<T>& s, const Options& opt) {
   pv.l = w_.l;
   pv.u = w_.u;
   int iters = 0;
-  const qp::Status st = run_qp(2 * w_.nl_max, 4, pv, opt, &iters);
-  Status result = Status::kOptimal;
-  if (st == qp::Status::kOptimal || st == qp::Status::kMaxIterations) {
-    const T* xq = qp_->result().x;
+  const qp::Status st = run_qp(weighted_slot(), LevelPath::kWeighted, pv, opt, &iters);
+  // One soft QP, no priorities to protect: a stopped QP's last point is the answer, said so.
+  Status result = Status::kQpFailure;
+  if (st == qp::Status::kOptimal) result = Status::kOptimal;
+  if (st == qp::Status::kMaxIterations) result = Status::kMaxIterations;
+  if (st == qp::Status::kInaccurate) result = Status::kInaccurate;
+  const T* xq = qp_->result().x;
+  if (result != Status::kQpFailure && xq != nullptr && all_finite(xq, n)) {
     for (int j = 0; j < n; ++j) w_.x[j] = xq[j];
-    if (st == qp::Status::kMaxIterations) result = Status::kMaxIterations;
   } else {
     result = Status::kQpFailure;
   }
@@ -806,7 +1072,7 @@ Status HqpCore<T>::solve_weighted(const StackView<T>& s, const Options& opt) {
 // ---------------------------------------------------------------------------------------------
 template <typename T>
 Status HqpCore<T>::solve_nullspace(const StackView<T>& s, const Options& opt) {
-  const Tolerances<T> tol = tolerances<T>(opt);
+  const Tolerances tol = tolerances(opt);
   const int n = nx_;
   const int ld = w_.nx_max;
   T* Z = w_.Z;

@@ -4,9 +4,11 @@
 #include "core/hqp/level_result.h"
 #include "core/hqp/options.h"
 #include "core/hqp/qp_backend.h"
+#include "core/hqp/rank_revealing_lq.h"
 #include "core/hqp/stack_view.h"
 #include "core/hqp/status.h"
 #include "core/hqp/workspace.h"
+#include "core/qp/problem.h"
 
 namespace hqpctl::hqp {
 
@@ -21,6 +23,9 @@ class HqpCore {
   /// Drops the stored working sets (next solve is cold).
   void forget_warm_start();
 
+  /// The QP the levels call from the next solve on (never null).
+  void set_qp_backend(QpBackend<T>* qp) { qp_ = qp; }
+
   const T* x() const { return w_.x; }
   const LevelResult<T>& level(int p) const { return w_.levels[p]; }
   int num_levels() const { return num_levels_; }
@@ -28,27 +33,87 @@ class HqpCore {
   int total_iterations() const;
 
  private:
+  /// Tolerances of one solve: the options, raised to what the scalar resolves.
+  struct Tolerances {
+    T rank;  ///< rank decision: relative norm of a row outside the span
+    T feas;  ///< a row is met when violated by at most feas (1 + |bound|)
+    T fix;   ///< a slack above fix (1 + |bound|) makes its row an equality below its level
+    T reg;   ///< slack-QP Tikhonov weight (relative)
+    T bias;  ///< largest accepted relative Tikhonov bias of an unpolished slack-QP answer
+    T cert;  ///< largest accepted relative KKT residual of a polished slack-QP answer
+  };
+  /// One level of the cascade in progress (hierarchical mode).
+  struct Level {
+    int p = 0;           ///< level index
+    int e0 = 0, e1 = 0;  ///< its equality rows [e0, e1)
+    int i0 = 0, i1 = 0;  ///< its inequality rows [i0, i1); rows < i0 are the higher levels'
+    int k = 0;           ///< columns of Z on entry (the freedom the higher levels left)
+    int m = 0;           ///< equality rows factored
+    int r = 0;           ///< their rank in that freedom
+    int nrows = 0;       ///< rows of the level QPs (the unfixed inequality rows < i1)
+    const T* g_of_x = nullptr;  ///< C_i x of the final x, when the check that accepted it has it
+  };
+
+  static Tolerances tolerances(const Options& opt);
   Status validate(const StackView<T>& s) const;
   Status solve_hierarchical(const StackView<T>& s, const Options& opt);
   Status solve_weighted(const StackView<T>& s, const Options& opt);
   Status solve_nullspace(const StackView<T>& s, const Options& opt);
-  /// QP solve with per-slot warm start.
-  qp::Status run_qp(int slot, int path, const qp::ProblemView<T>& p, const Options& opt,
+
+  // Hierarchical mode, one function per step of a level (hqp_core.cpp has the derivation).
+  void begin_cascade(const StackView<T>& s);
+  void factor_equalities(const StackView<T>& s, const Tolerances& tol, Level& lv,
+                         LevelResult<T>& L);
+  bool try_closed_form(const StackView<T>& s, const Tolerances& tol, Level& lv, LevelResult<T>& L);
+  void collect_qp_rows(Level& lv);
+  bool try_feasibility_qp(const StackView<T>& s, const Options& opt, const Tolerances& tol,
+                          Level& lv, LevelResult<T>& L);
+  void solve_slack_qp(const StackView<T>& s, const Options& opt, const Tolerances& tol,
+                      Level& lv, LevelResult<T>& L);
+  T build_slack_qp(const StackView<T>& s, const Tolerances& tol, const Level& lv,
+                   qp::ProblemView<T>& pv);
+  /// Takes the slack QP's answer as x, or keeps x_{p-1}; false: refine it first (not on the
+  /// last round).
+  bool take_slack_answer(const StackView<T>& s, const Options& opt, const Tolerances& tol,
+                         const Level& lv, qp::Status st, T reg, bool last_round,
+                         LevelResult<T>& L);
+  T tikhonov_bias(const T* d, T reg, int k, int nq) const;
+  int update_effective_bounds(const StackView<T>& s, const Tolerances& tol, const Level& lv,
+                              const LevelResult<T>& L);
+  void eliminate_level(const StackView<T>& s, const Tolerances& tol, const Level& lv,
+                       int newly_fixed);
+
+  /// QP solve with per-slot warm start (slot: feasibility_slot, slack_slot, weighted_slot).
+  qp::Status run_qp(int slot, LevelPath path, const qp::ProblemView<T>& p, const Options& opt,
                     int* iterations);
+  static int feasibility_slot(int p) { return 2 * p; }
+  static int slack_slot(int p) { return 2 * p + 1; }
+  int weighted_slot() const { return 2 * w_.nl_max; }
   /// Exact re-solve of the slack QP on its final active set (equality-constrained least
   /// squares by two rank-revealing LQs); writes the candidate to w_.xalt. False if unusable.
   bool polish_slack_qp(const StackView<T>& s, int m, int r, int k, int nrows, int i0, T tol_rank);
-  /// Level objective |v|^2 + |w|^2 of level p at x, and whether every higher row (and
-  /// nothing else) is within its effective bounds.
+  /// Relative KKT residual of the polished point for the unregularized slack QP (0 = exact).
+  T polish_certificate(const StackView<T>& s, const Level& lv, T reg) const;
+  /// Level objective |v|^2 + |w|^2 of level p at x.
   T level_objective(const StackView<T>& s, int p, const T* x) const;
+  /// Whether every unfixed higher row (< i0) is within its effective bounds at x, to
+  /// tol_feas (1 + |bound|), or tol_feas (1 + |bound| + |g_ref_i|) with g_ref (C_i xc). NaN
+  /// fails. g_out: C_i x per row (complete only if met).
   bool higher_rows_met(const StackView<T>& s, int i0, const T* x, T tol_feas,
-                       T* g_out = nullptr) const;  // g_out: C_i x per row, if met
+                       T* g_out = nullptr, const T* g_ref = nullptr) const;
+  /// Whether moving from x to x_new keeps every weighted higher equality row (< e0):
+  /// |a_j (x_new - x)| <= tol (1 + |b_j| + |a_j||x|). True by construction (x_new - x lies in
+  /// Z); it fails when a QP's step is so large that rounding in Z spills into those rows.
+  bool higher_equalities_kept(const StackView<T>& s, int e0, const T* x_new, T tol) const;
   void finish_residuals(const StackView<T>& s);
 
   Workspace<T> w_;
   QpBackend<T>* qp_;
   int nx_ = 0;
   int k_ = 0;  ///< columns of Z (dimension of the remaining freedom)
+  int mi_total_ = 0;         ///< inequality rows of the stack being solved
+  bool z_identity_ = true;   ///< Z is still I (no level has rotated it yet)
+  LqFactor<T> polish_f1_;    ///< the last polish's factor of its active higher rows
   int num_levels_ = 0;
   int last_prox_ = 0;
   static constexpr int kMaxTrackedLevels = 32;  ///< levels whose last path is remembered

@@ -51,6 +51,16 @@ class HqpSolver {
 
   void forget_warm_start() { core_.forget_warm_start(); }
 
+  /// Every level QP goes through a QpBackend: by default the solver's own qp::Solver
+  /// (own_qp_backend()). A caller may interpose another one — tests record, check or falsify
+  /// what the QP returns — that forwards to own_qp_backend(); it must outlive its use.
+  /// nullptr restores the default. The stored working sets are dropped.
+  void set_qp_backend(QpBackend<T>* qp) {
+    core_.set_qp_backend(qp != nullptr ? qp : &qp_);
+    core_.forget_warm_start();
+  }
+  QpBackend<T>& own_qp_backend() { return qp_; }
+
   Status status() const { return core_.status(); }
   const T* x() const { return core_.x(); }
   int num_levels() const { return core_.num_levels(); }
@@ -77,17 +87,21 @@ class HqpSolver {
     w.lq_work = lq_work_;
     w.G = G_;
     w.rhs2 = rhs2_;
+    w.ref_scale = ref_scale_;
     w.tau2 = tau2_;
     w.perm2 = perm2_;
     w.d = d_;
     w.xalt = xalt_;
+    w.xqp = xqp_;
     w.CZ = CZ_;
+    w.c_norm = c_norm_;
     w.g = g_;
     w.gx = gx_;
     w.elo = elo_;
     w.ehi = ehi_;
     w.fixed = fixed_;
     w.qp_row = qp_row_;
+    w.act_row = act_row_;
     w.P = P_;
     w.q = q_;
     w.A = A_;
@@ -114,17 +128,21 @@ class HqpSolver {
   T lq_work_[kMR * (NX + 1)];
   T G_[kMR * NX];
   T rhs2_[kMR];
+  T ref_scale_[kMR];
   T tau2_[NX];
   int perm2_[kMR];
   T d_[NX];
   T xalt_[NX];
+  T xqp_[NX];
   T CZ_[kMI * NX];
+  T c_norm_[kMI];
   T g_[kMI];
   T gx_[kMI];
   T elo_[kMI];
   T ehi_[kMI];
-  std::uint8_t fixed_[kMI];
+  RowState fixed_[kMI];
   int qp_row_[kMI];
+  int act_row_[kMI];
   T P_[kNQ * kNQ];
   T q_[kNQ];
   T A_[kMI * kNQ];
@@ -133,7 +151,7 @@ class HqpSolver {
   qp::ActiveState ws_[(2 * NL + 1) * kMI];
   int ws_m_[2 * NL + 1];
   int ws_n_[2 * NL + 1];
-  std::uint8_t ws_path_[2 * NL + 1];
+  LevelPath ws_path_[2 * NL + 1];
   LevelResult<T> levels_[NL];
   QpBackendFor<T, QpSolverType> qp_;
   HqpCore<T> core_;

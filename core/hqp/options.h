@@ -37,6 +37,14 @@ struct Options {
   /// active-set polish that follows removes the bias it introduces. 0 = off (proximal QP).
   double slack_regularization = 1e-9;
 
+  /// A slack-QP answer that the polish does not make exact still carries the Tikhonov term's
+  /// bias: its gradient reg (d - centre) is the stationarity residual of the unregularized QP.
+  /// Accepted when that is at most this, relative to the QP's gradient terms (float: >= 1e-3);
+  /// otherwise the term is re-centred at the answer and the QP solved again (a proximal step,
+  /// warm), at most slack_refinements times, and a level that stays biased reports kInaccurate.
+  double slack_stationarity_tolerance = 1e-9;
+  int slack_refinements = 3;
+
   /// The exact active-set polish of a slack QP is kept when it is feasible and its level
   /// objective is within polish_acceptance (relative) of the QP's answer or better: the QP's
   /// own point may be better only by being infeasible within its tolerance.

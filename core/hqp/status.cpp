@@ -10,6 +10,7 @@ const char* to_string(Status s) {
     case Status::kInvalidInput: return "invalid_input";
     case Status::kInequalitiesIgnored: return "inequalities_ignored";
     case Status::kNotSolved: return "not_solved";
+    case Status::kInaccurate: return "inaccurate";
   }
   return "unknown";
 }
@@ -21,6 +22,7 @@ const char* to_string(LevelPath p) {
     case LevelPath::kFeasibilityQp: return "feasibility_qp";
     case LevelPath::kSlackQp: return "slack_qp";
     case LevelPath::kWeighted: return "weighted";
+    case LevelPath::kKeptPrevious: return "kept_previous";
   }
   return "unknown";
 }

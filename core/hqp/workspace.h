@@ -8,6 +8,13 @@
 
 namespace hqpctl::hqp {
 
+/// State of an inequality row in the cascade.
+enum class RowState : std::uint8_t {
+  kFree = 0,        ///< an inequality of the level QPs below its own level
+  kFixed = 1,       ///< its slack was nonzero: an equality (eliminated) for every lower level
+  kNewlyFixed = 2,  ///< fixed by the level being finished, not yet eliminated
+};
+
 template <typename T>
 struct Workspace {
   int nx_max = 0;  ///< variables
@@ -28,17 +35,21 @@ struct Workspace {
   T* lq_work = nullptr;  ///< (me_max + mi_max) * (nx_max + 1)
   T* G = nullptr;        ///< (me_max + mi_max) x nx_max: objective rows of the polish step
   T* rhs2 = nullptr;     ///< me_max + mi_max
+  T* ref_scale = nullptr;///< me_max + mi_max: original-row scales of the polish's objective rows
   T* tau2 = nullptr;     ///< nx_max
   int* perm2 = nullptr;  ///< me_max + mi_max
   T* d = nullptr;        ///< nx_max: polished step in null-space coordinates
   T* xalt = nullptr;     ///< nx_max: polished candidate
+  T* xqp = nullptr;      ///< nx_max: a slack QP's point, checked before it becomes x
   T* CZ = nullptr;       ///< mi_max x nx_max: C_i Z for the rows in the level QP
+  T* c_norm = nullptr;   ///< mi_max: |C_i| (reference of the rank decision for inequality rows)
   T* g = nullptr;        ///< mi_max: C_i x (candidate)
   T* gx = nullptr;       ///< mi_max: C_i x of the verified feasibility-QP point
   T* elo = nullptr;      ///< mi_max: effective bounds of solved levels' rows (slack-relaxed)
   T* ehi = nullptr;      ///< mi_max
-  std::uint8_t* fixed = nullptr;  ///< mi_max: row is an equality for lower levels
+  RowState* fixed = nullptr;      ///< mi_max
   int* qp_row = nullptr;          ///< mi_max: pool row of each QP row
+  int* act_row = nullptr;         ///< mi_max: QP row of each active higher row in the polish
   // QP problem buffers
   T* P = nullptr;   ///< nq_max x nq_max
   T* q = nullptr;   ///< nq_max
@@ -50,7 +61,7 @@ struct Workspace {
   qp::ActiveState* ws = nullptr;  ///< (2 nl_max + 1) x mi_max
   int* ws_m = nullptr;            ///< 2 nl_max + 1: rows of the stored working set (-1 = none)
   int* ws_n = nullptr;            ///< 2 nl_max + 1: variables of the QP it belongs to
-  std::uint8_t* ws_path = nullptr;///< 2 nl_max + 1
+  LevelPath* ws_path = nullptr;   ///< 2 nl_max + 1: path whose QP the working set belongs to
   LevelResult<T>* levels = nullptr;  ///< nl_max
 };
 

@@ -59,9 +59,12 @@ class StackSolver {
     }
     WbcStatus result = WbcStatus::kOk;
     if (st != hqp::Status::kOptimal) {
-      // A level QP that fails leaves x at the optimum of the levels above it (hqp_core). That is
-      // still a physically consistent command when the failed level is not the first one.
-      if (st != hqp::Status::kMaxIterations && st != hqp::Status::kQpFailure) return WbcStatus::kSolverFailed;
+      // A level QP that stops, fails or ends inaccurate leaves x at the optimum of the levels
+      // above it (hqp_core checks every point it takes against them). That is still a physically
+      // consistent command when the failed level is not the first one.
+      if (st != hqp::Status::kMaxIterations && st != hqp::Status::kQpFailure &&
+          st != hqp::Status::kInaccurate)
+        return WbcStatus::kSolverFailed;
       int first_bad = 0;
       while (first_bad < rows.num_levels && hqp_.level(first_bad).status == hqp::Status::kOptimal) ++first_bad;
       if (first_bad == 0) return WbcStatus::kSolverFailed;

@@ -17,6 +17,8 @@ hqpctl_add_test(NAME test_hqp_qp_reference SOURCES test_hqp_qp_reference.cpp
   LIBS hqpctl_hqp_test_refs TIMEOUT 120)
 hqpctl_add_test(NAME test_hqp_priority SOURCES test_hqp_priority.cpp
   LIBS hqpctl_hqp_test_refs TIMEOUT 120)
+hqpctl_add_test(NAME test_hqp_stopped_level SOURCES test_hqp_stopped_level.cpp
+  LIBS hqpctl_hqp_test_refs TIMEOUT 60)
 hqpctl_add_test(NAME test_hqp_realtime SOURCES test_hqp_realtime.cpp
   LIBS hqpctl_hqp hqpctl_alloc_counter TIMEOUT 60)
 

@@ -45,8 +45,9 @@ TEST(HqpRealtime, ZeroHeapAllocationsInEveryMode) {
       const hqp::Status stf = g_solver_f.solve(g_stack_f);
       LONGS_EQUAL(0, c.allocations());
       CHECK(st == hqp::Status::kOptimal || st == hqp::Status::kInequalitiesIgnored);
+      // float: a level QP may stop at its cap or end without float's accuracy (it says so)
       CHECK(stf == hqp::Status::kOptimal || stf == hqp::Status::kInequalitiesIgnored ||
-            stf == hqp::Status::kMaxIterations);
+            stf == hqp::Status::kMaxIterations || stf == hqp::Status::kInaccurate);
     }
   }
   g_solver.options().mode = hqp::Mode::kHierarchical;

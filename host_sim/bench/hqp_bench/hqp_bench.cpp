@@ -43,7 +43,7 @@ double percentile(std::vector<double> v, double q) {
 struct Stats {
   std::vector<double> us;
   std::vector<double> iters[4];
-  long path_count[4][5] = {};
+  long path_count[4][6] = {};  // by hqp::LevelPath value
   long allocations = 0;
   long failures = 0;
 };
@@ -67,10 +67,10 @@ void print(const char* name, const Stats& st) {
   for (int p = 0; p < 4; ++p) {
     if (st.iters[p].empty()) continue;
     std::printf("    level %d: iterations median %4.0f max %4.0f | paths: closed %ld, feas-QP %ld, "
-                "slack-QP %ld, skipped %ld, weighted %ld\n",
+                "slack-QP %ld, skipped %ld, weighted %ld, kept previous %ld\n",
                 p + 1, percentile(st.iters[p], 0.5), percentile(st.iters[p], 1.0),
                 st.path_count[p][1], st.path_count[p][2], st.path_count[p][3], st.path_count[p][0],
-                st.path_count[p][4]);
+                st.path_count[p][4], st.path_count[p][5]);
   }
 }
 
