@@ -19,6 +19,16 @@ hqpctl_add_test(NAME test_hqp_priority SOURCES test_hqp_priority.cpp
   LIBS hqpctl_hqp_test_refs TIMEOUT 120)
 hqpctl_add_test(NAME test_hqp_stopped_level SOURCES test_hqp_stopped_level.cpp
   LIBS hqpctl_hqp_test_refs TIMEOUT 60)
+# The adversarial campaign: generator, independent certificate, driver; a CI test (10^4 cases)
+# and a program for long runs (hqp_campaign --cases N --seed S).
+add_library(hqpctl_hqp_campaign STATIC adversarial_hqp.cpp hqp_certificate.cpp hqp_campaign.cpp
+  qp_oracle.cpp)
+target_include_directories(hqpctl_hqp_campaign PRIVATE ${PROJECT_SOURCE_DIR}/tests/qp)
+target_link_libraries(hqpctl_hqp_campaign PUBLIC hqpctl_hqp_test_refs hqpctl_alloc_counter)
+hqpctl_add_test(NAME test_hqp_adversarial SOURCES test_hqp_adversarial.cpp
+  LIBS hqpctl_hqp_campaign TIMEOUT 120)
+add_executable(hqp_campaign hqp_campaign_main.cpp)
+target_link_libraries(hqp_campaign PRIVATE hqpctl_hqp_campaign hqpctl_warnings)
 hqpctl_add_test(NAME test_hqp_realtime SOURCES test_hqp_realtime.cpp
   LIBS hqpctl_hqp hqpctl_alloc_counter TIMEOUT 60)
 
