@@ -831,21 +831,27 @@ void HqpCore<T>::solve_slack_qp(const StackView<T>& s, const Options& opt,
 }
 
 // Largest component of the Tikhonov term's gradient, reg (d - centre) = reg d + q on the null-
-// space step, relative to the largest sum of |terms| of the QP's gradient P d + q: the
-// stationarity residual of the unregularized slack QP at the answer, scale-free.
+// space step: the stationarity residual of the unregularized slack QP at the answer. Relative
+// to that QP's own gradient terms in the step's components, sum_b |H_ab d_b| + sum_i |A_ia y_i|
+// with H = P without the term: measured against the term itself, a Tikhonov term that
+// dominates the problem (tiny curvature) would pass as unbiased.
 template <typename T>
-T HqpCore<T>::tikhonov_bias(const T* d, T reg, int k, int nq) const {
+T HqpCore<T>::tikhonov_bias(const T* d, T reg, int k, int nq, int nrows) const {
   const int ldq = w_.nq_max;
+  const T* y = qp_->result().y;
   T bias = T(0);
   T size = T(0);
-  for (int a = 0; a < nq; ++a) {
+  for (int a = 0; a < k; ++a) {  // the step's components (the slacks carry no term)
     const T* prow = w_.P + a * ldq;
-    T mag = std::fabs(w_.q[a]);
+    T mag = -reg * std::fabs(d[a]);  // the diagonal's share is the term's own
     for (int b = 0; b < nq; ++b) mag += std::fabs(prow[b] * d[b]);
+    if (y != nullptr)
+      for (int qi = 0; qi < nrows; ++qi) mag += std::fabs(w_.A[qi * ldq + a] * y[qi]);
     size = std::fmax(size, mag);
-    if (a < k) bias = std::fmax(bias, std::fabs(reg * d[a] + w_.q[a]));
+    bias = std::fmax(bias, std::fabs(reg * d[a] + w_.q[a]));
   }
-  return size > T(0) ? bias / size : T(0);
+  if (!(size > T(0))) return bias > T(0) ? T(1) : T(0);
+  return bias / size;
 }
 
 // A point becomes x only if it keeps every higher level: finite, every higher inequality row
@@ -900,7 +906,7 @@ bool HqpCore<T>::take_slack_answer(const StackView<T>& s, const Options& opt,
           }
         }
       }
-      if (usable && tikhonov_bias(d, reg, lv.k, lv.k + lv.i1 - lv.i0) <= tol.bias) {
+      if (usable && tikhonov_bias(d, reg, lv.k, lv.k + lv.i1 - lv.i0, lv.nrows) <= tol.bias) {
         for (int j = 0; j < n; ++j) x[j] = xq[j];
         L.status = Status::kOptimal;
         return true;

@@ -77,7 +77,7 @@ class HqpCore {
   bool take_slack_answer(const StackView<T>& s, const Options& opt, const Tolerances& tol,
                          const Level& lv, qp::Status st, T reg, bool last_round,
                          LevelResult<T>& L);
-  T tikhonov_bias(const T* d, T reg, int k, int nq) const;
+  T tikhonov_bias(const T* d, T reg, int k, int nq, int nrows) const;
   int update_effective_bounds(const StackView<T>& s, const Tolerances& tol, const Level& lv,
                               const LevelResult<T>& L);
   void eliminate_level(const StackView<T>& s, const Tolerances& tol, const Level& lv,
