@@ -831,27 +831,35 @@ void HqpCore<T>::solve_slack_qp(const StackView<T>& s, const Options& opt,
 }
 
 // Largest component of the Tikhonov term's gradient, reg (d - centre) = reg d + q on the null-
-// space step: the stationarity residual of the unregularized slack QP at the answer. Relative
-// to that QP's own gradient terms in the step's components, sum_b |H_ab d_b| + sum_i |A_ia y_i|
+// space step: the stationarity residual of the unregularized slack QP at the answer, relative
+// to that QP's own gradient terms of the same component, sum_b |H_ab d_b| + sum_i |A_ia y_i|
 // with H = P without the term: measured against the term itself, a Tikhonov term that
 // dominates the problem (tiny curvature) would pass as unbiased.
 template <typename T>
 T HqpCore<T>::tikhonov_bias(const T* d, T reg, int k, int nq, int nrows) const {
   const int ldq = w_.nq_max;
   const T* y = qp_->result().y;
-  T bias = T(0);
-  T size = T(0);
+  // componentwise: a direction whose terms are small (a row 1e-4 beside rows 1e2) must be as
+  // stationary relative to its own terms; floor: 1e-12 of the largest component's terms
+  T size_max = T(0);
   for (int a = 0; a < k; ++a) {  // the step's components (the slacks carry no term)
     const T* prow = w_.P + a * ldq;
     T mag = -reg * std::fabs(d[a]);  // the diagonal's share is the term's own
     for (int b = 0; b < nq; ++b) mag += std::fabs(prow[b] * d[b]);
     if (y != nullptr)
       for (int qi = 0; qi < nrows; ++qi) mag += std::fabs(w_.A[qi * ldq + a] * y[qi]);
-    size = std::fmax(size, mag);
-    bias = std::fmax(bias, std::fabs(reg * d[a] + w_.q[a]));
+    w_.tau2[a] = mag;  // scratch (k entries)
+    size_max = std::fmax(size_max, mag);
   }
-  if (!(size > T(0))) return bias > T(0) ? T(1) : T(0);
-  return bias / size;
+  const T floor = T(1e-12) * size_max;
+  T worst = T(0);
+  for (int a = 0; a < k; ++a) {
+    const T b = std::fabs(reg * d[a] + w_.q[a]);
+    if (b == T(0)) continue;
+    const T sz = std::fmax(w_.tau2[a], floor);
+    worst = sz > T(0) ? std::fmax(worst, b / sz) : T(1);
+  }
+  return worst;
 }
 
 // A point becomes x only if it keeps every higher level: finite, every higher inequality row

@@ -129,7 +129,7 @@ void check_priority(const DenseStack& d, int keep, const std::vector<double>& v2
     const double size = std::max(level_term_size(d, x, p), level_term_size(d, x_full, p));
     const double a = s.level(p).eq_residual_sq, b = s.level(p).ineq_violation_sq;
     const double dv = std::fabs(v2[static_cast<size_t>(p)] - a), dw = std::fabs(w2[static_cast<size_t>(p)] - b);
-    if (dv > 1e-6 * (1.0 + a) + 1e-9 * size || dw > 1e-6 * (1.0 + b) + 1e-9 * size) {
+    if (dv > 1e-6 * (1.0 + a + b) + 1e-9 * size || dw > 1e-6 * (1.0 + a + b) + 1e-9 * size) {
       cc.fail(Property::kPriority, fmt("level %d: with the lower levels v2 %.10g w2 %.10g, cut to %d levels v2 %.10g w2 %.10g",
                                        p + 1, v2[static_cast<size_t>(p)], w2[static_cast<size_t>(p)], keep, a, b));
       return;
@@ -258,10 +258,16 @@ void check_case(const AdversarialCase& c, const CampaignOptions& opt, CampaignSt
     if (ref.ok) {
       ++st.brute_force_cases;
       for (int p = 0; p < f; ++p) {
-        const double dv = std::fabs(s.level(p).eq_residual_sq - ref.v2[p]) / (1.0 + std::fabs(ref.v2[p]));
-        const double dw = std::fabs(s.level(p).ineq_violation_sq - ref.w2[p]) / (1.0 + std::fabs(ref.w2[p]));
+        // the split of a level's optimum between |v|^2 and |w|^2 is only as accurate as the
+        // level's total: both are compared relative to 1 + |v|^2 + |w|^2
+        const double tot = 1.0 + std::fabs(ref.v2[p]) + std::fabs(ref.w2[p]);
+        const double dv = std::fabs(s.level(p).eq_residual_sq - ref.v2[p]) / tot;
+        const double dw = std::fabs(s.level(p).ineq_violation_sq - ref.w2[p]) / tot;
         st.worst_brute_force = std::max(st.worst_brute_force, std::max(dv, dw));
-        if (dv > 1e-7 || dw > 1e-7)
+        // plus 1e-9 of the level's term sizes at x: a level evaluated at an x that its higher
+        // levels fix through rows 1e3 larger inherits their rounding
+        const double allow = 1e-7 + 1e-9 * level_term_size(d, x, p) / tot;
+        if (dv > allow || dw > allow)
           cc.fail(Property::kBruteForce, fmt("level %d: v2 %.10g (ref %.10g)", p + 1, s.level(p).eq_residual_sq, ref.v2[p]) +
                                              fmt(" w2 %.10g (ref %.10g)", s.level(p).ineq_violation_sq, ref.w2[p]));
       }

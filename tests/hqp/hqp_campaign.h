@@ -17,11 +17,13 @@
 //                row by its check's 10 feasibility_tolerance (1 + |bound| + |C_i xc|)), |v|^2 <=
 //                1e-16 sum we (|a||x| + |b|)^2
 //   brute_force  tiny well-posed stacks: every level of the optimal prefix equals the brute
-//                force (|a - b| <= 1e-7 (1 + |b|) for |v|^2 and |w|^2)
+//                force (|a - b| <= 1e-7 (1 + |v_ref|^2 + |w_ref|^2) + 1e-9 of the level's term
+//                sizes, for |v|^2 and for |w|^2: the split of a level's optimum is only as
+//                accurate as its total, and its value as x in its rows)
 //   priority     lower levels never degrade higher ones: the stack cut to its first level, and
 //                to all but its last level, solved by the same solver, gives every level of
-//                both optimal prefixes the same |v|^2, |w|^2 (1e-6 (1 + |b|) + 1e-9 of the
-//                level's term sizes; in the documented domain only: outside it the values are
+//                both optimal prefixes the same |v|^2, |w|^2 (1e-6 (1 + |v|^2 + |w|^2) + 1e-9
+//                of the level's term sizes; in the documented domain only: outside it the values are
 //                ill-conditioned (1/sine amplification of near-dependent rows; rows 1e8 apart
 //                in scale leave the small ones' share of x below double precision))
 //

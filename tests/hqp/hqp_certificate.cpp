@@ -268,25 +268,60 @@ LevelCertificate certify(const DenseStack& d, const Eigen::VectorXd& x, int p,
   for (int c = 0; c < nc; ++c) G.col(c) = unit[static_cast<size_t>(c)];
   Eigen::VectorXd gd(n);
   for (int k = 0; k < n; ++k) gd(k) = static_cast<double>(grad[k]);
-  const Eigen::VectorXd z = nnls(G, gd, constrained);
-  LD rmax = 0.0L, smax = 0.0L;
-  for (int k = 0; k < n; ++k) {
-    LD r = grad[k];
-    LD sc = scale[k];
-    for (int c = 0; c < nc; ++c) {
-      const LD t = static_cast<LD>(G(k, c)) * static_cast<LD>(z(c));
-      r += t;
-      sc += std::fabs(t);
+  // relative stationarity of the multipliers z (long double)
+  auto relative = [&](const Eigen::VectorXd& z) {
+    LD rmax = 0.0L, smax = 0.0L;
+    for (int k = 0; k < n; ++k) {
+      LD r = grad[k];
+      LD sc = scale[k];
+      for (int c = 0; c < nc; ++c) {
+        const LD t = static_cast<LD>(G(k, c)) * static_cast<LD>(z(c));
+        r += t;
+        sc += std::fabs(t);
+      }
+      rmax = std::max(rmax, std::fabs(r));
+      smax = std::max(smax, sc);
     }
-    rmax = std::max(rmax, std::fabs(r));
-    smax = std::max(smax, sc);
-  }
-  for (int c = 0; c < nc; ++c)  // a bounded multiplier beyond its limit: that part is residual
-    if (z(c) > unit_upper[static_cast<size_t>(c)]) rmax = std::max(rmax, static_cast<LD>(z(c) - unit_upper[static_cast<size_t>(c)]));
-  if (!std::isfinite(static_cast<double>(rmax)) || !std::isfinite(static_cast<double>(smax))) {
-    out.stationarity = std::numeric_limits<double>::infinity();
-  } else {
-    out.stationarity = smax > 0.0L ? static_cast<double>(rmax / smax) : 0.0;
+    for (int c = 0; c < nc; ++c)  // a bounded multiplier beyond its limit: that part is residual
+      if (z(c) > unit_upper[static_cast<size_t>(c)])
+        rmax = std::max(rmax, static_cast<LD>(z(c) - unit_upper[static_cast<size_t>(c)]));
+    if (!std::isfinite(static_cast<double>(rmax)) || !std::isfinite(static_cast<double>(smax)))
+      return std::numeric_limits<double>::infinity();
+    return smax > 0.0L ? static_cast<double>(rmax / smax) : 0.0;
+  };
+  out.stationarity = relative(nnls(G, gd, constrained));
+  // Lawson-Hanson can stall on dependent columns: when it leaves a residual, every support of
+  // the sign-constrained columns is tried (free columns always in; at most 2^14 least squares)
+  int ncon = 0;
+  for (int c = 0; c < nc; ++c) ncon += constrained[static_cast<size_t>(c)] ? 1 : 0;
+  if (out.stationarity > 1e-10 && ncon <= 14) {
+    std::vector<int> con;
+    for (int c = 0; c < nc; ++c)
+      if (constrained[static_cast<size_t>(c)]) con.push_back(c);
+    for (long mask = 0; mask < (1L << ncon); ++mask) {
+      std::vector<int> idx;
+      for (int c = 0; c < nc; ++c)
+        if (!constrained[static_cast<size_t>(c)]) idx.push_back(c);
+      for (int b = 0; b < ncon; ++b)
+        if (mask & (1L << b)) idx.push_back(con[static_cast<size_t>(b)]);
+      Eigen::VectorXd z = Eigen::VectorXd::Zero(nc);
+      if (!idx.empty()) {
+        Eigen::MatrixXd Gp(n, static_cast<int>(idx.size()));
+        for (size_t c = 0; c < idx.size(); ++c) Gp.col(static_cast<int>(c)) = G.col(idx[c]);
+        Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(Gp.rows(), Gp.cols());
+        cod.setThreshold(1e-13);
+        cod.compute(Gp);
+        const Eigen::VectorXd sp = cod.solve(-gd);
+        bool ok = true;
+        for (size_t c = 0; c < idx.size(); ++c) {
+          z(idx[c]) = sp(static_cast<int>(c));
+          if (constrained[static_cast<size_t>(idx[c])] && z(idx[c]) < 0.0) ok = false;
+        }
+        if (!ok) continue;
+      }
+      out.stationarity = std::min(out.stationarity, relative(z));
+      if (out.stationarity <= 1e-12) break;
+    }
   }
   return out;
 }
