@@ -1,5 +1,6 @@
 # Tests of core/hqp. The references (brute force, SVD cascades, plain QPs in the original
 # variables) live in the test sources and share no code with core/hqp.
+find_package(nlohmann_json 3 REQUIRED)
 add_library(hqpctl_hqp_test_refs STATIC dense_stack.cpp reference_hqp.cpp)
 target_include_directories(hqpctl_hqp_test_refs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hqpctl_hqp_test_refs PUBLIC hqpctl_hqp hqpctl_warnings)
@@ -28,7 +29,9 @@ target_link_libraries(hqpctl_hqp_campaign PUBLIC hqpctl_hqp_test_refs hqpctl_all
 hqpctl_add_test(NAME test_hqp_adversarial SOURCES test_hqp_adversarial.cpp
   LIBS hqpctl_hqp_campaign TIMEOUT 120)
 add_executable(hqp_campaign hqp_campaign_main.cpp)
-target_link_libraries(hqp_campaign PRIVATE hqpctl_hqp_campaign hqpctl_warnings)
+target_include_directories(hqp_campaign PRIVATE ${PROJECT_SOURCE_DIR}/tests/qp)
+target_link_libraries(hqp_campaign PRIVATE hqpctl_hqp_campaign hqpctl_warnings
+  nlohmann_json::nlohmann_json)
 hqpctl_add_test(NAME test_hqp_realtime SOURCES test_hqp_realtime.cpp
   LIBS hqpctl_hqp hqpctl_alloc_counter TIMEOUT 60)
 
@@ -41,7 +44,6 @@ if(TARGET hqp_solve)
 endif()
 
 # Reproducer of a core/qp defect found by the HQP references (see the test's comment).
-find_package(nlohmann_json 3 REQUIRED)
 hqpctl_add_test(NAME test_hqp_qp_repro SOURCES test_hqp_qp_repro.cpp
   LIBS hqpctl_qp nlohmann_json::nlohmann_json TIMEOUT 30)
 target_compile_definitions(test_hqp_qp_repro PRIVATE HQP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
