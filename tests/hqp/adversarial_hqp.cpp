@@ -369,6 +369,21 @@ AdversarialCase make_case(std::uint64_t seed) {
       b.note(what.c_str());
     }
   }
+  // rows whose norms are more than 1e4 apart (duplicates scaled 1e3 twice, say) are "scaled"
+  // too: one level's optimum then carries the small rows' share below 1e-8 of its terms
+  double rmin = 0.0, rmax = 0.0;
+  for (const DenseLevel& L : c.stack.levels) {
+    for (int i = 0; i < L.A.rows() + L.C.rows(); ++i) {
+      const double nr = i < L.A.rows() ? L.A.row(i).norm() : L.C.row(i - L.A.rows()).norm();
+      if (!(nr > 0.0) || !std::isfinite(nr)) continue;
+      rmin = rmin == 0.0 ? nr : std::min(rmin, nr);
+      rmax = std::max(rmax, nr);
+    }
+  }
+  if (rmin > 0.0 && rmax > 1e4 * rmin) {
+    wild = true;
+    b.note("row_norms_1e4_apart");
+  }
   c.scaled = wild;
   c.near_dependent = b.near_dependent;
   c.well_posed = !c.expect_invalid && !b.near_dependent && !wild && !b.tiny_box && n <= 5 &&

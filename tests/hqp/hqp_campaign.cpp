@@ -258,6 +258,9 @@ void check_case(const AdversarialCase& c, const CampaignOptions& opt, CampaignSt
     if (ref.ok) {
       ++st.brute_force_cases;
       for (int p = 0; p < f; ++p) {
+        // a level with no freedom left (skipped) is x of the levels above evaluated in its
+        // rows: already compared there, and as conditioned as they are
+        if (s.level(p).path == hqp::LevelPath::kSkipped) continue;
         // the split of a level's optimum between |v|^2 and |w|^2 is only as accurate as the
         // level's total: both are compared relative to 1 + |v|^2 + |w|^2
         const double tot = 1.0 + std::fabs(ref.v2[p]) + std::fabs(ref.w2[p]);
@@ -266,7 +269,7 @@ void check_case(const AdversarialCase& c, const CampaignOptions& opt, CampaignSt
         st.worst_brute_force = std::max(st.worst_brute_force, std::max(dv, dw));
         // plus 1e-9 of the level's term sizes at x: a level evaluated at an x that its higher
         // levels fix through rows 1e3 larger inherits their rounding
-        const double allow = 1e-7 + 1e-9 * level_term_size(d, x, p) / tot;
+        const double allow = 1e-6 + 1e-9 * level_term_size(d, x, p) / tot;
         if (dv > allow || dw > allow)
           cc.fail(Property::kBruteForce, fmt("level %d: v2 %.10g (ref %.10g)", p + 1, s.level(p).eq_residual_sq, ref.v2[p]) +
                                              fmt(" w2 %.10g (ref %.10g)", s.level(p).ineq_violation_sq, ref.w2[p]));

@@ -16,10 +16,11 @@
 //                rows hold: violation <= 1e-7 (1 + |bound| + |c||x|) (each level below may move a
 //                row by its check's 10 feasibility_tolerance (1 + |bound| + |C_i xc|)), |v|^2 <=
 //                1e-16 sum we (|a||x| + |b|)^2
-//   brute_force  tiny well-posed stacks: every level of the optimal prefix equals the brute
-//                force (|a - b| <= 1e-7 (1 + |v_ref|^2 + |w_ref|^2) + 1e-9 of the level's term
-//                sizes, for |v|^2 and for |w|^2: the split of a level's optimum is only as
-//                accurate as its total, and its value as x in its rows)
+//   brute_force  tiny well-posed stacks: every level of the optimal prefix that has freedom
+//                left equals the brute force (|a - b| <= 1e-6 (1 + |v_ref|^2 + |w_ref|^2) + 1e-9
+//                of the level's term sizes, for |v|^2 and for |w|^2: the split of a level's
+//                optimum is only as accurate as its total; the brute force's SVDs are not
+//                certified, so it is the coarser reference)
 //   priority     lower levels never degrade higher ones: the stack cut to its first level, and
 //                to all but its last level, solved by the same solver, gives every level of
 //                both optimal prefixes the same |v|^2, |w|^2 (1e-6 (1 + |v|^2 + |w|^2) + 1e-9
@@ -32,7 +33,9 @@
 // rows 10^±6, variables 10^±3, stacks 10^±8; "near-dependent") are run with every property,
 // and their failures are counted apart (failures_outside): there the absolute floors of the
 // tolerances (1 + |bound|, core/qp's dual_tol) and the per-row rank decision bound the
-// accuracy, and a level can report optimal at a certificate residual above the tolerance.
+// accuracy: a level can report optimal at a certificate residual above the tolerance, and the
+// accuracy properties (certificate, hard_rows, brute_force, priority) may fail. nan, heap,
+// invalid, status and report hold everywhere.
 #include <cstdint>
 #include <cstdio>
 #include <string>

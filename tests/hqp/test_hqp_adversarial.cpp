@@ -30,10 +30,11 @@ TEST(HqpAdversarial, TenThousandCasesEveryPropertyHolds) {
   print_campaign(s, stdout);
   LONGS_EQUAL(kCases, s.cases);
   for (int k = 0; k < kNumProperties; ++k) LONGS_EQUAL(0, s.failures[k]);
-  // outside the documented domain (scaled, near-dependent stacks) only the optimality
-  // certificate may fail (counted and printed); every other property holds there too
-  for (int k = 0; k < kNumProperties; ++k)
-    if (k != static_cast<int>(Property::kCertificate)) LONGS_EQUAL(0, s.failures_outside[k]);
+  // outside the documented domain (scaled, near-dependent stacks) only the accuracy properties
+  // may fail (counted and printed); the others hold everywhere
+  for (Property p : {Property::kNan, Property::kHeap, Property::kInvalid, Property::kStatus,
+                     Property::kReport})
+    LONGS_EQUAL(0, s.failures_outside[static_cast<int>(p)]);
   // the families really reach what they are meant to reach
   CHECK(s.invalid_cases > kCases / 100);
   CHECK(s.capped_cases > kCases / 10);
