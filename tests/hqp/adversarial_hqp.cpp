@@ -259,7 +259,9 @@ AdversarialCase quadruped_case(std::uint64_t seed, Gen& r) {
     QuadrupedGenerator::fill(prev, s);
     c.prelude.push_back(from_stack(s));
   }
-  c.level0_feasible = false;  // not known by construction
+  // Level 1 can be met exactly: any friction-cone force with f_z >= 5 and tau = 0 gives the
+  // 18 rows M u_dot = J' f - h (M invertible) one u_dot, meeting dynamics and torque limits.
+  c.level0_feasible = true;
   c.features = "quadruped";
   return c;
 }
