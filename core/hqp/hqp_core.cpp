@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "core/hqp/rank_revealing_lq.h"
 #include "core/linalg/kernels.h"
@@ -31,13 +32,18 @@ bool sane(T v) {
 // sane() for every entry of a row. Fast path: a finite sum of squares <= lim^2 bounds every
 // entry by lim (and proves them finite); it is one vectorized dot product, where the entry-by-
 // entry test was 3% of a warm solve. Anything else is decided entry by entry.
+// norm_out (optional): |a| (from the same sum when it is finite).
 template <typename T>
-bool row_sane(const T* a, int n) {
+bool row_sane(const T* a, int n, T* norm_out = nullptr) {
   const T lim = max_magnitude<T>();
   const T ss = dot(a, a, n);
-  if (ss <= lim * lim) return true;
+  if (ss <= lim * lim) {
+    if (norm_out != nullptr) *norm_out = std::sqrt(ss);
+    return true;
+  }
   for (int j = 0; j < n; ++j)
     if (!sane(a[j])) return false;
+  if (norm_out != nullptr) *norm_out = linalg::scaled_norm2(a, n);
   return true;
 }
 
@@ -168,7 +174,7 @@ int HqpCore<T>::total_iterations() const {
 }
 
 template <typename T>
-Status HqpCore<T>::validate(const StackView<T>& s) const {
+Status HqpCore<T>::validate(const StackView<T>& s) {
   if (s.nx < 1 || s.nx > w_.nx_max || s.num_levels < 0 || s.num_levels > w_.nl_max)
     return Status::kInvalidInput;
   if (s.num_levels == 0) return Status::kOptimal;
@@ -184,14 +190,18 @@ Status HqpCore<T>::validate(const StackView<T>& s) const {
   if ((me > 0 && (s.A == nullptr || s.b == nullptr || s.lda < s.nx)) ||
       (mi > 0 && (s.C == nullptr || s.lo == nullptr || s.hi == nullptr || s.ldc < s.nx)))
     return Status::kInvalidInput;
+  eq_norm_max_ = T(0);
   for (int i = 0; i < me; ++i) {
-    if (!row_sane(s.A + i * s.lda, s.nx)) return Status::kInvalidInput;
+    T norm = T(0);
+    if (!row_sane(s.A + i * s.lda, s.nx, &norm)) return Status::kInvalidInput;
+    eq_norm_max_ = std::fmax(eq_norm_max_, norm);
     if (!sane(s.b[i])) return Status::kInvalidInput;
     if (s.eq_weight != nullptr && !(finite(s.eq_weight[i]) && s.eq_weight[i] >= T(0)))
       return Status::kInvalidInput;
   }
   for (int i = 0; i < mi; ++i) {
-    if (!row_sane(s.C + i * s.ldc, s.nx)) return Status::kInvalidInput;
+    // |C_i| is kept for the cascade's rank decisions on inequality rows (begin_cascade)
+    if (!row_sane(s.C + i * s.ldc, s.nx, &w_.c_norm[i])) return Status::kInvalidInput;
     const T lo = s.lo[i];
     const T hi = s.hi[i];
     if (std::isnan(lo) || std::isnan(hi)) return Status::kInvalidInput;
@@ -324,16 +334,23 @@ template <typename T>
 bool HqpCore<T>::higher_equalities_kept(const StackView<T>& s, int e0, const T* x_new,
                                         T tol) const {
   const T* x = w_.x;
+  T* delta = w_.delta;
+  T dmax = T(0);
+  for (int j = 0; j < nx_; ++j) {
+    delta[j] = x_new[j] - x[j];
+    dmax = std::fmax(dmax, std::fabs(delta[j]));
+  }
+  if (!finite(dmax)) return false;
+  // A step this small cannot spill more than tol into any row through rounding in Z and x
+  // (|a_j (x_new - x)| <~ n^1.5 eps |a_j| |x_new - x|_inf): the rows need not be evaluated.
+  const T n = T(nx_);
+  if (n * std::sqrt(n) * std::numeric_limits<T>::epsilon() * eq_norm_max_ * dmax <= tol) return true;
   for (int i = 0; i < e0; ++i) {
     if (s.eq_weight != nullptr && !(s.eq_weight[i] > T(0))) continue;  // counts in no level
     const T* a = s.A + i * s.lda;
-    T change = T(0);
-    T size = T(0);
-    for (int j = 0; j < nx_; ++j) {
-      change += a[j] * (x_new[j] - x[j]);
-      size += std::fabs(a[j] * x[j]);
-    }
-    if (!(std::fabs(change) <= tol * (T(1) + std::fabs(s.b[i]) + size))) return false;
+    const T change = dot(a, delta, nx_);
+    if (!(std::fabs(change) <= tol * (T(1) + std::fabs(s.b[i]) + std::fabs(dot(a, x, nx_)))))
+      return false;
   }
   return true;
 }
@@ -557,13 +574,13 @@ void HqpCore<T>::begin_cascade(const StackView<T>& s) {
   mi_total_ = s.total_in();
   // CZ holds every inequality row in the current null-space coordinates, C_i Z, updated with
   // the same reflectors as Z (r k per row and level instead of a fresh n k projection).
+  // (w_.c_norm, |C_i|, was filled by validate.)
   for (int i = 0; i < mi_total_; ++i) {
     w_.fixed[i] = RowState::kFree;
     w_.elo[i] = s.lo[i];
     w_.ehi[i] = s.hi[i];
     const T* c = s.C + i * s.ldc;
     for (int j = 0; j < n; ++j) w_.CZ[i * ld + j] = c[j];
-    w_.c_norm[i] = linalg::scaled_norm2(c, n);
   }
 }
 
@@ -892,8 +909,11 @@ bool HqpCore<T>::take_slack_answer(const StackView<T>& s, const Options& opt,
     for (int j = 0; j < n; ++j) xq[j] = w_.xc[j];
     add_basis_combination(xq, w_.Z, n, w_.nx_max, 0, lv.k, d);
     const T check = T(10) * tol.feas;
-    const bool usable = all_finite(xq, n) && higher_rows_met(s, lv.i0, xq, check, nullptr, w_.g) &&
-                        higher_equalities_kept(s, lv.e0, xq, check);
+    // the QP's own point is checked only when it is needed (not when the polish is taken)
+    auto usable = [&]() {
+      return all_finite(xq, n) && higher_rows_met(s, lv.i0, xq, check, nullptr, w_.g) &&
+             higher_equalities_kept(s, lv.e0, xq, check);
+    };
     bool polish_taken = false;  // a checked polish, not certified: the last resort below
     if (optimal && all_finite(xq, n)) {
       // The polished point is exact for its active set and feasible; the QP's may gain up to
@@ -914,7 +934,7 @@ bool HqpCore<T>::take_slack_answer(const StackView<T>& s, const Options& opt,
           }
         }
       }
-      if (usable && tikhonov_bias(d, reg, lv.k, lv.k + lv.i1 - lv.i0, lv.nrows) <= tol.bias) {
+      if (tikhonov_bias(d, reg, lv.k, lv.k + lv.i1 - lv.i0, lv.nrows) <= tol.bias && usable()) {
         for (int j = 0; j < n; ++j) x[j] = xq[j];
         L.status = Status::kOptimal;
         return true;
@@ -930,7 +950,7 @@ bool HqpCore<T>::take_slack_answer(const StackView<T>& s, const Options& opt,
       L.status = outcome;
       return true;
     }
-    if (usable && level_objective(s, lv.p, xq) < obj_prev) {
+    if (usable() && level_objective(s, lv.p, xq) < obj_prev) {
       for (int j = 0; j < n; ++j) x[j] = xq[j];
       L.status = outcome;
       return true;

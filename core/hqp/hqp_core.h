@@ -55,7 +55,8 @@ class HqpCore {
   };
 
   static Tolerances tolerances(const Options& opt);
-  Status validate(const StackView<T>& s) const;
+  /// kOptimal if the stack is valid input; records |C_i| (w_.c_norm) and max |A_i| on the way.
+  Status validate(const StackView<T>& s);
   Status solve_hierarchical(const StackView<T>& s, const Options& opt);
   Status solve_weighted(const StackView<T>& s, const Options& opt);
   Status solve_nullspace(const StackView<T>& s, const Options& opt);
@@ -102,7 +103,7 @@ class HqpCore {
   bool higher_rows_met(const StackView<T>& s, int i0, const T* x, T tol_feas,
                        T* g_out = nullptr, const T* g_ref = nullptr) const;
   /// Whether moving from x to x_new keeps every weighted higher equality row (< e0):
-  /// |a_j (x_new - x)| <= tol (1 + |b_j| + |a_j||x|). True by construction (x_new - x lies in
+  /// |a_j (x_new - x)| <= tol (1 + |b_j| + |a_j x|). True by construction (x_new - x lies in
   /// Z); it fails when a QP's step is so large that rounding in Z spills into those rows.
   bool higher_equalities_kept(const StackView<T>& s, int e0, const T* x_new, T tol) const;
   void finish_residuals(const StackView<T>& s);
@@ -114,6 +115,7 @@ class HqpCore {
   int mi_total_ = 0;         ///< inequality rows of the stack being solved
   bool z_identity_ = true;   ///< Z is still I (no level has rotated it yet)
   LqFactor<T> polish_f1_;    ///< the last polish's factor of its active higher rows
+  T eq_norm_max_ = T(0);     ///< largest |A_i| of the stack (validate)
   int num_levels_ = 0;
   int last_prox_ = 0;
   static constexpr int kMaxTrackedLevels = 32;  ///< levels whose last path is remembered

@@ -93,6 +93,7 @@ class HqpSolver {
     w.d = d_;
     w.xalt = xalt_;
     w.xqp = xqp_;
+    w.delta = delta_;
     w.CZ = CZ_;
     w.c_norm = c_norm_;
     w.g = g_;
@@ -134,6 +135,7 @@ class HqpSolver {
   T d_[NX];
   T xalt_[NX];
   T xqp_[NX];
+  T delta_[NX];
   T CZ_[kMI * NX];
   T c_norm_[kMI];
   T g_[kMI];

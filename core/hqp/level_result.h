@@ -11,6 +11,9 @@ namespace hqpctl::hqp {
 template <typename T>
 struct LevelResult {
   Status status = Status::kNotSolved;  ///< kOptimal, or why this level is not optimal
+  /// How x was obtained: kKeptPrevious = the higher levels' point (the level's QP gave nothing
+  /// usable); kSlackQp with a non-optimal status = the QP's point, checked against every higher
+  /// row and better for this level than the higher levels' point.
   LevelPath path = LevelPath::kSkipped;
   qp::Status qp_status = qp::Status::kNotSolved;  ///< of the last QP of this level (if any)
   T eq_residual_sq = T(0);
@@ -22,6 +25,7 @@ struct LevelResult {
   int nullspace_dim = 0;       ///< dim of the freedom left for lower levels after this level
   int fixed_rows = 0;          ///< inequality rows turned into equalities (slack != 0)
   bool polished = false;       ///< slack QP answer replaced by its exact active-set solution
+                               ///< (certified unless status says otherwise)
 };
 
 }  // namespace hqpctl::hqp

@@ -56,7 +56,8 @@ struct Options {
   /// Keep each level's QP working set across solves (warm start of a control loop).
   bool warm_start = true;
 
-  /// QP iteration cap per level QP (0 = the QP solver's automatic cap, 4 (n + m) + 50).
+  /// QP iteration cap per level QP (0 = the QP solver's automatic cap, 4 (n + m) + 50). A level
+  /// runs at most 3 + slack_refinements QPs (feasibility, slack, its retry, refinements).
   int max_qp_iterations = 0;
 };
 

@@ -41,8 +41,9 @@ struct Workspace {
   T* d = nullptr;        ///< nx_max: polished step in null-space coordinates
   T* xalt = nullptr;     ///< nx_max: polished candidate
   T* xqp = nullptr;      ///< nx_max: a slack QP's point, checked before it becomes x
+  T* delta = nullptr;    ///< nx_max: a candidate's step from x (the equality check)
   T* CZ = nullptr;       ///< mi_max x nx_max: C_i Z for the rows in the level QP
-  T* c_norm = nullptr;   ///< mi_max: |C_i| (reference of the rank decision for inequality rows)
+  T* c_norm = nullptr;   ///< mi_max: |C_i| (validate; reference of the rank decisions on them)
   T* g = nullptr;        ///< mi_max: C_i x (candidate)
   T* gx = nullptr;       ///< mi_max: C_i x of the verified feasibility-QP point
   T* elo = nullptr;      ///< mi_max: effective bounds of solved levels' rows (slack-relaxed)
