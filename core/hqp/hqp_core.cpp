@@ -228,6 +228,26 @@ qp::Status HqpCore<T>::run_qp(int slot, LevelPath path, const qp::ProblemView<T>
   const qp::ResultView<T> r = qp_->result();
   *iterations += r.iterations;
   last_prox_ = r.prox_iterations;
+  store_working_set(slot, path, p, st, r);
+  return st;
+}
+
+template <typename T>
+qp::Status HqpCore<T>::resolve_qp(int slot, LevelPath path, const qp::ProblemView<T>& p,
+                                  const Options& opt, int* iterations) {
+  qp_->options().max_iterations = opt.max_qp_iterations;
+  const qp::Status st = qp_->solve_new_q(p);
+  const qp::ResultView<T> r = qp_->result();
+  *iterations += r.iterations;
+  last_prox_ = r.prox_iterations;
+  store_working_set(slot, path, p, st, r);
+  return st;
+}
+
+template <typename T>
+void HqpCore<T>::store_working_set(int slot, LevelPath path, const qp::ProblemView<T>& p,
+                                   qp::Status st, const qp::ResultView<T>& r) {
+  qp::ActiveState* ws = w_.ws + slot * w_.mi_max;
   if (st == qp::Status::kOptimal && r.active != nullptr) {
     for (int i = 0; i < p.m; ++i) ws[i] = r.active[i];
     w_.ws_m[slot] = p.m;
@@ -236,7 +256,6 @@ qp::Status HqpCore<T>::run_qp(int slot, LevelPath path, const qp::ProblemView<T>
   } else {
     w_.ws_m[slot] = -1;
   }
-  return st;
 }
 
 template <typename T>
@@ -475,11 +494,15 @@ T HqpCore<T>::polish_certificate(const StackView<T>& s, const Level& lv, T reg) 
   const T* d = w_.d;
   T* g0 = w_.tau2;  // scratch (k entries): the polish is done with its second factor
   T size = T(0);
+  T lld = T(0);  // the size of L'L d's terms (its rounding, not its cancelled value)
   for (int a = 0; a < k; ++a) {
     const T* prow = w_.P + a * ldq;
     g0[a] = dot(prow, d, k) - reg * d[a];  // (L'L + reg I) d - reg d
+    T mag = T(0);
+    for (int b = 0; b < k; ++b) mag += std::fabs(prow[b] * d[b]);
+    lld = std::fmax(lld, mag);
   }
-  size += linalg::scaled_norm2(g0, k);
+  size += std::fmax(linalg::scaled_norm2(g0, k), lld);
   for (int i = lv.i0; i < lv.i1; ++i) {
     const T* cz = w_.CZ + i * ld;
     const T v = signed_violation(w_.g[i] + dot(cz, d, k), s.lo[i], s.hi[i]);
@@ -840,10 +863,11 @@ void HqpCore<T>::solve_slack_qp(const StackView<T>& s, const Options& opt,
     L.prox_iterations += last_prox_;
     L.qp_status = st;
     if (take_slack_answer(s, opt, tol, lv, st, reg, round == rounds, L)) return;
-    // proximal step: the Tikhonov term centred at this answer, (reg/2)|d - d_prev|^2
+    // proximal step: the Tikhonov term centred at this answer, (reg/2)|d - d_prev|^2; only q
+    // changes, so the QP reuses its factorization and working set
     const T* d = qp_->result().x;
     for (int a = 0; a < lv.k; ++a) w_.q[a] = -reg * d[a];
-    st = run_qp(slack_slot(lv.p), LevelPath::kSlackQp, pv, opt, &L.iterations);
+    st = resolve_qp(slack_slot(lv.p), LevelPath::kSlackQp, pv, opt, &L.iterations);
   }
 }
 

@@ -87,6 +87,11 @@ class HqpCore {
   /// QP solve with per-slot warm start (slot: feasibility_slot, slack_slot, weighted_slot).
   qp::Status run_qp(int slot, LevelPath path, const qp::ProblemView<T>& p, const Options& opt,
                     int* iterations);
+  /// The same QP again with only q changed (refinement): factorization and working set reused.
+  qp::Status resolve_qp(int slot, LevelPath path, const qp::ProblemView<T>& p, const Options& opt,
+                        int* iterations);
+  void store_working_set(int slot, LevelPath path, const qp::ProblemView<T>& p, qp::Status st,
+                         const qp::ResultView<T>& r);
   static int feasibility_slot(int p) { return 2 * p; }
   static int slack_slot(int p) { return 2 * p + 1; }
   int weighted_slot() const { return 2 * w_.nl_max; }

@@ -104,7 +104,16 @@ void QpOracle::check(const qp::ProblemView<double>& p, const qp::ResultView<doub
 qp::Status QpOracle::solve(const qp::ProblemView<double>& p) {
   ++solves;
   faulted_ = false;
-  const qp::Status st = inner_.solve(p);
+  return answer(p, inner_.solve(p));
+}
+
+qp::Status QpOracle::solve_new_q(const qp::ProblemView<double>& p) {
+  ++solves;
+  faulted_ = false;
+  return answer(p, inner_.solve_new_q(p));
+}
+
+qp::Status QpOracle::answer(const qp::ProblemView<double>& p, qp::Status st) {
   check(p, inner_.result());
   if (fault_rate_ <= 0.0 || std::uniform_real_distribution<double>(0.0, 1.0)(rng_) >= fault_rate_)
     return st;

@@ -31,6 +31,7 @@ class QpOracle final : public hqp::QpBackend<double> {
   QpOracle(hqp::QpBackend<double>& inner, int max_n, int max_m);
 
   qp::Status solve(const qp::ProblemView<double>& p) override;
+  qp::Status solve_new_q(const qp::ProblemView<double>& p) override;
   qp::ResultView<double> result() const override;
   void reset() override { inner_.reset(); }
   void set_working_set(const qp::ActiveState* a, int m) override { inner_.set_working_set(a, m); }
@@ -60,6 +61,7 @@ class QpOracle final : public hqp::QpBackend<double> {
  private:
   void check(const qp::ProblemView<double>& p, const qp::ResultView<double>& r);
   void keep(const qp::ProblemView<double>& p, const char* what, double value);
+  qp::Status answer(const qp::ProblemView<double>& p, qp::Status st);
 
   hqp::QpBackend<double>& inner_;
   int max_n_, max_m_;
