@@ -487,7 +487,7 @@ bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, int m, int r, int k, int
 // Q' r splits into L11' (Pi y)_1 = -(Q' g0)_1 and the residual (Q' g0)_2. Returns the larger of
 // the residual and the wrong-sign part, relative to the size of the terms.
 template <typename T>
-T HqpCore<T>::polish_certificate(const StackView<T>& s, const Level& lv, T reg) const {
+T HqpCore<T>::polish_certificate(const StackView<T>& s, const Level& lv, T reg, T feas) const {
   const int ld = w_.nx_max;
   const int ldq = w_.nq_max;
   const int k = lv.k;
@@ -495,6 +495,7 @@ T HqpCore<T>::polish_certificate(const StackView<T>& s, const Level& lv, T reg) 
   T* g0 = w_.tau2;  // scratch (k entries): the polish is done with its second factor
   T size = T(0);
   T lld = T(0);  // the size of L'L d's terms (its rounding, not its cancelled value)
+  T band = T(0);
   for (int a = 0; a < k; ++a) {
     const T* prow = w_.P + a * ldq;
     g0[a] = dot(prow, d, k) - reg * d[a];  // (L'L + reg I) d - reg d
@@ -503,10 +504,28 @@ T HqpCore<T>::polish_certificate(const StackView<T>& s, const Level& lv, T reg) 
     lld = std::fmax(lld, mag);
   }
   size += std::fmax(linalg::scaled_norm2(g0, k), lld);
+  // an equality row's term at a residual of the feasibility tolerance (see the rows below)
+  for (int i = 0; i < lv.m; ++i) {
+    const int last = i < lv.r ? i : lv.r - 1;
+    band += feas * linalg::scaled_norm2(w_.M + i * ld, last + 1) *
+            (T(1) + std::fabs(w_.rhs[w_.perm[i]]));
+  }
   for (int i = lv.i0; i < lv.i1; ++i) {
     const T* cz = w_.CZ + i * ld;
-    const T v = signed_violation(w_.g[i] + dot(cz, d, k), s.lo[i], s.hi[i]);
-    if (v == T(0)) continue;
+    const T gi = w_.g[i] + dot(cz, d, k);
+    const T v = signed_violation(gi, s.lo[i], s.hi[i]);
+    // a row met to the feasibility tolerance is met: its rounding-level violation is no term
+    // (a level whose rows can all be met has a zero gradient, and 0/0 is no certificate)
+    const T bound = v > T(0) ? s.hi[i] : s.lo[i];
+    // The term a row would have if violated at the feasibility tolerance: a residual below
+    // their sum is what "met to the tolerance" means (a level whose terms all vanish at its
+    // optimum, rows met and equalities consistent, has nothing else to compare rounding with).
+    const T wi = s.in_weight ? s.in_weight[i] : T(1);
+    T b_abs = T(0);
+    if (!is_inf_hi(s.hi[i])) b_abs = std::fabs(s.hi[i]);
+    if (!is_inf_lo(s.lo[i])) b_abs = std::fmax(b_abs, std::fabs(s.lo[i]));
+    band += wi * linalg::scaled_norm2(cz, k) * feas * (T(1) + std::fabs(gi) + b_abs);
+    if (v == T(0) || std::fabs(v) <= feas * (T(1) + std::fabs(bound) + std::fabs(gi))) continue;
     const T ws = (s.in_weight ? s.in_weight[i] : T(1)) * v;
     for (int a = 0; a < k; ++a) g0[a] += ws * cz[a];
     size += std::fabs(ws) * linalg::scaled_norm2(cz, k);
@@ -534,8 +553,8 @@ T HqpCore<T>::polish_certificate(const StackView<T>& s, const Level& lv, T reg) 
         wrong = std::fmax(wrong, term);
     }
   }
-  const T resid = linalg::scaled_norm2(g0 + r1, k - r1);
-  if (!(size > T(0))) return resid > T(0) ? T(1) : T(0);
+  const T resid = std::fmax(T(0), linalg::scaled_norm2(g0 + r1, k - r1) - band);
+  if (!(size > T(0))) return resid > T(0) || wrong > T(0) ? T(1) : T(0);
   return std::fmax(resid, wrong) / size;
 }
 
@@ -950,7 +969,7 @@ bool HqpCore<T>::take_slack_answer(const StackView<T>& s, const Options& opt,
         const T obj_pol = level_objective(s, lv.p, w_.xalt);
         if (obj_pol <= obj_qp + T(opt.polish_acceptance) * (T(1) + obj_qp)) {
           polish_taken = true;
-          if (polish_certificate(s, lv, reg) <= tol.cert) {
+          if (polish_certificate(s, lv, reg, tol.feas) <= tol.cert) {
             for (int j = 0; j < n; ++j) x[j] = w_.xalt[j];
             L.polished = true;
             L.status = Status::kOptimal;

@@ -99,7 +99,7 @@ class HqpCore {
   /// squares by two rank-revealing LQs); writes the candidate to w_.xalt. False if unusable.
   bool polish_slack_qp(const StackView<T>& s, int m, int r, int k, int nrows, int i0, T tol_rank);
   /// Relative KKT residual of the polished point for the unregularized slack QP (0 = exact).
-  T polish_certificate(const StackView<T>& s, const Level& lv, T reg) const;
+  T polish_certificate(const StackView<T>& s, const Level& lv, T reg, T feas) const;
   /// Level objective |v|^2 + |w|^2 of level p at x.
   T level_objective(const StackView<T>& s, int p, const T* x) const;
   /// Whether every unfixed higher row (< i0) is within its effective bounds at x, to
