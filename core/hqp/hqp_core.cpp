@@ -478,6 +478,44 @@ bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, int m, int r, int k, int
   return true;
 }
 
+// A lower bound of level p's objective over the freedom left: |v|^2 >= e2 (its least squares),
+// and a row that cannot move there (|C_i Z| <= rank_tolerance |C_i|) keeps its violation at xc.
+// A point that attains it is optimal (the closed form's argument); it decides the levels whose
+// terms all vanish at the optimum, where a relative certificate compares rounding with rounding.
+template <typename T>
+T HqpCore<T>::objective_lower_bound(const StackView<T>& s, const Level& lv, T tol_rank) const {
+  T lb = lv.e2;
+  for (int i = lv.i0; i < lv.i1; ++i) {
+    if (!negligible_in_freedom(w_.CZ + i * w_.nx_max, lv.k, w_.c_norm[i], tol_rank)) continue;
+    const T v = signed_violation(w_.g[i], s.lo[i], s.hi[i]);
+    lb += (s.in_weight ? s.in_weight[i] : T(1)) * v * v;
+  }
+  return lb;
+}
+
+// What rounding alone can leave of a level objective that is zero: sum over its rows of
+// weight * (64 eps (|a||x| + |b|))^2.
+template <typename T>
+T HqpCore<T>::rounding_of_objective(const StackView<T>& s, int p, const T* x) const {
+  const T e = T(64) * std::numeric_limits<T>::epsilon();
+  T sum = T(0);
+  for (int i = s.eq_begin[p]; i < s.eq_begin[p + 1]; ++i) {
+    const T* a = s.A + i * s.lda;
+    T t = std::fabs(s.b[i]);
+    for (int j = 0; j < nx_; ++j) t += std::fabs(a[j] * x[j]);
+    sum += (s.eq_weight ? s.eq_weight[i] : T(1)) * (e * t) * (e * t);
+  }
+  for (int i = s.in_begin[p]; i < s.in_begin[p + 1]; ++i) {
+    const T* c = s.C + i * s.ldc;
+    T t = T(0);
+    if (!is_inf_hi(s.hi[i])) t = std::fabs(s.hi[i]);
+    if (!is_inf_lo(s.lo[i])) t = std::fmax(t, std::fabs(s.lo[i]));
+    for (int j = 0; j < nx_; ++j) t += std::fabs(c[j] * x[j]);
+    sum += (s.in_weight ? s.in_weight[i] : T(1)) * (e * t) * (e * t);
+  }
+  return sum;
+}
+
 // KKT certificate of the polished point for the slack QP WITHOUT its Tikhonov term (the
 // polish is exact for the QP's active set; this says whether that set is the right one). In
 // null-space coordinates, with s_i the true violation of this level's row i at the point:
@@ -487,45 +525,22 @@ bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, int m, int r, int k, int
 // Q' r splits into L11' (Pi y)_1 = -(Q' g0)_1 and the residual (Q' g0)_2. Returns the larger of
 // the residual and the wrong-sign part, relative to the size of the terms.
 template <typename T>
-T HqpCore<T>::polish_certificate(const StackView<T>& s, const Level& lv, T reg, T feas) const {
+T HqpCore<T>::polish_certificate(const StackView<T>& s, const Level& lv, T reg) const {
   const int ld = w_.nx_max;
   const int ldq = w_.nq_max;
   const int k = lv.k;
   const T* d = w_.d;
   T* g0 = w_.tau2;  // scratch (k entries): the polish is done with its second factor
   T size = T(0);
-  T lld = T(0);  // the size of L'L d's terms (its rounding, not its cancelled value)
-  T band = T(0);
   for (int a = 0; a < k; ++a) {
     const T* prow = w_.P + a * ldq;
     g0[a] = dot(prow, d, k) - reg * d[a];  // (L'L + reg I) d - reg d
-    T mag = T(0);
-    for (int b = 0; b < k; ++b) mag += std::fabs(prow[b] * d[b]);
-    lld = std::fmax(lld, mag);
   }
-  size += std::fmax(linalg::scaled_norm2(g0, k), lld);
-  // an equality row's term at a residual of the feasibility tolerance (see the rows below)
-  for (int i = 0; i < lv.m; ++i) {
-    const int last = i < lv.r ? i : lv.r - 1;
-    band += feas * linalg::scaled_norm2(w_.M + i * ld, last + 1) *
-            (T(1) + std::fabs(w_.rhs[w_.perm[i]]));
-  }
+  size += linalg::scaled_norm2(g0, k);
   for (int i = lv.i0; i < lv.i1; ++i) {
     const T* cz = w_.CZ + i * ld;
-    const T gi = w_.g[i] + dot(cz, d, k);
-    const T v = signed_violation(gi, s.lo[i], s.hi[i]);
-    // a row met to the feasibility tolerance is met: its rounding-level violation is no term
-    // (a level whose rows can all be met has a zero gradient, and 0/0 is no certificate)
-    const T bound = v > T(0) ? s.hi[i] : s.lo[i];
-    // The term a row would have if violated at the feasibility tolerance: a residual below
-    // their sum is what "met to the tolerance" means (a level whose terms all vanish at its
-    // optimum, rows met and equalities consistent, has nothing else to compare rounding with).
-    const T wi = s.in_weight ? s.in_weight[i] : T(1);
-    T b_abs = T(0);
-    if (!is_inf_hi(s.hi[i])) b_abs = std::fabs(s.hi[i]);
-    if (!is_inf_lo(s.lo[i])) b_abs = std::fmax(b_abs, std::fabs(s.lo[i]));
-    band += wi * linalg::scaled_norm2(cz, k) * feas * (T(1) + std::fabs(gi) + b_abs);
-    if (v == T(0) || std::fabs(v) <= feas * (T(1) + std::fabs(bound) + std::fabs(gi))) continue;
+    const T v = signed_violation(w_.g[i] + dot(cz, d, k), s.lo[i], s.hi[i]);
+    if (v == T(0)) continue;
     const T ws = (s.in_weight ? s.in_weight[i] : T(1)) * v;
     for (int a = 0; a < k; ++a) g0[a] += ws * cz[a];
     size += std::fabs(ws) * linalg::scaled_norm2(cz, k);
@@ -553,8 +568,8 @@ T HqpCore<T>::polish_certificate(const StackView<T>& s, const Level& lv, T reg, 
         wrong = std::fmax(wrong, term);
     }
   }
-  const T resid = std::fmax(T(0), linalg::scaled_norm2(g0 + r1, k - r1) - band);
-  if (!(size > T(0))) return resid > T(0) || wrong > T(0) ? T(1) : T(0);
+  const T resid = linalg::scaled_norm2(g0 + r1, k - r1);
+  if (!(size > T(0))) return resid > T(0) ? T(1) : T(0);
   return std::fmax(resid, wrong) / size;
 }
 
@@ -650,6 +665,8 @@ void HqpCore<T>::factor_equalities(const StackView<T>& s, const Tolerances& tol,
   }
   int r = 0;
   for (int j = 0; j < n; ++j) w_.xc[j] = x[j];
+  lv.e2 = T(0);
+  for (int i = 0; i < m; ++i) lv.e2 += w_.rhs[i] * w_.rhs[i];  // no freedom used: |r|^2
   if (m > 0 && k > 0) {
     const LqFactor<T> f =
         lq_factorize(w_.M, m, k, ld, w_.row_scale, tol.rank, w_.tau, w_.perm, w_.lq_work);
@@ -658,9 +675,8 @@ void HqpCore<T>::factor_equalities(const StackView<T>& s, const Tolerances& tol,
       lq_apply_q_right(w_.M, ld, w_.tau, f, w_.Z, n, ld);
       lq_apply_q_right(w_.M, ld, w_.tau, f, w_.CZ, mi_total_, ld);
       z_identity_ = false;
-      // (its returned squared residual, the least |v|^2, is not needed: the reported
-      // residuals are recomputed from the final x)
-      lq_least_squares(w_.M, ld, w_.perm, f, w_.rhs, w_.y, w_.lq_work);
+      // e2: the least |v|^2 over the freedom (a lower bound of the level's objective)
+      lv.e2 = lq_least_squares(w_.M, ld, w_.perm, f, w_.rhs, w_.y, w_.lq_work);
       add_basis_combination(w_.xc, w_.Z, n, ld, 0, r, w_.y);
     }
   }
@@ -969,7 +985,11 @@ bool HqpCore<T>::take_slack_answer(const StackView<T>& s, const Options& opt,
         const T obj_pol = level_objective(s, lv.p, w_.xalt);
         if (obj_pol <= obj_qp + T(opt.polish_acceptance) * (T(1) + obj_qp)) {
           polish_taken = true;
-          if (polish_certificate(s, lv, reg, tol.feas) <= tol.cert) {
+          // optimal if its KKT certificate holds, or if it attains the level's lower bound
+          // (to polish_acceptance relative, or to the rounding of the level's terms at x)
+          if (polish_certificate(s, lv, reg) <= tol.cert ||
+              obj_pol <= objective_lower_bound(s, lv, tol.rank) * (T(1) + T(opt.polish_acceptance)) +
+                             rounding_of_objective(s, lv.p, w_.xalt)) {
             for (int j = 0; j < n; ++j) x[j] = w_.xalt[j];
             L.polished = true;
             L.status = Status::kOptimal;

@@ -51,6 +51,7 @@ class HqpCore {
     int m = 0;           ///< equality rows factored
     int r = 0;           ///< their rank in that freedom
     int nrows = 0;       ///< rows of the level QPs (the unfixed inequality rows < i1)
+    T e2 = T(0);         ///< least |v|^2 over the freedom (its least-squares residual)
     const T* g_of_x = nullptr;  ///< C_i x of the final x, when the check that accepted it has it
   };
 
@@ -98,8 +99,11 @@ class HqpCore {
   /// Exact re-solve of the slack QP on its final active set (equality-constrained least
   /// squares by two rank-revealing LQs); writes the candidate to w_.xalt. False if unusable.
   bool polish_slack_qp(const StackView<T>& s, int m, int r, int k, int nrows, int i0, T tol_rank);
+  /// e2 + the violation of this level's rows that cannot move in the freedom: a lower bound.
+  T objective_lower_bound(const StackView<T>& s, const Level& lv, T tol_rank) const;
+  T rounding_of_objective(const StackView<T>& s, int p, const T* x) const;
   /// Relative KKT residual of the polished point for the unregularized slack QP (0 = exact).
-  T polish_certificate(const StackView<T>& s, const Level& lv, T reg, T feas) const;
+  T polish_certificate(const StackView<T>& s, const Level& lv, T reg) const;
   /// Level objective |v|^2 + |w|^2 of level p at x.
   T level_objective(const StackView<T>& s, int p, const T* x) const;
   /// Whether every unfixed higher row (< i0) is within its effective bounds at x, to
