@@ -181,7 +181,7 @@ void check_case(const AdversarialCase& c, const CampaignOptions& opt, CampaignSt
         std::fclose(f);
       }
     }
-    if (opt.print_failures > 0)
+    if (st.qp_findings <= opt.print_failures)
       std::printf("QP finding, seed %llu: %s\n", static_cast<unsigned long long>(c.seed), orc.finding_what());
   }
   const int nl = static_cast<int>(d.levels.size());
