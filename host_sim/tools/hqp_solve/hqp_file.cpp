@@ -26,20 +26,15 @@
 namespace hqpctl::tools {
 namespace {
 
-constexpr int kNx = 200;  // host capacity: variables
-constexpr int kNl = 16;   // levels
-constexpr int kMe = 400;  // equality rows, all levels
-constexpr int kMi = 400;  // inequality rows, all levels
-using HostStack = hqp::Stack<double, kNx, kNl, kMe, kMi>;
-using HostHqp = hqp::HqpSolver<double, kNx, kNl, kMe, kMi>;
+using HostHqp = hqp::HqpSolver<double, kHqpMaxNx, kHqpMaxLevels, kHqpMaxEq, kHqpMaxIn>;
+constexpr int kNx = kHqpMaxNx;
+constexpr int kNl = kHqpMaxLevels;
+constexpr int kMe = kHqpMaxEq;
+constexpr int kMi = kHqpMaxIn;
 
 // Large: static storage. One solver for the whole run, so --sequence warm-starts.
-HostStack g_stack;
+HostHqpStack g_stack;
 HostHqp g_hqp;
-
-struct HqpInputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 double num(const nlohmann::json& v, const std::string& what) {
   if (!v.is_number()) throw HqpInputError(what + ": expected a number");
@@ -75,7 +70,9 @@ double clamp_bound(double v) {
   return std::max(-hqp::kInfinity, std::min(hqp::kInfinity, v));
 }
 
-void load(const nlohmann::json& doc) {
+}  // namespace
+
+void load_hqp(const nlohmann::json& doc, HostHqpStack& stack) {
   if (!doc.is_object()) throw HqpInputError("expected a JSON object");
   const nlohmann::json& levels = doc.at("levels");
   if (!levels.is_array()) throw HqpInputError("levels: expected an array of level objects");
@@ -116,7 +113,7 @@ void load(const nlohmann::json& doc) {
   if (nx > kNx) throw HqpInputError("nx: " + std::to_string(nx) + " above capacity " + std::to_string(kNx));
   if (static_cast<int>(ps.size()) > kNl)
     throw HqpInputError("levels: " + std::to_string(ps.size()) + " above capacity " + std::to_string(kNl));
-  g_stack.reset(nx);
+  stack.reset(nx);
   int total_eq = 0, total_in = 0;
   for (size_t p = 0; p < ps.size(); ++p) {
     const Parsed& P = ps[p];
@@ -137,14 +134,14 @@ void load(const nlohmann::json& doc) {
     if (total_eq > kMe || total_in > kMi)
       throw HqpInputError("too many rows: capacity " + std::to_string(kMe) + " equality and " +
                           std::to_string(kMi) + " inequality rows");
-    g_stack.add_level();
+    stack.add_level();
     for (size_t i = 0; i < me; ++i) {
       for (double v : P.A[i])
         if (!std::isfinite(v)) throw HqpInputError(where + "A: non-finite value");
       const double b = P.has_b ? P.b[i] : 0.0;
       if (!std::isfinite(b)) throw HqpInputError(where + "b: non-finite value");
       const double w = P.has_w ? P.w[i] : 1.0;
-      double* a = g_stack.add_equality(b, w);
+      double* a = stack.add_equality(b, w);
       for (int j = 0; j < nx; ++j) a[j] = P.A[i][static_cast<size_t>(j)];
     }
     for (size_t i = 0; i < mi; ++i) {
@@ -153,11 +150,13 @@ void load(const nlohmann::json& doc) {
       const double hi = clamp_bound(P.has_d ? P.d[i] : 0.0);
       const double lo = clamp_bound(P.has_dl ? P.dl[i] : -hqp::kInfinity);
       const double w = P.has_w && P.w.size() == me + mi ? P.w[me + i] : 1.0;
-      double* c = g_stack.add_inequality(lo, hi, w);
+      double* c = stack.add_inequality(lo, hi, w);
       for (int j = 0; j < nx; ++j) c[j] = P.C[i][static_cast<size_t>(j)];
     }
   }
 }
+
+namespace {
 
 hqp::Mode parse_mode(const std::string& m) {
   if (m == "weighted") return hqp::Mode::kWeighted;
@@ -192,7 +191,7 @@ nlohmann::json result(double time_us, const std::string& mode) {
 
 int run_hqp_file(const nlohmann::json& doc, const ToolOptions& opts) {
   try {
-    load(doc);
+    load_hqp(doc, g_stack);
   } catch (const HqpInputError& e) {
     std::fflush(stdout);
     std::fprintf(stderr, "hqp_solve: %s: %s\n", opts.path.c_str(), e.what());

@@ -9,8 +9,6 @@
 // l <= Ax <= u; P, q, r optional, A, l, u optional (no rows); n and m implied by the arrays;
 // |bound| >= 1e20 is infinite. Malformed input: one line on stderr, exit code 2.
 // A document with a top-level "levels" key is a hierarchical problem (see hqp_file.h).
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -24,14 +22,9 @@
 
 #include "core/qp/qp_solver.h"
 #include "hqp_file.h"
+#include "qp_file.h"
 
 namespace hqpctl::tools {
-
-double thread_cpu_time_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
-}
 
 // Default when no HQP support is linked in: the real one (strong symbol) replaces it.
 __attribute__((weak)) int run_hqp_file(const nlohmann::json& /*doc*/, const ToolOptions& opts) {
@@ -45,128 +38,15 @@ __attribute__((weak)) int run_hqp_file(const nlohmann::json& /*doc*/, const Tool
 namespace {
 
 using hqpctl::tools::ToolOptions;
-constexpr int kMaxN = 300;   // host capacity: variables
-constexpr int kMaxM = 1100;  // host capacity: rows
-using HostProblem = hqpctl::qp::Problem<double, kMaxN, kMaxM>;
-using HostSolver = hqpctl::qp::Solver<double, kMaxN, kMaxM>;
+using hqpctl::tools::InputError;
+using hqpctl::tools::QpLoaded;
+using HostSolver = hqpctl::qp::Solver<double, hqpctl::tools::kQpMaxN, hqpctl::tools::kQpMaxM>;
 
 // Large: static storage, never the stack.
-HostProblem g_problem;
+hqpctl::tools::HostQpProblem g_problem;
 HostSolver g_solver;
 
-struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-double number(const nlohmann::json& v, const char* what) {
-  if (!v.is_number()) throw InputError(std::string(what) + ": expected a number");
-  const double d = v.get<double>();
-  if (std::isnan(d)) throw InputError(std::string(what) + ": NaN");
-  return d;
-}
-
-std::vector<double> vec(const nlohmann::json& doc, const char* key) {
-  const nlohmann::json& v = doc.at(key);
-  if (!v.is_array()) throw InputError(std::string(key) + ": expected an array of numbers");
-  std::vector<double> out;
-  out.reserve(v.size());
-  for (const auto& e : v) out.push_back(number(e, key));
-  return out;
-}
-
-std::vector<std::vector<double>> mat(const nlohmann::json& doc, const char* key) {
-  const nlohmann::json& v = doc.at(key);
-  if (!v.is_array()) throw InputError(std::string(key) + ": expected an array of rows");
-  std::vector<std::vector<double>> out;
-  out.reserve(v.size());
-  for (const auto& row : v) {
-    if (!row.is_array()) throw InputError(std::string(key) + ": expected an array of rows");
-    std::vector<double> r;
-    r.reserve(row.size());
-    for (const auto& e : row) r.push_back(number(e, key));
-    out.push_back(std::move(r));
-  }
-  return out;
-}
-
-struct Loaded {
-  int n = 0;
-  int m = 0;
-  double r = 0.0;
-  std::vector<double> P;  // n*n row-major
-  std::vector<double> A;  // m*n row-major
-};
-
-// Parses one problem object into g_problem. Throws InputError on anything malformed.
-Loaded load(const nlohmann::json& doc) {
-  if (!doc.is_object()) throw InputError("expected a JSON object");
-  Loaded L;
-  std::vector<double> q;
-  std::vector<std::vector<double>> P;
-  std::vector<std::vector<double>> A;
-  std::vector<double> l;
-  std::vector<double> u;
-  const bool has_q = doc.contains("q");
-  const bool has_P = doc.contains("P");
-  const bool has_A = doc.contains("A");
-  if (has_q) q = vec(doc, "q");
-  if (has_P) P = mat(doc, "P");
-  if (has_A) A = mat(doc, "A");
-  if (doc.contains("l")) l = vec(doc, "l");
-  if (doc.contains("u")) u = vec(doc, "u");
-  if (doc.contains("r")) L.r = number(doc.at("r"), "r");
-  int n = -1;
-  if (has_q) n = static_cast<int>(q.size());
-  else if (has_P) n = static_cast<int>(P.size());
-  else if (has_A && !A.empty()) n = static_cast<int>(A[0].size());
-  if (n <= 0) throw InputError("cannot determine a positive number of variables (q, P or A)");
-  const int m = has_A ? static_cast<int>(A.size()) : 0;
-  if (!has_q) q.assign(static_cast<size_t>(n), 0.0);
-  if (has_P && static_cast<int>(P.size()) != n) throw InputError("P: expected " + std::to_string(n) + " rows");
-  for (const auto& row : P) {
-    if (static_cast<int>(row.size()) != n) throw InputError("P: expected " + std::to_string(n) + " columns");
-  }
-  for (const auto& row : A) {
-    if (static_cast<int>(row.size()) != n) throw InputError("A: expected " + std::to_string(n) + " columns");
-  }
-  if (!doc.contains("l")) l.assign(static_cast<size_t>(m), -hqpctl::qp::kInfinity);
-  if (!doc.contains("u")) u.assign(static_cast<size_t>(m), hqpctl::qp::kInfinity);
-  if (static_cast<int>(l.size()) != m) throw InputError("l: expected " + std::to_string(m) + " entries");
-  if (static_cast<int>(u.size()) != m) throw InputError("u: expected " + std::to_string(m) + " entries");
-  if (n > kMaxN || m > kMaxM) {
-    throw InputError("problem too large: n=" + std::to_string(n) + ", m=" + std::to_string(m) +
-                     " (capacity " + std::to_string(kMaxN) + " x " + std::to_string(kMaxM) + ")");
-  }
-  for (int i = 0; i < n; ++i) {
-    if (!std::isfinite(q[static_cast<size_t>(i)])) throw InputError("q: non-finite value");
-  }
-  g_problem.resize(n, m);
-  L.n = n;
-  L.m = m;
-  L.P.assign(static_cast<size_t>(n) * static_cast<size_t>(n), 0.0);
-  L.A.assign(static_cast<size_t>(m) * static_cast<size_t>(n), 0.0);
-  for (int i = 0; i < n; ++i) {
-    g_problem.q(i) = q[static_cast<size_t>(i)];
-    for (int j = 0; has_P && j < n; ++j) {
-      const double v = P[static_cast<size_t>(i)][static_cast<size_t>(j)];
-      g_problem.P(i, j) = v;
-      L.P[static_cast<size_t>(i * n + j)] = v;
-    }
-  }
-  for (int i = 0; i < m; ++i) {
-    for (int j = 0; j < n; ++j) {
-      const double v = A[static_cast<size_t>(i)][static_cast<size_t>(j)];
-      g_problem.A(i, j) = v;
-      L.A[static_cast<size_t>(i * n + j)] = v;
-    }
-    // Large finite values stand for infinity; clamp so the solver sees its convention.
-    g_problem.l(i) = std::max(l[static_cast<size_t>(i)], -hqpctl::qp::kInfinity);
-    g_problem.u(i) = std::min(u[static_cast<size_t>(i)], hqpctl::qp::kInfinity);
-  }
-  return L;
-}
-
-nlohmann::json result_json(const Loaded& L, double time_us) {
+nlohmann::json result_json(const QpLoaded& L, double time_us) {
   const auto r = g_solver.result();
   nlohmann::json out;
   out["status"] = hqpctl::qp::to_string(r.status);
@@ -204,7 +84,7 @@ std::string read_file(const std::string& path) {
 int run_single(const ToolOptions& opts) {
   const nlohmann::json doc = parse_json(read_file(opts.path));
   if (doc.is_object() && doc.contains("levels")) return hqpctl::tools::run_hqp_file(doc, opts);
-  const Loaded L = load(doc);
+  const QpLoaded L = hqpctl::tools::load_qp(doc, g_problem);
   const int reps = opts.repeat > 0 ? opts.repeat : 1;
   std::vector<double> times;
   times.reserve(static_cast<size_t>(reps));
@@ -252,7 +132,7 @@ int run_sequence(const ToolOptions& opts) {
         if (rc != 0) return rc;
         continue;
       }
-      const Loaded L = load(doc);
+      const QpLoaded L = hqpctl::tools::load_qp(doc, g_problem);
       if (n0 >= 0 && (L.n != n0 || L.m != m0)) {
         throw InputError("sizes differ from the first line (n=" + std::to_string(n0) +
                          ", m=" + std::to_string(m0) + ")");
