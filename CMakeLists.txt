@@ -16,6 +16,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # Scalar of the target build: double on the Cortex-M7 (double FPU), float on the Cortex-M4F.
 set(HQPCTL_SCALAR "double" CACHE STRING "Scalar type of the firmware build (double or float)")
 option(HQPCTL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HQPCTL_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang; preset fuzz)" OFF)
 
 if(CMAKE_CROSSCOMPILING)
   set(HQPCTL_HOST OFF)
@@ -63,6 +64,12 @@ if(HQPCTL_HOST)
   add_library(hqpctl_mujoco INTERFACE IMPORTED GLOBAL)
   target_include_directories(hqpctl_mujoco SYSTEM INTERFACE ${HQPCTL_MUJOCO_INCLUDE_DIR})
   target_link_libraries(hqpctl_mujoco INTERFACE ${HQPCTL_MUJOCO_LIBRARY})
+endif()
+
+# The fuzz preset (clang, libFuzzer): tests/fuzz adds the libraries its targets need itself.
+if(HQPCTL_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
 endif()
 
 # Each layer adds the parts that exist: one CMakeLists.txt per concept folder.
