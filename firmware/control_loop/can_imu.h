@@ -55,10 +55,11 @@ class CanImuReceiver {
  public:
   explicit CanImuReceiver(std::uint32_t base_id = kDefaultImuBaseId) : base_id_(base_id) {}
 
-  // True when the frame belongs to the IMU (consumed), false otherwise.
+  // True when the frame belongs to the IMU (consumed), false otherwise. Error frames are the
+  // bus's, not the IMU's; a remote frame on an IMU id carries no data (consumed, counted).
   bool accept(const hal::CanFrame& f) {
-    if (f.extended() || f.id < base_id_ || f.id >= base_id_ + kImuFrames) return false;
-    if (f.len != 8) {
+    if (f.extended() || f.error() || f.id < base_id_ || f.id >= base_id_ + kImuFrames) return false;
+    if (f.len != 8 || f.remote()) {
       ++malformed_;
       return true;
     }

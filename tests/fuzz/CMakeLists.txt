@@ -49,3 +49,4 @@ endfunction()
 
 hqpctl_add_fuzzer(NAME mit SOURCES fuzz_mit.cpp LIBS hqpctl_hal_mit)
 hqpctl_add_fuzzer(NAME odrive SOURCES fuzz_odrive.cpp LIBS hqpctl_hal_odrive)
+hqpctl_add_fuzzer(NAME can_imu SOURCES fuzz_can_imu.cpp LIBS hqpctl_hal_can)

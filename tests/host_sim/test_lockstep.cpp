@@ -69,6 +69,27 @@ TEST(CanImu, NonFiniteOrShortFramesAreCountedNotUsed) {
 
 TEST_GROUP(Lockstep){};
 
+// Found by tests/fuzz (fuzz_can_imu; corpus/can_imu/regression_error_frame, regression_remote_frame): a remote or
+// error frame on an IMU id was taken as that frame's 8 data bytes.
+TEST(CanImu, RemoteAndErrorFramesAreNotData) {
+  firmware::BaseMeasurement<double> b;
+  b.position = {1, 2, 3};
+  hal::CanFrame f[firmware::kImuFrames];
+  firmware::encode_imu(b, 7u, 0x090, f);
+  firmware::CanImuReceiver<double> rx(0x090);
+  for (int i = 0; i < firmware::kImuFrames - 1; ++i) rx.accept(f[i]);
+  hal::CanFrame last = f[firmware::kImuFrames - 1];
+  last.flags = hal::CanFrame::kError;
+  CHECK_FALSE(rx.accept(last));  // the bus's error report, not the IMU's frame
+  last.flags = hal::CanFrame::kRemote;
+  CHECK_TRUE(rx.accept(last));   // on an IMU id: consumed, but no data
+  LONGS_EQUAL(0, rx.samples());
+  LONGS_EQUAL(1, rx.malformed());
+  CHECK_TRUE(rx.accept(f[firmware::kImuFrames - 1]));
+  LONGS_EQUAL(1, rx.samples());
+  LONGS_EQUAL(7, rx.counter());
+}
+
 TEST(Lockstep, ControllerReadsOneCycleUpToStepDone) {
   hal::LoopbackHub hub;
   hal::LoopbackBus<64> ctrl_port(hub), robot(hub);
