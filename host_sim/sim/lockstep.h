@@ -43,8 +43,10 @@ inline hal::CanFrame make_lockstep_frame(std::uint32_t id, std::uint32_t cycle) 
   return f;
 }
 
+// Only a standard 4-byte data frame: a remote request or an error report on the id carries no
+// cycle number.
 inline bool is_lockstep_frame(const hal::CanFrame& f, std::uint32_t id, std::uint32_t* cycle) {
-  if (f.extended() || f.id != id || f.len != 4) return false;
+  if (f.extended() || f.remote() || f.error() || f.id != id || f.len != 4) return false;
   std::memcpy(cycle, f.data, 4);
   return true;
 }

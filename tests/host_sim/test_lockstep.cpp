@@ -90,6 +90,21 @@ TEST(CanImu, RemoteAndErrorFramesAreNotData) {
   LONGS_EQUAL(7, rx.counter());
 }
 
+// Found by tests/fuzz (fuzz_lockstep; corpus/lockstep/regression_remote_sync): a remote frame
+// on the SYNC or STEP_DONE id with length 4 was read as a cycle number.
+TEST(Lockstep, OnlyStandardDataFramesAreLockstepFrames) {
+  std::uint32_t k = 99;
+  hal::CanFrame f = sim::make_lockstep_frame(sim::kStepDoneId, 5);
+  CHECK_TRUE(sim::is_lockstep_frame(f, sim::kStepDoneId, &k));
+  LONGS_EQUAL(5, k);
+  for (std::uint8_t flag : {hal::CanFrame::kRemote, hal::CanFrame::kError, hal::CanFrame::kExtended}) {
+    f.flags = flag;
+    k = 99;
+    CHECK_FALSE(sim::is_lockstep_frame(f, sim::kStepDoneId, &k));
+    LONGS_EQUAL(99, k);
+  }
+}
+
 TEST(Lockstep, ControllerReadsOneCycleUpToStepDone) {
   hal::LoopbackHub hub;
   hal::LoopbackBus<64> ctrl_port(hub), robot(hub);
