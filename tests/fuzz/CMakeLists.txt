@@ -2,6 +2,9 @@
 # preset (HQPCTL_FUZZ=ON, clang): the top-level CMakeLists.txt hands over to this file, which
 # adds the libraries the targets link (EXCLUDE_FROM_ALL: only what a target needs is built),
 # every one of them compiled with coverage instrumentation, ASan and UBSan.
+if(NOT HQPCTL_FUZZ)
+  return()  # tests/CMakeLists.txt adds every folder; the other builds have no fuzz targets
+endif()
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "tests/fuzz needs clang (libFuzzer): configure with --preset fuzz")
 endif()
@@ -51,3 +54,5 @@ hqpctl_add_fuzzer(NAME mit SOURCES fuzz_mit.cpp LIBS hqpctl_hal_mit)
 hqpctl_add_fuzzer(NAME odrive SOURCES fuzz_odrive.cpp LIBS hqpctl_hal_odrive)
 hqpctl_add_fuzzer(NAME can_imu SOURCES fuzz_can_imu.cpp LIBS hqpctl_hal_can)
 hqpctl_add_fuzzer(NAME lockstep SOURCES fuzz_lockstep.cpp LIBS hqpctl_hal_can)
+hqpctl_add_fuzzer(NAME qp_json SOURCES fuzz_qp_json.cpp LIBS hqp_solve_files EXCEPTIONS)
+hqpctl_add_fuzzer(NAME hqp_json SOURCES fuzz_hqp_json.cpp LIBS hqp_solve_files EXCEPTIONS)

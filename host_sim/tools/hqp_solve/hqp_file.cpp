@@ -9,7 +9,8 @@
 // dl <= C x <= d. |bound| >= 1e20 is infinite. "nx" may be omitted when a row implies it.
 // Output: {"status", "x", "levels": [{"eq_residual_sq", "ineq_violation_sq", "iterations",
 // "status", "path", "rank", "rank_deficient"}], "solve_time_us", "mode"}.
-// Structural errors (non-numbers, wrong sizes, over capacity): one stderr line, exit code 2.
+// Structural errors (non-numbers, wrong sizes, over capacity, dl > d, negative weights,
+// inequality weights of 0): one stderr line, exit code 2.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -141,6 +142,7 @@ void load_hqp(const nlohmann::json& doc, HostHqpStack& stack) {
       const double b = P.has_b ? P.b[i] : 0.0;
       if (!std::isfinite(b)) throw HqpInputError(where + "b: non-finite value");
       const double w = P.has_w ? P.w[i] : 1.0;
+      if (!(std::isfinite(w) && w >= 0.0)) throw HqpInputError(where + "weights: expected >= 0 for equality rows");
       double* a = stack.add_equality(b, w);
       for (int j = 0; j < nx; ++j) a[j] = P.A[i][static_cast<size_t>(j)];
     }
@@ -150,6 +152,10 @@ void load_hqp(const nlohmann::json& doc, HostHqpStack& stack) {
       const double hi = clamp_bound(P.has_d ? P.d[i] : 0.0);
       const double lo = clamp_bound(P.has_dl ? P.dl[i] : -hqp::kInfinity);
       const double w = P.has_w && P.w.size() == me + mi ? P.w[me + i] : 1.0;
+      // The solver's contract (kInvalidInput otherwise): a non-empty row, a positive slack weight.
+      if (!(lo <= hi) || lo >= hqp::kInfinity || hi <= -hqp::kInfinity)
+        throw HqpInputError(where + "dl, d: expected dl <= d, dl < 1e20, d > -1e20");
+      if (!(std::isfinite(w) && w > 0.0)) throw HqpInputError(where + "weights: expected > 0 for inequality rows");
       double* c = stack.add_inequality(lo, hi, w);
       for (int j = 0; j < nx; ++j) c[j] = P.C[i][static_cast<size_t>(j)];
     }

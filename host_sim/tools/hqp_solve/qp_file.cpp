@@ -106,6 +106,10 @@ QpLoaded load_qp(const nlohmann::json& doc, HostQpProblem& out) {
     // Large finite values stand for infinity; clamp so the solver sees its convention.
     out.l(i) = std::max(l[static_cast<size_t>(i)], -qp::kInfinity);
     out.u(i) = std::min(u[static_cast<size_t>(i)], qp::kInfinity);
+    // An empty or unbounded-away row is malformed input, not a problem for the solver to
+    // reject (it would print status invalid_input with exit code 0).
+    if (!(out.l(i) <= out.u(i)) || out.l(i) >= qp::kInfinity || out.u(i) <= -qp::kInfinity)
+      throw InputError("row " + std::to_string(i) + ": expected l <= u, l < 1e20, u > -1e20");
   }
   return L;
 }

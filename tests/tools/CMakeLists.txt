@@ -1,0 +1,7 @@
+# Tests of the host tools' own parsing (host_sim/tools): the hqp_solve file loaders.
+if(NOT TARGET hqp_solve_files)
+  return()
+endif()
+hqpctl_add_test(NAME test_hqp_solve_files SOURCES test_hqp_solve_files.cpp LIBS hqp_solve_files TIMEOUT 60)
+# The loaders report malformed input by exception (host tool): the test catches them.
+set_source_files_properties(test_hqp_solve_files.cpp PROPERTIES COMPILE_OPTIONS "-fexceptions;-frtti")
