@@ -26,6 +26,27 @@ std::string arr(const double* x, int n) {
 
 std::string arr(const std::vector<double>& x) { return arr(x.data(), static_cast<int>(x.size())); }
 
+// A C++ string literal of `s`: MJCF names may hold any character (&quot; &#10; ...); quotes,
+// backslashes and control characters are escaped (octal: always 3 digits, so a following
+// digit is not read as part of the escape).
+std::string lit(const std::string& s) {
+  std::string o = "\"";
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') {
+      o += '\\';
+      o += ch;
+    } else if (c < 0x20 || c == 0x7F) {
+      const char oct[5] = {'\\', static_cast<char>('0' + (c >> 6)), static_cast<char>('0' + ((c >> 3) & 7)),
+                           static_cast<char>('0' + (c & 7)), '\0'};
+      o += oct;
+    } else {
+      o += ch;
+    }
+  }
+  return o + "\"";
+}
+
 std::string name_of(const mjModel* m, int type, int id, const char* fallback) {
   const char* n = mj_id2name(m, type, id);
   if (n && *n) return n;
@@ -135,6 +156,8 @@ MjcfDescription describe_mjcf(const mjModel* m) {
     MjcfFrame f{};
     f.name = name_of(m, mjOBJ_SITE, s, "site");
     f.node = body_node[static_cast<size_t>(m->site_bodyid[s])];
+    // core/model places a frame on a node (it indexes the nodes with it): none for the world.
+    if (f.node < 0) throw MjcfError("site " + f.name + ": on the world body (a frame needs a body)");
     for (int i = 0; i < 3; ++i) f.pos[i] = m->site_pos[3 * s + i];
     for (int i = 0; i < 4; ++i) f.quat[i] = m->site_quat[4 * s + i];
     f.contact = m->site_group[s] == 3;
@@ -165,6 +188,9 @@ MjcfDescription describe_mjcf(const mjModel* m) {
     for (char& c : key.name)
       if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'))) c = '_';
     key.qpos.assign(m->key_qpos + k * m->nq, m->key_qpos + (k + 1) * m->nq);
+    for (size_t o = 0; o < d.keys.size(); ++o)  // each becomes the member kKey_<name>
+      if (d.keys[o].name == key.name)
+        throw MjcfError("keyframes " + std::to_string(o) + " and " + std::to_string(k) + ": both named kKey_" + key.name);
     d.keys.push_back(key);
   }
   return d;
@@ -194,7 +220,7 @@ std::string description_header(const MjcfDescription& d, const std::string& stru
   o += "  // name, parent, joint, iq, iv, axis, pos, quat (w x y z), mass, com, inertia about com (xx yy zz xy xz yz)\n";
   o += "  static constexpr NodeDesc kNodes[kNumNodes] = {\n";
   for (const MjcfNode& n : d.nodes) {
-    o += "      {\"" + n.name + "\", " + std::to_string(n.parent) + ", JointType::" + n.joint + ", " +
+    o += "      {" + lit(n.name) + ", " + std::to_string(n.parent) + ", JointType::" + n.joint + ", " +
          std::to_string(n.iq) + ", " + std::to_string(n.iv) + ",\n       " + arr(n.axis, 3) + ", " +
          arr(n.pos, 3) + ", " + arr(n.quat, 4) + ",\n       " + num(n.mass) + ", " + arr(n.com, 3) +
          ", " + arr(n.inertia, 6) + "},\n";
@@ -202,7 +228,7 @@ std::string description_header(const MjcfDescription& d, const std::string& stru
   o += "  };\n\n  // name, node, pos, quat (w x y z), contact\n";
   o += "  static constexpr FrameDesc kFrames[kNumFrames] = {\n";
   for (const MjcfFrame& f : d.frames) {
-    o += "      {\"" + f.name + "\", " + std::to_string(f.node) + ", " + arr(f.pos, 3) + ", " + arr(f.quat, 4) +
+    o += "      {" + lit(f.name) + ", " + std::to_string(f.node) + ", " + arr(f.pos, 3) + ", " + arr(f.quat, 4) +
          ", " + (f.contact ? "true" : "false") + "},\n";
   }
   o += "  };\n\n  static constexpr int kContactFrames[kNumContactFrames] = {";
@@ -210,7 +236,7 @@ std::string description_header(const MjcfDescription& d, const std::string& stru
   o += "};\n\n  // name, node, iq, iv, lower, upper, torque limit\n";
   o += "  static constexpr JointDesc kJoints[kNumJoints] = {\n";
   for (const MjcfJoint& j : d.joints) {
-    o += "      {\"" + j.name + "\", " + std::to_string(j.node) + ", " + std::to_string(j.iq) + ", " +
+    o += "      {" + lit(j.name) + ", " + std::to_string(j.node) + ", " + std::to_string(j.iq) + ", " +
          std::to_string(j.iv) + ", " + num(j.lower) + ", " + num(j.upper) + ", " + num(j.torque_limit) + "},\n";
   }
   o += "  };\n\n";

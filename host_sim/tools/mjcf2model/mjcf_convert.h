@@ -9,7 +9,10 @@
 // Sites become frames (group 3 = contact frame). Hinge/slide joints become JointDesc entries
 // with the torque limit taken from the actuator driving them (ctrlrange x gear, or forcerange).
 // Rejected (MjcfError): ball joints, joint anchors off the body origin, free joints below the
-// top level or with armature (ABA treats the floating base without armature).
+// top level or with armature (ABA treats the floating base without armature), sites on the
+// world body (a frame hangs on a node), keyframes whose names give the same identifier
+// (kKey_<name> with every character outside [A-Za-z0-9] as '_'). Names may hold any
+// character: the header escapes them in its string literals.
 #include <mujoco/mujoco.h>
 
 #include <stdexcept>
