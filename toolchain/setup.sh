@@ -12,6 +12,8 @@ PACKAGES=(
   libstdc++-arm-none-eabi-newlib qemu-system-arm
   # physics plant and model generator (host only)
   libmujoco-dev
+  # fuzz targets (tests/fuzz, preset fuzz): clang with libFuzzer and the sanitizer runtimes
+  clang libclang-rt-14-dev
   # a real vcan0 without a CAN-enabled host kernel (User-Mode Linux), and CAN peers
   user-mode-linux kmod iproute2 can-utils
   # plots of the simulation logs

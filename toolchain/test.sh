@@ -2,14 +2,16 @@
 # Builds and runs every test: host (unit, MuJoCo, vcan-in-UML), then the Cortex-M7 (double)
 # and Cortex-M4F (float) images under QEMU, then the host tests again under AddressSanitizer +
 # UndefinedBehaviorSanitizer (host-debug; vcan-in-UML skipped there: ASan cannot map its shadow
-# memory inside UML). Exit status is non-zero if anything failed.
+# memory inside UML), then the fuzz targets' smoke run (preset fuzz, clang + libFuzzer: each
+# target HQPCTL_FUZZ_SMOKE_SECONDS = 20 s from its seed corpus, see tests/fuzz/README.md).
+# Exit status is non-zero if anything failed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 jobs="${HQPCTL_JOBS:-2}"
 status=0
 mkdir -p build
-for preset in host cortex-m7 cortex-m4f host-debug; do
+for preset in host cortex-m7 cortex-m4f host-debug fuzz; do
   echo "=== ${preset}: configure, build, test"
   cmake --preset "${preset}" > "build/${preset}.configure.log" 2>&1 \
     || { cat "build/${preset}.configure.log"; exit 1; }
