@@ -7,7 +7,9 @@
 #   | target | executions | seconds | exec/s | new corpus units | peak RSS MB | result |
 # (result: "no finding" or the artifact libFuzzer wrote). The README's table is this output.
 # BUILD_DIR defaults to build/fuzz (configure and build it first: cmake --preset fuzz &&
-# cmake --build --preset fuzz). Exit status: non-zero if any target reported a finding.
+# cmake --build --preset fuzz). HQPCTL_FUZZ_LONG_MAX_SECONDS=S also stops each target after S
+# seconds (libFuzzer -max_total_time; the row then shows fewer executions than RUNS).
+# Exit status: non-zero if any target reported a finding.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "${here}/../.." && pwd)"
@@ -26,7 +28,9 @@ for t in "${targets[@]}"; do
   [ -x "${exe}" ] || { echo "run_long.sh: ${exe} not built" >&2; exit 2; }
   start=$(date +%s)
   rc=0
-  nice -n 19 "${here}/run_fuzz.sh" "${exe}" "${here}/corpus/${t}" "${work}" -runs="${runs}" > /dev/null || rc=$?
+  cap=()
+  if [ -n "${HQPCTL_FUZZ_LONG_MAX_SECONDS:-}" ]; then cap=(-max_total_time="${HQPCTL_FUZZ_LONG_MAX_SECONDS}"); fi
+  nice -n 19 "${here}/run_fuzz.sh" "${exe}" "${here}/corpus/${t}" "${work}" -runs="${runs}" "${cap[@]}" > /dev/null || rc=$?
   secs=$(( $(date +%s) - start ))
   log="${work}/log.txt"
   n=$(grep -E '^stat::number_of_executed_units:' "${log}" | awk '{print $2}' | tail -1)
