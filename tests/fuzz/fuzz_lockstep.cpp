@@ -93,17 +93,57 @@ void frame_properties(const hal::CanFrame& f, std::uint32_t k) {
   }
 }
 
+// The reference: what the header says the controller's bus does, state by state.
+struct Reference {
+  std::uint32_t cycle = 0, expected = 0;
+  bool done = true;  // start(): nothing to wait for
+  std::int64_t now = 0;
+  sim::LockstepStatus status = sim::LockstepStatus::ok;
+
+  void receive(ScriptBus& inner, sim::LockstepControllerBus& bus) {
+    const int reads = inner.reads_;
+    const bool had = inner.size() > 0;
+    const ScriptBus::Item next = had ? inner.front() : ScriptBus::Item{hal::CanFrame{}, hal::RxStatus::kTimeout};
+    hal::CanFrame out;
+    out.id = 0x7FF;
+    const hal::RxStatus s = bus.receive(out, 0);
+    if (done) {
+      FUZZ_CHECK(s == hal::RxStatus::kTimeout && inner.reads_ == reads && out.id == 0x7FF);
+      return;
+    }
+    FUZZ_CHECK(inner.reads_ == reads + 1);
+    std::uint32_t k = 0;
+    if (next.s != hal::RxStatus::kOk) {
+      FUZZ_CHECK(s == next.s);
+      status = next.s == hal::RxStatus::kTimeout ? sim::LockstepStatus::timeout : sim::LockstepStatus::bus_error;
+      done = true;
+    } else if (ref_is_lockstep(next.f, sim::kStepDoneId, k)) {
+      FUZZ_CHECK(s == hal::RxStatus::kTimeout && out.id == 0x7FF);
+      if (k != expected) status = sim::LockstepStatus::out_of_step;
+      done = true;
+    } else {
+      FUZZ_CHECK(s == hal::RxStatus::kOk);
+      FUZZ_CHECK(hal::same_frame(out, next.f) && out.timestamp_ns == now);
+    }
+  }
+
+  void end_cycle(ScriptBus& inner, sim::LockstepControllerBus& bus) {
+    const int sent = inner.sent_;
+    bus.end_cycle();
+    FUZZ_CHECK(inner.sent_ == sent + 1);
+    FUZZ_CHECK(hal::same_frame(inner.last_sent_, sim::make_lockstep_frame(sim::kSyncId, cycle)));
+    expected = cycle++;
+    done = false;
+  }
+};
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   Reader in(data, size);
   ScriptBus inner;
   sim::LockstepControllerBus bus(inner, 1000);
-  // reference state
-  std::uint32_t cycle = 0, expected = 0;
-  bool done = true;
-  std::int64_t now = 0;
-  sim::LockstepStatus status = sim::LockstepStatus::ok;
+  Reference ref;
   bus.start();
   while (!in.empty()) {
     switch (in.u8() % 6u) {
@@ -113,57 +153,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         inner.push(f, hal::RxStatus::kOk);
         break;
       }
-      case 1: {  // STEP_DONE for the expected cycle, or a nearby wrong one
-        const std::uint32_t k = expected + (in.u8() % 3u) - 1u;
-        inner.push(sim::make_lockstep_frame(sim::kStepDoneId, k), hal::RxStatus::kOk);
+      case 1:  // STEP_DONE for the expected cycle, or a nearby wrong one
+        inner.push(sim::make_lockstep_frame(sim::kStepDoneId, ref.expected + (in.u8() % 3u) - 1u), hal::RxStatus::kOk);
         break;
-      }
       case 2:
         inner.push(hal::CanFrame{}, (in.u8() & 1u) ? hal::RxStatus::kIoError : hal::RxStatus::kLinkDown);
         break;
-      case 3: {
-        const int reads = inner.reads_;
-        const bool had = inner.size() > 0;
-        const ScriptBus::Item next = had ? inner.front() : ScriptBus::Item{hal::CanFrame{}, hal::RxStatus::kTimeout};
-        hal::CanFrame out;
-        out.id = 0x7FF;
-        const hal::RxStatus s = bus.receive(out, 0);
-        if (done) {
-          FUZZ_CHECK(s == hal::RxStatus::kTimeout && inner.reads_ == reads && out.id == 0x7FF);
-          break;
-        }
-        FUZZ_CHECK(inner.reads_ == reads + 1);
-        std::uint32_t k = 0;
-        if (next.s != hal::RxStatus::kOk) {
-          FUZZ_CHECK(s == next.s);
-          status = next.s == hal::RxStatus::kTimeout ? sim::LockstepStatus::timeout : sim::LockstepStatus::bus_error;
-          done = true;
-        } else if (ref_is_lockstep(next.f, sim::kStepDoneId, k)) {
-          FUZZ_CHECK(s == hal::RxStatus::kTimeout && out.id == 0x7FF);
-          if (k != expected) status = sim::LockstepStatus::out_of_step;
-          done = true;
-        } else {
-          FUZZ_CHECK(s == hal::RxStatus::kOk);
-          FUZZ_CHECK(hal::same_frame(out, next.f) && out.timestamp_ns == now);
-        }
-        break;
-      }
-      case 4: {
-        const int sent = inner.sent_;
-        bus.end_cycle();
-        FUZZ_CHECK(inner.sent_ == sent + 1);
-        FUZZ_CHECK(hal::same_frame(inner.last_sent_, sim::make_lockstep_frame(sim::kSyncId, cycle)));
-        expected = cycle++;
-        done = false;
-        break;
-      }
+      case 3: ref.receive(inner, bus); break;
+      case 4: ref.end_cycle(inner, bus); break;
       case 5:
-        now = static_cast<std::int64_t>(in.u32()) * 1000;
-        bus.set_time_ns(now);
+        ref.now = static_cast<std::int64_t>(in.u32()) * 1000;
+        bus.set_time_ns(ref.now);
         break;
     }
-    FUZZ_CHECK(bus.status() == status);
-    FUZZ_CHECK(bus.cycle() == cycle);
+    FUZZ_CHECK(bus.status() == ref.status);
+    FUZZ_CHECK(bus.cycle() == ref.cycle);
   }
   return 0;
 }
