@@ -1,8 +1,9 @@
 // mjcf2model's conversion (mjcf_convert.h) on MJCF that tests/fuzz (fuzz_mjcf) found
 // mis-converted: a name with a control character went raw into a string literal (a newline
 // breaks the header), a site on the world body became a frame on node -1 (core/model indexes
-// its nodes with it), two keyframes could give the same member kKey_<name>. Inputs:
-// tests/fuzz/corpus/mjcf/regression_control_char_name.xml, world_site.xml, key_names.xml.
+// its nodes with it), two keyframes could give the same member kKey_<name>, a geom of size
+// "inf" gave kInf mass and "-nan" inertia entries. Inputs: tests/fuzz/corpus/mjcf/
+// regression_control_char_name.xml, world_site.xml, key_names.xml, regression_infinite_size.xml.
 #include <mujoco/mujoco.h>
 
 #include <cstring>
@@ -78,4 +79,11 @@ TEST(MjcfConvert, KeyframesWithTheSameIdentifierAreRefused) {
   STRCMP_CONTAINS("both named kKey_key1",
                   refusal(R"(<mujoco><worldbody><body><joint type="slide"/><geom size="0.1"/></body></worldbody>
       <keyframe><key name="key1" qpos="0.1"/><key qpos="0.2"/></keyframe></mujoco>)").c_str());
+}
+
+TEST(MjcfConvert, NonFiniteMassOrInertiaIsRefused) {
+  STRCMP_CONTAINS("body link: non-finite", refusal(R"(<mujoco><worldbody><body name="link">
+      <joint type="hinge"/><geom type="sphere" size="inf"/></body></worldbody></mujoco>)").c_str());
+  STRCMP_EQUAL("", refusal(R"(<mujoco><worldbody><body name="link"><joint type="hinge" limited="true" range="-1 1"/>
+      <geom type="sphere" size="0.1"/></body></worldbody></mujoco>)").c_str());
 }

@@ -143,6 +143,29 @@ double torque_limit(const mjModel* m, int j) {
   return limit;
 }
 
+bool finite(const double* x, size_t n) {
+  for (size_t i = 0; i < n; ++i)
+    if (!std::isfinite(x[i])) return false;
+  return true;
+}
+
+// MuJoCo compiles some degenerate inputs (e.g. a geom of size "inf") into infinite masses and
+// NaN inertias; the header would then hold kInf and "-nan" (not C++). Only joint ranges may be
+// infinite (unlimited).
+void require_finite(const MjcfDescription& d) {
+  for (const MjcfNode& n : d.nodes)
+    if (!finite(n.axis, 3) || !finite(n.pos, 3) || !finite(n.quat, 4) || !std::isfinite(n.mass) ||
+        !finite(n.com, 3) || !finite(n.inertia, 6))
+      throw MjcfError("body " + n.name + ": non-finite placement, mass or inertia");
+  for (const MjcfFrame& f : d.frames)
+    if (!finite(f.pos, 3) || !finite(f.quat, 4)) throw MjcfError("site " + f.name + ": non-finite placement");
+  for (const MjcfKey& k : d.keys)
+    if (!finite(k.qpos.data(), k.qpos.size())) throw MjcfError("keyframe " + k.name + ": non-finite qpos");
+  if (!finite(d.armature.data(), d.armature.size()) || !finite(d.damping.data(), d.damping.size()) ||
+      !finite(d.gravity, 3) || !std::isfinite(d.timestep) || !std::isfinite(d.mass))
+    throw MjcfError("non-finite armature, damping, gravity, timestep or total mass");
+}
+
 }  // namespace
 
 MjcfDescription describe_mjcf(const mjModel* m) {
@@ -193,6 +216,7 @@ MjcfDescription describe_mjcf(const mjModel* m) {
         throw MjcfError("keyframes " + std::to_string(o) + " and " + std::to_string(k) + ": both named kKey_" + key.name);
     d.keys.push_back(key);
   }
+  require_finite(d);
   return d;
 }
 

@@ -11,7 +11,8 @@
 // Rejected (MjcfError): ball joints, joint anchors off the body origin, free joints below the
 // top level or with armature (ABA treats the floating base without armature), sites on the
 // world body (a frame hangs on a node), keyframes whose names give the same identifier
-// (kKey_<name> with every character outside [A-Za-z0-9] as '_'). Names may hold any
+// (kKey_<name> with every character outside [A-Za-z0-9] as '_'), non-finite values (MuJoCo
+// gives a geom of size "inf" an infinite mass; only joint ranges may be infinite). Names may hold any
 // character: the header escapes them in its string literals.
 #include <mujoco/mujoco.h>
 
