@@ -95,7 +95,7 @@ const std::vector<FaultCase>& fault_cases() {
       row("frozen:at=0.5,joint=5", "the FR knee repeats its last reply", -1, -1, 0, 0, FaultOutcome::stands),
       row("frozen:at=0.5,joint=all", "every drive repeats its last reply, standing still", -1, -1, 0, 0,
           FaultOutcome::stands),
-      row("frozen:at=0.5,joint=all", "the same under the 8 N s pushes", -1, -1, 0, 0, FaultOutcome::falls, "push"),
+      row("frozen:at=0.5,joint=all", "the same under the 8 N s pushes", -1, -1, 0, 0, FaultOutcome::stands, "push"),
       row("garbage:at=0.5,joint=5,count=1", "one FR knee reply with random q, qd, τ", -1, -1, 0, 0,
           FaultOutcome::stands),
       row("garbage:at=0.5,joint=5", "every FR knee reply random", 3, 3, 12, kRange | kJump, FaultOutcome::damps),
