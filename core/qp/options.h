@@ -5,15 +5,16 @@
 namespace hqpctl::qp {
 
 struct Options {
-  /// Cap on active-set steps (one add or one drop each) per solve, summed over proximal outer
-  /// iterations. 0 = automatic: 4 * (n + m) + 50. Worst case per step: O(n^2 + m n) flops.
+  /// The one step budget of a solve: adds, drops, proximal outer iterations, refinements and
+  /// escapes, summed over every path (including the safety net's re-runs). 0 = automatic:
+  /// 4 * (n + m) + 50. Worst case per step: O(n^2 + m n) flops (README "The iteration budget").
   int max_iterations = 0;
 
   /// Cap on proximal-point outer iterations (only used when P is singular/ill-conditioned).
   int max_prox_iterations = 2000;
 
-  /// A row counts as violated when it exceeds its bound by more than
-  /// primal_tol * (1 + |bound|). Also the primal feasibility tolerance of kOptimal.
+  /// Relative primal tolerance of kOptimal: a row's violation <= primal_tol * (|bound| +
+  /// sum_j |a_ij x_j|) + its rounding floor (README "Statuses").
   double primal_tol = 1e-9;
 
   /// An infeasibility certificate y (ResultView::farkas) is accepted when
@@ -30,8 +31,9 @@ struct Options {
   /// span of the active normals (in the P^-1 metric) has relative norm below this.
   double dependence_tol = 1e-10;
 
-  /// Proximal loop stops when, for every i, the original problem's stationarity residual
-  /// |d_i (x_k+1 - x_k)_i| <= stationarity_tol * (|q_i| + sum_j |P_ij x_j| + sum |A_ki y_k|).
+  /// Relative stationarity tolerance of kOptimal: |(P x + q + A'y)_i| <= stationarity_tol *
+  /// (|q_i| + sum_j |P_ij x_j| + sum_k |A_ki y_k|) + its rounding floor, for every i. The
+  /// proximal loop stops at half of it.
   double stationarity_tol = 1e-9;
 
   /// Cholesky pivot j below singular_pivot_tol * P_jj (column j numerically dependent on the

@@ -6,11 +6,12 @@
 namespace hqpctl::qp {
 
 enum class Status : std::int8_t {
-  kOptimal = 0,        ///< KKT conditions hold within the stated tolerances.
-  kMaxIterations = 1,  ///< Iteration cap hit; x is the last dual-feasible iterate (finite).
-  kInfeasible = 2,     ///< No x satisfies l <= Ax <= u (dual step unbounded, no row to drop).
-  kUnbounded = 3,      ///< Objective unbounded below along a recession direction (P d = 0, q'd < 0).
-  kNonconvex = 4,      ///< P has a clearly negative eigenvalue (Cholesky of P + rho I fails).
+  kOptimal = 0,        ///< Relative KKT residuals within the documented tolerances (README).
+  kMaxIterations = 1,  ///< Step budget used up; x is the last iterate (finite, not trusted).
+  kInfeasible = 2,     ///< No x satisfies l <= Ax <= u: ResultView::farkas, a checked certificate.
+  kUnbounded = 3,      ///< Objective unbounded below: ResultView::direction (P d = 0, q'd < 0).
+  kNonconvex = 4,      ///< Negative curvature on the working set with nothing in the way:
+                       ///< ResultView::direction (d'Pd < 0, A_W d = 0).
   kInvalidInput = 5,   ///< NaN/Inf in data, l > u, sizes <= 0 or above capacity, null pointers.
   kNotSolved = 6,      ///< No solve has run yet.
   kNumericalError = 7, ///< Safety net: a non-finite intermediate appeared; outputs zeroed.
