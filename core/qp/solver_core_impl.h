@@ -1367,7 +1367,7 @@ void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, con
         yz = multiplier_size(p, zx);
         eta_ready = true;
       }
-      rel = ratio(tmax(T(0), g - neps * (grad_floor(p, i) + zx * w_.pmax[i] + yz * w_.acol[i])), den);
+      rel = ratio(tmax(T(0), g - neps * (grad_floor(p, i) + yz * w_.acol[i])), den);
     }
     st = tmax(st, rel);
   }
@@ -1419,14 +1419,16 @@ T SolverCore<T>::grad_floor(const ProblemView<T>& p, int i) const {
 }
 
 // Y = max(max_{k in W} |y_k| / er_k, G): the multipliers' size in natural units, at least the
-// problem's natural gradient size G = max(max_j |q_j| dv_j, Z max_j pmax_j dv_j) (Z: x's size
-// in natural units): where every term of the gradient vanishes at the solution (q = 0, the
-// curved variables at 0) the multipliers are noise of that size, not of their own.
+// data's natural gradient size G = max_j |q_j| dv_j: where the multipliers at the solution are
+// all small next to q (the optimum sits where q is balanced by few rows) the others are noise
+// of q's size. (Not x's size: an iterate running away along a near-recession direction would
+// then hide a gradient of q's size behind its own magnitude.)
 template <typename T>
 T SolverCore<T>::multiplier_size(const ProblemView<T>& p, T zx) const {
+  (void)zx;
   T y = T(0);
   for (int j = 0; j < k_; ++j) y = tmax(y, tabs(w_.u[j]) / w_.er[w_.ws_row[j]]);
-  for (int j = 0; j < p.n; ++j) y = tmax(y, tmax(tabs(p.q[j]), zx * w_.pmax[j]) * w_.dv[j]);
+  for (int j = 0; j < p.n; ++j) y = tmax(y, tabs(p.q[j]) * w_.dv[j]);
   return y;
 }
 
@@ -1625,7 +1627,7 @@ T SolverCore<T>::prox_residual(const ProblemView<T>& p) {
       yz = multiplier_size(p, zx);
       eta_ready = true;
     }
-    gi = tmax(T(0), gi - noise_eps(n) * (grad_floor(p, i) + zx * w_.pmax[i] + yz * w_.acol[i]));
+    gi = tmax(T(0), gi - noise_eps(n) * (grad_floor(p, i) + yz * w_.acol[i]));
     if (gi == T(0)) continue;
     worst = tmax(worst, mag[i] > T(0) ? gi / mag[i] : T(kInfinity));
   }
