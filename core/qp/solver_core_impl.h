@@ -45,6 +45,11 @@ inline T tmax(T a, T b) {
   return a > b ? a : b;
 }
 
+template <typename T>
+inline T tmin(T a, T b) {
+  return a < b ? a : b;
+}
+
 /// Smallest tolerances a scalar can honour (an Options value below them is raised).
 template <typename T>
 struct Floor;
@@ -1367,7 +1372,8 @@ void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, con
         yz = multiplier_size(p, zx);
         eta_ready = true;
       }
-      rel = ratio(tmax(T(0), g - neps * (grad_floor(p, i) + yz * w_.acol[i])), den);
+      const T nat = zx * w_.pmax[i] + yz * w_.acol[i];  // the component's natural size
+      rel = ratio(tmax(T(0), g - tmin(neps * (grad_floor(p, i) + nat), T(0.5) * t.stat * nat)), den);
     }
     st = tmax(st, rel);
   }
@@ -1377,7 +1383,8 @@ void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, con
       const T* a = p.A + static_cast<long>(i) * p.lda;
       ensure_scales(p);
       const T zr = natural_size(x, n);
-      rel = ratio(tmax(T(0), dist - neps * (linalg::abs_dot(a, w_.xi, n) + zr * w_.amax[i])),
+      const T nat = zr * w_.amax[i];  // the row's natural size
+      rel = ratio(tmax(T(0), dist - tmin(neps * (linalg::abs_dot(a, w_.xi, n) + nat), T(0.5) * t.primal * nat)),
                   tabs(bound) + linalg::abs_dot(a, x, n));
     }
     return rel;
@@ -1627,7 +1634,8 @@ T SolverCore<T>::prox_residual(const ProblemView<T>& p) {
       yz = multiplier_size(p, zx);
       eta_ready = true;
     }
-    gi = tmax(T(0), gi - noise_eps(n) * (grad_floor(p, i) + yz * w_.acol[i]));
+    const T nat = zx * w_.pmax[i] + yz * w_.acol[i];
+    gi = tmax(T(0), gi - tmin(noise_eps(n) * (grad_floor(p, i) + nat), T(0.5) * tols_.stat * nat));
     if (gi == T(0)) continue;
     worst = tmax(worst, mag[i] > T(0) ? gi / mag[i] : T(kInfinity));
   }
