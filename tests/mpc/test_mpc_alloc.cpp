@@ -1,0 +1,88 @@
+// Zero heap allocations in every core/mpc path, counted by the malloc/operator-new hooks of
+// tests/support: LTI build (both forms), warm and shortcut steps, reference updates, bad input,
+// infeasible steps, float.
+#include <memory>
+
+#include "alloc_counter.h"
+#include "core/mpc/linear_mpc.h"
+
+#include <CppUTest/TestHarness.h>
+
+namespace {
+using namespace hqpctl;
+using Size = mpc::MpcSize<3, 2, 3, 10, 3, 2>;
+mpc::LinearMpc<double, Size> g_mpc;   // static storage: no allocation to set up
+mpc::LinearMpc<float, Size> g_mpcf;
+
+template <typename Mpc>
+void set_up(Mpc& m) {
+  using T = typename Mpc::Scalar;
+  m.resize(3, 2, 3, 10);
+  const T A[3][3] = {{T(1), T(0.1), T(0)}, {T(0), T(1), T(0.05)}, {T(0), T(0), T(0.95)}};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) m.A(i, j) = A[i][j];
+    m.Q(i, i) = T(1);
+    m.Pf(i, i) = T(10);
+    m.x_lo(i) = T(-2);
+    m.x_hi(i) = T(2);
+  }
+  m.B(1, 0) = T(0.1);
+  m.B(2, 1) = T(0.1);
+  for (int i = 0; i < 2; ++i) {
+    m.R(i, i) = T(0.1);
+    m.S(i, i) = T(0.05);
+    m.u_lo(i) = T(-1);
+    m.u_hi(i) = T(1);
+    m.du_lo(i) = T(-0.3);
+    m.du_hi(i) = T(0.3);
+  }
+}
+}  // namespace
+
+TEST_GROUP(MpcAllocations){};
+
+TEST(MpcAllocations, NoHeapInAnyPath) {
+  CHECK_TRUE(test::heap_counting_active());
+  test::AllocationCounter c;
+  int steps = 0, shortcuts = 0, constrained = 0;
+  for (mpc::Form form : {mpc::Form::kFactored, mpc::Form::kInputs}) {
+    set_up(g_mpc);
+    g_mpc.options().form = form;
+    LONGS_EQUAL(0, static_cast<int>(g_mpc.build()));
+    double x[3] = {1.8, 0.5, -1.0};
+    double u[2] = {0, 0};
+    for (int k = 0; k < 60; ++k) {
+      if (k == 30) {
+        const double sp[3] = {0.5, 0, 0};
+        g_mpc.set_setpoint(sp, sp);
+        LONGS_EQUAL(0, static_cast<int>(g_mpc.update_references()));
+      }
+      LONGS_EQUAL(0, static_cast<int>(g_mpc.solve(x, u)));
+      shortcuts += g_mpc.shortcut();
+      constrained += g_mpc.iterations() > 0;
+      u[0] = g_mpc.u0()[0];
+      u[1] = g_mpc.u0()[1];
+      const double xn[3] = {x[0] + 0.1 * x[1], x[1] + 0.05 * x[2] + 0.1 * u[0], 0.95 * x[2] + 0.1 * u[1]};
+      for (int i = 0; i < 3; ++i) x[i] = xn[i];
+      ++steps;
+    }
+    double xs[11 * 3], us[10 * 2];
+    g_mpc.predict(xs, 3, us, 2);
+  }
+  // infeasible (hard) and invalid input
+  set_up(g_mpc);
+  g_mpc.options().soft_state_constraints = false;
+  g_mpc.x_hi(0) = 0.1;
+  g_mpc.build();
+  const double far[3] = {3, 1, 0};
+  LONGS_EQUAL(static_cast<int>(mpc::Status::kInfeasible), static_cast<int>(g_mpc.solve(far)));
+  g_mpc.A(0, 0) = 1e300 * 1e300;
+  g_mpc.build();
+  // float
+  set_up(g_mpcf);
+  LONGS_EQUAL(0, static_cast<int>(g_mpcf.build()));
+  const float xf[3] = {1.8f, 0.5f, -1.0f};
+  for (int k = 0; k < 10; ++k) g_mpcf.solve(xf);
+  LONGS_EQUAL(0, c.allocations());
+  CHECK_TRUE(steps == 120 && shortcuts > 10 && constrained > 10);
+}
