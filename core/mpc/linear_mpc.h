@@ -187,6 +187,23 @@ class LinearMpc {
   qp::ProblemView<T> qp_view() const { return core_.qp_view(); }
   QpEngineType& qp() { return qp_; }
   const CondensedCore<T>& core() const { return core_; }
+  /// For size-erased writers of a time-varying model (NonlinearMpc): the stage storage and
+  /// the core to build and solve with their own views.
+  CondensedCore<T>& mutable_core() { return core_; }
+  MutableModel<T> mutable_model() {
+    constexpr int st = Size::kTimeVarying ? 1 : 0;
+    MutableModel<T> v;
+    v.A = A_[0];  v.lda = NX;  v.A_stride = st * NX * NX;
+    v.B = B_[0];  v.ldb = NU;  v.B_stride = st * NX * NU;
+    v.C = C_[0];  v.ldc = NX;  v.C_stride = st * NY * NX;
+    v.c = c_[0];  v.c_stride = st * NX;
+    v.x_lo = x_lo_[0];  v.x_hi = x_hi_[0];  v.xb_stride = st * NX;
+    v.u_lo = u_lo_[0];  v.u_hi = u_hi_[0];  v.ub_stride = st * NU;
+    v.y_ref = y_ref_[0];  v.y_stride = NY;
+    v.x_T = x_T_;
+    v.u_ref = u_ref_[0];  v.u_stride = NU;
+    return v;
+  }
 
   ModelView<T> model_view() const {
     ModelView<T> v;

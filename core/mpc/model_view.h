@@ -45,3 +45,23 @@ struct ReferenceView {
 };
 
 }  // namespace hqpctl::mpc
+
+namespace hqpctl::mpc {
+
+/// Writable stage storage of a time-varying LinearMpc, for size-erased writers (the
+/// linearization of NonlinearMpc fills A_k, B_k, c_k, bounds and references through it).
+/// Same layout and strides as ModelView / ReferenceView.
+template <typename T>
+struct MutableModel {
+  T* A = nullptr;  int lda = 0;  int A_stride = 0;
+  T* B = nullptr;  int ldb = 0;  int B_stride = 0;
+  T* C = nullptr;  int ldc = 0;  int C_stride = 0;
+  T* c = nullptr;  int c_stride = 0;
+  T* x_lo = nullptr; T* x_hi = nullptr; int xb_stride = 0;
+  T* u_lo = nullptr; T* u_hi = nullptr; int ub_stride = 0;
+  T* y_ref = nullptr; int y_stride = 0;
+  T* x_T = nullptr;
+  T* u_ref = nullptr; int u_stride = 0;
+};
+
+}  // namespace hqpctl::mpc

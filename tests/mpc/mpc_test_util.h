@@ -37,7 +37,49 @@ struct LtiData {
   MatD u_ref;  // nu x M
   bool has_c = false, has_y_ref = false, has_x_T = false, has_u_ref = false;
   bool has_S = false;
+  // Time-varying data (empty: the constant members above at every stage): A_k, B_k, c_k for
+  // k = 0..P-1, input bounds of stage k = 0..P-1.
+  std::vector<MatD> As, Bs;
+  std::vector<VecD> cs, u_los, u_his;
+  bool tv() const { return !As.empty(); }
+  const MatD& Ak(int k) const { return As.empty() ? A : As[static_cast<size_t>(k)]; }
+  const MatD& Bk(int k) const { return Bs.empty() ? B : Bs[static_cast<size_t>(k)]; }
+  const VecD& ck(int k) const { return cs.empty() ? c : cs[static_cast<size_t>(k)]; }
+  const VecD& ulo(int k) const { return u_los.empty() ? u_lo : u_los[static_cast<size_t>(k)]; }
+  const VecD& uhi(int k) const { return u_his.empty() ? u_hi : u_his[static_cast<size_t>(k)]; }
 };
+
+/// Makes d time-varying: A_k, B_k, c_k perturbed per stage, input bounds per stage.
+inline void make_time_varying(std::mt19937& g, LtiData& d, double spread) {
+  std::normal_distribution<double> N(0, 1);
+  d.As.clear();
+  d.Bs.clear();
+  d.cs.clear();
+  d.u_los.clear();
+  d.u_his.clear();
+  for (int k = 0; k < d.P; ++k) {
+    MatD A = d.A, B = d.B;
+    for (int i = 0; i < d.nx; ++i) {
+      for (int j = 0; j < d.nx; ++j) A(i, j) += spread * 0.3 * N(g);
+      for (int j = 0; j < d.nu; ++j) B(i, j) += spread * N(g);
+    }
+    VecD c = VecD::Zero(d.nx);
+    for (int i = 0; i < d.nx; ++i) c(i) = spread * 0.3 * N(g);
+    d.As.push_back(A);
+    d.Bs.push_back(B);
+    d.cs.push_back(c);
+    VecD lo = d.u_lo, hi = d.u_hi;
+    for (int i = 0; i < d.nu; ++i) {
+      const double shift = spread * 0.3 * N(g);
+      if (lo(i) > -kInf) lo(i) += shift;
+      if (hi(i) < kInf) hi(i) += shift;
+      if (lo(i) > hi(i)) std::swap(lo(i), hi(i));
+    }
+    d.u_los.push_back(lo);
+    d.u_his.push_back(hi);
+  }
+  d.has_c = true;
+}
 
 struct RandomLtiOptions {
   int nx = 3, nu = 2, ny = 3, P = 6, M = 0;  // M = 0: M = P
@@ -141,18 +183,39 @@ template <typename Mpc>
 bool load(const LtiData& d, Mpc& mpc) {
   using T = typename Mpc::Scalar;
   if (!mpc.resize(d.nx, d.nu, d.ny, d.P, d.M)) return false;
+  if (d.tv()) {
+    if (!Mpc::kTimeVarying) return false;
+    for (int k = 0; k < d.P; ++k) {
+      for (int i = 0; i < d.nx; ++i) {
+        for (int j = 0; j < d.nx; ++j) mpc.A(k, i, j) = T(d.As[static_cast<size_t>(k)](i, j));
+        for (int j = 0; j < d.nu; ++j) mpc.B(k, i, j) = T(d.Bs[static_cast<size_t>(k)](i, j));
+        mpc.c(k, i) = T(d.cs[static_cast<size_t>(k)](i));
+        mpc.x_lo(k + 1, i) = T(d.x_lo(i));
+        mpc.x_hi(k + 1, i) = T(d.x_hi(i));
+      }
+      for (int i = 0; i < d.ny; ++i)
+        for (int j = 0; j < d.nx; ++j) mpc.C(k, i, j) = T(d.C(i, j));
+      for (int i = 0; i < d.nu; ++i) {
+        mpc.u_lo(k, i) = T(d.u_los[static_cast<size_t>(k)](i));
+        mpc.u_hi(k, i) = T(d.u_his[static_cast<size_t>(k)](i));
+      }
+    }
+  }
   for (int i = 0; i < d.nx; ++i) {
     for (int j = 0; j < d.nx; ++j) {
-      mpc.A(i, j) = T(d.A(i, j));
+      if (!d.tv()) mpc.A(i, j) = T(d.A(i, j));
       mpc.Pf(i, j) = T(d.Pf(i, j));
     }
-    for (int j = 0; j < d.nu; ++j) mpc.B(i, j) = T(d.B(i, j));
-    if (d.has_c) mpc.c(i) = T(d.c(i));
-    mpc.x_lo(i) = T(d.x_lo(i));
-    mpc.x_hi(i) = T(d.x_hi(i));
+    if (!d.tv()) {
+      for (int j = 0; j < d.nu; ++j) mpc.B(i, j) = T(d.B(i, j));
+      if (d.has_c) mpc.c(i) = T(d.c(i));
+      mpc.x_lo(i) = T(d.x_lo(i));
+      mpc.x_hi(i) = T(d.x_hi(i));
+    }
   }
   for (int i = 0; i < d.ny; ++i) {
-    for (int j = 0; j < d.nx; ++j) mpc.C(i, j) = T(d.C(i, j));
+    if (!d.tv())
+      for (int j = 0; j < d.nx; ++j) mpc.C(i, j) = T(d.C(i, j));
     for (int j = 0; j < d.ny; ++j) mpc.Q(i, j) = T(d.Q(i, j));
   }
   for (int i = 0; i < d.nu; ++i) {
@@ -160,8 +223,10 @@ bool load(const LtiData& d, Mpc& mpc) {
       mpc.R(i, j) = T(d.R(i, j));
       mpc.S(i, j) = T(d.S(i, j));
     }
-    mpc.u_lo(i) = T(d.u_lo(i));
-    mpc.u_hi(i) = T(d.u_hi(i));
+    if (!d.tv()) {
+      mpc.u_lo(i) = T(d.u_lo(i));
+      mpc.u_hi(i) = T(d.u_hi(i));
+    }
     mpc.du_lo(i) = T(d.du_lo(i));
     mpc.du_hi(i) = T(d.du_hi(i));
   }
@@ -273,18 +338,19 @@ class MsReference {
       for (int i = 0; i < d.nx; ++i) {  // x_{k+1} - A x_k - B u_k = c (+ A x0 at k = 0)
         Row r;
         r.a.push_back({L.x(k + 1, i), 1.0});
-        double rhs = d.has_c ? d.c(i) : 0.0;
+        double rhs = d.has_c ? d.ck(k)(i) : 0.0;
         for (int j = 0; j < d.nx; ++j) {
-          if (k == 0) rhs += d.A(i, j) * x0(j);
-          else r.a.push_back({L.x(k, j), -d.A(i, j)});
+          if (k == 0) rhs += d.Ak(k)(i, j) * x0(j);
+          else r.a.push_back({L.x(k, j), -d.Ak(k)(i, j)});
         }
-        for (int j = 0; j < d.nu; ++j) r.a.push_back({L.u(std::min(k, d.M - 1), j), -d.B(i, j)});
+        for (int j = 0; j < d.nu; ++j) r.a.push_back({L.u(std::min(k, d.M - 1), j), -d.Bk(k)(i, j)});
         r.lo = r.hi = rhs;
         rows.push_back(r);
       }
-    for (int k = 0; k < d.M; ++k)
+    for (int k = 0; k < (d.tv() ? d.P : d.M); ++k)  // held inputs meet each stage's bounds
       for (int i = 0; i < d.nu; ++i)
-        if (d.u_lo(i) > -kInf || d.u_hi(i) < kInf) rows.push_back({{{L.u(k, i), 1.0}}, d.u_lo(i), d.u_hi(i)});
+        if (d.ulo(k)(i) > -kInf || d.uhi(k)(i) < kInf)
+          rows.push_back({{{L.u(std::min(k, d.M - 1), i), 1.0}}, d.ulo(k)(i), d.uhi(k)(i)});
     for (int k = 0; k < d.M; ++k)
       for (int i = 0; i < d.nu; ++i)
         if (d.du_lo(i) > -kInf || d.du_hi(i) < kInf) {
@@ -399,12 +465,12 @@ inline MatD kkt_unconstrained(const LtiData& d, const VecD& x0, const VecD& u_pr
     for (int i = 0; i < d.nx; ++i) {
       const int r = n + k * d.nx + i;
       K(r, L.x(k + 1, i)) = 1;
-      long double b = d.has_c ? d.c(i) : 0.0;
+      long double b = d.has_c ? d.ck(k)(i) : 0.0;
       for (int j = 0; j < d.nx; ++j) {
-        if (k == 0) b += d.A(i, j) * x0(j);
-        else K(r, L.x(k, j)) = -d.A(i, j);
+        if (k == 0) b += d.Ak(k)(i, j) * x0(j);
+        else K(r, L.x(k, j)) = -d.Ak(k)(i, j);
       }
-      for (int j = 0; j < d.nu; ++j) K(r, L.u(std::min(k, d.M - 1), j)) += -d.B(i, j);
+      for (int j = 0; j < d.nu; ++j) K(r, L.u(std::min(k, d.M - 1), j)) += -d.Bk(k)(i, j);
       rhs(r) = b;
     }
   for (int r = n; r < n + me; ++r)

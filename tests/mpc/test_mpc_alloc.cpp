@@ -5,6 +5,8 @@
 
 #include "alloc_counter.h"
 #include "core/mpc/linear_mpc.h"
+#include "core/mpc/nonlinear_mpc.h"
+#include "unicycle_model.h"
 
 #include <CppUTest/TestHarness.h>
 
@@ -13,6 +15,9 @@ using namespace hqpctl;
 using Size = mpc::MpcSize<3, 2, 3, 10, 3, 2>;
 mpc::LinearMpc<double, Size> g_mpc;   // static storage: no allocation to set up
 mpc::LinearMpc<float, Size> g_mpcf;
+test::Unicycle<double> g_unicycle;
+using NlSize = mpc::MpcSize<3, 2, 2, 15, 0, 0, true>;
+mpc::NonlinearMpc<double, NlSize> g_nl(g_unicycle);
 
 template <typename Mpc>
 void set_up(Mpc& m) {
@@ -83,6 +88,25 @@ TEST(MpcAllocations, NoHeapInAnyPath) {
   LONGS_EQUAL(0, static_cast<int>(g_mpcf.build()));
   const float xf[3] = {1.8f, 0.5f, -1.0f};
   for (int k = 0; k < 10; ++k) g_mpcf.solve(xf);
+  // nonlinear (LTV rebuilt every step), every linearization point, numeric Jacobians too
+  g_nl.resize(2, 15);
+  g_nl.C(0, 0) = g_nl.C(1, 1) = 1;
+  g_nl.Q(0, 0) = g_nl.Q(1, 1) = 10;
+  g_nl.Pf(0, 0) = g_nl.Pf(1, 1) = 10;
+  g_nl.R(0, 0) = g_nl.R(1, 1) = 0.1;
+  g_nl.u_lo(0) = -1;
+  g_nl.u_hi(0) = 1;
+  for (int k = 1; k < 15; ++k) g_nl.y_ref(k, 0) = 1;
+  double xn[3] = {0, 0, 0.3}, un[2] = {0, 0};
+  for (int k = 0; k < 16; ++k) {
+    g_nl.settings().point = static_cast<mpc::LinearizationPoint>(k % 4);
+    g_nl.settings().iterations = 1 + k % 2;
+    g_unicycle.analytic = k < 8;
+    LONGS_EQUAL(0, static_cast<int>(g_nl.solve(xn, un)));
+    un[0] = g_nl.u0()[0];
+    un[1] = g_nl.u0()[1];
+    for (int i = 0; i < 3; ++i) xn[i] = g_nl.simulated_state(1)[i];
+  }
   LONGS_EQUAL(0, c.allocations());
   CHECK_TRUE(steps == 120 && shortcuts > 10 && constrained > 10);
 }
