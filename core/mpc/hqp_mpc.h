@@ -26,8 +26,18 @@
 
 #include "core/hqp/hqp_solver.h"
 #include "core/hqp/stack.h"
+#include "core/mpc/row_sink.h"
 
 namespace hqpctl::mpc {
+
+/// Writable stage models of an HqpMpc (row-major, stage k at pointer + k * stride), for
+/// size-erased writers (the fleet's linearization).
+template <typename T>
+struct StageModels {
+  T* A = nullptr;  int lda = 0;  int A_stride = 0;
+  T* B = nullptr;  int ldb = 0;  int B_stride = 0;
+  T* c = nullptr;  int c_stride = 0;
+};
 
 template <typename T, int NX, int NU, int NP, int NL, int ME, int MI>
 class HqpMpc {
@@ -102,6 +112,18 @@ class HqpMpc {
 
   StackType& stack() { return stack_; }
   SolverType& solver() { return solver_; }
+  const SolverType& solver() const { return solver_; }
+  /// The stack behind the size-erased row interface (for writers compiled once per scalar).
+  RowSink<T>& sink() { return sink_; }
+  StageModels<T> stage_models() {
+    StageModels<T> m;
+    m.A = A_[0];  m.lda = NX;  m.A_stride = NX * NX;
+    m.B = B_[0];  m.ldb = NU;  m.B_stride = NX * NU;
+    m.c = c_[0];  m.c_stride = NX;
+    return m;
+  }
+  /// The solution z (num_variables() entries; deviations).
+  const T* z() const { return solver_.x(); }
 
   hqp::Status solve() { return solver_.solve(stack_); }
 
@@ -130,6 +152,7 @@ class HqpMpc {
   T x0_[NX];
   StackType stack_;
   SolverType solver_;
+  StackSink<StackType> sink_{stack_};
 };
 
 }  // namespace hqpctl::mpc

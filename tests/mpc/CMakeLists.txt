@@ -6,5 +6,14 @@ hqpctl_add_test(NAME test_mpc
   SOURCES test_mpc_lqr.cpp test_mpc_constrained.cpp test_mpc_errors.cpp test_mpc_alloc.cpp
           test_mpc_quadrotor.cpp test_mpc_warm.cpp test_mpc_closed_loop.cpp
           test_mpc_ltv.cpp test_mpc_nonlinear.cpp test_mpc_hqp.cpp
+          test_mpc_fleet.cpp
   LIBS hqpctl_mpc hqpctl_alloc_counter nlohmann_json::nlohmann_json TIMEOUT 120)
 target_compile_definitions(test_mpc PRIVATE HQPCTL_MPC_DATA="${HQPCTL_TEST_DATA_DIR}/mpc_quadrotor")
+
+# fleet_sim (host tool): formation reached, outputs written, exit codes.
+if(TARGET fleet_sim)
+  add_test(NAME fleet_sim.run
+    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:fleet_sim> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fleet_sim_out
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_fleet_sim.cmake)
+  set_tests_properties(fleet_sim.run PROPERTIES TIMEOUT 120)
+endif()

@@ -6,6 +6,7 @@
 #include "alloc_counter.h"
 #include "core/mpc/linear_mpc.h"
 #include "core/mpc/nonlinear_mpc.h"
+#include "core/mpc/unicycle_fleet.h"
 #include "unicycle_model.h"
 
 #include <CppUTest/TestHarness.h>
@@ -18,6 +19,7 @@ mpc::LinearMpc<float, Size> g_mpcf;
 test::Unicycle<double> g_unicycle;
 using NlSize = mpc::MpcSize<3, 2, 2, 15, 0, 0, true>;
 mpc::NonlinearMpc<double, NlSize> g_nl(g_unicycle);
+mpc::UnicycleFleet<double, 3, 5> g_fleet;
 
 template <typename Mpc>
 void set_up(Mpc& m) {
@@ -107,6 +109,15 @@ TEST(MpcAllocations, NoHeapInAnyPath) {
     un[1] = g_nl.u0()[1];
     for (int i = 0; i < 3; ++i) xn[i] = g_nl.simulated_state(1)[i];
   }
+  // the fleet (HQP-MPC over core/hqp)
+  double qf[9] = {0, 0, 0, 1, 0.2, 1.0, -0.5, 0.8, 2.0};
+  for (int k = 0; k < 10; ++k) {
+    for (int j = 0; j <= 5; ++j) g_fleet.centroid_ref(j, 0) = 0.1 * (k + j);
+    g_fleet.step(qf);
+    for (int i = 0; i < 3; ++i) qf[3 * i] += 0.1 * g_fleet.u0()[2 * i];
+  }
+  const double bad[9] = {0, 0, 0, 0, 0, 0, 0, 0, 1e300 * 1e300};
+  LONGS_EQUAL(static_cast<int>(hqp::Status::kInvalidInput), static_cast<int>(g_fleet.step(bad)));
   LONGS_EQUAL(0, c.allocations());
   CHECK_TRUE(steps == 120 && shortcuts > 10 && constrained > 10);
 }
