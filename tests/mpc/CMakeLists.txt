@@ -10,6 +10,19 @@ hqpctl_add_test(NAME test_mpc
   LIBS hqpctl_mpc hqpctl_alloc_counter nlohmann_json::nlohmann_json TIMEOUT 120)
 target_compile_definitions(test_mpc PRIVATE HQPCTL_MPC_DATA="${HQPCTL_TEST_DATA_DIR}/mpc_quadrotor")
 
+# mpc_solve (host tool) on tests/mpc/data: hand-worked results, exit codes.
+if(TARGET mpc_solve)
+  hqpctl_add_test(NAME test_mpc_solve_tool SOURCES test_mpc_solve_tool.cpp
+    LIBS nlohmann_json::nlohmann_json TIMEOUT 60)
+  add_dependencies(test_mpc_solve_tool mpc_solve)
+  target_include_directories(test_mpc_solve_tool PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_mpc_solve_tool PRIVATE
+    HQPCTL_MPC_SOLVE="$<TARGET_FILE:mpc_solve>"
+    HQPCTL_TOOL_TMP="${CMAKE_CURRENT_BINARY_DIR}"
+    HQPCTL_MPC_TOOL_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    HQPCTL_MPC_DATA="${HQPCTL_TEST_DATA_DIR}/mpc_quadrotor")
+endif()
+
 # fleet_sim (host tool): formation reached, outputs written, exit codes.
 if(TARGET fleet_sim)
   add_test(NAME fleet_sim.run

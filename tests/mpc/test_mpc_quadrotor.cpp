@@ -90,3 +90,60 @@ TEST(MpcQuadrotor, FloatInputFormLosesAccuracy) {
   const LoopResult f = closed_loop<float, 20>(mpc::Form::kInputs);
   CHECK_TRUE(f.u0_error > 1e-2);
 }
+
+// The quadrotor example: hovering (deviation 0), then a setpoint change of the position to
+// (1.5, -1.0, 0.8) m applied as a reference (y_ref = x_T = setpoint) without rebuilding the
+// matrices. Closed loop of the linear model, 250 steps (5 s): the inputs stay in the box and the
+// position settles at the setpoint (the setpoint is an equilibrium with u = 0).
+template <typename T>
+void setpoint_change(double* final_error, double* worst_box, int* saturated) {
+  using Size = mpc::MpcSize<12, 4, 12, 19>;
+  auto m = std::make_unique<mpc::LinearMpc<T, Size>>();
+  const test::QuadrotorBenchmark b = test::load_quadrotor(HQPCTL_MPC_DATA, 20);
+  CHECK_TRUE(test::load_quadrotor_model(b, *m));
+  LONGS_EQUAL(0, static_cast<int>(m->build()));
+  T x[12] = {};
+  *worst_box = 0;
+  *saturated = 0;
+  for (int s = 0; s < 250; ++s) {
+    if (s == 20) {
+      T sp[12] = {};
+      sp[0] = T(1.5);
+      sp[1] = T(-1.0);
+      sp[2] = T(0.8);
+      m->set_setpoint(sp, sp);
+      LONGS_EQUAL(0, static_cast<int>(m->update_references()));
+    }
+    LONGS_EQUAL(0, static_cast<int>(m->solve(x)));
+    T xn[12];
+    for (int i = 0; i < 12; ++i) {
+      double v = 0;
+      for (int j = 0; j < 12; ++j) v += b.A[i][j] * static_cast<double>(x[j]);
+      for (int j = 0; j < 4; ++j) v += b.B[i][j] * static_cast<double>(m->u0()[j]);
+      xn[i] = T(v);
+    }
+    bool sat = false;
+    for (int j = 0; j < 4; ++j) {
+      const double u = static_cast<double>(m->u0()[j]);
+      *worst_box = std::max(*worst_box, std::fabs(u) - 0.5);
+      sat = sat || std::fabs(u) > 0.5 - 1e-6;
+    }
+    *saturated += sat;
+    for (int i = 0; i < 12; ++i) x[i] = xn[i];
+  }
+  const double sp[3] = {1.5, -1.0, 0.8};
+  *final_error = 0;
+  for (int i = 0; i < 3; ++i) *final_error = std::max(*final_error, std::fabs(static_cast<double>(x[i]) - sp[i]));
+}
+
+TEST(MpcQuadrotor, HoverThenSetpointChange) {
+  double err = 0, box = 0, errf = 0, boxf = 0;
+  int sat = 0, satf = 0;
+  setpoint_change<double>(&err, &box, &sat);
+  setpoint_change<float>(&errf, &boxf, &satf);
+  std::printf("\n  setpoint change: final position error %.1e (float %.1e), box violation %.1e (float %.1e), "
+              "%d steps saturated\n", err, errf, box, boxf, sat);
+  CHECK_TRUE(err < 1e-3 && errf < 1e-3);
+  CHECK_TRUE(box <= 1e-12 && boxf <= 2e-5);
+  CHECK_TRUE(sat >= 5);  // the step saturates the motors: the bounds are part of the answer
+}
