@@ -6,7 +6,7 @@ hqpctl_add_test(NAME test_mpc
   SOURCES test_mpc_lqr.cpp test_mpc_constrained.cpp test_mpc_errors.cpp test_mpc_alloc.cpp
           test_mpc_quadrotor.cpp test_mpc_warm.cpp test_mpc_closed_loop.cpp
           test_mpc_ltv.cpp test_mpc_nonlinear.cpp test_mpc_hqp.cpp
-          test_mpc_fleet.cpp
+          test_mpc_fleet.cpp test_mpc_riccati_ipm.cpp
   LIBS hqpctl_mpc hqpctl_alloc_counter nlohmann_json::nlohmann_json TIMEOUT 120)
 target_compile_definitions(test_mpc PRIVATE HQPCTL_MPC_DATA="${HQPCTL_TEST_DATA_DIR}/mpc_quadrotor")
 

@@ -183,30 +183,30 @@ template <typename Mpc>
 bool load(const LtiData& d, Mpc& mpc) {
   using T = typename Mpc::Scalar;
   if (!mpc.resize(d.nx, d.nu, d.ny, d.P, d.M)) return false;
-  if (d.tv()) {
-    if (!Mpc::kTimeVarying) return false;
+  if (d.tv() && !Mpc::kTimeVarying) return false;
+  if (Mpc::kTimeVarying) {  // per-stage storage: every stage (constant data repeated)
     for (int k = 0; k < d.P; ++k) {
       for (int i = 0; i < d.nx; ++i) {
-        for (int j = 0; j < d.nx; ++j) mpc.A(k, i, j) = T(d.As[static_cast<size_t>(k)](i, j));
-        for (int j = 0; j < d.nu; ++j) mpc.B(k, i, j) = T(d.Bs[static_cast<size_t>(k)](i, j));
-        mpc.c(k, i) = T(d.cs[static_cast<size_t>(k)](i));
+        for (int j = 0; j < d.nx; ++j) mpc.A(k, i, j) = T(d.Ak(k)(i, j));
+        for (int j = 0; j < d.nu; ++j) mpc.B(k, i, j) = T(d.Bk(k)(i, j));
+        if (d.has_c) mpc.c(k, i) = T(d.ck(k)(i));
         mpc.x_lo(k + 1, i) = T(d.x_lo(i));
         mpc.x_hi(k + 1, i) = T(d.x_hi(i));
       }
       for (int i = 0; i < d.ny; ++i)
         for (int j = 0; j < d.nx; ++j) mpc.C(k, i, j) = T(d.C(i, j));
       for (int i = 0; i < d.nu; ++i) {
-        mpc.u_lo(k, i) = T(d.u_los[static_cast<size_t>(k)](i));
-        mpc.u_hi(k, i) = T(d.u_his[static_cast<size_t>(k)](i));
+        mpc.u_lo(k, i) = T(d.ulo(k)(i));
+        mpc.u_hi(k, i) = T(d.uhi(k)(i));
       }
     }
   }
   for (int i = 0; i < d.nx; ++i) {
     for (int j = 0; j < d.nx; ++j) {
-      if (!d.tv()) mpc.A(i, j) = T(d.A(i, j));
+      if (!Mpc::kTimeVarying) mpc.A(i, j) = T(d.A(i, j));
       mpc.Pf(i, j) = T(d.Pf(i, j));
     }
-    if (!d.tv()) {
+    if (!Mpc::kTimeVarying) {
       for (int j = 0; j < d.nu; ++j) mpc.B(i, j) = T(d.B(i, j));
       if (d.has_c) mpc.c(i) = T(d.c(i));
       mpc.x_lo(i) = T(d.x_lo(i));
@@ -214,7 +214,7 @@ bool load(const LtiData& d, Mpc& mpc) {
     }
   }
   for (int i = 0; i < d.ny; ++i) {
-    if (!d.tv())
+    if (!Mpc::kTimeVarying)
       for (int j = 0; j < d.nx; ++j) mpc.C(i, j) = T(d.C(i, j));
     for (int j = 0; j < d.ny; ++j) mpc.Q(i, j) = T(d.Q(i, j));
   }
@@ -223,7 +223,7 @@ bool load(const LtiData& d, Mpc& mpc) {
       mpc.R(i, j) = T(d.R(i, j));
       mpc.S(i, j) = T(d.S(i, j));
     }
-    if (!d.tv()) {
+    if (!Mpc::kTimeVarying) {
       mpc.u_lo(i) = T(d.u_lo(i));
       mpc.u_hi(i) = T(d.u_hi(i));
     }
