@@ -25,6 +25,7 @@
 
 #include "alloc_counter.h"
 #include "core/mpc/linear_mpc.h"
+#include "core/mpc/riccati_mpc.h"
 #include "core/mpc/unicycle_fleet.h"
 #include "quadrotor_data.h"
 
@@ -109,6 +110,47 @@ void benchmark_row() {
   std::printf("| %d | %d | %.2f | %.1f | %.1f | %.1f | %.0f / %.0f | %d | %.1e | %g | %.1f / %.1f / %.0f |\n", NH,
               4 * (NH - 1), warm.med, warm.max_replayed, warm.max_raw, cold, warm.it_med, warm.it_max, shortcuts, err,
               warm.allocs / (100.0 * g_reps), daqp[k], tiny[k], osqp[k]);
+}
+
+// The same benchmark by the multiple-shooting path with linear memory (RiccatiMpc).
+template <int NH>
+void ipm_row() {
+  auto m = std::make_unique<mpc::RiccatiMpc<double, 12, 4, NH - 1>>();
+  const test::QuadrotorBenchmark b = test::load_quadrotor(HQPCTL_MPC_DATA, NH);
+  m->resize(12, 4, NH - 1);
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j) {
+      m->A(i, j) = b.A[i][j];
+      m->Q(i, j) = b.Q[i][j];
+      m->Pf(i, j) = b.Pf[i][j];
+    }
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 4; ++j) m->B(i, j) = b.B[i][j];
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) m->R(i, j) = b.R[i][j];
+    m->u_lo(i) = b.umin;
+    m->u_hi(i) = b.umax;
+  }
+  const int reps = std::max(1, g_reps / 4);
+  std::vector<std::vector<double>> t(100);
+  std::vector<double> it(100);
+  double err = 0;
+  long allocs = 0;
+  for (int r = 0; r < reps; ++r)
+    for (int s = 0; s < 100; ++s) {
+      test::AllocationCounter c;
+      const double t0 = now_us();
+      m->solve(b.states[static_cast<size_t>(s)].data());
+      const double dt = now_us() - t0;
+      allocs += c.allocations();
+      t[static_cast<size_t>(s)].push_back(dt);
+      it[static_cast<size_t>(s)] = m->iterations();
+      for (int i = 0; i < 4; ++i)
+        err = std::max(err, std::fabs(m->u0()[i] - b.u0_exact[static_cast<size_t>(s)][static_cast<size_t>(i)]));
+    }
+  const Stats st = summarize(t, it, allocs, 0);
+  std::printf("| %d | %.1f | %.1f | %.0f / %.0f | %.1e | %zu | %g |\n", NH, st.med, st.max_replayed, st.it_med, st.it_max,
+              err, sizeof(*m), st.allocs / (100.0 * reps));
 }
 
 template <int P>
@@ -249,6 +291,12 @@ int main(int argc, char** argv) {
     benchmark_row<10>();
     benchmark_row<20>();
     benchmark_row<30>();
+    std::printf("\nthe same by the multiple-shooting QP with linear memory (RiccatiMpc: Riccati interior point, no warm start)\n\n");
+    std::printf("| NH | step median us | max (replayed) | iterations med / max | max abs(u0 - u0_exact) | object bytes | allocs/step |\n");
+    std::printf("|---|---|---|---|---|---|---|\n");
+    ipm_row<10>();
+    ipm_row<20>();
+    ipm_row<30>();
     std::printf("\n");
   }
   if (only.empty() || only == "horizon") {
