@@ -202,6 +202,81 @@ bool CondensedCore<T>::layout_rows(const ModelView<T>& m, const Options& opt) {
 //   held stage (k >= M):  P_k = Q^ + A~'P A~   (A~ carries u_{k-1} = u_{M-1} on)
 // with P = P_{k+1}, P_P = diag(Pf, 0). Stores K_k, the Cholesky factor L_k of D_k and
 // Pc_k = P_{k+1} c^_k (for the feedforward of the affine term).
+// A^_k (or A~_k at held stages) and Q^_k of the Riccati recursion (xi x xi, leading dimension xi).
+template <typename T>
+void CondensedCore<T>::stage_matrices(int k, T* Ah, T* Qh) const {
+  const int xi = nxi_, nu = nu_, nx = nx_;
+  const bool input = k < M_;
+  const T* Ak = A_(k);
+  const T* Bk = B_(k);
+  for (int i = 0; i < xi * xi; ++i) Ah[i] = Qh[i] = T(0);
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < nx; ++j) Ah[i * xi + j] = Ak[i * m_view_.lda + j];
+  if (augmented_ && !input) {  // the held input carried on: x' = A x + B u_{k-1}
+    for (int i = 0; i < nx; ++i)
+      for (int j = 0; j < nu; ++j) Ah[i * xi + nx + j] = Bk[i * m_view_.ldb + j];
+    for (int j = 0; j < nu; ++j) Ah[(nx + j) * xi + nx + j] = T(1);
+  }
+  if (k >= 1 && ny_ > 0) {  // C' Q C
+    const T* Ck = C_(k);
+    for (int a = 0; a < ny_; ++a)
+      for (int b = 0; b < ny_; ++b) {
+        const T qab = sym(m_view_.Q, m_view_.ldq, a, b);
+        if (qab == T(0)) continue;
+        for (int i = 0; i < nx; ++i) {
+          const T ci = qab * Ck[a * m_view_.ldc + i];
+          if (ci != T(0)) linalg::axpy(ci, Ck + b * m_view_.ldc, Qh + i * xi, nx);
+        }
+      }
+  }
+  if (augmented_ && input && has_rate_weight_)
+    for (int i = 0; i < nu; ++i)
+      for (int j = 0; j < nu; ++j) Qh[(nx + i) * xi + nx + j] = sym(m_view_.S, m_view_.lds, i, j);
+}
+
+// Input stage k: D_k = R^ + B^'P B^, G_k = S^ + B^'P A^, K_k = D_k^-1 G_k (stored with the
+// Cholesky factor L_k of D_k), and Pk -= G_k' K_k. T1 (xi x xi), Bh, PB (xi x nu), G (nu x xi)
+// and D (nu x nu) are scratch. False when D_k is not positive definite.
+template <typename T>
+bool CondensedCore<T>::input_stage(int k, const T* Pn, const T* Ah, T* Pk, T* T1, T* Bh, T* PB, T* G, T* D) {
+  const int xi = nxi_, nu = nu_, nx = nx_;
+  const T* Bk = B_(k);
+  for (int i = 0; i < xi * nu; ++i) Bh[i] = T(0);
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < nu; ++j) Bh[i * nu + j] = Bk[i * m_view_.ldb + j];
+  if (augmented_)
+    for (int j = 0; j < nu; ++j) Bh[(nx + j) * nu + j] = T(1);
+  dense::gemm(Pn, xi, Bh, nu, xi, xi, nu, PB, nu);     // PB = P B^
+  dense::gemm_tn(Bh, nu, PB, nu, xi, nu, nu, D, nu);   // D = B^' P B^
+  dense::gemm_tn(PB, nu, Ah, xi, xi, nu, xi, G, xi);   // G = B^' P A^
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j <= i; ++j) {
+      T dij = sym(m_view_.R, m_view_.ldr, i, j);
+      if (has_rate_weight_) dij += sym(m_view_.S, m_view_.lds, i, j);
+      D[i * nu + j] = D[j * nu + i] = T(0.5) * (D[i * nu + j] + D[j * nu + i]) + dij;
+    }
+  if (augmented_ && has_rate_weight_)  // cross term S^ = [0, -S]
+    for (int i = 0; i < nu; ++i)
+      for (int j = 0; j < nu; ++j) G[i * xi + nx + j] -= sym(m_view_.S, m_view_.lds, i, j);
+  T* Lk = w_.L + k * w_.nu_max * w_.nu_max;
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nu; ++j) Lk[i * w_.nu_max + j] = D[i * nu + j];
+  if (!dense::cholesky(Lk, w_.nu_max, nu, pd_tolerance<T>(opt_.definiteness_tolerance))) return false;
+  T* Kk = w_.K + k * w_.nu_max * w_.xi_max;
+  for (int c = 0; c < xi; ++c) {  // K_k = D^-1 G, column by column (T1's first nu entries)
+    for (int i = 0; i < nu; ++i) T1[i] = G[i * xi + c];
+    dense::solve_lower(Lk, w_.nu_max, nu, T1);
+    dense::solve_lower_t(Lk, w_.nu_max, nu, T1);
+    for (int i = 0; i < nu; ++i) Kk[i * w_.xi_max + c] = T1[i];
+  }
+  for (int i = 0; i < nu; ++i)  // Pk -= G' K
+    for (int a = 0; a < xi; ++a) {
+      const T g = G[i * xi + a];
+      if (g != T(0)) linalg::axpy(-g, Kk + i * w_.xi_max, Pk + a * xi, xi);
+    }
+  return true;
+}
+
 template <typename T>
 Status CondensedCore<T>::riccati() {
   const int xi = nxi_, nu = nu_, nx = nx_;
@@ -215,82 +290,18 @@ Status CondensedCore<T>::riccati() {
   T* PB = Bh + xi * nu;
   T* G = PB + xi * nu;
   T* D = G + nu * xi;
-  const T tol = pd_tolerance<T>(opt_.definiteness_tolerance);
   for (int i = 0; i < X2; ++i) Pn[i] = T(0);
   for (int i = 0; i < nx; ++i)
     for (int j = 0; j < nx; ++j) Pn[i * xi + j] = sym(m_view_.Pf, m_view_.ldpf, i, j);
   for (int k = P_ - 1; k >= 0; --k) {
-    const bool input = k < M_;
-    const T* Ak = A_(k);
-    const T* Bk = B_(k);
-    for (int i = 0; i < X2; ++i) Ah[i] = Qh[i] = T(0);
-    for (int i = 0; i < nx; ++i)
-      for (int j = 0; j < nx; ++j) Ah[i * xi + j] = Ak[i * m_view_.lda + j];
-    if (augmented_ && !input) {
-      for (int i = 0; i < nx; ++i)
-        for (int j = 0; j < nu; ++j) Ah[i * xi + nx + j] = Bk[i * m_view_.ldb + j];
-      for (int j = 0; j < nu; ++j) Ah[(nx + j) * xi + nx + j] = T(1);
-    }
-    if (k >= 1 && ny_ > 0) {  // C' Q C
-      const T* Ck = C_(k);
-      for (int a = 0; a < ny_; ++a)
-        for (int b = 0; b < ny_; ++b) {
-          const T qab = sym(m_view_.Q, m_view_.ldq, a, b);
-          if (qab == T(0)) continue;
-          for (int i = 0; i < nx; ++i) {
-            const T ci = qab * Ck[a * m_view_.ldc + i];
-            if (ci != T(0)) linalg::axpy(ci, Ck + b * m_view_.ldc, Qh + i * xi, nx);
-          }
-        }
-    }
-    if (augmented_ && input && has_rate_weight_)
-      for (int i = 0; i < nu; ++i)
-        for (int j = 0; j < nu; ++j) Qh[(nx + i) * xi + nx + j] = sym(m_view_.S, m_view_.lds, i, j);
-    // Pc_k = P_{k+1} c^_k
-    T* pc = w_.Pc + k * w_.xi_max;
+    stage_matrices(k, Ah, Qh);
+    T* pc = w_.Pc + k * w_.xi_max;  // Pc_k = P_{k+1} c^_k
     const T* ck = c_(k);
     for (int i = 0; i < xi; ++i) pc[i] = ck ? linalg::dot(Pn + i * xi, ck, nx) : T(0);
     dense::gemm(Pn, xi, Ah, xi, xi, xi, xi, T1, xi);      // T1 = P A^
     dense::gemm_tn(Ah, xi, T1, xi, xi, xi, xi, Pk, xi);   // Pk = A^' P A^
     for (int i = 0; i < X2; ++i) Pk[i] += Qh[i];
-    if (input) {
-      for (int i = 0; i < xi * nu; ++i) Bh[i] = T(0);
-      for (int i = 0; i < nx; ++i)
-        for (int j = 0; j < nu; ++j) Bh[i * nu + j] = Bk[i * m_view_.ldb + j];
-      if (augmented_)
-        for (int j = 0; j < nu; ++j) Bh[(nx + j) * nu + j] = T(1);
-      dense::gemm(Pn, xi, Bh, nu, xi, xi, nu, PB, nu);     // PB = P B^
-      dense::gemm_tn(Bh, nu, PB, nu, xi, nu, nu, D, nu);   // D = B^' P B^
-      dense::gemm_tn(PB, nu, Ah, xi, xi, nu, xi, G, xi);   // G = B^' P A^
-      for (int i = 0; i < nu; ++i)
-        for (int j = 0; j <= i; ++j) {
-          T dij = sym(m_view_.R, m_view_.ldr, i, j);
-          if (has_rate_weight_) dij += sym(m_view_.S, m_view_.lds, i, j);
-          D[i * nu + j] = D[j * nu + i] = T(0.5) * (D[i * nu + j] + D[j * nu + i]) + dij;
-        }
-      if (augmented_ && has_rate_weight_)  // cross term S^ = [0, -S]
-        for (int i = 0; i < nu; ++i)
-          for (int j = 0; j < nu; ++j) G[i * xi + nx + j] -= sym(m_view_.S, m_view_.lds, i, j);
-      // D_k = L L'
-      T* Lk = w_.L + k * w_.nu_max * w_.nu_max;
-      for (int i = 0; i < nu; ++i)
-        for (int j = 0; j < nu; ++j) Lk[i * w_.nu_max + j] = D[i * nu + j];
-      if (!dense::cholesky(Lk, w_.nu_max, nu, tol)) return Status::kNotPositiveDefinite;
-      // K_k = D^-1 G, column by column (T1's first nu entries as the column buffer)
-      T* Kk = w_.K + k * w_.nu_max * w_.xi_max;
-      for (int c = 0; c < xi; ++c) {
-        for (int i = 0; i < nu; ++i) T1[i] = G[i * xi + c];
-        dense::solve_lower(Lk, w_.nu_max, nu, T1);
-        dense::solve_lower_t(Lk, w_.nu_max, nu, T1);
-        for (int i = 0; i < nu; ++i) Kk[i * w_.xi_max + c] = T1[i];
-      }
-      // Pk -= G' K
-      for (int i = 0; i < nu; ++i)
-        for (int a = 0; a < xi; ++a) {
-          const T g = G[i * xi + a];
-          if (g != T(0)) linalg::axpy(-g, Kk + i * w_.xi_max, Pk + a * xi, xi);
-        }
-    }
+    if (k < M_ && !input_stage(k, Pn, Ah, Pk, T1, Bh, PB, G, D)) return Status::kNotPositiveDefinite;
     for (int i = 0; i < xi; ++i)
       for (int j = 0; j < i; ++j) Pk[i * xi + j] = Pk[j * xi + i] = T(0.5) * (Pk[i * xi + j] + Pk[j * xi + i]);
     if (!dense::all_finite(Pk, xi, xi, xi)) return Status::kNotPositiveDefinite;

@@ -83,6 +83,8 @@ class CondensedCore {
   bool references_valid(const ReferenceView<T>& r) const;
   bool layout_rows(const ModelView<T>& m, const Options& opt);
   Status riccati();
+  void stage_matrices(int k, T* Ah, T* Qh) const;
+  bool input_stage(int k, const T* Pn, const T* Ah, T* Pk, T* T1, T* Bh, T* PB, T* G, T* D);
   void feedforward();
   void fill_decision_columns();
   void fill_parameter_columns();

@@ -397,46 +397,33 @@ T RiccatiIpmCore<T>::cost() const {
   return J;
 }
 
+// Start: inputs at 0 clipped into their bounds, states simulated, slacks max(s(v), 1),
+// multipliers 1. Returns the number of bounds, or -1 when more state components carry bounds
+// than the workspace has room for.
 template <typename T>
-Status RiccatiIpmCore<T>::solve(const ModelView<T>& m, const ReferenceView<T>& r, const IpmOptions& o,
-                                const T* x0) {
-  iterations_ = 0;
-  const Status v = validate(m, r, x0);
-  if (v != Status::kOptimal) {
-    for (int i = 0; i < w_.horizon_max * w_.nu_max; ++i) w_.u[i] = T(0);
-    return v;
-  }
-  m_ = m;
-  r_ = r;
-  nx_ = m.nx;
-  nu_ = m.nu;
-  ny_ = m.ny;
-  P_ = m.horizon;
-  nb_ = 2 * w_.nu_max + 2 * w_.nbx_max;
-  // bounded state components
+int RiccatiIpmCore<T>::initialize(const T* x0) {
   int nbx = 0;
   for (int j = 0; j < w_.nbx_max; ++j) w_.bx[j] = -1;
   for (int c = 0; c < nx_; ++c) {
     bool any = false;
     for (int k = 0; k < P_ && !any; ++k)
-      any = (m.x_lo && finite_bound(m.x_lo[k * m.xb_stride + c])) || (m.x_hi && finite_bound(m.x_hi[k * m.xb_stride + c]));
+      any = (m_.x_lo && finite_bound(m_.x_lo[k * m_.xb_stride + c])) ||
+            (m_.x_hi && finite_bound(m_.x_hi[k * m_.xb_stride + c]));
     if (!any) continue;
-    if (nbx >= w_.nbx_max) return Status::kInvalidInput;
+    if (nbx >= w_.nbx_max) return -1;
     w_.bx[nbx++] = c;
   }
-  // C'QC
-  for (int i = 0; i < nx_; ++i)
+  for (int i = 0; i < nx_; ++i)  // C'QC
     for (int j = 0; j < nx_; ++j) {
       T s = T(0);
       for (int a = 0; a < ny_; ++a)
         for (int b = 0; b < ny_; ++b) {
-          const T ca = m.C ? m.C[a * m.ldc + i] : (a == i ? T(1) : T(0));
-          const T cb = m.C ? m.C[b * m.ldc + j] : (b == j ? T(1) : T(0));
-          s += ca * sym(m.Q, m.ldq, a, b) * cb;
+          const T ca = m_.C ? m_.C[a * m_.ldc + i] : (a == i ? T(1) : T(0));
+          const T cb = m_.C ? m_.C[b * m_.ldc + j] : (b == j ? T(1) : T(0));
+          s += ca * sym(m_.Q, m_.ldq, a, b) * cb;
         }
       w_.CQC[i * w_.nx_max + j] = s;
     }
-  // start: inputs at 0 clipped into their bounds, states simulated, slacks >= 1, multipliers 1
   for (int i = 0; i < nx_; ++i) w_.x[i] = x0[i];
   for (int k = 0; k < P_; ++k)
     for (int i = 0; i < nu_; ++i) {
@@ -458,15 +445,100 @@ Status RiccatiIpmCore<T>::solve(const ModelView<T>& m, const ReferenceView<T>& r
       w_.lam[k * nb_ + s] = T(1);
       ++active;
     }
+  return active;
+}
+
+// dt, dlam of bound slot s of stage k for the last Newton solve; sigma_mu and corrector as in
+// solve_newton.
+template <typename T>
+void RiccatiIpmCore<T>::bound_step(int k, int s, T sigma_mu, bool corrector, T* dt, T* dl) const {
+  const Bound b = bound(k, s);
+  const T t = w_.t[k * nb_ + s], lam = w_.lam[k * nb_ + s], a = T(b.sign);
+  const T res = t - a * (var(k, s) - b.value);
+  *dt = a * dvar(k, s) - res;
+  const T rc = t * lam + (corrector ? w_.prod[k * nb_ + s] - sigma_mu : T(0));
+  *dl = (-rc - lam * *dt) / t;
+}
+
+// One Mehrotra iteration at complementarity mu: factor, predictor (affine) step, centering
+// sigma = (mu_aff / mu)^3, corrector step, update. False when a D_k is not definite.
+template <typename T>
+bool RiccatiIpmCore<T>::iterate(T mu, int active, T frac) {
+  if (!factor()) return false;
+  solve_newton(T(0), false);
+  T ap = T(1), ad = T(1);
+  for (int k = 0; k < P_; ++k)
+    for (int s = 0; s < nb_; ++s) {
+      if (!bound(k, s).on) continue;
+      T dt, dl;
+      bound_step(k, s, T(0), false, &dt, &dl);
+      if (dt < T(0)) ap = std::fmin(ap, -w_.t[k * nb_ + s] / dt);
+      if (dl < T(0)) ad = std::fmin(ad, -w_.lam[k * nb_ + s] / dl);
+      w_.prod[k * nb_ + s] = dt * dl;
+    }
+  T mu_aff = T(0);
+  for (int k = 0; k < P_ && active > 0; ++k)
+    for (int s = 0; s < nb_; ++s) {
+      if (!bound(k, s).on) continue;
+      T dt, dl;
+      bound_step(k, s, T(0), false, &dt, &dl);
+      mu_aff += (w_.t[k * nb_ + s] + ap * dt) * (w_.lam[k * nb_ + s] + ad * dl);
+    }
+  if (active > 0) mu_aff /= T(active);
+  const T ratio = mu > T(0) ? mu_aff / mu : T(0);
+  const T sigma_mu = ratio * ratio * ratio * mu;
+  solve_newton(sigma_mu, true);
+  ap = T(1);
+  ad = T(1);
+  for (int k = 0; k < P_; ++k)
+    for (int s = 0; s < nb_; ++s) {
+      if (!bound(k, s).on) continue;
+      T dt, dl;
+      bound_step(k, s, sigma_mu, true, &dt, &dl);
+      if (dt < T(0)) ap = std::fmin(ap, -frac * w_.t[k * nb_ + s] / dt);
+      if (dl < T(0)) ad = std::fmin(ad, -frac * w_.lam[k * nb_ + s] / dl);
+    }
+  // slacks and multipliers first (their steps read the old v), then u and x
+  for (int k = 0; k < P_; ++k)
+    for (int s = 0; s < nb_; ++s) {
+      if (!bound(k, s).on) continue;
+      T dt, dl;
+      bound_step(k, s, sigma_mu, true, &dt, &dl);
+      w_.t[k * nb_ + s] += ap * dt;
+      w_.lam[k * nb_ + s] += ad * dl;
+    }
+  for (int k = 0; k < P_; ++k)
+    for (int i = 0; i < nu_; ++i) w_.u[k * w_.nu_max + i] += ap * w_.du[k * w_.nu_max + i];
+  rollout();
+  return true;
+}
+
+template <typename T>
+Status RiccatiIpmCore<T>::solve(const ModelView<T>& m, const ReferenceView<T>& r, const IpmOptions& o,
+                                const T* x0) {
+  iterations_ = 0;
+  const Status v = validate(m, r, x0);
+  if (v != Status::kOptimal) {
+    for (int i = 0; i < w_.horizon_max * w_.nu_max; ++i) w_.u[i] = T(0);
+    return v;
+  }
+  m_ = m;
+  r_ = r;
+  nx_ = m.nx;
+  nu_ = m.nu;
+  ny_ = m.ny;
+  P_ = m.horizon;
+  nb_ = 2 * w_.nu_max + 2 * w_.nbx_max;
+  const int active = initialize(x0);
+  if (active < 0) return Status::kInvalidInput;
   // float: the stationarity residual of the adjoint stalls near 1e-4 of its scale (rounding of the
   // long recursions), so float converges to 1e-3 relative, and 1e-6 in complementarity
-  const T tol = static_cast<T>(sizeof(T) == sizeof(float) ? (o.tolerance > 1e-3 ? o.tolerance : 1e-3) : o.tolerance);
-  const T frac = static_cast<T>(o.step_fraction);
-  const T mu_tol = static_cast<T>(sizeof(T) == sizeof(float) ? (o.complementarity_tolerance > 1e-6 ? o.complementarity_tolerance : 1e-6)
-                                                             : o.complementarity_tolerance);
+  const bool single = sizeof(T) == sizeof(float);
+  const T tol = static_cast<T>(single ? (o.tolerance > 1e-3 ? o.tolerance : 1e-3) : o.tolerance);
+  const T mu_tol = static_cast<T>(single ? (o.complementarity_tolerance > 1e-6 ? o.complementarity_tolerance : 1e-6)
+                                         : o.complementarity_tolerance);
   Status st = Status::kMaxIterations;
   for (int it = 0; it <= o.max_iterations; ++it) {
-    // convergence test
     T mu = T(0), worst_r = T(0);
     for (int k = 0; k < P_; ++k)
       for (int s = 0; s < nb_; ++s) {
@@ -476,8 +548,7 @@ Status RiccatiIpmCore<T>::solve(const ModelView<T>& m, const ReferenceView<T>& r
         const T rr = w_.t[k * nb_ + s] - T(b.sign) * (var(k, s) - b.value);
         worst_r = std::fmax(worst_r, std::fabs(rr) / (T(1) + std::fabs(b.value)));
       }
-    mu = active > 0 ? mu / T(active) : T(0);
-    mu_ = mu;
+    mu_ = mu = active > 0 ? mu / T(active) : T(0);
     T scale = T(1);
     const T stat = stationarity(&scale);
     if (stat <= tol * scale && worst_r <= tol && mu <= mu_tol) {
@@ -486,77 +557,13 @@ Status RiccatiIpmCore<T>::solve(const ModelView<T>& m, const ReferenceView<T>& r
     }
     if (it == o.max_iterations) break;
     iterations_ = it + 1;
-    if (!factor()) {
+    if (!iterate(mu, active, static_cast<T>(o.step_fraction))) {
       // At the first iteration: the stage Hessians themselves are not definite. Later: the
       // iterates diverged (the barrier weights overflow: typically infeasible bounds, for
-      // which this method gives no certificate). Either way the inputs are the last finite
-      // iterate.
+      // which this method gives no certificate). The inputs are the last finite iterate.
       st = it == 0 ? Status::kNotPositiveDefinite : Status::kMaxIterations;
       break;
     }
-    // predictor
-    solve_newton(T(0), false);
-    T ap = T(1), ad = T(1);
-    for (int k = 0; k < P_; ++k)
-      for (int s = 0; s < nb_; ++s) {
-        const Bound b = bound(k, s);
-        if (!b.on) continue;
-        const T t = w_.t[k * nb_ + s], lam = w_.lam[k * nb_ + s], a = T(b.sign);
-        const T res = t - a * (var(k, s) - b.value);
-        const T dt = a * dvar(k, s) - res;
-        const T dl = (-t * lam - lam * dt) / t;
-        if (dt < T(0)) ap = std::fmin(ap, -t / dt);
-        if (dl < T(0)) ad = std::fmin(ad, -lam / dl);
-        w_.prod[k * nb_ + s] = dt * dl;
-      }
-    T mu_aff = T(0);
-    for (int k = 0; k < P_ && active > 0; ++k)
-      for (int s = 0; s < nb_; ++s) {
-        const Bound b = bound(k, s);
-        if (!b.on) continue;
-        const T t = w_.t[k * nb_ + s], lam = w_.lam[k * nb_ + s], a = T(b.sign);
-        const T res = t - a * (var(k, s) - b.value);
-        const T dt = a * dvar(k, s) - res;
-        const T dl = (-t * lam - lam * dt) / t;
-        mu_aff += (t + ap * dt) * (lam + ad * dl);
-      }
-    if (active > 0) mu_aff /= T(active);
-    const T ratio = mu > T(0) ? mu_aff / mu : T(0);
-    const T sigma = ratio * ratio * ratio;
-    // corrector
-    solve_newton(sigma * mu, true);
-    ap = T(1);
-    ad = T(1);
-    for (int k = 0; k < P_; ++k)
-      for (int s = 0; s < nb_; ++s) {
-        const Bound b = bound(k, s);
-        if (!b.on) continue;
-        const T t = w_.t[k * nb_ + s], lam = w_.lam[k * nb_ + s], a = T(b.sign);
-        const T res = t - a * (var(k, s) - b.value);
-        const T dt = a * dvar(k, s) - res;
-        const T rc = t * lam + w_.prod[k * nb_ + s] - sigma * mu;
-        const T dl = (-rc - lam * dt) / t;
-        if (dt < T(0)) ap = std::fmin(ap, -frac * t / dt);
-        if (dl < T(0)) ad = std::fmin(ad, -frac * lam / dl);
-      }
-    // update: slacks and multipliers first (they read the old v), then u and x
-    for (int k = 0; k < P_; ++k)
-      for (int s = 0; s < nb_; ++s) {
-        const Bound b = bound(k, s);
-        if (!b.on) continue;
-        T& t = w_.t[k * nb_ + s];
-        T& lam = w_.lam[k * nb_ + s];
-        const T a = T(b.sign);
-        const T res = t - a * (var(k, s) - b.value);
-        const T dt = a * dvar(k, s) - res;
-        const T rc = t * lam + w_.prod[k * nb_ + s] - sigma * mu;
-        const T dl = (-rc - lam * dt) / t;
-        t += ap * dt;
-        lam += ad * dl;
-      }
-    for (int k = 0; k < P_; ++k)
-      for (int i = 0; i < nu_; ++i) w_.u[k * w_.nu_max + i] += ap * w_.du[k * w_.nu_max + i];
-    rollout();
     if (active == 0) {  // an unconstrained LQ: the Newton step is its solution
       st = Status::kOptimal;
       break;

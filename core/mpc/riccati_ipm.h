@@ -80,6 +80,9 @@ class RiccatiIpmCore {
   T var(int k, int slot) const;    ///< the variable a bound slot of stage k acts on
   T dvar(int k, int slot) const;
   void rollout();
+  int initialize(const T* x0);
+  void bound_step(int k, int s, T sigma_mu, bool corrector, T* dt, T* dl) const;
+  bool iterate(T mu, int active, T frac);
   T grad_x(int k, int i) const;    ///< d cost / d x_k[i] (k = 1 .. P)
   T grad_u(int k, int i) const;
   bool factor();
