@@ -93,12 +93,11 @@ bool FleetCore<T>::linearize(const T* q, const FleetSettings& s, const StageMode
   return true;
 }
 
+// Level 0 (after the dynamics): input limits on u = u_bar + u~.
 template <typename T>
-int FleetCore<T>::add_tasks(RowSink<T>& sink, const FleetSettings& s) {
-  const int ldx = 3 * w_.n_max, ldu = 2 * w_.n_max;
-  const T inf = T(qp::kInfinity);
+void FleetCore<T>::add_limits(RowSink<T>& sink, const FleetSettings& s) {
+  const int ldu = 2 * w_.n_max;
   const T vmax = static_cast<T>(s.v_max), wmax = static_cast<T>(s.omega_max);
-  // level 0 (after the dynamics): input limits on u = u_bar + u~
   for (int k = 0; k < P_; ++k)
     for (int r = 0; r < n_; ++r) {
       const T vb = w_.ubar[k * ldu + 2 * r], wb = w_.ubar[k * ldu + 2 * r + 1];
@@ -107,11 +106,17 @@ int FleetCore<T>::add_tasks(RowSink<T>& sink, const FleetSettings& s) {
       row = sink.add_inequality(-wmax - wb, wmax - wb, T(1));
       if (row) row[ui(k, 2 * r + 1)] = T(1);
     }
-  // level 1: minimum distance, linearized around the predicted positions
-  sink.add_level();
+}
+
+// Level 1: minimum distance, linearized around the predicted positions. Returns the rows that
+// did not fit.
+template <typename T>
+int FleetCore<T>::add_distances(RowSink<T>& sink, const FleetSettings& s) {
+  const int ldx = 3 * w_.n_max;
+  const T inf = T(qp::kInfinity);
+  const T dmin = static_cast<T>(s.min_distance), act = static_cast<T>(s.pair_activation);
   int dropped = 0;
   distance_rows_ = 0;
-  const T dmin = static_cast<T>(s.min_distance), act = static_cast<T>(s.pair_activation);
   for (int k = 1; k <= P_; ++k)
     for (int i = 0; i < n_; ++i)
       for (int j = i + 1; j < n_; ++j) {
@@ -132,9 +137,15 @@ int FleetCore<T>::add_tasks(RowSink<T>& sink, const FleetSettings& s) {
         row[xi(k, 3 * j)] = -nx;
         row[xi(k, 3 * j + 1)] = -ny;
       }
-  // level 2: centroid reference
-  sink.add_level();
+  return dropped;
+}
+
+// Levels 2 and 3: the centroid reference, and the circle along each unicycle's direction n_i.
+template <typename T>
+void FleetCore<T>::add_formation(RowSink<T>& sink, const FleetSettings& s) {
+  const int ldx = 3 * w_.n_max;
   const T inv_n = T(1) / static_cast<T>(n_);
+  sink.add_level();
   for (int k = 1; k <= P_; ++k)
     for (int c = 0; c < 2; ++c) {
       T mean = T(0);
@@ -143,7 +154,6 @@ int FleetCore<T>::add_tasks(RowSink<T>& sink, const FleetSettings& s) {
       if (!row) continue;
       for (int r = 0; r < n_; ++r) row[xi(k, 3 * r + c)] = inv_n;
     }
-  // level 3: on the circle around the centroid, along each unicycle's direction n_i
   sink.add_level();
   const T rad = static_cast<T>(s.radius);
   for (int k = 1; k <= P_; ++k) {
@@ -161,8 +171,16 @@ int FleetCore<T>::add_tasks(RowSink<T>& sink, const FleetSettings& s) {
       }
     }
   }
-  // level 4: effort
-  sink.add_level();
+}
+
+template <typename T>
+int FleetCore<T>::add_tasks(RowSink<T>& sink, const FleetSettings& s) {
+  add_limits(sink, s);  // level 0, after the dynamics
+  sink.add_level();     // level 1
+  const int dropped = add_distances(sink, s);
+  add_formation(sink, s);  // levels 2, 3
+  sink.add_level();        // level 4: effort
+  const int ldu = 2 * w_.n_max;
   const T we = static_cast<T>(s.effort_weight);
   for (int k = 0; k < P_; ++k)
     for (int i = 0; i < nu_; ++i) {

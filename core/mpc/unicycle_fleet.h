@@ -91,6 +91,9 @@ class FleetCore {
   FleetErrors<T> errors(const T* q, const FleetSettings& s) const;
 
  private:
+  void add_limits(RowSink<T>& sink, const FleetSettings& s);
+  int add_distances(RowSink<T>& sink, const FleetSettings& s);
+  void add_formation(RowSink<T>& sink, const FleetSettings& s);
   int xi(int k, int i) const { return (k - 1) * (nx_ + nu_) + i; }      // x~_k[i], k >= 1
   int ui(int k, int i) const { return k * (nx_ + nu_) + nx_ + i; }      // u~_k[i]
   FleetWorkspace<T> w_;

@@ -133,6 +133,43 @@ void write_gif_script(const Args& a, const std::vector<Sample>& log, const std::
   std::fclose(f);
 }
 
+bool write_csv(const Args& a, const std::vector<Sample>& log, const std::string& csv) {
+  FILE* f = std::fopen(csv.c_str(), "w");
+  if (!f) return false;
+  std::fprintf(f, "t,cx_ref,cy_ref,cx,cy,centroid_err,radius_err,min_dist,solve_ms,qp_iterations");
+  for (int i = 1; i <= a.n; ++i) std::fprintf(f, ",x%d,y%d,th%d,v%d,w%d", i, i, i, i, i);
+  std::fprintf(f, "\n");
+  for (const Sample& s2 : log) {
+    std::fprintf(f, "%.3f,%.9g,%.9g,%.9g,%.9g,%.6e,%.6e,%.6e,%.4f,%d", s2.t, s2.cref[0], s2.cref[1], s2.c[0],
+                 s2.c[1], s2.centroid_err, s2.radius_err, s2.min_dist, s2.ms, s2.iterations);
+    for (int i = 0; i < a.n; ++i)
+      std::fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g", s2.q[static_cast<size_t>(3 * i)], s2.q[static_cast<size_t>(3 * i + 1)],
+                   s2.q[static_cast<size_t>(3 * i + 2)], s2.u[static_cast<size_t>(2 * i)], s2.u[static_cast<size_t>(2 * i + 1)]);
+    std::fprintf(f, "\n");
+  }
+  std::fclose(f);
+  return true;
+}
+
+// PNG (host_sim/scripts/plot_fleet.gp), GIF and frame strip (a generated gnuplot script).
+void make_plots(const Args& a, const std::vector<Sample>& log, const std::string& csv, std::string* png,
+                std::string* gif, std::string* strip) {
+  *png = a.out + "/fleet.png";
+  *gif = a.out + "/fleet.gif";
+  *strip = a.out + "/fleet_frames.png";
+  char cmd[2048];
+  std::snprintf(cmd, sizeof cmd,
+                "gnuplot -e \"csv='%s'; png='%s'; n=%d; r=%g; dmin=%g; title='fleet_sim N=%d P=%d path=%s'\" %s "
+                "2> %s/gnuplot.log",
+                csv.c_str(), png->c_str(), a.n, a.radius, a.min_distance, a.n, a.horizon, a.path.c_str(),
+                HQPCTL_FLEET_PLOT_SCRIPT, a.out.c_str());
+  if (std::system(cmd) != 0) *png = "(gnuplot failed: see " + a.out + "/gnuplot.log)";
+  const std::string script = a.out + "/fleet_anim.gp";
+  write_gif_script(a, log, csv, *gif, *strip, script);
+  std::snprintf(cmd, sizeof cmd, "gnuplot %s 2>> %s/gnuplot.log", script.c_str(), a.out.c_str());
+  if (std::system(cmd) != 0) *gif = *strip = "(gnuplot failed: see " + a.out + "/gnuplot.log)";
+}
+
 template <int N, int P>
 int run(const Args& a) {
   auto fleet = std::make_unique<UnicycleFleet<double, N, P>>();  // large: heap in this host tool
@@ -213,48 +250,20 @@ int run(const Args& a) {
     reached = log[k].t;
   }
   const std::string csv = a.out + "/fleet.csv";
-  FILE* f = std::fopen(csv.c_str(), "w");
-  if (!f) {
+  if (!write_csv(a, log, csv)) {
     std::fprintf(stderr, "fleet_sim: cannot write %s (does %s exist?)\n", csv.c_str(), a.out.c_str());
     return 2;
   }
-  std::fprintf(f, "t,cx_ref,cy_ref,cx,cy,centroid_err,radius_err,min_dist,solve_ms,qp_iterations");
-  for (int i = 1; i <= a.n; ++i) std::fprintf(f, ",x%d,y%d,th%d,v%d,w%d", i, i, i, i, i);
-  std::fprintf(f, "\n");
-  for (const Sample& s2 : log) {
-    std::fprintf(f, "%.3f,%.9g,%.9g,%.9g,%.9g,%.6e,%.6e,%.6e,%.4f,%d", s2.t, s2.cref[0], s2.cref[1], s2.c[0],
-                 s2.c[1], s2.centroid_err, s2.radius_err, s2.min_dist, s2.ms, s2.iterations);
-    for (int i = 0; i < a.n; ++i)
-      std::fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g", s2.q[static_cast<size_t>(3 * i)], s2.q[static_cast<size_t>(3 * i + 1)],
-                   s2.q[static_cast<size_t>(3 * i + 2)], s2.u[static_cast<size_t>(2 * i)], s2.u[static_cast<size_t>(2 * i + 1)]);
-    std::fprintf(f, "\n");
-  }
-  std::fclose(f);
   std::vector<double> ms;
   for (const Sample& s2 : log) ms.push_back(s2.ms);
   std::sort(ms.begin(), ms.end());
   std::string png = "(no plots)", gif = "(no plots)", strip = "(no plots)";
-  if (a.plots) {
-    png = a.out + "/fleet.png";
-    gif = a.out + "/fleet.gif";
-    strip = a.out + "/fleet_frames.png";
-    char cmd[2048];
-    std::snprintf(cmd, sizeof cmd,
-                  "gnuplot -e \"csv='%s'; png='%s'; n=%d; r=%g; dmin=%g; title='fleet_sim N=%d P=%d path=%s'\" %s "
-                  "2> %s/gnuplot.log",
-                  csv.c_str(), png.c_str(), a.n, a.radius, a.min_distance, a.n, a.horizon, a.path.c_str(),
-                  HQPCTL_FLEET_PLOT_SCRIPT, a.out.c_str());
-    if (std::system(cmd) != 0) png = "(gnuplot failed: see " + a.out + "/gnuplot.log)";
-    const std::string script = a.out + "/fleet_anim.gp";
-    write_gif_script(a, log, csv, gif, strip, script);
-    std::snprintf(cmd, sizeof cmd, "gnuplot %s 2>> %s/gnuplot.log", script.c_str(), a.out.c_str());
-    if (std::system(cmd) != 0) gif = strip = "(gnuplot failed: see " + a.out + "/gnuplot.log)";
-  }
+  if (a.plots) make_plots(a, log, csv, &png, &gif, &strip);
   const Sample& last = log.back();
   std::printf("fleet_sim: N=%d horizon=%d radius=%g path=%s seed=%u: %d steps, %d not optimal\n", a.n, a.horizon,
               a.radius, a.path.c_str(), a.seed, steps, failures);
-  std::printf("  formation %s (tolerance %g m, deadline %g s)%s\n", reached >= 0 && reached <= a.deadline ? "reached" : "NOT reached",
-              a.tolerance, a.deadline, reached >= 0 ? "" : "");
+  std::printf("  formation %s (tolerance %g m, deadline %g s)\n",
+              reached >= 0 && reached <= a.deadline ? "reached" : "NOT reached", a.tolerance, a.deadline);
   if (reached >= 0) std::printf("  reached at t = %.1f s and kept to the end\n", reached);
   std::printf("  final: radius error %.2e m, centroid error %.2e m; min distance over the run %.3f m (d_min %g)\n",
               last.radius_err, last.centroid_err, min_dist_run, a.min_distance);

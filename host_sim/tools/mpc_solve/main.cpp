@@ -101,97 +101,104 @@ std::vector<double> bound(const json& b, const char* key, int n, double absent) 
   return out;
 }
 
+template <typename Setter>
+void fill(Setter&& at, const std::vector<double>& v, int r, int c) {
+  for (int i = 0; i < r; ++i)
+    for (int j = 0; j < c; ++j) at(i, j) = v[static_cast<size_t>(i * c + j)];
+}
+
+struct Dims {
+  int nx, nu, ny, N, M;
+  bool ltv;
+};
+
+// Dynamics and outputs: A, B (C, c) or the per-stage "ltv" lists.
 template <typename Mpc>
-json solve(const json& doc, Mpc& m, int reps) {
-  const bool ltv = doc.contains("ltv");
-  const int nx = get_int(doc, "nx", -1, 1, kNx);
-  const int nu = get_int(doc, "nu", -1, 1, kNu);
-  const int ny = get_int(doc, "ny", nx, 0, kNy);
-  const int N = get_int(doc, "N", -1, 1, kHorizon);
-  const int M = get_int(doc, "M", N, 1, N);
-  if (!m.resize(nx, nu, ny, N, M)) throw InputError("sizes above the capacity");
-  auto fill = [](auto&& setter, const std::vector<double>& v, int r, int c) {
-    for (int i = 0; i < r; ++i)
-      for (int j = 0; j < c; ++j) setter(i, j) = v[static_cast<size_t>(i * c + j)];
-  };
-  if (ltv) {
+void load_model(const json& doc, const Dims& d, Mpc& m) {
+  if (d.ltv) {
     const json& l = doc.at("ltv");
     if (!l.is_object() || !l.contains("A") || !l.contains("B") || !l.at("A").is_array() || !l.at("B").is_array() ||
-        static_cast<int>(l.at("A").size()) != N || static_cast<int>(l.at("B").size()) != N)
+        static_cast<int>(l.at("A").size()) != d.N || static_cast<int>(l.at("B").size()) != d.N)
       throw InputError("\"ltv\": expected A and B lists of N matrices");
-    for (int k = 0; k < N; ++k) {
-      const std::vector<double> A = mat(l.at("A")[static_cast<size_t>(k)], nx, nx, "ltv.A");
-      const std::vector<double> B = mat(l.at("B")[static_cast<size_t>(k)], nx, nu, "ltv.B");
-      fill([&](int i, int j) -> double& { return m.A(k, i, j); }, A, nx, nx);
-      fill([&](int i, int j) -> double& { return m.B(k, i, j); }, B, nx, nu);
+    for (int k = 0; k < d.N; ++k) {
+      fill([&](int i, int j) -> double& { return m.A(k, i, j); }, mat(l.at("A")[static_cast<size_t>(k)], d.nx, d.nx, "ltv.A"), d.nx, d.nx);
+      fill([&](int i, int j) -> double& { return m.B(k, i, j); }, mat(l.at("B")[static_cast<size_t>(k)], d.nx, d.nu, "ltv.B"), d.nx, d.nu);
       if (l.contains("c")) {
-        if (!l.at("c").is_array() || static_cast<int>(l.at("c").size()) != N)
+        if (!l.at("c").is_array() || static_cast<int>(l.at("c").size()) != d.N)
           throw InputError("\"ltv.c\": expected N vectors");
-        const std::vector<double> c = vec(json{{"c", l.at("c")[static_cast<size_t>(k)]}}, "c", nx, true);
-        for (int i = 0; i < nx; ++i) m.c(k, i) = c[static_cast<size_t>(i)];
+        const std::vector<double> c = vec(json{{"c", l.at("c")[static_cast<size_t>(k)]}}, "c", d.nx, true);
+        for (int i = 0; i < d.nx; ++i) m.c(k, i) = c[static_cast<size_t>(i)];
       }
-      if (doc.contains("C")) fill([&](int i, int j) -> double& { return m.C(k, i, j); }, mat(doc.at("C"), ny, nx, "C"), ny, nx);
+      if (doc.contains("C")) fill([&](int i, int j) -> double& { return m.C(k, i, j); }, mat(doc.at("C"), d.ny, d.nx, "C"), d.ny, d.nx);
     }
   } else {
     if (!doc.contains("A") || !doc.contains("B")) throw InputError("missing \"A\" or \"B\" (or \"ltv\")");
-    fill([&](int i, int j) -> double& { return m.A(i, j); }, mat(doc.at("A"), nx, nx, "A"), nx, nx);
-    fill([&](int i, int j) -> double& { return m.B(i, j); }, mat(doc.at("B"), nx, nu, "B"), nx, nu);
+    fill([&](int i, int j) -> double& { return m.A(i, j); }, mat(doc.at("A"), d.nx, d.nx, "A"), d.nx, d.nx);
+    fill([&](int i, int j) -> double& { return m.B(i, j); }, mat(doc.at("B"), d.nx, d.nu, "B"), d.nx, d.nu);
     if (doc.contains("c")) {
-      const std::vector<double> c = vec(doc, "c", nx, true);
-      for (int i = 0; i < nx; ++i) m.c(i) = c[static_cast<size_t>(i)];
+      const std::vector<double> c = vec(doc, "c", d.nx, true);
+      for (int i = 0; i < d.nx; ++i) m.c(i) = c[static_cast<size_t>(i)];
     }
-    if (doc.contains("C")) fill([&](int i, int j) -> double& { return m.C(i, j); }, mat(doc.at("C"), ny, nx, "C"), ny, nx);
+    if (doc.contains("C")) fill([&](int i, int j) -> double& { return m.C(i, j); }, mat(doc.at("C"), d.ny, d.nx, "C"), d.ny, d.nx);
   }
-  if (!doc.contains("C") && ny != nx) throw InputError("\"C\" is required when ny != nx");
+  if (!doc.contains("C") && d.ny != d.nx) throw InputError("\"C\" is required when ny != nx");
+}
+
+// Weights Q, R, P (or Pf), S and the bounds.
+template <typename Mpc>
+void load_weights_and_bounds(const json& doc, const Dims& d, Mpc& m) {
   if (!doc.contains("Q") || !doc.contains("R")) throw InputError("missing \"Q\" or \"R\"");
-  fill([&](int i, int j) -> double& { return m.Q(i, j); }, mat(doc.at("Q"), ny, ny, "Q"), ny, ny);
-  fill([&](int i, int j) -> double& { return m.R(i, j); }, mat(doc.at("R"), nu, nu, "R"), nu, nu);
+  fill([&](int i, int j) -> double& { return m.Q(i, j); }, mat(doc.at("Q"), d.ny, d.ny, "Q"), d.ny, d.ny);
+  fill([&](int i, int j) -> double& { return m.R(i, j); }, mat(doc.at("R"), d.nu, d.nu, "R"), d.nu, d.nu);
   const char* pkey = doc.contains("P") ? "P" : "Pf";
   if (!doc.contains(pkey)) throw InputError("missing \"P\" (terminal weight)");
-  fill([&](int i, int j) -> double& { return m.Pf(i, j); }, mat(doc.at(pkey), nx, nx, pkey), nx, nx);
-  if (doc.contains("S")) fill([&](int i, int j) -> double& { return m.S(i, j); }, mat(doc.at("S"), nu, nu, "S"), nu, nu);
-  if (doc.contains("bounds")) {
-    const json& b = doc.at("bounds");
-    if (!b.is_object()) throw InputError("\"bounds\": expected an object");
-    const auto xl = bound(b, "x_min", nx, -1e20), xh = bound(b, "x_max", nx, 1e20);
-    const auto ul = bound(b, "u_min", nu, -1e20), uh = bound(b, "u_max", nu, 1e20);
-    const auto dl = bound(b, "du_min", nu, -1e20), dh = bound(b, "du_max", nu, 1e20);
-    for (int i = 0; i < nu; ++i) {
-      m.du_lo(i) = dl[static_cast<size_t>(i)];
-      m.du_hi(i) = dh[static_cast<size_t>(i)];
+  fill([&](int i, int j) -> double& { return m.Pf(i, j); }, mat(doc.at(pkey), d.nx, d.nx, pkey), d.nx, d.nx);
+  if (doc.contains("S")) fill([&](int i, int j) -> double& { return m.S(i, j); }, mat(doc.at("S"), d.nu, d.nu, "S"), d.nu, d.nu);
+  if (!doc.contains("bounds")) return;
+  const json& b = doc.at("bounds");
+  if (!b.is_object()) throw InputError("\"bounds\": expected an object");
+  const auto xl = bound(b, "x_min", d.nx, -1e20), xh = bound(b, "x_max", d.nx, 1e20);
+  const auto ul = bound(b, "u_min", d.nu, -1e20), uh = bound(b, "u_max", d.nu, 1e20);
+  const auto dl = bound(b, "du_min", d.nu, -1e20), dh = bound(b, "du_max", d.nu, 1e20);
+  for (int i = 0; i < d.nu; ++i) {
+    m.du_lo(i) = dl[static_cast<size_t>(i)];
+    m.du_hi(i) = dh[static_cast<size_t>(i)];
+  }
+  for (int k = 0; k < (d.ltv ? d.N : 1); ++k) {
+    for (int i = 0; i < d.nx; ++i) {
+      m.x_lo(k + 1, i) = xl[static_cast<size_t>(i)];
+      m.x_hi(k + 1, i) = xh[static_cast<size_t>(i)];
     }
-    for (int k = 0; k < (ltv ? N : 1); ++k) {
-      for (int i = 0; i < nx; ++i) {
-        m.x_lo(k + 1, i) = xl[static_cast<size_t>(i)];
-        m.x_hi(k + 1, i) = xh[static_cast<size_t>(i)];
-      }
-      for (int i = 0; i < nu; ++i) {
-        m.u_lo(k, i) = ul[static_cast<size_t>(i)];
-        m.u_hi(k, i) = uh[static_cast<size_t>(i)];
-      }
+    for (int i = 0; i < d.nu; ++i) {
+      m.u_lo(k, i) = ul[static_cast<size_t>(i)];
+      m.u_hi(k, i) = uh[static_cast<size_t>(i)];
     }
   }
+}
+
+// References and options.
+template <typename Mpc>
+void load_references_and_options(const json& doc, const Dims& d, Mpc& m) {
   if (doc.contains("reference")) {
     const json& r = doc.at("reference");
     if (!r.is_object()) throw InputError("\"reference\": expected an object");
     if (r.contains("y")) {
       const json& y = r.at("y");
       const bool staged = y.is_array() && !y.empty() && y[0].is_array();
-      if (staged && static_cast<int>(y.size()) != N - 1) throw InputError("reference.y: expected N - 1 stages");
-      for (int k = 1; k < N; ++k) {
-        const json one = json{{"y", staged ? y[static_cast<size_t>(k - 1)] : y}};
-        const std::vector<double> v = vec(one, "y", ny, true);
-        for (int i = 0; i < ny; ++i) m.y_ref(k, i) = v[static_cast<size_t>(i)];
+      if (staged && static_cast<int>(y.size()) != d.N - 1) throw InputError("reference.y: expected N - 1 stages");
+      for (int k = 1; k < d.N; ++k) {
+        const std::vector<double> v = vec(json{{"y", staged ? y[static_cast<size_t>(k - 1)] : y}}, "y", d.ny, true);
+        for (int i = 0; i < d.ny; ++i) m.y_ref(k, i) = v[static_cast<size_t>(i)];
       }
     }
     if (r.contains("x_T")) {
-      const std::vector<double> v = vec(r, "x_T", nx, true);
-      for (int i = 0; i < nx; ++i) m.x_T(i) = v[static_cast<size_t>(i)];
+      const std::vector<double> v = vec(r, "x_T", d.nx, true);
+      for (int i = 0; i < d.nx; ++i) m.x_T(i) = v[static_cast<size_t>(i)];
     }
     if (r.contains("u")) {
-      const std::vector<double> v = vec(r, "u", nu, true);
-      for (int k = 0; k < M; ++k)
-        for (int i = 0; i < nu; ++i) m.u_ref(k, i) = v[static_cast<size_t>(i)];
+      const std::vector<double> v = vec(r, "u", d.nu, true);
+      for (int k = 0; k < d.M; ++k)
+        for (int i = 0; i < d.nu; ++i) m.u_ref(k, i) = v[static_cast<size_t>(i)];
     }
   }
   mpc::Options& o = m.options();
@@ -203,38 +210,27 @@ json solve(const json& doc, Mpc& m, int reps) {
   if (doc.contains("soft_state_constraints")) o.soft_state_constraints = doc.at("soft_state_constraints").get<bool>();
   if (doc.contains("slack_weight")) o.slack_weight = num(doc.at("slack_weight"), "slack_weight");
   if (doc.contains("slack_linear_weight")) o.slack_linear_weight = num(doc.at("slack_linear_weight"), "slack_linear_weight");
-  const std::vector<double> x0 = vec(doc, "x0", nx, true);
-  std::vector<double> up = vec(doc, "u_prev", nu, false);
-  if (up.empty()) up.assign(static_cast<size_t>(nu), 0.0);
-  std::vector<double> times;
-  mpc::Status built = mpc::Status::kOptimal, st = mpc::Status::kNotBuilt;
-  for (int r = 0; r < reps; ++r) {
-    m.qp().reset();
-    const double t0 = thread_cpu_us();
-    built = m.build();
-    const double t1 = thread_cpu_us();
-    st = built == mpc::Status::kOptimal ? m.solve(x0.data(), up.data()) : built;
-    times.push_back(thread_cpu_us() - t1);
-    if (r == 0) times.push_back(t1 - t0);  // build time, kept apart
-  }
-  const double build_us = times[1];
-  times.erase(times.begin() + 1);
+}
+
+template <typename Mpc>
+json result_json(Mpc& m, const Dims& d, mpc::Status st, mpc::Status built, double build_us, std::vector<double> times,
+                 int reps) {
   json out;
   out["status"] = mpc::to_string(st);
   out["qp_status"] = hqpctl::qp::to_string(m.qp_status());
   out["build_status"] = mpc::to_string(built);
-  std::vector<double> xs(static_cast<size_t>((N + 1) * kNx)), us(static_cast<size_t>(N * kNu));
+  std::vector<double> xs(static_cast<size_t>((d.N + 1) * kNx)), us(static_cast<size_t>(d.N * kNu));
   const double J = static_cast<double>(m.predict(xs.data(), kNx, us.data(), kNu));
   out["objective"] = std::isfinite(J) ? json(J) : json(nullptr);
   json U = json::array(), X = json::array();
-  for (int k = 0; k < N; ++k) {
+  for (int k = 0; k < d.N; ++k) {
     json row = json::array();
-    for (int i = 0; i < nu; ++i) row.push_back(us[static_cast<size_t>(k * kNu + i)]);
+    for (int i = 0; i < d.nu; ++i) row.push_back(us[static_cast<size_t>(k * kNu + i)]);
     U.push_back(row);
   }
-  for (int k = 0; k <= N; ++k) {
+  for (int k = 0; k <= d.N; ++k) {
     json row = json::array();
-    for (int i = 0; i < nx; ++i) row.push_back(xs[static_cast<size_t>(k * kNx + i)]);
+    for (int i = 0; i < d.nx; ++i) row.push_back(xs[static_cast<size_t>(k * kNx + i)]);
     X.push_back(row);
   }
   out["u0"] = U[0];
@@ -244,8 +240,8 @@ json solve(const json& doc, Mpc& m, int reps) {
   out["unconstrained_shortcut"] = m.shortcut();
   out["variables"] = m.num_variables();
   out["rows"] = m.num_rows();
-  out["form"] = o.form == mpc::Form::kFactored ? "factored" : "inputs";
-  out["time_varying"] = ltv;
+  out["form"] = m.options().form == mpc::Form::kFactored ? "factored" : "inputs";
+  out["time_varying"] = d.ltv;
   out["build_time_us"] = build_us;
   std::sort(times.begin(), times.end());
   out["solve_time_us"] = times[times.size() / 2];
@@ -255,6 +251,37 @@ json solve(const json& doc, Mpc& m, int reps) {
     out["repeat"] = reps;
   }
   return out;
+}
+
+template <typename Mpc>
+json solve(const json& doc, Mpc& m, int reps) {
+  Dims d;
+  d.ltv = doc.contains("ltv");
+  d.nx = get_int(doc, "nx", -1, 1, kNx);
+  d.nu = get_int(doc, "nu", -1, 1, kNu);
+  d.ny = get_int(doc, "ny", d.nx, 0, kNy);
+  d.N = get_int(doc, "N", -1, 1, kHorizon);
+  d.M = get_int(doc, "M", d.N, 1, d.N);
+  if (!m.resize(d.nx, d.nu, d.ny, d.N, d.M)) throw InputError("sizes above the capacity");
+  load_model(doc, d, m);
+  load_weights_and_bounds(doc, d, m);
+  load_references_and_options(doc, d, m);
+  const std::vector<double> x0 = vec(doc, "x0", d.nx, true);
+  std::vector<double> up = vec(doc, "u_prev", d.nu, false);
+  if (up.empty()) up.assign(static_cast<size_t>(d.nu), 0.0);
+  std::vector<double> times;
+  double build_us = 0;
+  mpc::Status built = mpc::Status::kOptimal, st = mpc::Status::kNotBuilt;
+  for (int r = 0; r < reps; ++r) {  // each repetition: a fresh build and a cold step
+    m.qp().reset();
+    const double t0 = thread_cpu_us();
+    built = m.build();
+    const double t1 = thread_cpu_us();
+    st = built == mpc::Status::kOptimal ? m.solve(x0.data(), up.data()) : built;
+    times.push_back(thread_cpu_us() - t1);
+    if (r == 0) build_us = t1 - t0;
+  }
+  return result_json(m, d, st, built, build_us, times, reps);
 }
 
 std::string read_file(const std::string& path) {
