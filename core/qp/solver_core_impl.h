@@ -740,10 +740,13 @@ template <int I>
 bool SolverCore<T>::drop_negative_multipliers(const ProblemView<T>& p, const T* q_eff, T tol) {
   bool dropped = false;
   // Each round drops the most negative inequality multiplier and recomputes: at most k rounds.
+  // "Negative" relative to the multipliers' own size (tol max |u|): an absolute threshold
+  // would keep, and then clip to 0, multipliers of a problem whose multipliers are all small,
+  // which breaks the working set's stationarity by as much as they are.
   for (;;) {
     T umax = T(0);
     for (int j = 0; j < k_; ++j) umax = tmax(umax, tabs(w_.u[j]));
-    const T thr = -tol * (T(1) + umax);
+    const T thr = -tol * umax;
     int worst = -1;
     T wv = thr;
     for (int j = 0; j < k_; ++j) {
