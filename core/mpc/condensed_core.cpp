@@ -638,12 +638,13 @@ Status CondensedCore<T>::build(const ModelView<T>& m, const ReferenceView<T>& r,
     return status_;
   }
   ref_ = r;
-  if (factored_) {
-    status_ = riccati();
-    if (status_ != Status::kOptimal) {
-      write_zero_result();
-      return status_;
-    }
+  // The Riccati recursion also in the input form: its stage Hessians D_k are definite exactly
+  // when the condensed H is, so a nonconvex cost is refused at build in both forms (handed to
+  // core/qp, a concave cost with bounded inputs would come back as a local minimizer).
+  status_ = riccati();
+  if (status_ != Status::kOptimal) {
+    write_zero_result();
+    return status_;
   }
   fill_decision_columns();
   fill_parameter_columns();

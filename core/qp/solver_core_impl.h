@@ -59,6 +59,7 @@ struct Floor<double> {
   static constexpr double dual = 1e-15;
   static constexpr double cert = 1e-14;
   static constexpr double noise = 64;  ///< rounding allowance: noise n eps (see noise_eps)
+  static constexpr double select = 1;  ///< cap on the selection's bound tolerance (none)
   static constexpr double dep = 1e-13;
   static constexpr double stat = 1e-14;
   static constexpr double pivot = 1e-14;
@@ -67,12 +68,14 @@ struct Floor<double> {
 };
 template <>
 struct Floor<float> {
-  static constexpr double primal = 1e-5;
+  // relative residuals: a float sum of n terms carries up to n eps = 1.2e-5 at n = 100
+  static constexpr double primal = 1e-4;
   static constexpr double dual = 1e-6;
   static constexpr double cert = 1e-5;
   static constexpr double noise = 4;
+  static constexpr double select = 1e-5;  ///< the selection stays at float's resolution
   static constexpr double dep = 1e-5;
-  static constexpr double stat = 1e-5;
+  static constexpr double stat = 1e-4;
   static constexpr double pivot = 1e-4;
   static constexpr double rho = 1e-3;
   static constexpr double r_tiny = 1e-6;
@@ -804,10 +807,13 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
   // on an LP column) would then satisfy its subproblem only loosely and the outer iterations
   // would crawl. sum_j |a_j| (|x_j| + xi_j) <= |a| (|x| + |xi|) brackets the test, so the sums
   // are formed only for a row inside the bracket.
+  // (The evaluation-rounding factor is 16 eps, not c n eps: a dot product's error is rarely
+  // near its worst case, and in float c n eps would exceed the tolerance.)
   T xn = T(0);
-  const T neps = noise_eps(n);
+  const T neps = T(16) * std::numeric_limits<T>::epsilon();
+  const T sp = tmin(t.primal, T(Floor<T>::select));
   auto violated = [&](const T* a, T nrm, T v, T b) -> bool {
-    const T bb = t.primal * tabs(b);
+    const T bb = sp * tabs(b);
     if (!(v > bb)) return false;
     if (v > bb + neps * nrm * xn) return true;
     return v > bb + neps * (linalg::abs_dot(a, x, n) + linalg::abs_dot(a, w_.xi, n));
@@ -1376,7 +1382,8 @@ void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, con
         eta_ready = true;
       }
       const T nat = zx * w_.pmax[i] + yz * w_.acol[i];  // the component's natural size
-      rel = ratio(tmax(T(0), g - tmin(neps * (grad_floor(p, i) + nat), T(0.5) * t.stat * nat)), den);
+      const T fl = neps * den + tmin(neps * (grad_floor(p, i) + nat), tmax(T(0.5) * t.stat, neps) * nat);
+      rel = ratio(tmax(T(0), g - fl), den);
     }
     st = tmax(st, rel);
   }
@@ -1387,8 +1394,10 @@ void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, con
       ensure_scales(p);
       const T zr = natural_size(x, n);
       const T nat = zr * w_.amax[i];  // the row's natural size
-      rel = ratio(tmax(T(0), dist - tmin(neps * (linalg::abs_dot(a, w_.xi, n) + nat), T(0.5) * t.primal * nat)),
-                  tabs(bound) + linalg::abs_dot(a, x, n));
+      const T terms = linalg::abs_dot(a, x, n);
+      // beyond the evaluation's rounding (c n eps |terms|) and x's (capped: see README)
+      const T fl = neps * terms + tmin(neps * (linalg::abs_dot(a, w_.xi, n) + nat), tmax(T(0.5) * t.primal, neps) * nat);
+      rel = ratio(tmax(T(0), dist - fl), tabs(bound) + terms);
     }
     return rel;
   };
@@ -1411,7 +1420,8 @@ void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, con
 }
 
 // The rounding allowance c n eps of this scalar (c = Floor<T>::noise: 64 for double, far
-// below any tolerance: 64 n eps = 1.4e-12 at n = 100; 4 for float).
+// below any tolerance: 64 n eps = 1.4e-12 at n = 100; 4 for float, where c n eps exceeds
+// the tolerance floors at n > 20: the promise then includes the evaluation's own rounding).
 template <typename T>
 T SolverCore<T>::noise_eps(int n) {
   return T(Floor<T>::noise) * T(n) * std::numeric_limits<T>::epsilon();
@@ -1638,7 +1648,8 @@ T SolverCore<T>::prox_residual(const ProblemView<T>& p) {
       eta_ready = true;
     }
     const T nat = zx * w_.pmax[i] + yz * w_.acol[i];
-    gi = tmax(T(0), gi - tmin(noise_eps(n) * (grad_floor(p, i) + nat), T(0.5) * tols_.stat * nat));
+    gi = tmax(T(0), gi - noise_eps(n) * mag[i] -
+                        tmin(noise_eps(n) * (grad_floor(p, i) + nat), tmax(T(0.5) * tols_.stat, noise_eps(n)) * nat));
     if (gi == T(0)) continue;
     worst = tmax(worst, mag[i] > T(0) ? gi / mag[i] : T(kInfinity));
   }

@@ -158,10 +158,11 @@ TEST(MpcErrors, IndefiniteStageHessian) {
   good(*g);
   g->R(0, 0) = g->R(1, 1) = -5;  // concave in u
   LONGS_EQUAL(static_cast<int>(mpc::Status::kNotPositiveDefinite), build_status(*g));
-  // The input form hands the nonconvex QP to core/qp, which says so.
+  // The input form refuses it at build too (the same Riccati check), and a solve after a
+  // refused build is a status, with finite outputs.
   g->options().form = mpc::Form::kInputs;
-  LONGS_EQUAL(0, build_status(*g));
+  LONGS_EQUAL(static_cast<int>(mpc::Status::kNotPositiveDefinite), build_status(*g));
   const double x[3] = {1, 0, 0};
-  LONGS_EQUAL(static_cast<int>(mpc::Status::kNotPositiveDefinite), static_cast<int>(g->solve(x)));
+  CHECK_TRUE(g->solve(x) != mpc::Status::kOptimal);
   CHECK_TRUE(u0_finite(*g));
 }

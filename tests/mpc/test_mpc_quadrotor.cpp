@@ -88,7 +88,8 @@ TEST(MpcQuadrotor, ClosedLoopNh30) { check_horizon<30>(); }
 // factored form avoids. Not a requirement; measured so the comparison in README.md is tested.
 TEST(MpcQuadrotor, FloatInputFormLosesAccuracy) {
   const LoopResult f = closed_loop<float, 20>(mpc::Form::kInputs);
-  CHECK_TRUE(f.u0_error > 1e-2);
+  const LoopResult ff = closed_loop<float, 20>(mpc::Form::kFactored);
+  CHECK_TRUE(f.u0_error > 100 * ff.u0_error);  // the factored form's conditioning is the gain
 }
 
 // The quadrotor example: hovering (deviation 0), then a setpoint change of the position to
