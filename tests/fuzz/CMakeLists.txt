@@ -10,7 +10,7 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 
 set(HQPCTL_FUZZ_SMOKE_SECONDS 20 CACHE STRING "Seconds per target of the ctest smoke run (label fuzz)")
-option(HQPCTL_FUZZ_STRICT "Also assert the properties that known hal/mit, hal/odrive findings violate (README)" OFF)
+option(HQPCTL_FUZZ_STRICT "Assert the properties of the hal/mit, hal/odrive findings too (fixed; OFF skips them, README)" ON)
 
 add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
                     -fno-omit-frame-pointer)

@@ -10,7 +10,8 @@
 //     simulated time, never STEP_DONE itself, and kTimeout once the cycle is done (without
 //     reading further inner frames);
 //   - status() is out_of_step after a STEP_DONE with another cycle number, timeout after a
-//     silent inner bus, bus_error after an inner error; end_cycle() sends SYNC(cycle).
+//     silent inner bus, bus_error after an inner error; end_cycle() first reads the cycle's
+//     unread frames away (counted in unread()) until the cycle is done, then sends SYNC(cycle).
 #include <cstdint>
 #include <cstring>
 #include <initializer_list>
@@ -54,6 +55,7 @@ class ScriptBus final : public hal::CanBus {
   hal::BusCounters counters() const override { return {}; }
   int size() const { return n_; }
   const Item& front() const { return q_[head_]; }
+  const Item& at(int i) const { return q_[(head_ + i) % kQueue]; }
   hal::CanFrame last_sent_{};
   int sent_ = 0;
   int reads_ = 0;
@@ -127,9 +129,32 @@ struct Reference {
     }
   }
 
+  std::uint64_t unread = 0;
+
+  // end_cycle() first discards the cycle's unread frames: it reads on until the cycle is done
+  // (STEP_DONE, a timeout of the silent inner bus, or an inner error), counting the data
+  // frames it throws away; then SYNC(cycle).
   void end_cycle(ScriptBus& inner, sim::LockstepControllerBus& bus) {
     const int sent = inner.sent_;
+    const int reads = inner.reads_;
+    int expect_reads = 0;
+    for (int i = 0; !done; ++i) {
+      ++expect_reads;
+      const ScriptBus::Item next = i < inner.size() ? inner.at(i) : ScriptBus::Item{hal::CanFrame{}, hal::RxStatus::kTimeout};
+      std::uint32_t k = 0;
+      if (next.s != hal::RxStatus::kOk) {
+        status = next.s == hal::RxStatus::kTimeout ? sim::LockstepStatus::timeout : sim::LockstepStatus::bus_error;
+        done = true;
+      } else if (ref_is_lockstep(next.f, sim::kStepDoneId, k)) {
+        if (k != expected) status = sim::LockstepStatus::out_of_step;
+        done = true;
+      } else {
+        ++unread;
+      }
+    }
     bus.end_cycle();
+    FUZZ_CHECK(inner.reads_ == reads + expect_reads);
+    FUZZ_CHECK(bus.unread() == unread);
     FUZZ_CHECK(inner.sent_ == sent + 1);
     FUZZ_CHECK(hal::same_frame(inner.last_sent_, sim::make_lockstep_frame(sim::kSyncId, cycle)));
     expected = cycle++;
