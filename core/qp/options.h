@@ -18,8 +18,9 @@ struct Options {
   double primal_tol = 1e-9;
 
   /// An infeasibility certificate y (ResultView::farkas) is accepted when
-  /// |A'y|_inf <= certificate_tol * max_c sum_i |y_i a_ic| (and its bounds are inconsistent
-  /// beyond primal_tol, relative). Looser would call nearly-dependent, consistent rows
+  /// |A'y|_inf <= certificate_tol * max_c sum_i |y_i a_ic|, column by column in natural units
+  /// up to rounding, and its bounds are inconsistent beyond what x of sensible size explains
+  /// (README, kInfeasible). Looser would call nearly-dependent, consistent rows
   /// infeasible; tighter would miss certificates of rows dependent only to ~1e-10.
   double certificate_tol = 1e-9;
 

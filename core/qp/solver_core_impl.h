@@ -65,6 +65,9 @@ struct Floor<double> {
   static constexpr double pivot = 1e-14;
   static constexpr double rho = 1e-12;
   static constexpr double r_tiny = 1e-14;
+  /// A Farkas certificate must exclude every x up to reach times the rows' own scale (the
+  /// gap above reach * primal relative): see farkas_certificate.
+  static constexpr double reach = 1e4;
 };
 template <>
 struct Floor<float> {
@@ -79,6 +82,7 @@ struct Floor<float> {
   static constexpr double pivot = 1e-4;
   static constexpr double rho = 1e-3;
   static constexpr double r_tiny = 1e-6;
+  static constexpr double reach = 100;  ///< float's primal tolerance (1e-4) allows no more
 };
 
 inline double dmax(double a, double b) { return a > b ? a : b; }
@@ -186,7 +190,10 @@ void SolverCore<T>::ensure_scales(const ProblemView<T>& p) {
   T* cmax = w_.acol;  // per variable during the sweeps: max(max_i |a_ij| er_i, max_k |P_jk| dv_k)
   for (int j = 0; j < n; ++j) dv[j] = T(1);
   for (int i = 0; i < m; ++i) er[i] = T(1);
-  auto inv_sqrt = [](T c) { return c > T(0) && c < T(kInfinity) ? T(1) / std::sqrt(c) : T(1); };
+  // any finite magnitude is scaled (rows of 1e150 are data, not kInfinity's "no bound")
+  auto inv_sqrt = [](T c) {
+    return c > T(0) && c <= std::numeric_limits<T>::max() ? T(1) / std::sqrt(c) : T(1);
+  };
   for (int sweep = 0; sweep < 8; ++sweep) {
     for (int j = 0; j < n; ++j) cmax[j] = T(0);
     for (int i = 0; i < m; ++i) {
@@ -758,9 +765,11 @@ bool SolverCore<T>::drop_negative_multipliers(const ProblemView<T>& p, const T* 
         worst = j;
       }
     }
-    if (worst < 0) break;
+    // a working-set change like any other, inside the one budget (the active-set loop that
+    // follows then reports kMaxIterations)
+    if (worst < 0 || iterations_ >= budget_) break;
     drop_from_working_set<I>(worst);
-    ++iterations_;  // a working-set change like any other (bounded by k per call)
+    ++iterations_;
     recompute_primal_dual<I>(p, q_eff);
     dropped = true;
   }
@@ -1140,20 +1149,35 @@ bool SolverCore<T>::farkas_certificate(const ProblemView<T>& p, int pr, int sign
   // In natural units (|x_c| <= Z dv_c), any x meeting the rows of y within the primal
   // tolerance satisfies (A'y)'x >= gap - primal (fsc + Z m1) with m1 = sum_c mag_c dv_c, so
   // the certificate excludes every such x with Z < X = (gap - primal fsc) / (r1 + primal m1),
-  // r1 = sum_c |(A'y)_c| dv_c. Accepted when X is at least 100 times the rows' own scale
-  // fsc / m1 (|b| / |a| in natural units): a relative gap above ~1e-7 with A'y small.
+  // r1 = sum_c |(A'y)_c| dv_c. Accepted when X is at least 1e4 (float: 100) times the rows' own scale
+  // fsc / m1 (|b| / |a| in natural units): a relative gap above ~1e-5 with A'y small. (100
+  // times let a gap of 1.3e-7 relative through on an LP whose optimum is 1e6 natural units
+  // out, the units not equilibrating variables scaled by 1e±11.)
+  // Also componentwise in natural units: |(A'y)_c| dv_c <= cert mag_c dv_c + c n eps max_c'
+  // mag_c' dv_c' for every column (mag_c = sum_i |y_i a_ic|). A column whose terms are tiny
+  // (a variable scaled by 1e11 that the natural units do not fully equilibrate) is invisible
+  // in the max and in r1, and a certificate that does not cancel it only excludes points with
+  // small x_c: the optimum may have x_c = 1e11. The rounding term keeps columns whose only
+  // entries are rounding residue (1e-17 beside O(1) terms) from vetoing a true certificate.
   T rmax = T(0);
   T mmax = T(0);
   T r1 = T(0);
   T m1 = T(0);
+  T mdmax = T(0);
   for (int c = 0; c < n; ++c) {
     rmax = tmax(rmax, tabs(res[c]));
     mmax = tmax(mmax, mag[c]);
     r1 += tabs(res[c]) * w_.dv[c];
     m1 += mag[c] * w_.dv[c];
+    mdmax = tmax(mdmax, mag[c] * w_.dv[c]);
   }
+  const T round = noise_eps(n) * mdmax;
+  bool componentwise = true;
+  for (int c = 0; componentwise && c < n; ++c)
+    componentwise = tabs(res[c]) * w_.dv[c] <= t.cert * mag[c] * w_.dv[c] + round;
   const T gap = -fb - t.primal * fsc;
-  const bool ok = gap > T(0) && rmax <= t.cert * mmax && gap * m1 >= T(100) * fsc * (r1 + t.primal * m1);
+  const bool ok = gap > T(0) && rmax <= t.cert * mmax && componentwise &&
+                  gap * m1 >= T(Floor<T>::reach) * fsc * (r1 + t.primal * m1);
   if (ok) {
     infeas_row_ = pr;
     infeas_sign_ = sign;
@@ -1771,6 +1795,15 @@ Status SolverCore<T>::run_proximal(const ProblemView<T>& p, const Options& opt, 
   T* xc = w_.x_prox;
   T* qe = w_.q_eff;
   for (int i = 0; i < n; ++i) xc[i] = start_from_x ? w_.x_out[i] : T(0);
+  // A centre whose objective terms overflow (a warm point of +-1e300 from
+  // set_working_set_from_point) would put every subproblem's gradient beyond rounding: 0 instead.
+  if (start_from_x) {
+    T terms = T(0);
+    for (int i = 0; i < n; ++i)
+      terms += tabs(xc[i]) * (tabs(p.q[i]) + linalg::abs_dot(p.P + static_cast<long>(i) * p.ldp, xc, n));
+    if (!finite(terms))
+      for (int i = 0; i < n; ++i) xc[i] = T(0);
+  }
   const int max_outer = opt.max_prox_iterations > 0 ? opt.max_prox_iterations : 1;
   const int saved_budget = budget_;
   budget_ = budget;
@@ -1960,6 +1993,7 @@ void SolverCore<T>::safety_net(const ProblemView<T>& p, const Options& opt) {
     have_x_ = false;
     pending_ws_ = false;
   };
+  if (total - it_first <= 0) return;  // nothing left (an override of 0 or less means "none")
   uniform_prox_ = true;
   fresh();
   budget_override_ = total - it_first;

@@ -4,10 +4,10 @@
 //   and wrong certificates, the feasibility oracle agrees with the construction, the
 //   generated Hessians have the curvature they claim, dumps round-trip.
 // - QpCampaign: 10,800 cases (1,200 per family, fixed seed) through core/qp with the table
-//   printed. Its pass criteria are the targets when HQPCTL_QP_CAMPAIGN_STRICT is ON
-//   (0 wrong-optimal, 0 false-infeasible, 0 crash-or-NaN, 0 over-iteration-bound, >= 99.9%
-//   agree); with the option OFF (default, until core/qp meets them) only the harness's checks
-//   can fail (every ground truth verified).
+//   printed. It fails on any wrong status (wrong-optimal, false-infeasible/unbounded/
+//   nonconvex, missing or invalid certificate), crash-or-NaN or over-iteration-bound verdict
+//   and on the harness's own checks; HQPCTL_QP_CAMPAIGN_STRICT=ON adds the agreement target
+//   (>= 99.9% agree), which core/qp does not meet yet (kInaccurate and kMaxIterations cases).
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -291,11 +291,16 @@ TEST(QpCampaign, CiCampaign) {
               r.tally.table(false).c_str(), smallest_report(r).c_str());
   CHECK_TRUE(r.tally.cases() >= 9 * opt.cases_per_family);
   LONGS_EQUAL(0, r.tally.total(Verdict::kNoTruth));  // the harness's own truth always verifies
-#if HQPCTL_QP_CAMPAIGN_STRICT
+  // Every status is a promise: none of these may occur, strict or not.
   LONGS_EQUAL(0, r.tally.total(Verdict::kWrongOptimal));
   LONGS_EQUAL(0, r.tally.total(Verdict::kFalseInfeasible));
+  LONGS_EQUAL(0, r.tally.total(Verdict::kFalseUnbounded));
+  LONGS_EQUAL(0, r.tally.total(Verdict::kFalseNonconvex));
+  LONGS_EQUAL(0, r.tally.total(Verdict::kMissingCertificate));
+  LONGS_EQUAL(0, r.tally.total(Verdict::kInvalidCertificate));
   LONGS_EQUAL(0, r.tally.total(Verdict::kCrashOrNaN));
   LONGS_EQUAL(0, r.tally.total(Verdict::kOverIterationBound));
+#if HQPCTL_QP_CAMPAIGN_STRICT
   CHECK_TRUE(static_cast<double>(r.tally.total(Verdict::kAgree)) >= 0.999 * static_cast<double>(r.tally.cases()));
 #endif
 }
