@@ -692,7 +692,12 @@ void CondensedCore<T>::prefactor() {
     w_.l[r] = slack ? T(0) : -inf;
     w_.u[r] = inf;
   }
+  // the natural units too: they depend on P and A only, and would otherwise be formed in the
+  // first step whose acceptance test needs them (~0.2-0.4 M instructions on the M7 at NH = 10)
+  const bool eager = qp_->options().eager_scales;
+  qp_->options().eager_scales = true;
   const qp::Status st = qp_->solve(qp_view(), qp::Matrices::kChanged);
+  qp_->options().eager_scales = eager;
   qp_fresh_ = st != qp::Status::kOptimal;  // otherwise the first step refactors
   have_prev_ = false;
 }

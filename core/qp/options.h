@@ -49,6 +49,12 @@ struct Options {
   /// Reuse the previous working set (and, with Matrices::kUnchanged, the factorization).
   bool warm_start = true;
 
+  /// Form the natural units (the Ruiz equilibration, O(sweeps (n^2 + m n))) with the
+  /// factorization instead of lazily in the first solve whose acceptance test needs them: for
+  /// loops whose factorization belongs to an offline build (LTI MPC), so that no later
+  /// kUnchanged solve pays for them.
+  bool eager_scales = false;
+
   /// Use proximal iterations even if P is positive definite (testing / very ill-conditioned P).
   bool force_proximal = false;
 };

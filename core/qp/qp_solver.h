@@ -92,6 +92,7 @@ class Solver {
     w.s = s_;
     w.row_norm = row_norm_;
     w.ws_pos = ws_pos_;
+    w.unit_col = unit_col_;
     w.y = y_;
     w.active = active_;
     w.x_out = x_out_;
@@ -125,6 +126,7 @@ class Solver {
   T s_[MMax];
   T row_norm_[MMax];
   int ws_pos_[MMax];
+  int unit_col_[MMax];
   T y_[MMax];
   ActiveState active_[MMax];
   T x_out_[NMax];

@@ -149,6 +149,8 @@ class SolverCore {
   template <int I>
   void normal_times_J(const ProblemView<T>& p, int row, int sign);  // d = J' n
   template <int I>
+  T row_dot(const ProblemView<T>& p, int row, const T* v) const;  // a_row' v
+  template <int I>
   void recompute_primal_dual(const ProblemView<T>& p, const T* q_eff);
   template <int I>
   void refine_kkt(const ProblemView<T>& p, const T* q_eff);

@@ -157,6 +157,15 @@ template <int I>
 Status SolverCore<T>::check_matrices_and_row_norms(const ProblemView<T>& p) {
   for (int i = 0; i < p.m; ++i) {
     const T* a = p.A + static_cast<long>(i) * p.lda;
+    int nz = 0;
+    int col = -1;
+    for (int j = 0; j < p.n; ++j) {
+      if (a[j] != T(0)) {
+        ++nz;
+        col = j;
+      }
+    }
+    w_.unit_col[i] = nz == 1 ? col : -1;
     const T ss = dot(a, a, p.n);
     if (finite(ss)) {
       w_.row_norm[i] = std::sqrt(ss);
@@ -171,13 +180,14 @@ Status SolverCore<T>::check_matrices_and_row_norms(const ProblemView<T>& p) {
 }
 
 // Natural units of the variables (dv) and rows (er): Ruiz's equilibration of
-// K = [P A'; A 0] (each variable's and row's largest entry of D K D brought to ~1; 8 sweeps,
-// each halving the spread of the scales' exponents: 1e+-11 ends within a factor 1.1). They
+// K = [P A'; A 0] (each variable's and row's largest entry of D K D brought to ~1; at most 8
+// sweeps, each halving the spread of the scales' exponents: 1e+-11 ends within a factor 1.1;
+// fewer when a sweep moves no scale by more than 10%). They
 // set the proximal weights of columns without curvature, the scale of an infeasibility
 // certificate's excluded region, and the finalize floors (the rounding of a component whose
 // terms all vanish at the solution is judged against the solution's size in these units), so
 // all of those follow a diagonal scaling of variables and rows. Formed lazily, once per P and A
-// (kUnchanged solves reuse them): O(8 (n^2 + m n)). Also amax_i = max_j |a_ij| dv_j,
+// (kUnchanged solves reuse them): O(sweeps (n^2 + m n)). Also amax_i = max_j |a_ij| dv_j,
 // pmax_j = max_k |P_jk| dv_k, acol_j = max_i |a_ij| er_i, the floors' per-entry scales.
 template <typename T>
 void SolverCore<T>::ensure_scales(const ProblemView<T>& p) {
@@ -194,6 +204,8 @@ void SolverCore<T>::ensure_scales(const ProblemView<T>& p) {
   auto inv_sqrt = [](T c) {
     return c > T(0) && c <= std::numeric_limits<T>::max() ? T(1) / std::sqrt(c) : T(1);
   };
+  // Up to 8 sweeps; stops early once a sweep moves no scale by more than 10% (the floors are
+  // order-of-magnitude quantities; a well-scaled problem then costs one or two sweeps).
   for (int sweep = 0; sweep < 8; ++sweep) {
     for (int j = 0; j < n; ++j) cmax[j] = T(0);
     for (int i = 0; i < m; ++i) {
@@ -212,8 +224,18 @@ void SolverCore<T>::ensure_scales(const ProblemView<T>& p) {
       for (int k = 0; k < n; ++k) c = tmax(c, tabs(Pj[k]) * dv[k]);
       cmax[j] = c * dv[j];
     }
-    for (int i = 0; i < m; ++i) er[i] *= inv_sqrt(w_.amax[i]);
-    for (int j = 0; j < n; ++j) dv[j] *= inv_sqrt(cmax[j]);
+    T moved = T(0);  // largest |f - 1| of this sweep's factors
+    for (int i = 0; i < m; ++i) {
+      const T f = inv_sqrt(w_.amax[i]);
+      er[i] *= f;
+      moved = tmax(moved, tabs(f - T(1)));
+    }
+    for (int j = 0; j < n; ++j) {
+      const T f = inv_sqrt(cmax[j]);
+      dv[j] *= f;
+      moved = tmax(moved, tabs(f - T(1)));
+    }
+    if (moved <= T(0.1)) break;
   }
   for (int j = 0; j < n; ++j) w_.acol[j] = T(0);
   for (int i = 0; i < m; ++i) {
@@ -472,6 +494,15 @@ T SolverCore<T>::bound_of(const ProblemView<T>& p, int row, int sign) const {
   return sign > 0 ? p.l[row] : -p.u[row];
 }
 
+// a_i'v: O(1) for a bound row (the same value: the other products are exact zeros).
+template <typename T>
+template <int I>
+T SolverCore<T>::row_dot(const ProblemView<T>& p, int row, const T* v) const {
+  const T* a = p.A + static_cast<long>(row) * p.lda;
+  const int c = w_.unit_col[row];
+  return c >= 0 ? a[c] * v[c] : dot(a, v, p.n);
+}
+
 template <typename T>
 template <int I>
 void SolverCore<T>::normal_times_J(const ProblemView<T>& p, int row, int sign) {
@@ -479,6 +510,12 @@ void SolverCore<T>::normal_times_J(const ProblemView<T>& p, int row, int sign) {
   const int ld = w_.n_max;
   const T* a = p.A + static_cast<long>(row) * p.lda;
   const T sg = sign > 0 ? T(1) : T(-1);
+  const int c = w_.unit_col[row];
+  if (c >= 0) {  // J'(alpha e_c): row c of J, O(n)
+    const T ac = sg * a[c];
+    for (int j = 0; j < n; ++j) w_.d[j] = ac * w_.J[static_cast<long>(j) * ld + c];
+    return;
+  }
   for (int j = 0; j < n; ++j) w_.d[j] = sg * dot(w_.J + static_cast<long>(j) * ld, a, n);
 }
 
@@ -841,7 +878,7 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
         pr = i;
         // only this row's slack is needed (a cold start adds all equalities this way, without
         // the O(mn) pass over every row)
-        s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
+        s[i] = row_dot<I>(p, i, x);
         sign = s[i] > p.l[i] ? -1 : 1;
         break;
       }
@@ -854,7 +891,7 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
         const int i = cand[c];
         if (w_.ws_pos[i] != kOutside) continue;  // added meanwhile, or marked implied
         const T* a = p.A + static_cast<long>(i) * p.lda;
-        const T si = dot(a, x, n);
+        const T si = row_dot<I>(p, i, x);
         s[i] = si;
         const T nrm = w_.row_norm[i];
         const T l = p.l[i];
@@ -902,7 +939,6 @@ template <int I, typename Violated>
 int SolverCore<T>::full_pricing_pass(const ProblemView<T>& p, Violated& violated, int* cand,
                                      int& ncand, int& sign) {
   constexpr int kCand = 2;
-  const int n = n_;
   const int m = m_;
   const T* x = w_.x;
   T* s = w_.s;
@@ -941,7 +977,7 @@ int SolverCore<T>::full_pricing_pass(const ProblemView<T>& p, Violated& violated
     const bool uf = upper_finite(uu);
     if (!lf && !uf) continue;
     const T* a = p.A + static_cast<long>(i) * p.lda;
-    const T si = dot(a, x, n);
+    const T si = row_dot<I>(p, i, x);
     s[i] = si;
     const T nrm = w_.row_norm[i];
     if (pos == kImplied || nrm == T(0)) continue;
@@ -1398,6 +1434,13 @@ void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, con
         const int row = w_.ws_row[j];
         den += tabs(p.A[static_cast<long>(row) * p.lda + i] * w_.y[row]);
       }
+      // the exact terms with the evaluation's own rounding only (the floor below is at least
+      // that): enough for most components, without the natural units
+      rel = ratio(tmax(T(0), g - neps * den), den);
+      if (rel <= t.stat) {
+        st = tmax(st, rel);
+        continue;
+      }
       if (!eta_ready) {
         multiplier_noise();
         ensure_scales(p);
@@ -1415,10 +1458,12 @@ void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, con
     T rel = ratio(dist, tabs(bound) + tabs(w_.s[i]));
     if (rel > t.primal) {
       const T* a = p.A + static_cast<long>(i) * p.lda;
+      const T terms = linalg::abs_dot(a, x, n);
+      rel = ratio(tmax(T(0), dist - neps * terms), tabs(bound) + terms);  // (as above)
+      if (rel <= t.primal) return rel;
       ensure_scales(p);
       const T zr = natural_size(x, n);
       const T nat = zr * w_.amax[i];  // the row's natural size
-      const T terms = linalg::abs_dot(a, x, n);
       // beyond the evaluation's rounding (c n eps |terms|) and x's (capped: see README)
       const T fl = neps * terms + tmin(neps * (linalg::abs_dot(a, w_.xi, n) + nat), tmax(T(0.5) * t.primal, neps) * nat);
       rel = ratio(tmax(T(0), dist - fl), tabs(bound) + terms);
@@ -1898,6 +1943,7 @@ Status SolverCore<T>::solve_impl(const ProblemView<T>& p, const Options& opt, Ma
     return status_;
   }
   derive_tolerances(opt);
+  if (!reuse && opt.eager_scales) ensure_scales(p);
   const int n = p.n;
   const int m = p.m;
   budget_ = budget_override_ >= 0 ? budget_override_

@@ -40,6 +40,9 @@ struct Workspace {
   T* er = nullptr;       ///< natural unit of row i (Ruiz factor)
   T* amax = nullptr;     ///< max_j |a_ij| dv_j
   int* ws_pos = nullptr; ///< position of row i in the working set, -1 if not in it
+  /// The one nonzero column of row i (a bound row a_i = alpha e_c), -1 for any other row:
+  /// a'x and J'a of such a row cost O(1) and O(n) instead of O(n) and O(n^2).
+  int* unit_col = nullptr;
   T* y = nullptr;        ///< result multipliers
   ActiveState* active = nullptr;
   T* x_out = nullptr;    ///< result x (n_max)

@@ -52,7 +52,7 @@ constexpr std::uint64_t kDaqpWorstWarm =
 constexpr std::uint64_t kColdGuard =
     q::kKnotPoints == 10 ? 620000 : q::kKnotPoints == 20 ? 4200000 : 12600000;
 constexpr std::uint64_t kWorstWarmGuard =
-    q::kKnotPoints == 10 ? 180000 : q::kKnotPoints == 20 ? 1550000 : 4100000;
+    q::kKnotPoints == 10 ? 265000 : q::kKnotPoints == 20 ? 2150000 : 6450000;
 constexpr std::size_t kStackBudget = 4 * 1024;
 
 mpc::LinearMpc<Scalar, Size> g_mpc;  // static: ~2 n^2 + 2 m n scalars

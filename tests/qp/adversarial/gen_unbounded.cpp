@@ -3,6 +3,7 @@
 // trap next to it: P *definite* with its smallest eigenvalue 1e-9..1e-12 relative along a
 // recession direction of the feasible set and q pushing along it (bounded: must not be
 // called unbounded; the optimum is known by the KKT construction).
+#include <algorithm>
 #include <cmath>
 
 #include "gen_common.h"
@@ -44,6 +45,12 @@ void gen_unbounded(Case& c, Rng& rng) {
     c.variant = "definite_tiny_eig_recession";
     lam[0] = lam[1 % n] * static_cast<LD>(rng.log_uniform(-12, -9));
     if (n == 1) lam[0] = static_cast<LD>(rng.log_uniform(-12, -9));
+    // At least 1e-13 of the largest: below ~8 n eps relative (4e-14 at n = 22) the double P's
+    // definiteness is not decidable (its rounding alone moves the eigenvalue by that much), and
+    // core/qp's documented unbounded test (P d = 0 at 8 n eps) rightly accepts the direction.
+    LD lmax = 0;
+    for (int k = 1; k < n; ++k) lmax = std::max(lmax, lam[k]);
+    lam[0] = std::max(lam[0], static_cast<LD>(1e-13) * lmax);
   } else {
     c.variant = lp ? "lp_unbounded" : "semidef_unbounded";
     lam[0] = 0;
