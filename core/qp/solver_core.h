@@ -151,7 +151,9 @@ class SolverCore {
   template <int I>
   T row_dot(const ProblemView<T>& p, int row, const T* v) const;  // a_row' v
   template <int I>
-  void recompute_primal_dual(const ProblemView<T>& p, const T* q_eff);
+  void recompute_primal_dual(const ProblemView<T>& p, const T* q_eff, bool with_x = true);
+  template <int I>
+  void recompute_x(const T* v, const T* c);
   template <int I>
   void refine_kkt(const ProblemView<T>& p, const T* q_eff);
   template <int I>

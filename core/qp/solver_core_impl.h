@@ -689,18 +689,37 @@ void SolverCore<T>::drop_from_working_set(int pos) {
 // x = J1 R^-T b - J2 J2' q,  u = R^-1 (R^-T b + J1' q): the minimizer with W active.
 template <typename T>
 template <int I>
-void SolverCore<T>::recompute_primal_dual(const ProblemView<T>& p, const T* q_eff) {
+void SolverCore<T>::recompute_primal_dual(const ProblemView<T>& p, const T* q_eff, bool with_x) {
   const int n = n_;
   const int k = k_;
   const int ld = w_.n_max;
   T* c = w_.tmp;
   T* v = w_.r;
-  for (int j = 0; j < n; ++j) c[j] = dot(w_.J + static_cast<long>(j) * ld, q_eff, n);
+  // c = J'q_eff: all n entries for x, the first k for u alone
+  const int nc = with_x ? n : k;
+  for (int j = 0; j < nc; ++j) c[j] = dot(w_.J + static_cast<long>(j) * ld, q_eff, n);
   for (int i = 0; i < k; ++i) {  // R' v = b (forward substitution, columns of R contiguous)
     const T* Ri = w_.R + static_cast<long>(i) * ld;
     const T b = bound_of(p, w_.ws_row[i], w_.ws_sign[i]);
     v[i] = (b - dot(Ri, v, i)) * w_.rinv[i];
   }
+  if (with_x) recompute_x<I>(v, c);
+  T* u = w_.u;
+  for (int i = 0; i < k; ++i) u[i] = v[i] + c[i];
+  for (int j = k - 1; j >= 0; --j) {  // R u = v + c1 (column-oriented back substitution)
+    const T* Rj = w_.R + static_cast<long>(j) * ld;
+    u[j] *= w_.rinv[j];
+    axpy(-u[j], Rj, u, j);
+  }
+}
+
+// x = J1 v - J2 c2 and its rounding scale xi (recompute_primal_dual's v = R^-T b, c = J'q_eff).
+template <typename T>
+template <int I>
+void SolverCore<T>::recompute_x(const T* v, const T* c) {
+  const int n = n_;
+  const int k = k_;
+  const int ld = w_.n_max;
   T* x = w_.x;
   T* xi = w_.xi;  // the magnitudes summed into x (its rounding scale, see run_active_set)
   for (int i = 0; i < n; ++i) x[i] = T(0);
@@ -711,13 +730,6 @@ void SolverCore<T>::recompute_primal_dual(const ProblemView<T>& p, const T* q_ef
     axpy(cj, Jj, x, n);
     const T ac = tabs(cj);
     for (int i = 0; i < n; ++i) xi[i] += ac * tabs(Jj[i]);
-  }
-  T* u = w_.u;
-  for (int i = 0; i < k; ++i) u[i] = v[i] + c[i];
-  for (int j = k - 1; j >= 0; --j) {  // R u = v + c1 (column-oriented back substitution)
-    const T* Rj = w_.R + static_cast<long>(j) * ld;
-    u[j] *= w_.rinv[j];
-    axpy(-u[j], Rj, u, j);
   }
 }
 
@@ -807,9 +819,10 @@ bool SolverCore<T>::drop_negative_multipliers(const ProblemView<T>& p, const T* 
     if (worst < 0 || iterations_ >= budget_) break;
     drop_from_working_set<I>(worst);
     ++iterations_;
-    recompute_primal_dual<I>(p, q_eff);
+    recompute_primal_dual<I>(p, q_eff, false);  // the next round needs u only
     dropped = true;
   }
+  if (dropped) recompute_primal_dual<I>(p, q_eff);  // x (and u again) for the final set
   for (int j = 0; j < k_; ++j) {
     if (!w_.ws_eq[j] && w_.u[j] < T(0)) w_.u[j] = T(0);
   }

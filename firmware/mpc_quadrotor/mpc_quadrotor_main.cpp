@@ -50,9 +50,9 @@ constexpr std::uint64_t kDaqpWorstWarm =
 // Regression guards (this code's counts plus ~15%; see README.md for the measured values):
 // the cold step 0 and the worst warm step.
 constexpr std::uint64_t kColdGuard =
-    q::kKnotPoints == 10 ? 620000 : q::kKnotPoints == 20 ? 4200000 : 12600000;
+    q::kKnotPoints == 10 ? 660000 : q::kKnotPoints == 20 ? 4250000 : 12600000;
 constexpr std::uint64_t kWorstWarmGuard =
-    q::kKnotPoints == 10 ? 265000 : q::kKnotPoints == 20 ? 2150000 : 6450000;
+    q::kKnotPoints == 10 ? 201000 : q::kKnotPoints == 20 ? 1325000 : 3000000;
 constexpr std::size_t kStackBudget = 4 * 1024;
 
 mpc::LinearMpc<Scalar, Size> g_mpc;  // static: ~2 n^2 + 2 m n scalars
