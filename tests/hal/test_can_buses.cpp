@@ -288,7 +288,7 @@ TEST(McuCanBus, ErrorStateFromIsr) {
 
 TEST_GROUP(SocketCanBusWithoutCan){};
 
-// Runs on any host: a kernel without CAN (these machines) gives kNoCanSupport, one with CAN
+// Runs on any host: a kernel without CAN (containers, many CI runners) gives kNoCanSupport, one with CAN
 // gives kNoSuchInterface for a name that does not exist. Either way: a status, and an unopened
 // bus answers kLinkDown (after one cheap link probe), never a crash or a block.
 TEST(SocketCanBusWithoutCan, OpenFailureAndClosedBusAreStatuses) {

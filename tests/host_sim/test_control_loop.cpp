@@ -284,7 +284,7 @@ TEST(ControlLoop, StepWithTheWholeBodyControllerAllocatesNothing) {
   p.keyframe_joints("stand", &stand);
   firmware::WbcStandOptions<double> o;
   for (std::size_t j = 0; j < 12; ++j) o.stand_q[j] = stand[j];
-  auto wbc = std::make_unique<firmware::WbcStandController<double>>(o);  // ~150 KB: not on the stack
+  auto wbc = std::make_unique<firmware::WbcStandController<double>>(o);  // large (core/wbc/README.md, Memory): not on the stack
   Rig rig(wbc.get());
   for (int k = 0; k < 20; ++k) rig.cycle();
   hqpctl::test::AllocationCounter counter;

@@ -12,7 +12,7 @@ hqpctl_add_test(NAME test_hqp_equality SOURCES test_hqp_equality.cpp
   LIBS hqpctl_hqp_test_refs TIMEOUT 120)
 hqpctl_add_test(NAME test_hqp_brute_force SOURCES test_hqp_brute_force.cpp
   LIBS hqpctl_hqp_test_refs TIMEOUT 120)
-hqpctl_add_test(NAME test_hqp_examples SOURCES test_hqp_examples.cpp
+hqpctl_add_test(NAME test_hqp_examples SOURCES test_hqp_examples.cpp test_hqp_doc_figures.cpp
   LIBS hqpctl_hqp_test_refs TIMEOUT 60)
 hqpctl_add_test(NAME test_hqp_qp_reference SOURCES test_hqp_qp_reference.cpp
   LIBS hqpctl_hqp_test_refs TIMEOUT 120)

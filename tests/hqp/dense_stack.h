@@ -86,7 +86,7 @@ struct RandomStackSpec {
   bool weights = true;
 };
 
-/// A random stack of the kinds the issue lists: conflicting levels (random targets),
+/// A random stack of these kinds: conflicting levels (random targets),
 /// duplicate and dependent rows, infeasible inequality pairs, feasible boxes around a point.
 DenseStack random_stack(std::mt19937& rng, const RandomStackSpec& spec);
 

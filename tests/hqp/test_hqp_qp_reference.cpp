@@ -1,4 +1,4 @@
-// Random stacks with inequalities at the sizes of the issue (6-40 variables, 2-6 levels;
+// Random stacks with inequalities at controller sizes (6-40 variables, 2-6 levels;
 // conflicting levels, duplicate and dependent rows, contradictory inequality pairs) against a
 // reference cascade built here: for each level ONE plain QP in the original variables (x, s),
 //   min 1/2 |W^1/2 (A_p x - b_p)|^2 + 1/2 sum wi s_i^2

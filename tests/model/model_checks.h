@@ -22,7 +22,7 @@ namespace hqpctl::test {
 
 constexpr int kStates = 200;
 
-/// Tolerance per scalar: 1e-9 relative in double, 1e-4 in float (issue 5).
+/// Tolerance per scalar: 1e-9 relative in double, 1e-4 in float (core/model/README.md).
 template <class T> constexpr double tolerance() { return sizeof(T) == sizeof(double) ? 1e-9 : 1e-4; }
 
 template <class T, class Robot>
@@ -272,7 +272,7 @@ void check_centroidal(const char* xml, const char* label) {
 
 /// ABA vs MuJoCo's qacc (M^-1 (tau - bias), contacts/limits/passive off) and vs our own
 /// M^-1 (tau - h). Relative error on qdd is bounded by cond(M) * eps, so the tolerance is
-/// the issue's tolerance times 10 (cond(M) reaches ~1e4 with the light armatures).
+/// tolerance() times 10 (cond(M) reaches ~1e4 with the light armatures).
 template <class T, class Robot>
 void check_aba(const char* xml, const char* label) {
   auto* f = new ModelFixture<T, Robot>(xml, 6);

@@ -9,3 +9,5 @@ set_source_files_properties(alloc_counter.cpp PROPERTIES COMPILE_OPTIONS "-fno-b
 add_library(hqpctl_test_support STATIC test_main.cpp)
 target_include_directories(hqpctl_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hqpctl_test_support PUBLIC hqpctl_alloc_counter CppUTest CppUTestExt)
+# doc_figure.h reads the design notes' figures from the source tree.
+target_compile_definitions(hqpctl_test_support PUBLIC HQPCTL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

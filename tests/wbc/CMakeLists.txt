@@ -1,6 +1,7 @@
 # Tests of core/wbc. Unit tests need nothing but the library; the standing and closed-loop tests
 # use MuJoCo 2.2.2 (Debian's libmujoco-dev) as an independent model and as the plant.
 hqpctl_add_test(NAME test_wbc_units SOURCES test_wbc_units.cpp test_wbc_reference_generator.cpp
+                test_wbc_doc_figures.cpp
                 LIBS hqpctl_wbc TIMEOUT 60)
 
 add_library(hqpctl_wbc_mujoco_support STATIC mujoco_quadruped.cpp)
