@@ -20,6 +20,8 @@ PACKAGES=(
   gnuplot-nox
   # headless rendered frames of the simulation (EGL surfaceless + Mesa software GL; optional)
   libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
+  # PNG compression of the rendered frames (and the render test's decoder)
+  zlib1g-dev
 )
 
 SUDO=""

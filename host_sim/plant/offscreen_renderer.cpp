@@ -3,6 +3,7 @@
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 #include <mujoco/mujoco.h>
+#include <zlib.h>
 
 #include <cstdint>
 #include <cstdio>
@@ -115,26 +116,19 @@ bool OffscreenRenderer::render(const MujocoPlant& plant, std::vector<unsigned ch
 
 namespace {
 
-std::uint32_t crc32(const unsigned char* p, std::size_t n, std::uint32_t c = 0xFFFFFFFFu) {
-  for (std::size_t i = 0; i < n; ++i) {
-    c ^= p[i];
-    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
-  }
-  return c;
-}
-
 void put32(std::vector<unsigned char>& v, std::uint32_t x) {
   for (int s = 24; s >= 0; s -= 8) v.push_back(static_cast<unsigned char>(x >> s));
 }
 
-void chunk(std::FILE* f, const char* type, const std::vector<unsigned char>& data) {
+// length, type, data, CRC-32 (zlib's, over type and data)
+bool chunk(std::FILE* f, const char* type, const std::vector<unsigned char>& data) {
   std::vector<unsigned char> c;
   put32(c, static_cast<std::uint32_t>(data.size()));
   c.insert(c.end(), type, type + 4);
   c.insert(c.end(), data.begin(), data.end());
-  const std::uint32_t crc = crc32(c.data() + 4, c.size() - 4) ^ 0xFFFFFFFFu;
-  put32(c, crc);
-  std::fwrite(c.data(), 1, c.size(), f);
+  const uLong crc = ::crc32(0L, c.data() + 4, static_cast<uInt>(c.size() - 4));
+  put32(c, static_cast<std::uint32_t>(crc));
+  return std::fwrite(c.data(), 1, c.size(), f) == c.size();
 }
 
 }  // namespace
@@ -142,44 +136,34 @@ void chunk(std::FILE* f, const char* type, const std::vector<unsigned char>& dat
 bool write_png(const std::string& path, int width, int height, const std::vector<unsigned char>& rgb) {
   if (width <= 0 || height <= 0 || rgb.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3)
     return false;
+  // Scanlines with PNG filter 1 (Sub: each byte minus the byte of the pixel to its left), which
+  // turns the renderer's smooth shading into runs of small values that deflate compresses well.
+  const std::size_t row = static_cast<std::size_t>(width) * 3;
+  std::vector<unsigned char> raw(static_cast<std::size_t>(height) * (row + 1));
+  for (int y = 0; y < height; ++y) {
+    const unsigned char* in = rgb.data() + static_cast<std::size_t>(y) * row;
+    unsigned char* out = raw.data() + static_cast<std::size_t>(y) * (row + 1);
+    out[0] = 1;
+    for (std::size_t i = 0; i < row; ++i)
+      out[1 + i] = static_cast<unsigned char>(in[i] - (i >= 3 ? in[i - 3] : 0));
+  }
+  uLongf zlen = compressBound(static_cast<uLong>(raw.size()));
+  std::vector<unsigned char> z(zlen);
+  if (compress2(z.data(), &zlen, raw.data(), static_cast<uLong>(raw.size()), Z_BEST_COMPRESSION) != Z_OK)
+    return false;
+  z.resize(zlen);
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) return false;
   static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-  std::fwrite(sig, 1, 8, f);
+  bool ok = std::fwrite(sig, 1, 8, f) == 8;
   std::vector<unsigned char> ihdr;
   put32(ihdr, static_cast<std::uint32_t>(width));
   put32(ihdr, static_cast<std::uint32_t>(height));
-  ihdr.insert(ihdr.end(), {8, 2, 0, 0, 0});  // 8-bit RGB, deflate, no filter, no interlace
-  chunk(f, "IHDR", ihdr);
-  // Raw scanlines (filter byte 0), wrapped in zlib stored blocks of at most 65535 bytes.
-  std::vector<unsigned char> raw;
-  const std::size_t row = static_cast<std::size_t>(width) * 3;
-  for (int y = 0; y < height; ++y) {
-    raw.push_back(0);
-    raw.insert(raw.end(), rgb.begin() + static_cast<std::ptrdiff_t>(y * row),
-               rgb.begin() + static_cast<std::ptrdiff_t>((y + 1) * row));
-  }
-  std::vector<unsigned char> z = {0x78, 0x01};
-  for (std::size_t pos = 0; pos < raw.size() || pos == 0;) {
-    const std::size_t n = raw.size() - pos > 65535 ? 65535 : raw.size() - pos;
-    z.push_back(pos + n == raw.size() ? 1 : 0);
-    z.push_back(static_cast<unsigned char>(n & 0xFF));
-    z.push_back(static_cast<unsigned char>(n >> 8));
-    z.push_back(static_cast<unsigned char>(~n & 0xFF));
-    z.push_back(static_cast<unsigned char>((~n >> 8) & 0xFF));
-    z.insert(z.end(), raw.begin() + static_cast<std::ptrdiff_t>(pos), raw.begin() + static_cast<std::ptrdiff_t>(pos + n));
-    pos += n;
-    if (n == 0) break;
-  }
-  std::uint32_t a = 1, b = 0;  // Adler-32 of the raw data
-  for (unsigned char c : raw) {
-    a = (a + c) % 65521u;
-    b = (b + a) % 65521u;
-  }
-  put32(z, (b << 16) | a);
-  chunk(f, "IDAT", z);
-  chunk(f, "IEND", {});
-  return std::fclose(f) == 0;
+  ihdr.insert(ihdr.end(), {8, 2, 0, 0, 0});  // 8-bit RGB, deflate, adaptive filters, no interlace
+  ok = chunk(f, "IHDR", ihdr) && ok;
+  ok = chunk(f, "IDAT", z) && ok;
+  ok = chunk(f, "IEND", {}) && ok;
+  return std::fclose(f) == 0 && ok;
 }
 
 }  // namespace hqpctl::sim

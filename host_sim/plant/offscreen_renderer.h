@@ -1,7 +1,8 @@
 #pragma once
 // Headless pictures of the plant: MuJoCo's renderer in an EGL context on Mesa's "surfaceless"
 // platform (software GL, no display, no GPU), reading the offscreen buffer back. Host only and
-// optional: built when EGL and libOpenGL are found (libegl-dev, libopengl-dev, libgl1-mesa-dri).
+// optional: built when EGL and libOpenGL are found (libegl-dev, libopengl-dev, libgl1-mesa-dri);
+// needs zlib (zlib1g-dev) for the PNG writer.
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,7 +34,8 @@ class OffscreenRenderer {
   int height_ = 0;
 };
 
-// Writes an 8-bit RGB PNG (zlib "stored" blocks: no compression library needed).
+// Writes an 8-bit RGB PNG (rgb: width*height*3 bytes, top row first), deflate-compressed by
+// zlib. False on bad sizes or an I/O error.
 bool write_png(const std::string& path, int width, int height, const std::vector<unsigned char>& rgb);
 
 }  // namespace hqpctl::sim

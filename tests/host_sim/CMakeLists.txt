@@ -24,7 +24,9 @@ target_compile_definitions(test_host_sim_faults PRIVATE
   HQPCTL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HQPCTL_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
 if(TARGET hqpctl_plant_render)
-  hqpctl_add_test(NAME test_host_sim_render SOURCES test_render.cpp LIBS hqpctl_plant_render LABELS mujoco TIMEOUT 120)
+  find_package(ZLIB REQUIRED)  # the test decodes the PNG writer's output itself
+  hqpctl_add_test(NAME test_host_sim_render SOURCES test_render.cpp LIBS hqpctl_plant_render ZLIB::ZLIB
+                  LABELS mujoco TIMEOUT 120)
   target_compile_definitions(test_host_sim_render PRIVATE
     HQPCTL_QUADRUPED_MJCF="${PROJECT_SOURCE_DIR}/host_sim/models/quadruped.xml"
     HQPCTL_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")

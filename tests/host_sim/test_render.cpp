@@ -1,6 +1,8 @@
 // Headless rendering (EGL surfaceless + Mesa software GL): a picture of the standing robot is
 // not blank, shows the blue trunk in the middle and the grey floor below it, and the PNG
-// writer's output has a valid structure (signature, IHDR, CRCs, stored-block sizes).
+// writer's file is a valid PNG: signature, chunk CRCs, IHDR, and its IDAT inflated by zlib and
+// unfiltered here (all five PNG filter types, the specification's Paeth predictor) gives back
+// exactly the rendered pixels.
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -8,6 +10,8 @@
 #include <vector>
 
 #include "host_sim/plant/offscreen_renderer.h"
+
+#include <zlib.h>
 
 #include <CppUTest/TestHarness.h>
 // after TestHarness.h (it needs SimpleString)
@@ -37,6 +41,40 @@ std::uint32_t crc(const std::string& s, std::size_t from, std::size_t n) {
     for (int k = 0; k < 8; ++k) c = (c & 1u) ? (c >> 1) ^ 0xEDB88320u : c >> 1;
   }
   return c ^ 0xFFFFFFFFu;
+}
+int paeth(int a, int b, int c) {  // PNG specification, filter type 4
+  const int p = a + b - c;
+  const int pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
+  if (pa <= pb && pa <= pc) return a;
+  return pb <= pc ? b : c;
+}
+// Reverses the per-scanline filters of an 8-bit RGB image (3 bytes per pixel); false on an
+// unknown filter type or a size mismatch.
+bool unfilter(const std::vector<unsigned char>& z, int w, int h, std::vector<unsigned char>* rgb) {
+  const std::size_t row = static_cast<std::size_t>(w) * 3;
+  if (z.size() != static_cast<std::size_t>(h) * (row + 1)) return false;
+  rgb->assign(static_cast<std::size_t>(h) * row, 0);
+  for (int y = 0; y < h; ++y) {
+    const unsigned char* in = z.data() + static_cast<std::size_t>(y) * (row + 1);
+    unsigned char* out = rgb->data() + static_cast<std::size_t>(y) * row;
+    const unsigned char* up = y > 0 ? out - row : nullptr;
+    for (std::size_t i = 0; i < row; ++i) {
+      const int a = i >= 3 ? out[i - 3] : 0;
+      const int b = up ? up[i] : 0;
+      const int c = (up && i >= 3) ? up[i - 3] : 0;
+      int pred = 0;
+      switch (in[0]) {
+        case 0: pred = 0; break;
+        case 1: pred = a; break;
+        case 2: pred = b; break;
+        case 3: pred = (a + b) / 2; break;
+        case 4: pred = paeth(a, b, c); break;
+        default: return false;
+      }
+      out[i] = static_cast<unsigned char>(in[1 + i] + pred);
+    }
+  }
+  return true;
 }
 }  // namespace
 
@@ -88,6 +126,7 @@ TEST(Render, TheStandingRobotIsInThePicture) {
   std::size_t i = 8;
   int chunks = 0;
   bool iend = false;
+  std::string idat;
   while (i + 12 <= s.size()) {
     const std::uint32_t len = be32(s, i);
     const std::string type = s.substr(i + 4, 4);
@@ -99,13 +138,7 @@ TEST(Render, TheStandingRobotIsInThePicture) {
       LONGS_EQUAL(8, static_cast<unsigned char>(s[i + 16]));
       LONGS_EQUAL(2, static_cast<unsigned char>(s[i + 17]));
     }
-    if (type == "IDAT") {
-      // zlib stored blocks hold exactly the 240 scanlines of 1 + 960 bytes, plus a 2-byte
-      // header, 5 bytes per block and the 4-byte Adler-32.
-      const std::size_t raw = 240u * (1 + 320 * 3);
-      const std::size_t blocks = (raw + 65534) / 65535;
-      LONGS_EQUAL(2 + raw + 5 * blocks + 4, len);
-    }
+    if (type == "IDAT") idat.append(s, i + 8, len);
     iend = type == "IEND";
     i += 12 + len;
     ++chunks;
@@ -113,4 +146,17 @@ TEST(Render, TheStandingRobotIsInThePicture) {
   CHECK_TRUE(iend);
   LONGS_EQUAL(3, chunks);
   LONGS_EQUAL(s.size(), i);
+  // The image data: one zlib stream of 240 filtered scanlines of 1 + 960 bytes, compressed.
+  const std::size_t raw_size = 240u * (1 + 320 * 3);
+  std::vector<unsigned char> raw(raw_size + 1);  // one spare byte: a longer stream is caught
+  uLongf raw_len = static_cast<uLongf>(raw.size());
+  LONGS_EQUAL(Z_OK, uncompress(raw.data(), &raw_len, reinterpret_cast<const Bytef*>(idat.data()),
+                               static_cast<uLong>(idat.size())));
+  LONGS_EQUAL(raw_size, raw_len);
+  raw.resize(raw_len);
+  std::printf("  png: IDAT %zu bytes for %zu bytes of scanlines\n", idat.size(), raw_size);
+  CHECK_TRUE(idat.size() < raw_size / 2);  // deflated, not stored
+  std::vector<unsigned char> decoded;
+  CHECK_TRUE(unfilter(raw, 320, 240, &decoded));
+  CHECK_TRUE(decoded == img);
 }
