@@ -17,6 +17,12 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(HQPCTL_SCALAR "double" CACHE STRING "Scalar type of the firmware build (double or float)")
 option(HQPCTL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HQPCTL_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang; preset fuzz)" OFF)
+# HQPCTL_ASSERT (core/common/assert.h): programmer-error checks, on in Debug (host-debug), off in
+# the other build types unless this option turns them on. One definition for every target, so
+# all translation units see the same inline functions.
+option(HQPCTL_ASSERTS "HQPCTL_ASSERT checks in every build type (always on in Debug)" OFF)
+add_compile_definitions(
+  $<IF:$<OR:$<CONFIG:Debug>,$<BOOL:${HQPCTL_ASSERTS}>>,HQPCTL_ASSERT_ENABLED=1,HQPCTL_ASSERT_ENABLED=0>)
 
 if(CMAKE_CROSSCOMPILING)
   set(HQPCTL_HOST OFF)

@@ -1,6 +1,7 @@
 #pragma once
 // The cascade, size-erased: one compiled copy per scalar (explicit instantiation for float and
 // double in hqp_core.cpp). See README.md for the derivation of the level QPs.
+#include "core/common/assert.h"
 #include "core/hqp/level_result.h"
 #include "core/hqp/options.h"
 #include "core/hqp/qp_backend.h"
@@ -27,7 +28,11 @@ class HqpCore {
   void set_qp_backend(QpBackend<T>* qp) { qp_ = qp; }
 
   const T* x() const { return w_.x; }
-  const LevelResult<T>& level(int p) const { return w_.levels[p]; }
+  /// p in [0, capacity): levels past num_levels() hold a reset result.
+  const LevelResult<T>& level(int p) const {
+    HQPCTL_ASSERT(p >= 0 && p < w_.nl_max);
+    return w_.levels[p];
+  }
   int num_levels() const { return num_levels_; }
   Status status() const { return status_; }
   int total_iterations() const;

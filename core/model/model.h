@@ -2,6 +2,7 @@
 // Model<T, Robot>: the compile-time description (description.h) converted once to scalar T,
 // with fixed-size storage. Algorithms never see Robot: they take a ModelView<T> (pointers +
 // runtime counts), so each algorithm is compiled once per scalar, not once per robot.
+#include "core/common/assert.h"
 #include "core/model/description.h"
 #include "core/model/spatial.h"
 
@@ -84,8 +85,14 @@ class Model {
   ModelView<T> view() const {
     return {nodes_, frames_, armature_, kNumNodes, kNq, kNv, kNumFrames, gravity_, mass_};
   }
-  const NodeParams<T>& node(int i) const { return nodes_[i]; }
-  const FrameParams<T>& frame(int i) const { return frames_[i]; }
+  const NodeParams<T>& node(int i) const {
+    HQPCTL_ASSERT(i >= 0 && i < kNumNodes);
+    return nodes_[i];
+  }
+  const FrameParams<T>& frame(int i) const {
+    HQPCTL_ASSERT(i >= 0 && i < kNumFrames);
+    return frames_[i];
+  }
   T mass() const { return mass_; }
   /// Gravity may be changed (e.g. a test with zero gravity).
   void set_gravity(const Vec3<T>& g) { gravity_ = g; }

@@ -34,6 +34,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/common/assert.h"
 #include "hal/can/can_status.h"
 #include "hal/joint/joint_types.h"
 #include "hal/supervision/fault_bits.h"
@@ -128,7 +129,10 @@ class SupervisorBase {
 
   std::size_t joints() const { return count_; }
   const SupervisorOptions& options() const { return options_; }
-  const JointSupervision& joint(std::size_t i) const { return joints_[i]; }
+  const JointSupervision& joint(std::size_t i) const {
+    HQPCTL_ASSERT(i < count_);
+    return joints_[i];
+  }
   const RobotStatus& status() const { return status_; }
 
   /// The joints' limits for the range/jump/velocity/torque checks (copied). Until it returned
@@ -138,7 +142,10 @@ class SupervisorBase {
   bool feedback_configured() const { return limits_configured_; }
   /// Joint whose limits made the last configure_feedback fail with kBadLimits (else -1).
   std::int32_t config_error_joint() const { return config_error_joint_; }
-  const JointFeedbackLimits& feedback_limits(std::size_t i) const { return limits_[i]; }
+  const JointFeedbackLimits& feedback_limits(std::size_t i) const {
+    HQPCTL_ASSERT(i < count_);
+    return limits_[i];
+  }
 
   RequestStatus request_enable();
   RequestStatus request_disable();
@@ -150,7 +157,10 @@ class SupervisorBase {
  protected:
   SupervisorBase(JointSupervision* storage, JointFeedbackLimits* limits, std::size_t capacity, std::size_t count,
                  const SupervisorOptions& options)
-      : joints_(storage), limits_(limits), count_(count < capacity ? count : capacity), options_(options) {}
+      : joints_(storage), limits_(limits), count_(count < capacity ? count : capacity), options_(options) {
+    // more joints than storage is a programmer error; a release build runs the first `capacity`
+    HQPCTL_ASSERT(count <= capacity);
+  }
   ~SupervisorBase() = default;
 
  private:
