@@ -1,4 +1,4 @@
-// hqp_bench: the quadruped-shaped stack of the issue (30 variables; level 1: 6 dynamics
+// hqp_bench: the quadruped-shaped stack of tests/hqp/quadruped_stack.h (30 variables; level 1: 6 dynamics
 // equalities + 12 two-sided torque limits (24 inequalities) + 20 friction rows; level 2: 12 foot
 // equalities; level 3: 6 base equalities; level 4: 18 posture equalities), solved
 //   cold: a fresh robot/configuration per solve, no warm start;
@@ -14,9 +14,9 @@
 #include <memory>
 #include <vector>
 
-#include "alloc_counter.h"
+#include "tests/support/alloc_counter.h"
 #include "core/hqp/hqp_solver.h"
-#include "quadruped_stack.h"
+#include "tests/hqp/quadruped_stack.h"
 
 using namespace hqpctl;
 

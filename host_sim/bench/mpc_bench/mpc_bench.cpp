@@ -23,11 +23,11 @@
 #include <string>
 #include <vector>
 
-#include "alloc_counter.h"
+#include "tests/support/alloc_counter.h"
 #include "core/mpc/linear_mpc.h"
 #include "core/mpc/riccati_mpc.h"
 #include "core/mpc/unicycle_fleet.h"
-#include "quadrotor_data.h"
+#include "tests/mpc/quadrotor_data.h"
 
 namespace {
 using namespace hqpctl;

@@ -24,9 +24,9 @@
 #include <cstring>
 #include <vector>
 
-#include "alloc_counter.h"
+#include "tests/support/alloc_counter.h"
 #include "core/qp/qp_solver.h"
-#include "random_qp.h"
+#include "tests/qp/random_qp.h"
 
 namespace {
 
