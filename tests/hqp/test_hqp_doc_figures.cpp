@@ -2,9 +2,10 @@
 // the note fails this test instead of drifting when a capacity or a buffer changes.
 #include <cmath>
 
-#include "CppUTest/TestHarness.h"
 #include "core/hqp/hqp_solver.h"
 #include "doc_figure.h"
+
+#include <CppUTest/TestHarness.h>
 
 using hqpctl::test::doc_figure;
 

@@ -2,11 +2,12 @@
 // the note fails this test instead of drifting when the stack's capacities change.
 #include <cmath>
 
-#include <CppUTest/TestHarness.h>
 #include "core/model/robots/quadruped.h"
 #include "core/wbc/model_adapter.h"
 #include "core/wbc/wbc_controller.h"
 #include "doc_figure.h"
+
+#include <CppUTest/TestHarness.h>
 
 using hqpctl::test::doc_figure;
 namespace wbc = hqpctl::wbc;
