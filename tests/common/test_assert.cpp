@@ -60,32 +60,39 @@ void teardown() override { set_assert_handler(nullptr); }
            std::strstr(g_expression, expected) != nullptr;                     \
   }()
 
+// CHECK of CAUGHT(...) would pass the lambda's commas to CppUTest's CHECK macro as arguments.
+#define CHECK_CAUGHT(call, file, expected)             \
+  do {                                                 \
+    const bool caught_ = CAUGHT(call, file, expected); \
+    CHECK_TEXT(caught_, #call);                        \
+  } while (0)
+
 TEST(Assert, SupervisorJointIndexOutOfRangeIsCaught) {
   static hal::Supervisor<4> sup(2);
   LONGS_EQUAL(2, sup.joints());
   (void)sup.joint(1);  // in range: no call
   LONGS_EQUAL(0, g_calls);
-  CHECK(CAUGHT((void)sup.joint(2), "hal/supervision/supervisor.h", "i < count_"));
-  CHECK(CAUGHT((void)sup.feedback_limits(3), "hal/supervision/supervisor.h", "i < count_"));
+  CHECK_CAUGHT((void)sup.joint(2), "hal/supervision/supervisor.h", "i < count_");
+  CHECK_CAUGHT((void)sup.feedback_limits(3), "hal/supervision/supervisor.h", "i < count_");
 }
 
 TEST(Assert, SupervisorCapacityExceededIsCaught) {
-  CHECK(CAUGHT(hal::Supervisor<2> sup(3), "hal/supervision/supervisor.h", "count <= capacity"));
+  CHECK_CAUGHT(hal::Supervisor<2> sup(3), "hal/supervision/supervisor.h", "count <= capacity");
 }
 
 TEST(Assert, HqpLevelIndexOutOfRangeIsCaught) {
   (void)g_solver.level(2);  // the last level of the capacity
   LONGS_EQUAL(0, g_calls);
-  CHECK(CAUGHT((void)g_solver.level(3), "core/hqp/hqp_core.h", "p < w_.nl_max"));
-  CHECK(CAUGHT((void)g_solver.level(-1), "core/hqp/hqp_core.h", "p >= 0"));
+  CHECK_CAUGHT((void)g_solver.level(3), "core/hqp/hqp_core.h", "p < w_.nl_max");
+  CHECK_CAUGHT((void)g_solver.level(-1), "core/hqp/hqp_core.h", "p >= 0");
 }
 
 TEST(Assert, ModelNodeIndexOutOfRangeIsCaught) {
   (void)g_model.node(model::robots::Quadruped::kNumNodes - 1);
   LONGS_EQUAL(0, g_calls);
-  CHECK(CAUGHT((void)g_model.node(model::robots::Quadruped::kNumNodes), "core/model/model.h",
-               "i < kNumNodes"));
-  CHECK(CAUGHT((void)g_model.frame(-1), "core/model/model.h", "i >= 0"));
+  CHECK_CAUGHT((void)g_model.node(model::robots::Quadruped::kNumNodes), "core/model/model.h",
+               "i < kNumNodes");
+  CHECK_CAUGHT((void)g_model.frame(-1), "core/model/model.h", "i >= 0");
 }
 
 #else
