@@ -7,7 +7,7 @@ hqpctl_add_test(NAME test_mpc
           test_mpc_quadrotor.cpp test_mpc_warm.cpp test_mpc_closed_loop.cpp
           test_mpc_ltv.cpp test_mpc_nonlinear.cpp test_mpc_hqp.cpp
           test_mpc_fleet.cpp test_mpc_riccati_ipm.cpp
-  LIBS hqpctl_mpc hqpctl_alloc_counter nlohmann_json::nlohmann_json TIMEOUT 120)
+  LIBS hqpctl_mpc hqpctl_alloc_counter nlohmann_json::nlohmann_json TIMEOUT 300)  # fleet: ~80 s under ASan
 target_compile_definitions(test_mpc PRIVATE HQPCTL_MPC_DATA="${HQPCTL_TEST_DATA_DIR}/mpc_quadrotor")
 
 # mpc_solve (host tool) on tests/mpc/data: hand-worked results, exit codes.
