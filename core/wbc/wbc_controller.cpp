@@ -98,6 +98,7 @@ WbcStatus WbcController<Scalar>::step(const WbcModelQuantities<Scalar>& model,
     }
     rows_.close_level();
   }
+  if (hook_.mark != nullptr) hook_.mark(hook_.ctx, WbcPhase::kAssembled);
 
   // Solve the cascade.
   solution_.num_vars = in.nx;
@@ -137,6 +138,7 @@ WbcStatus WbcController<Scalar>::step(const WbcModelQuantities<Scalar>& model,
   }
   out.status = solved;
   solution_.status = solved;
+  if (hook_.mark != nullptr) hook_.mark(hook_.ctx, WbcPhase::kSolved);
   return solved;
 }
 

@@ -12,6 +12,8 @@
 // hierarchical QP over x = [u_dot (18); f (3 per stance foot)], and maps the solution to joint
 // torques tau = M_a u_dot + h_a - J_a^T f. On any error the commands are a safe damping
 // command (tau_ff = 0, kp = 0, kd = fallback_kd) and the status says why.
+#include <cstdint>
+
 #include "core/wbc/contact_schedule.h"
 #include "core/wbc/joint_command.h"
 #include "core/wbc/stack_config.h"
@@ -26,6 +28,15 @@
 #include "core/wbc/wbc_status.h"
 
 namespace hqpctl::wbc {
+
+/// Where step() is when it calls its phase hook (profiling on the target: firmware counts
+/// instructions per phase). kAssembled: the task rows are written; kSolved: the cascade is
+/// solved and the torques mapped (only on the path that returns the solution).
+enum class WbcPhase : std::uint8_t { kAssembled = 0, kSolved = 1 };
+struct WbcPhaseHook {
+  void (*mark)(void* ctx, WbcPhase phase) = nullptr;  ///< null: no hook (one test per phase)
+  void* ctx = nullptr;
+};
 
 template <typename Scalar>
 class WbcController {
@@ -53,6 +64,8 @@ class WbcController {
   const StackRows<Scalar>& rows() const { return rows_; }
   /// Forgets the warm start (e.g. after a fault).
   void reset() { solver_.reset(); }
+  /// Called at the end of assembly and of the solve (see WbcPhase); default: none.
+  void set_phase_hook(const WbcPhaseHook& hook) { hook_ = hook; }
 
  private:
   WbcStatus fail(WbcStatus status, const WbcState<Scalar>& state, JointCommands<Scalar>& out);
@@ -64,6 +77,7 @@ class WbcController {
   StackSolver<Scalar> solver_;
   WbcSolution<Scalar> solution_;
   Eigen::Matrix<Scalar, kMaxVars, 1> x_ = Eigen::Matrix<Scalar, kMaxVars, 1>::Zero();
+  WbcPhaseHook hook_{};
 };
 
 extern template class WbcController<float>;

@@ -69,6 +69,13 @@ const CycleReport<Scalar>& ControlLoop<Scalar>::step(Mode mode) {
   } else if (cycles_without_imu_ < 0xFFFFFFFFu) {
     ++cycles_without_imu_;
   }
+  if (requested_faults_ != 0) {  // request_stop(): from this step on, damping
+    report_.faults |= requested_faults_;
+    requested_faults_ = 0;
+    if (!stop_requested_) sup_.request_disable();
+    stop_requested_ = true;
+  }
+  hook_(StepPhase::kDecode);
 
   // WBC step (only while every drive is active and the base state is fresh)
   report_.controller_ns = 0;
@@ -115,6 +122,7 @@ const CycleReport<Scalar>& ControlLoop<Scalar>::step(Mode mode) {
   }
   hal::JointAction act[kNumJoints];
   sup_.step(obs, act);
+  hook_(StepPhase::kSupervision);
 
   // write drives
   bool any_damp = false;
@@ -136,6 +144,7 @@ const CycleReport<Scalar>& ControlLoop<Scalar>::step(Mode mode) {
     any_damp = any_damp || jm == hal::JointMode::kDamping || jm == hal::JointMode::kDisabling;
     all_disabled = all_disabled && (jm == hal::JointMode::kFaulted || jm == hal::JointMode::kDisabled);
   }
+  hook_(StepPhase::kEncode);
 
   const hal::RobotStatus& rs = sup_.status();
   report_.faults = (report_.faults & kLoopFaultMask) | rs.faults;

@@ -20,6 +20,7 @@
 
 #include "firmware/control_loop/can_imu.h"
 #include "firmware/control_loop/controller.h"
+#include "firmware/control_loop/phase_hook.h"
 #include "firmware/control_loop/robot_state.h"
 #include "hal/can/can_bus.h"
 #include "hal/joint/joint_driver.h"
@@ -62,6 +63,7 @@ enum LoopFaultBits : std::uint32_t {
   kLoopFaultController = 1u << 16,  // the controller reported invalid input / solver failure
   kLoopFaultImu = 1u << 17,         // no base measurement for imu_deadline_cycles
   kLoopFaultConfig = 1u << 18,      // joint_limits or supervision.feedback invalid: nothing enabled
+  kLoopFaultOverrun = 1u << 19,     // the driver's deadline: steps kept overrunning their period
 };
 inline constexpr std::uint32_t kLoopFaultMask = 0xFFFF0000u;
 
@@ -88,6 +90,15 @@ class ControlLoop {
 
   // One control cycle. Time is the loop's own count of periods (never a wall clock).
   const CycleReport<Scalar>& step(Mode mode);
+
+  // Stops the robot from the next step on through the same bounded path as a controller fault
+  // (damping, then disable frames), latching `loop_faults` (bits of kLoopFaultMask, e.g.
+  // kLoopFaultOverrun): for what only the code around the loop sees, such as a timer-driven
+  // task's overruns (firmware/control_task). Latched like every stop.
+  void request_stop(std::uint32_t loop_faults) { requested_faults_ |= loop_faults & kLoopFaultMask; }
+  // Optional: marks the end of decode, supervision and encode in every step (the controller
+  // marks its own phases). Profiling; default none.
+  void set_phase_hook(const PhaseHook& hook) { hook_ = hook; }
 
   const RobotState<Scalar>& state() const { return state_; }
   const ControllerOutput<Scalar>& output() const { return out_; }
@@ -123,6 +134,8 @@ class ControlLoop {
   bool started_ = false;
   bool stop_requested_ = false;
   hal::SupervisorConfigStatus config_status_ = hal::SupervisorConfigStatus::kOk;
+  std::uint32_t requested_faults_ = 0;
+  PhaseHook hook_{};
 };
 
 extern template class ControlLoop<float>;

@@ -9,6 +9,20 @@ WbcStandController<Scalar>::WbcStandController(const WbcStandOptions<Scalar>& op
 }
 
 template <typename Scalar>
+void WbcStandController<Scalar>::set_phase_hook(const PhaseHook& hook) {
+  hook_ = hook;
+  wbc::WbcPhaseHook h;
+  if (hook.mark != nullptr) {
+    h.ctx = this;
+    h.mark = [](void* ctx, wbc::WbcPhase p) {
+      static_cast<WbcStandController*>(ctx)->hook_(p == wbc::WbcPhase::kAssembled ? StepPhase::kAssembly
+                                                                                  : StepPhase::kSolve);
+    };
+  }
+  wbc_.set_phase_hook(h);
+}
+
+template <typename Scalar>
 void WbcStandController<Scalar>::to_wbc_state(const RobotState<Scalar>& s) {
   for (int k = 0; k < 3; ++k) ws_.q(k) = s.base.position[static_cast<std::size_t>(k)];
   for (int k = 0; k < 4; ++k) ws_.q(3 + k) = s.base.quat_wxyz[static_cast<std::size_t>(k)];
@@ -46,6 +60,7 @@ void WbcStandController<Scalar>::step(const RobotState<Scalar>& state, Mode mode
   if (mode == Mode::stand && lifting_) lifting_ = !gen_.lower_foot(state.time);
   gen_.update(state.time, refs_, contacts_);
   for (int j = 0; j < kNumJoints; ++j) refs_.joint_position(j) = opt_.stand_q[static_cast<std::size_t>(j)];
+  hook_(StepPhase::kModel);
   last_status_ = wbc_.step(mq_, ws_, refs_, contacts_, cmd_);
   switch (last_status_) {
     case wbc::WbcStatus::kOk: out.status = ControllerStatus::ok; break;

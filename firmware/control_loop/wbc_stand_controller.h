@@ -20,6 +20,7 @@
 #include "core/wbc/reference_generator.h"
 #include "core/wbc/wbc_controller.h"
 #include "firmware/control_loop/controller.h"
+#include "firmware/control_loop/phase_hook.h"
 
 namespace hqpctl::firmware {
 
@@ -45,6 +46,8 @@ class WbcStandController final : public Controller<Scalar> {
   wbc::WbcStatus last_status() const { return last_status_; }
   // Steps whose lower levels did not reach their optimum (commands still valid).
   std::uint32_t degraded_steps() const { return degraded_; }
+  // Optional: marks the end of the model, assembly and solve phases of every step (profiling).
+  void set_phase_hook(const PhaseHook& hook);
 
  private:
   void to_wbc_state(const RobotState<Scalar>& s);
@@ -61,6 +64,7 @@ class WbcStandController final : public Controller<Scalar> {
   wbc::WbcStatus last_status_ = wbc::WbcStatus::kNotConfigured;
   bool lifting_ = false;
   std::uint32_t degraded_ = 0;
+  PhaseHook hook_{};
 };
 
 extern template class WbcStandController<float>;

@@ -26,6 +26,24 @@ void semihost_write(const char* text);
 // ADP_Stopped_ApplicationExit). Does not run destructors or atexit handlers.
 [[noreturn]] void semihost_exit(int code);
 
+// Host files (SYS_OPEN, SYS_READ, SYS_WRITE, SYS_CLOSE, SYS_FLEN): the images that replay
+// recorded data read it from the host's file system (no data set is linked into the image) and
+// write their per-step measurements there. semihost_open opens for reading, semihost_create
+// creates or truncates for writing (binary mode); both return a handle >= 0, or -1.
+// semihost_read returns the bytes read (0 at the end of the file), -1 on error;
+// semihost_write_file true when every byte was written.
+int semihost_open(const char* path);
+int semihost_create(const char* path);
+long semihost_read(int handle, void* buffer, unsigned long bytes);
+bool semihost_write_file(int handle, const void* data, unsigned long bytes);
+void semihost_close(int handle);
+long semihost_file_length(int handle);
+
+// The command line the emulator passes to the image (SYS_GET_CMDLINE; QEMU: the image's path,
+// a space, then what -append gave). Writes a NUL-terminated string of at most capacity - 1
+// characters; false when it does not fit.
+bool semihost_command_line(char* buffer, unsigned long capacity);
+
 // Ends the program as an error (SYS_EXIT with ADP_Stopped_InternalError): QEMU exits with 1.
 // Used where nothing else may be trusted any more (fault handlers).
 [[noreturn]] void semihost_abort();

@@ -41,7 +41,8 @@ namespace {
 using Handler = void (*)();
 
 // Armv7-M vector table: initial stack pointer, then 15 system exceptions, then external
-// interrupts (the MPS2 FPGA images have 32+; none is enabled, all go to Fault_Handler).
+// interrupts (the MPS2 FPGA images have 32+; all but the weak handlers above go to
+// Fault_Handler).
 struct VectorTable {
   const void* initial_stack_pointer;
   Handler system[15];
@@ -51,6 +52,18 @@ struct VectorTable {
 constexpr Handler F = &Fault_Handler;
 
 }  // namespace
+
+// Handlers an image may define (firmware/control_task does); by default they are faults like
+// every other unexpected exception: weak, tail-branching to Fault_Handler, which reads the
+// exception number and the stacked frame itself. Numbers: the MPS2 AN385/AN386/AN500 map.
+#define HQPCTL_WEAK_FAULT(name) \
+  extern "C" __attribute__((weak, naked)) void name() { __asm__ volatile("b Fault_Handler"); }
+HQPCTL_WEAK_FAULT(PendSV_Handler)
+HQPCTL_WEAK_FAULT(UART0RX_IRQHandler)  // IRQ 0
+HQPCTL_WEAK_FAULT(UART0TX_IRQHandler)  // IRQ 1
+HQPCTL_WEAK_FAULT(TIMER0_IRQHandler)   // IRQ 8
+HQPCTL_WEAK_FAULT(TIMER1_IRQHandler)   // IRQ 9
+#undef HQPCTL_WEAK_FAULT
 
 extern "C" __attribute__((section(".vectors"), used)) const VectorTable hqpctl_vector_table = {
     &__stack_top,
@@ -65,10 +78,11 @@ extern "C" __attribute__((section(".vectors"), used)) const VectorTable hqpctl_v
         F,               // 11 SVCall
         F,               // 12 DebugMonitor
         nullptr,         // 13 reserved
-        F,               // 14 PendSV
+        &PendSV_Handler,  // 14 PendSV
         &SysTick_Handler,  // 15 SysTick
     },
-    {F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F,
+    {&UART0RX_IRQHandler, &UART0TX_IRQHandler, F, F, F, F, F, F, &TIMER0_IRQHandler, &TIMER1_IRQHandler,
+     F, F, F, F, F, F, F, F, F, F, F, F, F, F,
      F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F},
 };
 
