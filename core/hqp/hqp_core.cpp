@@ -629,16 +629,28 @@ void HqpCore<T>::begin_cascade(const StackView<T>& s) {
   k_ = n;
   z_identity_ = true;  // until the first level with rank > 0 rotates Z
   mi_total_ = s.total_in();
-  // CZ holds every inequality row in the current null-space coordinates, C_i Z, updated with
-  // the same reflectors as Z (r k per row and level instead of a fresh n k projection).
-  // (w_.c_norm, |C_i|, was filled by validate.)
+  // CZ, every inequality row in the current null-space coordinates (C_i Z), is formed only
+  // when a level's QP reads it (ensure_cz): in a typical cascade only the first level, which
+  // holds the inequalities, needs a QP, and carrying CZ through every lower level's rotation
+  // of Z cost ~half of all reflector work (w_.c_norm, |C_i|, was filled by validate).
+  cz_cols_ = -1;
   for (int i = 0; i < mi_total_; ++i) {
     w_.fixed[i] = RowState::kFree;
     w_.elo[i] = s.lo[i];
     w_.ehi[i] = s.hi[i];
-    const T* c = s.C + i * s.ldc;
-    for (int j = 0; j < n; ++j) w_.CZ[i * ld + j] = c[j];
   }
+}
+
+// CZ_i = C_i Z over the first k columns: a fresh projection of each row (sparse rows, e.g.
+// friction, cost only their nonzeros), instead of the reflectors of every level since.
+template <typename T>
+void HqpCore<T>::ensure_cz(const StackView<T>& s, int k) {
+  if (cz_cols_ >= k) return;
+  const int ld = w_.nx_max;
+  for (int i = 0; i < mi_total_; ++i) {
+    project_row(s.C + i * s.ldc, w_.Z, nx_, k, ld, w_.CZ + i * ld, z_identity_);
+  }
+  cz_cols_ = k;
 }
 
 // Step 1: the level's equalities in the current null space; xc = their least-squares point.
@@ -673,8 +685,8 @@ void HqpCore<T>::factor_equalities(const StackView<T>& s, const Tolerances& tol,
     r = f.rank;
     if (r > 0) {
       lq_apply_q_right(w_.M, ld, w_.tau, f, w_.Z, n, ld);
-      lq_apply_q_right(w_.M, ld, w_.tau, f, w_.CZ, mi_total_, ld);
       z_identity_ = false;
+      cz_cols_ = -1;  // Z rotated: CZ is formed again when a QP needs it
       // e2: the least |v|^2 over the freedom (a lower bound of the level's objective)
       lv.e2 = lq_least_squares(w_.M, ld, w_.perm, f, w_.rhs, w_.y, w_.lq_work);
       add_basis_combination(w_.xc, w_.Z, n, ld, 0, r, w_.y);
@@ -738,6 +750,7 @@ bool HqpCore<T>::try_feasibility_qp(const StackView<T>& s, const Options& opt,
   const bool skip =
       opt.warm_start && lv.p < kMaxTrackedLevels && last_path_[lv.p] == LevelPath::kSlackQp;
   if (nt <= 0 || skip) return false;
+  ensure_cz(s, lv.k);
   for (int a = 0; a < nt; ++a) {
     T* prow = w_.P + a * ldq;
     for (int b = 0; b < nt; ++b) prow[b] = T(0);
@@ -806,6 +819,7 @@ T HqpCore<T>::build_slack_qp(const StackView<T>& s, const Tolerances& tol, const
   const int k = lv.k;
   const int mc = lv.i1 - lv.i0;  // this level's rows (none of them fixed yet)
   const int nq = k + mc;
+  ensure_cz(s, k);
   for (int a = 0; a < nq; ++a) {
     T* prow = w_.P + a * ldq;
     for (int b = 0; b < nq; ++b) prow[b] = T(0);
@@ -1060,9 +1074,15 @@ void HqpCore<T>::eliminate_level(const StackView<T>& s, const Tolerances& tol, c
   T* Z = w_.Z;
   T* CZ = w_.CZ;
   drop_columns(Z, n, lv.k, ld, lv.r);
-  drop_columns(CZ, mi_total_, lv.k, ld, lv.r);
+  if (cz_cols_ >= lv.k) {  // still C Z: keep it (the next level's QP may need it)
+    drop_columns(CZ, mi_total_, lv.k, ld, lv.r);
+    cz_cols_ = lv.k - lv.r;
+  } else {
+    cz_cols_ = -1;
+  }
   k_ = lv.k - lv.r;
   if (newly_fixed > 0 && k_ > 0) {
+    ensure_cz(s, k_);
     int mf = 0;
     for (int i = lv.i0; i < lv.i1; ++i) {
       if (w_.fixed[i] != RowState::kNewlyFixed) continue;
@@ -1077,11 +1097,12 @@ void HqpCore<T>::eliminate_level(const StackView<T>& s, const Tolerances& tol, c
         lq_factorize(w_.M, mf, k_, ld, w_.row_scale, tol.rank, w_.tau, w_.perm, w_.lq_work);
     if (f.rank > 0) {
       lq_apply_q_right(w_.M, ld, w_.tau, f, Z, n, ld);
-      lq_apply_q_right(w_.M, ld, w_.tau, f, CZ, mi_total_, ld);
+      lq_apply_q_right(w_.M, ld, w_.tau, f, CZ, mi_total_, ld);  // formed just above: keep it
       z_identity_ = false;
       drop_columns(Z, n, k_, ld, f.rank);
       drop_columns(CZ, mi_total_, k_, ld, f.rank);
       k_ -= f.rank;
+      cz_cols_ = k_;
     }
   }
   for (int i = lv.i0; i < lv.i1; ++i)

@@ -64,6 +64,8 @@ class HqpCore {
 
   // Hierarchical mode, one function per step of a level (hqp_core.cpp has the derivation).
   void begin_cascade(const StackView<T>& s);
+  /// CZ (every inequality row) in the first k columns of the current Z, if it is not.
+  void ensure_cz(const StackView<T>& s, int k);
   void factor_equalities(const StackView<T>& s, const Tolerances& tol, Level& lv,
                          LevelResult<T>& L);
   bool try_closed_form(const StackView<T>& s, const Tolerances& tol, Level& lv, LevelResult<T>& L);
@@ -123,6 +125,9 @@ class HqpCore {
   int k_ = 0;  ///< columns of Z (dimension of the remaining freedom)
   int mi_total_ = 0;         ///< inequality rows of the stack being solved
   bool z_identity_ = true;   ///< Z is still I (no level has rotated it yet)
+  /// CZ = C Z holds for the first cz_cols_ columns of the current Z (-1: stale). CZ is formed
+  /// when a QP needs it (ensure_cz), not carried through every level's rotation of Z.
+  int cz_cols_ = -1;
   LqFactor<T> polish_f1_;    ///< the last polish's factor of its active higher rows
   T eq_norm_max_ = T(0);     ///< largest |A_i| of the stack (validate)
   int num_levels_ = 0;

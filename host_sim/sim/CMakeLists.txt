@@ -3,13 +3,13 @@
 if(NOT TARGET hqpctl_plant)
   return()  # no MuJoCo: see host_sim/plant
 endif()
-add_library(hqpctl_sim STATIC can_bits.cpp command_check.cpp csv_log.cpp fault_bus.cpp fault_spec.cpp fault_table.cpp run.cpp scenario.cpp
+add_library(hqpctl_sim STATIC can_bits.cpp command_check.cpp csv_log.cpp fault_bus.cpp fault_spec.cpp fault_table.cpp recorder.cpp run.cpp scenario.cpp
   sim_bus.cpp sim_robot.cpp wbc_setup.cpp)
 target_include_directories(hqpctl_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(hqpctl_sim PRIVATE
   HQPCTL_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/host_sim/models/quadruped.xml"
   HQPCTL_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/host_sim/scripts/plot_run.gp")
-target_link_libraries(hqpctl_sim PUBLIC hqpctl_plant hqpctl_control_loop hqpctl_hal_mit hqpctl_hal_sim hqpctl_hal_linux PRIVATE hqpctl_warnings)
+target_link_libraries(hqpctl_sim PUBLIC hqpctl_plant hqpctl_control_loop hqpctl_replay hqpctl_hal_mit hqpctl_hal_sim hqpctl_hal_linux PRIVATE hqpctl_warnings)
 
 if(TARGET hqpctl_control_loop_wbc)
   target_link_libraries(hqpctl_sim PUBLIC hqpctl_control_loop_wbc)

@@ -35,7 +35,9 @@ void usage(std::FILE* f) {
                "  --render            6 rendered snapshots in <out>/<scenario>_frames.png (EGL, headless)\n"
                "  --no-timing         solve_us column 0: the CSV is bit-reproducible\n"
                "  --model FILE        MJCF (default: the bundled quadruped)\n"
-               "  --timeout-ms N      lockstep wait for the other side (default 2000)\n");
+               "  --timeout-ms N      lockstep wait for the other side (default 2000)\n"
+               "  --record FILE       every frame the controller received and sent, per cycle, for\n"
+               "                      the fw_control image's replay (firmware/replay/replay_format.h)\n");
   std::fputs(hqpctl::sim::fault_syntax_help(), f);
 }
 
@@ -144,6 +146,8 @@ int main(int argc, char** argv) {
         return 2;
       }
       o.faults.push_back(spec);
+    } else if (a == "--record") {
+      o.record_path = next("--record");
     } else if (a == "--model") {
       o.model_path = next("--model");
     } else if (a == "--timeout-ms") {

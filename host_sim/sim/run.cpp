@@ -22,6 +22,7 @@
 #include "host_sim/plant/mujoco_plant.h"
 #include "host_sim/sim/csv_log.h"
 #include "host_sim/sim/lockstep.h"
+#include "host_sim/sim/recorder.h"
 #include "host_sim/sim/sim_bus.h"
 #include "host_sim/sim/sim_robot.h"
 #include "host_sim/sim/wbc_setup.h"
@@ -98,6 +99,7 @@ struct Run {
   SimBuses buses;
   std::unique_ptr<FaultBus> wire;  // only with --fault
   std::unique_ptr<LockstepControllerBus> lbus;
+  std::unique_ptr<RecordingBus> rec;  // only with --record: between the loop and lbus
   hal::CanBus* robot_bus = nullptr;
   std::vector<hal::MitJointDriver> drivers;
   hal::JointDriver* ptrs[kNj] = {};
@@ -187,13 +189,27 @@ int setup_buses(Run& r) {
 
 // The controller side: MIT drivers, the controller, the control loop.
 int setup_controller(Run& r) {
+  hal::CanBus* bus = r.lbus.get();
+  if (!r.o.record_path.empty()) {
+    r.rec = std::make_unique<RecordingBus>(*r.lbus);
+    firmware::replay::Header h;
+    h.period_s = r.dt;
+    h.stand_height_m = r.s.stand_height_m;
+    h.seed = r.o.seed;
+    std::snprintf(h.scenario, sizeof(h.scenario), "%s", r.o.scenario.name.c_str());
+    if (!r.rec->open(r.o.record_path, h)) {
+      r.s.error = "cannot write " + r.o.record_path;
+      return 1;
+    }
+    bus = r.rec.get();
+  }
   r.drivers.reserve(kNj);
   for (int j = 0; j < kNj; ++j) {
     hal::MitDriverConfig c;
     c.motor_id = static_cast<std::uint8_t>(1 + j);
     c.reply_can_id = 0;
     c.limits = limits_for_joint(j);
-    r.drivers.emplace_back(*r.lbus, c);
+    r.drivers.emplace_back(*bus, c);
   }
   for (int j = 0; j < kNj; ++j) r.ptrs[j] = &r.drivers[static_cast<std::size_t>(j)];
   firmware::StandControllerOptions<double> pd_opt;
@@ -215,7 +231,7 @@ int setup_controller(Run& r) {
     lo.joint_limits[static_cast<std::size_t>(j)] =
         firmware::joint_feedback_limits(r.plant.joint_lower(j), r.plant.joint_upper(j), limits_for_joint(j));
   }
-  r.loop = std::make_unique<firmware::ControlLoop<double>>(*r.lbus, r.ptrs, *r.controller, r.imu, lo, &thread_cpu_ns);
+  r.loop = std::make_unique<firmware::ControlLoop<double>>(*bus, r.ptrs, *r.controller, r.imu, lo, &thread_cpu_ns);
   return 0;
 }
 
@@ -290,7 +306,8 @@ bool step_cycle(Run& r, long long k) {
       sc.three_legs_at >= 0.0 && t >= sc.three_legs_at - 1e-9 ? firmware::Mode::three_legs : firmware::Mode::stand;
   r.buses.set_time_ns(now_ns);
   r.lbus->set_time_ns(now_ns);
-  r.loop->step(mode);
+  const firmware::CycleReport<double>& rep = r.loop->step(mode);
+  if (r.rec) r.rec->end_cycle(static_cast<std::uint8_t>(mode), static_cast<std::uint8_t>(rep.phase), rep.faults);
   if (r.lbus->status() != LockstepStatus::ok) {
     r.s.error = std::string("controller side: ") + to_string(r.lbus->status());
     return false;
@@ -436,6 +453,7 @@ void finish_run(Run& r) {
   RunSummary& s = r.s;
   const Scenario& sc = r.o.scenario;
   r.log.close();
+  if (r.rec && !r.rec->close() && s.error.empty()) s.error = "cannot write " + r.o.record_path;
   s.sim_seconds = static_cast<double>(s.cycles) * r.dt;
   s.solve_us_median = median(r.solve_us);
   s.solve_us_max = r.solve_us.empty() ? 0.0 : *std::max_element(r.solve_us.begin(), r.solve_us.end());

@@ -36,6 +36,8 @@ struct RunOptions {
   std::vector<FaultSpec> faults;    // bus faults between the two sides (fault_bus.h); needs the
                                     // robot side in this process (not with external_drives)
   bool trace_faults = false;        // keep every frame-level fault action in the summary
+  std::string record_path;          // every frame the controller received and sent, per cycle
+                                    // (firmware/replay/replay_format.h); empty: none
 };
 
 struct RunSummary {

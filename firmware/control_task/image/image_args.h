@@ -20,7 +20,7 @@ struct ImageArgs {
   RunMode mode = RunMode::kHeld;
   char file[kPathChars] = {};      // replay: the recording
   char profile[kPathChars] = {};   // per-step instruction counts are written here (optional)
-  std::uint32_t steps = 300;       // held: steps to run; replay: at most this many (0 = all)
+  std::uint32_t steps = 0;         // held: steps to run (0: 300); replay: at most this many (0: all)
   std::uint32_t period_us = 1000;  // the control tick
   std::uint64_t budget = 0;        // largest accepted step, instructions (0: not checked)
   std::uint32_t slow = 0;          // test knob: extra instructions per controller step ...

@@ -47,6 +47,7 @@ extern "C" void hqpctl_pc_sample(const std::uint32_t* frame) {
   using namespace hqpctl::firmware::image;
   hqpctl::firmware::mps2::reg(kTimer1 + 0x0Cu) = 1u;
   g_buffer[g_count++] = frame[6];  // stacked PC
+  g_buffer[g_count++] = frame[5];  // stacked LR: the caller, when the PC is in a leaf function
   if (g_count == sizeof(g_buffer) / sizeof(g_buffer[0])) flush();
 }
 
