@@ -45,11 +45,18 @@ Link* select_link(const ImageArgs& args, int* error) {
   return nullptr;
 }
 
-void start_timer(std::uint32_t period_us) {
+// The tick in 25 MHz timer clocks (40 ns): period_us, or tick_instructions at 2^shift ns each.
+std::uint32_t timer_clocks(const ImageArgs& args, unsigned shift) {
+  if (args.tick_instructions == 0) return args.period_us * (mps2::Timer::kClockHz / 1000000u);
+  const std::uint64_t ns = static_cast<std::uint64_t>(args.tick_instructions) << shift;
+  return static_cast<std::uint32_t>(ns / 40u);
+}
+
+void start_timer(std::uint32_t clocks) {
   mps2::set_system_priorities(mps2::kPriorityStep, mps2::kPrioritySysTick);
   mps2::irq_set_priority(mps2::Irq::kTimer0, mps2::kPriorityTimer);
   mps2::irq_enable(mps2::Irq::kTimer0);
-  mps2::Timer::start(period_us * (mps2::Timer::kClockHz / 1000000u));
+  mps2::Timer::start(clocks);
 }
 
 }  // namespace
@@ -68,7 +75,8 @@ int main() {
     Console().text("fw_control: run under -icount (instruction counts and virtual time)").newline();
     return static_cast<int>(ImageExit::kNoIcount);
   }
-  print_run_header(shift, args.period_us);
+  const std::uint32_t clocks = timer_clocks(args, shift);
+  print_run_header(shift, clocks);
   int error = 0;
   Link* link = select_link(args, &error);
   if (error != 0) return error;
@@ -77,7 +85,7 @@ int main() {
   if (args.pcprof[0] != '\0' && !start_pc_sampler(args.pcprof, args.pcprof_ticks)) {
     return static_cast<int>(ImageExit::kBadArguments);
   }
-  start_timer(args.period_us);
+  start_timer(clocks);
   while (link->service()) mps2::wait_for_interrupt();
   mps2::Timer::stop();
   if (args.pcprof[0] != '\0') stop_pc_sampler();

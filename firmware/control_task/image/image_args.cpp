@@ -53,6 +53,7 @@ bool parse_option(const char* key, std::size_t nk, const char* v, std::size_t nv
   if (is(key, nk, "profile")) return copy_path(v, nv, a->profile);
   if (is(key, nk, "steps")) return parse_u32(v, nv, &a->steps);
   if (is(key, nk, "period_us")) return parse_u32(v, nv, &a->period_us) && a->period_us >= 10 && a->period_us <= 100000;
+  if (is(key, nk, "tick_instructions")) return parse_u32(v, nv, &a->tick_instructions) && a->tick_instructions >= 1000;
   if (is(key, nk, "budget")) return parse_u64(v, nv, &a->budget);
   if (is(key, nk, "slow")) return parse_u32(v, nv, &a->slow);
   if (is(key, nk, "slow_from")) return parse_u32(v, nv, &a->slow_from);

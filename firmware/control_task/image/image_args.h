@@ -21,7 +21,9 @@ struct ImageArgs {
   char file[kPathChars] = {};      // replay: the recording
   char profile[kPathChars] = {};   // per-step instruction counts are written here (optional)
   std::uint32_t steps = 0;         // held: steps to run (0: 300); replay: at most this many (0: all)
-  std::uint32_t period_us = 1000;  // the control tick
+  std::uint32_t period_us = 1000;  // the control tick, virtual microseconds ...
+  std::uint32_t tick_instructions = 0;  // ... or every this many instructions (a core of
+                                        // tick_instructions x rate Hz); 0: period_us
   std::uint64_t budget = 0;        // largest accepted step, instructions (0: not checked)
   std::uint32_t slow = 0;          // test knob: extra instructions per controller step ...
   std::uint32_t slow_from = 0;     // ... from this step on

@@ -83,12 +83,13 @@ void StepStats::print() const {
   out.newline();
 }
 
-void print_run_header(unsigned shift, std::uint32_t period_us) {
+void print_run_header(unsigned shift, std::uint32_t timer_clocks) {
   Console out;
+  const std::uint64_t ns = static_cast<std::uint64_t>(timer_clocks) * 40u;
   out.text("fw_control: ").text(HQPCTL_CORE_NAME).text(", ").text(sizeof(Scalar) == 8 ? "double" : "float")
       .text(", -icount shift=").unsigned_integer(shift).text(" (").unsigned_integer(1000u >> shift)
-      .text(" M instructions per virtual second), tick ").unsigned_integer(period_us).text(" us = ")
-      .unsigned_integer((static_cast<std::uint64_t>(period_us) * 1000u) >> shift).text(" instructions").newline();
+      .text(" M instructions per virtual second), tick every ").unsigned_integer(ns / 1000u).text(" us = ")
+      .unsigned_integer(ns >> shift).text(" instructions").newline();
   out.text("sizeof: system ").unsigned_integer(sizeof(System)).text(", wbc controller ")
       .unsigned_integer(sizeof(WbcStandController<Scalar>)).text(", control loop ")
       .unsigned_integer(sizeof(ControlLoop<Scalar>)).text(", bus ").unsigned_integer(sizeof(Bus)).newline();

@@ -67,7 +67,7 @@ class StepStats {
 
 // The run's header lines (core, scalar, icount shift, sizes of the big objects) and its tail
 // (stack high-water mark, counters of the task).
-void print_run_header(unsigned shift, std::uint32_t period_us);
+void print_run_header(unsigned shift, std::uint32_t timer_clocks);
 void print_task_counters();
 
 }  // namespace hqpctl::firmware::image
