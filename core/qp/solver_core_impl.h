@@ -45,6 +45,11 @@ inline T tmax(T a, T b) {
   return a > b ? a : b;
 }
 
+template <typename T>
+inline T tmin(T a, T b) {
+  return a < b ? a : b;
+}
+
 /// Smallest tolerances a scalar can honour (an Options value below them is raised).
 template <typename T>
 struct Floor;
@@ -54,6 +59,7 @@ struct Floor<double> {
   static constexpr double dual = 1e-15;
   static constexpr double cert = 1e-14;
   static constexpr double noise = 64;  ///< rounding allowance: noise n eps (see noise_eps)
+  static constexpr double select = 1;  ///< cap on the selection's bound tolerance (none)
   static constexpr double dep = 1e-13;
   static constexpr double stat = 1e-14;
   static constexpr double pivot = 1e-14;
@@ -62,12 +68,14 @@ struct Floor<double> {
 };
 template <>
 struct Floor<float> {
-  static constexpr double primal = 1e-5;
+  // relative residuals: a float sum of n terms carries up to n eps = 1.2e-5 at n = 100
+  static constexpr double primal = 1e-4;
   static constexpr double dual = 1e-6;
   static constexpr double cert = 1e-5;
   static constexpr double noise = 4;
+  static constexpr double select = 1e-5;  ///< the selection stays at float's resolution
   static constexpr double dep = 1e-5;
-  static constexpr double stat = 1e-5;
+  static constexpr double stat = 1e-4;
   static constexpr double pivot = 1e-4;
   static constexpr double rho = 1e-3;
   static constexpr double r_tiny = 1e-6;
@@ -735,10 +743,13 @@ template <int I>
 bool SolverCore<T>::drop_negative_multipliers(const ProblemView<T>& p, const T* q_eff, T tol) {
   bool dropped = false;
   // Each round drops the most negative inequality multiplier and recomputes: at most k rounds.
+  // "Negative" relative to the multipliers' own size (tol max |u|): an absolute threshold
+  // would keep, and then clip to 0, multipliers of a problem whose multipliers are all small,
+  // which breaks the working set's stationarity by as much as they are.
   for (;;) {
     T umax = T(0);
     for (int j = 0; j < k_; ++j) umax = tmax(umax, tabs(w_.u[j]));
-    const T thr = -tol * (T(1) + umax);
+    const T thr = -tol * umax;
     int worst = -1;
     T wv = thr;
     for (int j = 0; j < k_; ++j) {
@@ -796,10 +807,13 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
   // on an LP column) would then satisfy its subproblem only loosely and the outer iterations
   // would crawl. sum_j |a_j| (|x_j| + xi_j) <= |a| (|x| + |xi|) brackets the test, so the sums
   // are formed only for a row inside the bracket.
+  // (The evaluation-rounding factor is 16 eps, not c n eps: a dot product's error is rarely
+  // near its worst case, and in float c n eps would exceed the tolerance.)
   T xn = T(0);
-  const T neps = noise_eps(n);
+  const T neps = T(16) * std::numeric_limits<T>::epsilon();
+  const T sp = tmin(t.primal, T(Floor<T>::select));
   auto violated = [&](const T* a, T nrm, T v, T b) -> bool {
-    const T bb = t.primal * tabs(b);
+    const T bb = sp * tabs(b);
     if (!(v > bb)) return false;
     if (v > bb + neps * nrm * xn) return true;
     return v > bb + neps * (linalg::abs_dot(a, x, n) + linalg::abs_dot(a, w_.xi, n));
@@ -1367,7 +1381,9 @@ void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, con
         yz = multiplier_size(p, zx);
         eta_ready = true;
       }
-      rel = ratio(tmax(T(0), g - neps * (grad_floor(p, i) + zx * w_.pmax[i] + yz * w_.acol[i])), den);
+      const T nat = zx * w_.pmax[i] + yz * w_.acol[i];  // the component's natural size
+      const T fl = neps * den + tmin(neps * (grad_floor(p, i) + nat), tmax(T(0.5) * t.stat, neps) * nat);
+      rel = ratio(tmax(T(0), g - fl), den);
     }
     st = tmax(st, rel);
   }
@@ -1377,8 +1393,11 @@ void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, con
       const T* a = p.A + static_cast<long>(i) * p.lda;
       ensure_scales(p);
       const T zr = natural_size(x, n);
-      rel = ratio(tmax(T(0), dist - neps * (linalg::abs_dot(a, w_.xi, n) + zr * w_.amax[i])),
-                  tabs(bound) + linalg::abs_dot(a, x, n));
+      const T nat = zr * w_.amax[i];  // the row's natural size
+      const T terms = linalg::abs_dot(a, x, n);
+      // beyond the evaluation's rounding (c n eps |terms|) and x's (capped: see README)
+      const T fl = neps * terms + tmin(neps * (linalg::abs_dot(a, w_.xi, n) + nat), tmax(T(0.5) * t.primal, neps) * nat);
+      rel = ratio(tmax(T(0), dist - fl), tabs(bound) + terms);
     }
     return rel;
   };
@@ -1401,7 +1420,8 @@ void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, con
 }
 
 // The rounding allowance c n eps of this scalar (c = Floor<T>::noise: 64 for double, far
-// below any tolerance: 64 n eps = 1.4e-12 at n = 100; 4 for float).
+// below any tolerance: 64 n eps = 1.4e-12 at n = 100; 4 for float, where c n eps exceeds
+// the tolerance floors at n > 20: the promise then includes the evaluation's own rounding).
 template <typename T>
 T SolverCore<T>::noise_eps(int n) {
   return T(Floor<T>::noise) * T(n) * std::numeric_limits<T>::epsilon();
@@ -1419,14 +1439,16 @@ T SolverCore<T>::grad_floor(const ProblemView<T>& p, int i) const {
 }
 
 // Y = max(max_{k in W} |y_k| / er_k, G): the multipliers' size in natural units, at least the
-// problem's natural gradient size G = max(max_j |q_j| dv_j, Z max_j pmax_j dv_j) (Z: x's size
-// in natural units): where every term of the gradient vanishes at the solution (q = 0, the
-// curved variables at 0) the multipliers are noise of that size, not of their own.
+// data's natural gradient size G = max_j |q_j| dv_j: where the multipliers at the solution are
+// all small next to q (the optimum sits where q is balanced by few rows) the others are noise
+// of q's size. (Not x's size: an iterate running away along a near-recession direction would
+// then hide a gradient of q's size behind its own magnitude.)
 template <typename T>
 T SolverCore<T>::multiplier_size(const ProblemView<T>& p, T zx) const {
+  (void)zx;
   T y = T(0);
   for (int j = 0; j < k_; ++j) y = tmax(y, tabs(w_.u[j]) / w_.er[w_.ws_row[j]]);
-  for (int j = 0; j < p.n; ++j) y = tmax(y, tmax(tabs(p.q[j]), zx * w_.pmax[j]) * w_.dv[j]);
+  for (int j = 0; j < p.n; ++j) y = tmax(y, tabs(p.q[j]) * w_.dv[j]);
   return y;
 }
 
@@ -1625,7 +1647,9 @@ T SolverCore<T>::prox_residual(const ProblemView<T>& p) {
       yz = multiplier_size(p, zx);
       eta_ready = true;
     }
-    gi = tmax(T(0), gi - noise_eps(n) * (grad_floor(p, i) + zx * w_.pmax[i] + yz * w_.acol[i]));
+    const T nat = zx * w_.pmax[i] + yz * w_.acol[i];
+    gi = tmax(T(0), gi - noise_eps(n) * mag[i] -
+                        tmin(noise_eps(n) * (grad_floor(p, i) + nat), tmax(T(0.5) * tols_.stat, noise_eps(n)) * nat));
     if (gi == T(0)) continue;
     worst = tmax(worst, mag[i] > T(0) ? gi / mag[i] : T(kInfinity));
   }
