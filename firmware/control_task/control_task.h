@@ -20,9 +20,9 @@
 // ends before the next tick resets the count. Damping steps run without the controller and are
 // short, so the stop itself is not late.
 //
-// Hardware-agnostic: the clock and the way a step is started are passed in, so the same code is
-// tested on the host (tests/firmware: a tick raised from inside a step is an overrun) and runs
-// on the target (firmware/control_task/fw_control_main.cpp: CMSDK timer + PendSV).
+// Hardware-agnostic: the clock and the way a step is started are passed in (on the target:
+// firmware/control_task/image/fw_control_main.cpp, CMSDK timer + PendSV, instruction counter
+// as the clock). The overrun policy is checked under QEMU by ctest fw_control_overrun.
 #include <atomic>
 #include <cstdint>
 

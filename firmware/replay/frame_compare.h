@@ -4,7 +4,7 @@
 // tolerance in codes (the drive's quantization: 16-bit position, 12-bit velocity, gains and
 // torque). Everything else (ids, lengths, the enter/exit/zero frames, other frames, the number
 // of frames) must be identical. Host and target: the replay image checks itself with it, and
-// the host tests check it.
+// tests/firmware/test_replay.cpp checks it on the host.
 #include <cstddef>
 #include <cstdint>
 

@@ -18,8 +18,12 @@ foreach(_label IN LISTS _labels)
   list(APPEND _report_args "${_label}=$<TARGET_FILE:${_name}>")
 endforeach()
 list(JOIN _report_args "|" _report)
+set(_extra_rows "smoke=$<TARGET_FILE:fw_smoke>")
+if(TARGET fw_control)  # the whole control step (firmware/control_task); its stack: fw_control_replay_stand
+  string(APPEND _extra_rows "|fw_control=$<TARGET_FILE:fw_control>")
+endif()
 add_test(NAME fw_sizes
   COMMAND ${CMAKE_COMMAND} -DSIZE=${HQPCTL_ARM_SIZE} "-DIMAGES=${_report}"
     -DSCALAR=${HQPCTL_SCALAR} -DCORE=${HQPCTL_TARGET_CORE}
-    "-DEXTRA=smoke=$<TARGET_FILE:fw_smoke>" -P ${CMAKE_CURRENT_SOURCE_DIR}/sizes_report.cmake)
+    "-DEXTRA=${_extra_rows}" -P ${CMAKE_CURRENT_SOURCE_DIR}/sizes_report.cmake)
 set_tests_properties(fw_sizes PROPERTIES LABELS sizes TIMEOUT 60)

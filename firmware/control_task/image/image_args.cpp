@@ -65,6 +65,7 @@ bool parse_option(const char* key, std::size_t nk, const char* v, std::size_t nv
   }
   if (is(key, nk, "pcprof")) return copy_path(v, nv, a->pcprof);
   if (is(key, nk, "pcprof_ticks")) return parse_u32(v, nv, &a->pcprof_ticks) && a->pcprof_ticks >= 2;
+  if (is(key, nk, "allow_beyond")) return parse_u32(v, nv, &a->allow_beyond);
   if (is(key, nk, "tol_p")) return parse_u16(v, nv, &t.p);
   if (is(key, nk, "tol_v")) return parse_u16(v, nv, &t.v);
   if (is(key, nk, "tol_kp")) return parse_u16(v, nv, &t.kp);

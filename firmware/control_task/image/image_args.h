@@ -29,6 +29,8 @@ struct ImageArgs {
   std::uint32_t slow_from = 0;     // ... from this step on
   bool expect_overrun_stop = false;  // the run must end in the overrun stop (with slow)
   replay::CommandTolerance tolerance{};  // replay: codes per field (default: bit-equal)
+  std::uint32_t allow_beyond = 0;  // replay: cycles that may exceed the tolerance (default none;
+                                   // the first one, its joint and the largest difference are printed)
   char pcprof[kPathChars] = {};    // development: PC samples to this file (pc_sampler.h)
   std::uint32_t pcprof_ticks = 50;  // ... every this many 25 MHz clocks
 };

@@ -207,7 +207,7 @@ int ReplayLink::finish() {
   const ControlTask<Scalar>& t = system().task;
   if (read_error_) return static_cast<int>(ImageExit::kBadRecording);
   if (late_feeds_ != 0 || stats_.lost() != 0) return static_cast<int>(ImageExit::kFellBehind);
-  if (beyond_ != 0 || first_phase_diff_ >= 0) return static_cast<int>(ImageExit::kMismatch);
+  if (beyond_ > args_.allow_beyond || first_phase_diff_ >= 0) return static_cast<int>(ImageExit::kMismatch);
   if (args_.expect_overrun_stop) return overrun_verdict();
   if (t.missed_ticks() != 0) return static_cast<int>(ImageExit::kOverrun);
   if (args_.budget != 0 && stats_.max_total() > args_.budget) {
@@ -222,7 +222,8 @@ int ReplayLink::finish() {
 void ReplayLink::print_summary() const {
   Console out;
   out.text("replay: ").unsigned_integer(compared_).text(" cycles compared: ").unsigned_integer(equal_).text(" bit-equal, ")
-      .unsigned_integer(within_).text(" within tolerance, ").unsigned_integer(beyond_).text(" beyond; late feeds ")
+      .unsigned_integer(within_).text(" within tolerance, ").unsigned_integer(beyond_)
+      .text(" beyond (allowed ").unsigned_integer(args_.allow_beyond).text("); late feeds ")
       .unsigned_integer(late_feeds_).newline();
   out.text("largest |difference| in codes: q_des ").unsigned_integer(max_abs_.p).text(", qd_des ").unsigned_integer(max_abs_.v)
       .text(", kp ").unsigned_integer(max_abs_.kp).text(", kd ").unsigned_integer(max_abs_.kd).text(", tau_ff ")

@@ -8,12 +8,13 @@
 // loop's phase and fault bits with the host's; it reads the recording two cycles ahead
 // (two slots), so reading it never costs the control period anything but idle time.
 //
-// Verdict: every compared cycle within tolerance, the same phases and faults, no tick missed
-// (the deadline: zero overruns), no step over budget=. With slow=N slow_from=S (the test knob)
-// and expect_overrun_stop=1 it checks the overrun path instead (control_task.h): the first
-// late step is >= S, the stop comes at the overrun_limit-th consecutive late step, the next
-// step sends damping (kp 0, tau 0, kd = damping_kd) to every drive with kLoopFaultOverrun
-// latched, and the loop is disabled exactly K + R steps later (supervision's bounds).
+// Verdict: every compared cycle within tolerance (or all but at most allow_beyond= cycles), the
+// same phases and faults, no tick missed (the deadline: zero overruns), no step over budget=.
+// With slow=N slow_from=S (the test knob) and expect_overrun_stop=1 it checks the overrun path
+// instead (control_task.h): the first late step is >= S, the stop comes at the
+// overrun_limit-th consecutive late step, the next step sends damping (kp 0, tau 0,
+// kd = damping_kd) to every drive with kLoopFaultOverrun latched, and the loop is disabled
+// exactly K + R steps later (supervision's bounds).
 #include <cstdint>
 
 #include "firmware/control_task/image/image_args.h"
