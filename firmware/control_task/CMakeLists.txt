@@ -51,16 +51,16 @@ set(HQPCTL_HOST_SIM "${PROJECT_SOURCE_DIR}/build/host/bin/hqp_sim" CACHE FILEPAT
   "hqp_sim of a host build (preset host): records the frames the fw_control replay tests replay")
 if(HQPCTL_TARGET_CORE STREQUAL "cortex-m7")
   set(_tick 1500000)
-  set(_budget_stand 715000)       # measured 680,440
-  set(_budget_push 1278000)       # measured 1,216,800
-  set(_budget_three-legs 962000)  # measured 915,400
+  set(_budget_stand 715000)       # measured 680,500
+  set(_budget_push 1278000)       # measured 1,216,820
+  set(_budget_three-legs 962000)  # measured 915,600
   set(_beyond_stand 0)
   set(_beyond_push 3)
   set(_beyond_three-legs 0)
   set(_slow 1000000)
 else()
   set(_tick 2000000)
-  set(_budget_stand 927000)        # measured 882,260
+  set(_budget_stand 927000)        # measured 879,360
   set(_budget_push 1351000)        # measured 1,285,840
   set(_budget_three-legs 1421000)  # measured 1,352,500
   set(_beyond_stand 0)
