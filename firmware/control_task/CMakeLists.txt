@@ -11,7 +11,7 @@ if(HQPCTL_HOST OR NOT TARGET hqpctl_control_loop_wbc)
 endif()
 
 # The image. Its RAM is the point of the sizes table: the stack is sized from the measured
-# high-water mark (fw_control prints it; fw_control_sizes checks the margin), not the
+# high-water mark (fw_control prints it; fw_control_replay_stand checks the margin), not the
 # runtime's 64 KiB default.
 set(HQPCTL_FW_CONTROL_STACK 16384 CACHE STRING "Stack of the fw_control image, bytes")
 hqpctl_add_firmware_image(NAME fw_control
