@@ -1,7 +1,7 @@
 # firmware/: where the math (core/) and the buses (hal/) meet.
 #  - target/, smoke/, sizes/, tests/, mpc_quadrotor/: target only (startup, QEMU images, cross-build checks);
 #    added in cross builds (NOT HQPCTL_HOST) only.
-#  - any other sub-folder with a CMakeLists.txt (the control loop, later): host and target.
+#  - any other sub-folder with a CMakeLists.txt (control_loop, control_task, replay): host and target.
 set(_hqpctl_target_only target smoke sizes tests mpc_quadrotor)
 
 if(NOT HQPCTL_HOST)

@@ -1,5 +1,5 @@
 #pragma once
-// The controller behind the control step: the whole-body controller (wbc_controller_adapter.h)
+// The controller behind the control step: the whole-body controller (wbc_stand_controller.h)
 // or the joint-PD standing controller (stand_controller.h). A virtual interface because the
 // choice is made once at start-up and costs one indirect call per cycle; no RTTI is needed.
 #include <cstdint>

@@ -12,7 +12,8 @@
 //                during the rise, the shift runs while the base finishes rising).
 //   back to stand from three_legs: the foot is lowered, reloaded and the base shifted back
 //                (the generator's lower_foot, from whichever phase the lift is in).
-// Big (the WBC keeps ~150 KB of fixed-size working storage): make it static or a member.
+// Big (the WBC's fixed-size working storage: core/wbc/README.md gives its sizeof, checked by
+// WbcDocFigures): make it static or a member.
 #include <array>
 
 #include "core/model/robots/quadruped.h"
