@@ -1,8 +1,9 @@
 // Worst-case timing: the maximum thread-CPU time over 500 cold solves of (30,60,6) problems
 // (and 500 warm-started ones) must stay below a budget of 500 us, i.e. 50% of the 1 ms control
-// period, leaving 500 us for the rest of the control step. Measured here (Release, 2-core
-// machine shared with compilers, load average ~10): cold max ~300 us, warm max ~60-80 us; on
-// a quiet machine about half. Margin: >= 1.7x on the cold worst case, >= 6x warm. Thread CPU time is immune to other processes except for cache and frequency
+// period, leaving 500 us for the rest of the control step. The test prints the measured maxima;
+// the cold worst case is of the order of 150-300 us on a 2-core x86-64 host (the upper end
+// with other processes competing for its caches), the warm one a quarter of that: a margin of
+// >= 1.7x cold. Thread CPU time is immune to other processes except for cache and frequency
 // effects. Unoptimized / sanitizer builds get a 20x budget (they check the path, not speed).
 #include <cstdio>
 
