@@ -1,13 +1,29 @@
 #pragma once
 // The base state as frames of a CAN IMU/estimator node: 13 numbers (position, quaternion,
 // linear velocity in the world frame, angular velocity in the base frame) as little-endian
-// float32, two per frame, in 7 frames with consecutive IDs from `base_id`. The 7th frame also
-// carries a sample counter so a stale or torn set is detected.
+// float32, two per frame, in 7 frames with consecutive IDs from `base_id`:
+//
+//   frame i = 0..5 : data[0..4) = value 2i, data[4..8) = value 2i+1
+//   frame 6        : data[0..4) = value 12, data[4..6) = u16 sample counter (+1 per sample),
+//                    data[6..8) = u16 CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF) over the
+//                    54 bytes before it (frames 0..5, then frame 6's first 6 bytes)
+//
+// A set becomes a sample only whole and only once:
+//   - its frames arrive in ID order (frame 0 starts a set; any other out-of-order frame drops
+//     the set being collected), so a lost frame never lets two samples mix; a frame received
+//     twice in a row with the same data is one frame (CAN's double reception);
+//   - its CRC matches, which catches the one mix the order rule cannot see (exactly 7
+//     consecutive frames lost between frame k of one sample and frame k+1 of the next) and
+//     corrupted payloads (a 16-bit check: an undetected mix needs that loss pattern and a CRC
+//     collision, probability 2^-16);
+//   - its counter differs from the last accepted sample's (a resent sample is not fresh);
+//   - its 13 values are finite.
+// Each rejection is counted (torn(), repeated(), malformed()).
 //
 // Why on the bus: the simulation sends its base state this way, so the controller reads every
 // measurement from CAN on every bus (loopback, vcan0, a separate sim_drives process) through
-// one code path, and the same seed gives the same log on each. On a robot a CAN IMU would be
-// decoded here too. float32 keeps 1e-7 relative precision: ~0.1 µm at 1 m.
+// one code path, and the same seed gives the same log on each. float32 keeps 1e-7 relative
+// precision: ~0.1 µm at 1 m.
 #include <cstdint>
 #include <cstring>
 
@@ -26,30 +42,50 @@ inline float get_f32(const std::uint8_t* p) {
   std::memcpy(&v, p, 4);
   return v;
 }
+
+inline std::uint16_t crc16_ccitt(const std::uint8_t* p, int n) {
+  // Nibble table: 32 bytes of flash, ~12 instructions per byte (a bitwise loop costs ~40).
+  static constexpr std::uint16_t kNibble[16] = {0x0000, 0x1021, 0x2042, 0x3063, 0x4084, 0x50A5,
+                                                0x60C6, 0x70E7, 0x8108, 0x9129, 0xA14A, 0xB16B,
+                                                0xC18C, 0xD1AD, 0xE1CE, 0xF1EF};
+  std::uint16_t crc = 0xFFFF;
+  for (int i = 0; i < n; ++i) {
+    crc = static_cast<std::uint16_t>((crc << 4) ^ kNibble[((crc >> 12) ^ (p[i] >> 4)) & 0x0Fu]);
+    crc = static_cast<std::uint16_t>((crc << 4) ^ kNibble[((crc >> 12) ^ (p[i] & 0x0Fu)) & 0x0Fu]);
+  }
+  return crc;
+}
+
+inline constexpr int kImuPayloadBytes = 8 * kImuFrames;
+inline constexpr int kImuCrcOffset = kImuPayloadBytes - 2;    // the CRC: the set's last 2 bytes
+inline constexpr int kImuCounterOffset = kImuPayloadBytes - 4;
 }  // namespace detail
 
 template <typename Scalar>
 void encode_imu(const BaseMeasurement<Scalar>& b, std::uint32_t counter, std::uint32_t base_id,
                 hal::CanFrame (&out)[kImuFrames]) {
-  float v[14];
+  float v[13];
   for (int k = 0; k < 3; ++k) v[k] = static_cast<float>(b.position[static_cast<std::size_t>(k)]);
   for (int k = 0; k < 4; ++k) v[3 + k] = static_cast<float>(b.quat_wxyz[static_cast<std::size_t>(k)]);
   for (int k = 0; k < 3; ++k) v[7 + k] = static_cast<float>(b.linear_vel_world[static_cast<std::size_t>(k)]);
   for (int k = 0; k < 3; ++k) v[10 + k] = static_cast<float>(b.angular_vel_body[static_cast<std::size_t>(k)]);
-  std::uint32_t c = counter;
-  std::memcpy(&v[13], &c, 4);
+  std::uint8_t bytes[detail::kImuPayloadBytes];
+  for (int k = 0; k < 13; ++k) detail::put_f32(bytes + 4 * k, v[k]);
+  bytes[detail::kImuCounterOffset] = static_cast<std::uint8_t>(counter & 0xFFu);
+  bytes[detail::kImuCounterOffset + 1] = static_cast<std::uint8_t>((counter >> 8) & 0xFFu);
+  const std::uint16_t crc = detail::crc16_ccitt(bytes, detail::kImuCrcOffset);
+  bytes[detail::kImuCrcOffset] = static_cast<std::uint8_t>(crc & 0xFFu);
+  bytes[detail::kImuCrcOffset + 1] = static_cast<std::uint8_t>(crc >> 8);
   for (int i = 0; i < kImuFrames; ++i) {
     hal::CanFrame& f = out[i];
     f = hal::CanFrame{};
     f.id = base_id + static_cast<std::uint32_t>(i);
     f.len = 8;
-    detail::put_f32(f.data, v[2 * i]);
-    detail::put_f32(f.data + 4, v[2 * i + 1]);
+    std::memcpy(f.data, bytes + 8 * i, 8);
   }
 }
 
-// Collects the 7 frames of one sample. complete() is true once all 7 arrived with the frame set
-// of one counter; a new first frame restarts collection.
+// Collects the 7 frames of one sample (rules above). samples() counts published samples.
 template <typename Scalar>
 class CanImuReceiver {
  public:
@@ -60,46 +96,79 @@ class CanImuReceiver {
   bool accept(const hal::CanFrame& f) {
     if (f.extended() || f.error() || f.id < base_id_ || f.id >= base_id_ + kImuFrames) return false;
     if (f.len != 8 || f.remote()) {
-      ++malformed_;
+      ++malformed_;  // not the set's data: a short frame's successor then arrives out of order
       return true;
     }
     const int i = static_cast<int>(f.id - base_id_);
-    if (i == 0) mask_ = 0;
-    std::memcpy(&raw_[2 * i], f.data, 8);
-    mask_ |= 1u << i;
-    if (mask_ == (1u << kImuFrames) - 1u) {
-      std::uint32_t c;
-      std::memcpy(&c, &raw_[13], 4);
-      bool finite = true;
-      for (int k = 0; k < 13; ++k) finite = finite && raw_[k] == raw_[k] && raw_[k] - raw_[k] == 0.0f;
-      if (!finite) {
-        ++malformed_;
-      } else {
-        for (int k = 0; k < 3; ++k) last_.position[static_cast<std::size_t>(k)] = Scalar(raw_[k]);
-        for (int k = 0; k < 4; ++k) last_.quat_wxyz[static_cast<std::size_t>(k)] = Scalar(raw_[3 + k]);
-        for (int k = 0; k < 3; ++k) last_.linear_vel_world[static_cast<std::size_t>(k)] = Scalar(raw_[7 + k]);
-        for (int k = 0; k < 3; ++k) last_.angular_vel_body[static_cast<std::size_t>(k)] = Scalar(raw_[10 + k]);
-        counter_ = c;
-        ++samples_;
-      }
-      mask_ = 0;
+    if (i < 0 || i >= kImuFrames) return false;  // implied by the id test; states it for the compiler
+    if (next_ > 0 && i == next_ - 1 && std::memcmp(bytes_ + 8 * i, f.data, 8) == 0) {
+      return true;  // CAN's double reception (a retransmission the receiver already had)
+    }
+    if (i == 0) {
+      if (next_ > 0) ++torn_;  // an incomplete set is given up
+      next_ = 0;
+    } else if (i != next_) {
+      if (next_ > 0) ++torn_;  // a frame of this set was lost (or came out of order)
+      next_ = -1;
+      return true;
+    }
+    std::memcpy(bytes_ + 8 * i, f.data, 8);
+    next_ = i + 1;
+    if (next_ == kImuFrames) {
+      next_ = -1;
+      finish_set();
     }
     return true;
   }
 
   const BaseMeasurement<Scalar>& last() const { return last_; }
-  std::uint32_t counter() const { return counter_; }
+  std::uint32_t counter() const { return counter_; }        ///< the last sample's (16 bits)
   std::uint32_t samples() const { return samples_; }
-  std::uint32_t malformed() const { return malformed_; }
+  std::uint32_t malformed() const { return malformed_; }    ///< short/remote frames, non-finite sets
+  std::uint32_t torn() const { return torn_; }              ///< incomplete, out-of-order or CRC-failed sets
+  std::uint32_t repeated() const { return repeated_; }      ///< whole sets with the last sample's counter
 
  private:
+  void finish_set() {
+    const std::uint16_t crc = static_cast<std::uint16_t>(bytes_[detail::kImuCrcOffset] |
+                                                         (bytes_[detail::kImuCrcOffset + 1] << 8));
+    if (crc != detail::crc16_ccitt(bytes_, detail::kImuCrcOffset)) {
+      ++torn_;
+      return;
+    }
+    const std::uint32_t c = static_cast<std::uint32_t>(bytes_[detail::kImuCounterOffset] |
+                                                       (bytes_[detail::kImuCounterOffset + 1] << 8));
+    if (samples_ > 0 && c == counter_) {
+      ++repeated_;
+      return;
+    }
+    float v[13];
+    bool finite = true;
+    for (int k = 0; k < 13; ++k) {
+      v[k] = detail::get_f32(bytes_ + 4 * k);
+      finite = finite && v[k] == v[k] && v[k] - v[k] == 0.0f;
+    }
+    if (!finite) {
+      ++malformed_;
+      return;
+    }
+    for (int k = 0; k < 3; ++k) last_.position[static_cast<std::size_t>(k)] = Scalar(v[k]);
+    for (int k = 0; k < 4; ++k) last_.quat_wxyz[static_cast<std::size_t>(k)] = Scalar(v[3 + k]);
+    for (int k = 0; k < 3; ++k) last_.linear_vel_world[static_cast<std::size_t>(k)] = Scalar(v[7 + k]);
+    for (int k = 0; k < 3; ++k) last_.angular_vel_body[static_cast<std::size_t>(k)] = Scalar(v[10 + k]);
+    counter_ = c;
+    ++samples_;
+  }
+
   std::uint32_t base_id_;
-  float raw_[14] = {};
-  std::uint32_t mask_ = 0;
+  std::uint8_t bytes_[detail::kImuPayloadBytes] = {};
+  int next_ = -1;  // the frame index the set expects next; -1: waiting for frame 0
   BaseMeasurement<Scalar> last_{};
   std::uint32_t counter_ = 0;
   std::uint32_t samples_ = 0;
   std::uint32_t malformed_ = 0;
+  std::uint32_t torn_ = 0;
+  std::uint32_t repeated_ = 0;
 };
 
 }  // namespace hqpctl::firmware

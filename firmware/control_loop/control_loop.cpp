@@ -82,6 +82,7 @@ const CycleReport<Scalar>& ControlLoop<Scalar>::step(Mode mode) {
   report_.solver_iterations = 0;
   const bool running = sup_.status().mode == hal::RobotMode::kRunning && !stop_requested_;
   bool have_command = false;
+  report_.command_held = false;
   if (running && imu_.samples() > 0 && cycles_without_imu_ == 0) {
     if (!started_) {
       controller_.start(state_);
@@ -93,7 +94,12 @@ const CycleReport<Scalar>& ControlLoop<Scalar>::step(Mode mode) {
     report_.controller_status = out_.status;
     report_.solver_iterations = out_.solver_iterations;
     have_command = out_.status == ControllerStatus::ok;
+    last_command_ok_ = have_command;
     if (!have_command) report_.faults |= kLoopFaultController;
+  } else if (running && started_ && last_command_ok_ && cycles_without_imu_ < opt_.imu_deadline_cycles) {
+    // The base sample is late but inside its deadline: hold the last command (out_ keeps it).
+    have_command = true;
+    report_.command_held = true;
   }
   if (running && started_ && cycles_without_imu_ >= opt_.imu_deadline_cycles) report_.faults |= kLoopFaultImu;
   if (running && (report_.faults & (kLoopFaultController | kLoopFaultImu)) != 0) {

@@ -53,7 +53,7 @@ struct ControlLoopOptions {
   Scalar damping_kd = Scalar(1.0);            // N m s / rad: slows the fall without fighting it
   std::uint32_t max_frames_per_cycle = 64;    // bounded read loop
   // Cycles without a base measurement before the loop stops the robot (an IMU stand-in that
-  // went silent). 3, as for the drives.
+  // went silent). 3, as for the drives. Before that a late sample holds the last command.
   std::uint32_t imu_deadline_cycles = 3;
 };
 
@@ -77,6 +77,9 @@ struct CycleReport {
   std::int64_t controller_ns = 0;      // CPU time of the controller step (if a clock is set)
   ControllerStatus controller_status = ControllerStatus::ok;
   std::uint16_t solver_iterations = 0;
+  // True when this cycle re-sent the last command because the base sample was late (inside
+  // imu_deadline_cycles): holding is smoother than a millisecond of damping with zero torque.
+  bool command_held = false;
 };
 
 template <typename Scalar>
@@ -130,6 +133,7 @@ class ControlLoop {
   CycleReport<Scalar> report_{};
   std::uint64_t cycle_ = 0;
   std::uint32_t imu_samples_seen_ = 0;
+  bool last_command_ok_ = false;  // the controller's last output is a valid command to hold
   std::uint32_t cycles_without_imu_ = 0;
   bool started_ = false;
   bool stop_requested_ = false;

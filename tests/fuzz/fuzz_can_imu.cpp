@@ -2,8 +2,11 @@
 //
 // Input: [base id (2 bytes)] then frames: [id offset] [flags] [len] [8 data bytes] ...
 // Properties, against a reference receiver written here from the header's description
-// (7 frames from base_id, 2 little-endian float32 each, frame 0 starts a set, a set is a
-// sample when all 7 arrived since its frame 0 and its 13 numbers are finite):
+// (7 frames from base_id, 2 little-endian float32 each, the last frame's bytes 4..8 a u16
+// counter and a CRC-16/CCITT-FALSE of the 54 bytes before it; a set is a sample when its 7 frames
+// arrived in id order from a frame 0 (a frame repeated at once with the same data counting
+// once), its CRC matches, its counter differs from the last
+// sample's and its 13 numbers are finite):
 //   - accept() consumes exactly the standard-id frames in [base_id, base_id + 7);
 //   - a published sample (double and float receivers alike) equals the reference's: same
 //     count, same values bit for bit (float -> Scalar), same counter; never NaN or Inf;
@@ -21,27 +24,44 @@ namespace fw = hqpctl::firmware;
 
 namespace {
 
+std::uint16_t crc16_bitwise(const std::uint8_t* p, int n) {
+  std::uint16_t crc = 0xFFFF;
+  for (int i = 0; i < n; ++i) {
+    crc = static_cast<std::uint16_t>(crc ^ (p[i] << 8));
+    for (int b = 0; b < 8; ++b) crc = static_cast<std::uint16_t>((crc & 0x8000u) ? (crc << 1) ^ 0x1021u : crc << 1);
+  }
+  return crc;
+}
+
 struct Reference {
   std::uint32_t base;
-  float raw[14] = {};
-  unsigned mask = 0;
-  bool have = false;
+  std::uint8_t bytes[56] = {};
+  int next = -1;
   float last[13] = {};
   std::uint32_t counter = 0, samples = 0;
 
   bool ours(const CanFrame& f) const { return !f.extended() && !f.error() && f.id >= base && f.id < base + 7; }
   void accept(const CanFrame& f) {
     if (!ours(f) || f.remote() || f.len != 8) return;
-    const unsigned i = f.id - base;
-    if (i == 0) mask = 0;
-    std::memcpy(&raw[2 * i], f.data, 8);
-    mask |= 1u << i;
-    if (mask != 0x7Fu) return;
-    mask = 0;
-    for (int k = 0; k < 13; ++k)
-      if (!std::isfinite(raw[k])) return;
-    std::memcpy(last, raw, sizeof last);
-    std::memcpy(&counter, &raw[13], 4);
+    const int i = static_cast<int>(f.id - base);
+    if (next > 0 && i == next - 1 && std::memcmp(&bytes[8 * i], f.data, 8) == 0) return;  // double reception
+    if (i != 0 && i != next) {
+      next = -1;
+      return;
+    }
+    std::memcpy(&bytes[8 * i], f.data, 8);
+    next = i + 1;
+    if (next != 7) return;
+    next = -1;
+    if (crc16_bitwise(bytes, 54) != (bytes[54] | (bytes[55] << 8))) return;
+    const std::uint32_t c = static_cast<std::uint32_t>(bytes[52] | (bytes[53] << 8));
+    if (samples > 0 && c == counter) return;
+    float v[13];
+    std::memcpy(v, bytes, sizeof v);
+    for (float x : v)
+      if (!std::isfinite(x)) return;
+    std::memcpy(last, v, sizeof last);
+    counter = c;
     ++samples;
   }
 };
@@ -72,7 +92,7 @@ void round_trip(const Reference& ref) {
   for (int k = 0; k < 3; ++k) b.linear_vel_world[static_cast<std::size_t>(k)] = static_cast<double>(ref.last[7 + k]);
   for (int k = 0; k < 3; ++k) b.angular_vel_body[static_cast<std::size_t>(k)] = static_cast<double>(ref.last[10 + k]);
   CanFrame frames[fw::kImuFrames];
-  fw::encode_imu(b, ref.counter, ref.base, frames);
+  fw::encode_imu(b, ref.counter, ref.base, frames);  // 16-bit counter: ref.counter < 65536
   fw::CanImuReceiver<double> rx(ref.base);
   for (const CanFrame& f : frames) {
     FUZZ_CHECK(f.len == 8 && f.flags == 0);

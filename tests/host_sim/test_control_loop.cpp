@@ -65,6 +65,8 @@ class FaultyDriveBus final : public hal::CanBus {
  public:
   explicit FaultyDriveBus(hal::CanBus& inner) : inner_(inner) {}
   hal::TxStatus send(const hal::CanFrame& f) override {
+    if (drop_imu && f.id >= firmware::kDefaultImuBaseId && f.id < firmware::kDefaultImuBaseId + firmware::kImuFrames)
+      return hal::TxStatus::kOk;  // lost on the wire
     const int j = (f.id == 0 && f.len >= 6) ? static_cast<int>(f.data[0]) - 1 : -1;
     if (j >= 0 && j == random_joint) {
       hal::MitReply r;
@@ -92,6 +94,7 @@ class FaultyDriveBus final : public hal::CanBus {
   hal::BusCounters counters() const override { return inner_.counters(); }
   int random_joint = -1;
   int spoof_joint = -1;
+  bool drop_imu = false;
 
  private:
   hal::CanBus& inner_;
@@ -187,6 +190,38 @@ TEST(ControlLoop, ASilentDriveStopsTheRobotWithinTheDeadline) {
   for (int j = 0; j < 12; ++j) {
     if (j != 7) CHECK_FALSE(rig.robot->drive(j).motor_mode());
   }
+}
+
+// A base sample that is late but inside imu_deadline_cycles (3): the loop holds the last
+// command (before, it sent one millisecond of damping with zero torque); the third missing
+// sample stops the robot.
+TEST(ControlLoop, ALateImuSampleHoldsTheLastCommandUntilTheDeadline) {
+  Rig rig;
+  for (int k = 0; k < 100; ++k) rig.cycle();
+  const int steps = rig.ctrl.steps;
+  rig.robot_side.drop_imu = true;  // robot cycle 100 sends no IMU set
+  rig.cycle();                     // loop cycle 100 reads cycle 99's set: fresh
+  rig.robot_side.drop_imu = false;
+  const auto& r = rig.cycle();     // loop cycle 101: no new sample
+  CHECK_TRUE(r.command_held);
+  LONGS_EQUAL(steps + 1, rig.ctrl.steps);  // the controller did not run on the stale sample
+  LONGS_EQUAL(0u, r.faults);
+  LONGS_EQUAL(static_cast<int>(firmware::LoopPhase::running), static_cast<int>(r.phase));
+  DOUBLES_EQUAL(60.0, rig.robot->drive(3).setpoint().kp, 500.0 / 4095);  // not damping
+  CHECK_FALSE(rig.cycle().command_held);  // the next sample arrived: the controller runs again
+  LONGS_EQUAL(steps + 2, rig.ctrl.steps);
+
+  // Three samples lost: cycles 1 and 2 hold, the third is the deadline.
+  rig.robot_side.drop_imu = true;
+  int held = 0, damping_at = -1;
+  for (int k = 0; k < 6; ++k) {
+    const auto& c = rig.cycle();
+    held += c.command_held ? 1 : 0;
+    if (damping_at < 0 && c.phase == firmware::LoopPhase::damping) damping_at = k;
+  }
+  LONGS_EQUAL(2, held);
+  LONGS_EQUAL(3, damping_at);  // cycle 0 still reads the last set sent before the drop
+  CHECK_TRUE((rig.loop->report().faults & firmware::kLoopFaultImu) != 0);
 }
 
 TEST(ControlLoop, ADriveReportingRandomPositionsStopsTheRobotInTheThirdCycle) {

@@ -100,9 +100,9 @@ TEST(FaultTable, ReadmeHoldsTheDocumentedTable) {
 // A random row against an independent model of the documented policy: a drive whose replies
 // are missing in 3 consecutive cycles, or no new IMU sample in 3 consecutive cycles, stops the
 // robot in the third such cycle. What the robot side sends in cycle c is read by the controller
-// in cycle c + 1. The IMU receiver (firmware/control_loop/can_imu.h) completes a sample when all
-// 7 frames arrived since the last frame 0; so a set missing its last frame followed by one
-// missing its first still completes (a torn sample: the counter is not compared).
+// in cycle c + 1. The IMU receiver (firmware/control_loop/can_imu.h) takes a set only whole:
+// its 7 frames in order and its CRC intact, so a cycle gives a new sample exactly when none of
+// its 7 IMU frames was dropped (frames of two cycles never combine into one sample).
 TEST(FaultTable, RandomDropsStopTheRobotWhereTheDeadlinePolicySays) {
   RunOptions o;
   CHECK_TRUE(find_scenario("hold", &o.scenario));
@@ -121,17 +121,10 @@ TEST(FaultTable, RandomDropsStopTheRobotWhereTheDeadlinePolicySays) {
     for (const FaultEvent& e : s.fault_trace) dropped.insert({e.cycle, e.imu ? 100 + static_cast<int>(e.id - 0x090) : e.joint});
     // Cycles whose frames gave the controller a new IMU sample.
     std::set<long long> imu_sample;
-    unsigned mask = 0;
     for (long long c = 0; c < s.cycles; ++c) {
-      for (int i = 0; i < 7; ++i) {
-        if (dropped.count({c, 100 + i})) continue;
-        if (i == 0) mask = 0;
-        mask |= 1u << i;
-        if (mask == 0x7Fu) {
-          imu_sample.insert(c);
-          mask = 0;
-        }
-      }
+      bool whole = true;
+      for (int i = 0; i < 7; ++i) whole = whole && dropped.count({c, 100 + i}) == 0;
+      if (whole) imu_sample.insert(c);
     }
     long long predicted = -1;
     for (long long n = 3; n < s.cycles && predicted < 0; ++n) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <cmath>
+#include <cstring>
 
 #include "firmware/control_loop/can_imu.h"
 #include "hal/can/loopback_bus.h"
@@ -88,6 +89,102 @@ TEST(CanImu, RemoteAndErrorFramesAreNotData) {
   CHECK_TRUE(rx.accept(f[firmware::kImuFrames - 1]));
   LONGS_EQUAL(1, rx.samples());
   LONGS_EQUAL(7, rx.counter());
+}
+
+namespace {
+// CRC-16/CCITT-FALSE, bit by bit from its definition (poly 0x1021, init 0xFFFF, no reflection,
+// no final xor): the reference for the receiver's nibble-table version.
+std::uint16_t crc16_bitwise(const std::uint8_t* p, int n) {
+  std::uint16_t crc = 0xFFFF;
+  for (int i = 0; i < n; ++i) {
+    crc = static_cast<std::uint16_t>(crc ^ (p[i] << 8));
+    for (int b = 0; b < 8; ++b)
+      crc = static_cast<std::uint16_t>((crc & 0x8000u) ? (crc << 1) ^ 0x1021u : crc << 1);
+  }
+  return crc;
+}
+
+firmware::BaseMeasurement<double> sample(double x) {
+  firmware::BaseMeasurement<double> b;
+  b.position = {x, 2 * x, 0.5};
+  b.quat_wxyz = {1, 0, 0, 0};
+  return b;
+}
+}  // namespace
+
+TEST(CanImu, TheLastFrameCarriesTheCounterAndTheCrcOfTheSet) {
+  const std::uint8_t check[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+  LONGS_EQUAL(0x29B1, crc16_bitwise(check, 9));  // the CRC's published check value
+  LONGS_EQUAL(0x29B1, firmware::detail::crc16_ccitt(check, 9));
+  hal::CanFrame f[firmware::kImuFrames];
+  firmware::encode_imu(sample(0.25), 0x1234u, 0x090, f);
+  std::uint8_t bytes[8 * firmware::kImuFrames];
+  for (int i = 0; i < firmware::kImuFrames; ++i) std::memcpy(bytes + 8 * i, f[i].data, 8);
+  LONGS_EQUAL(0x34, bytes[52]);  // counter, little-endian
+  LONGS_EQUAL(0x12, bytes[53]);
+  LONGS_EQUAL(crc16_bitwise(bytes, 54), bytes[54] | (bytes[55] << 8));
+}
+
+TEST(CanImu, ALostFrameNeverMixesTwoSamples) {
+  hal::CanFrame a[firmware::kImuFrames], b[firmware::kImuFrames];
+  firmware::encode_imu(sample(1.0), 1u, 0x090, a);
+  firmware::encode_imu(sample(2.0), 2u, 0x090, b);
+  firmware::CanImuReceiver<double> rx(0x090);
+  // Sample a without its frame 4, then sample b without its frame 0: before, frames 0..3 of a
+  // and 4..6 of b (or 1..6 of b over a's 0) could become one pose.
+  for (int i = 0; i < 7; ++i)
+    if (i != 4) rx.accept(a[i]);
+  for (int i = 1; i < 7; ++i) rx.accept(b[i]);
+  LONGS_EQUAL(0, rx.samples());
+  CHECK_TRUE(rx.torn() >= 1);
+  // The one loss pattern the order rule cannot see: a's frames 0..2, then b's 3..6 (7 frames
+  // lost in between). The CRC rejects it.
+  firmware::CanImuReceiver<double> rx2(0x090);
+  for (int i = 0; i < 3; ++i) rx2.accept(a[i]);
+  for (int i = 3; i < 7; ++i) rx2.accept(b[i]);
+  LONGS_EQUAL(0, rx2.samples());
+  LONGS_EQUAL(1, rx2.torn());
+  // Whole sets still pass, in any sequence after a torn one.
+  for (const auto& fr : b) rx2.accept(fr);
+  LONGS_EQUAL(1, rx2.samples());
+  DOUBLES_EQUAL(2.0, rx2.last().position[0], 0.0);
+}
+
+TEST(CanImu, AResentSampleIsNotFresh) {
+  hal::CanFrame a[firmware::kImuFrames], b[firmware::kImuFrames];
+  firmware::encode_imu(sample(1.0), 7u, 0x090, a);
+  firmware::encode_imu(sample(2.0), 8u, 0x090, b);
+  firmware::CanImuReceiver<double> rx(0x090);
+  for (const auto& fr : a) rx.accept(fr);
+  for (const auto& fr : a) rx.accept(fr);  // the same set again
+  LONGS_EQUAL(1, rx.samples());
+  LONGS_EQUAL(1, rx.repeated());
+  for (const auto& fr : b) rx.accept(fr);
+  LONGS_EQUAL(2, rx.samples());
+  LONGS_EQUAL(8, rx.counter());
+  // Every frame twice in a row (CAN's double reception) is still one sample.
+  hal::CanFrame c[firmware::kImuFrames];
+  firmware::encode_imu(sample(3.0), 9u, 0x090, c);
+  for (const auto& fr : c) {
+    rx.accept(fr);
+    rx.accept(fr);
+  }
+  LONGS_EQUAL(3, rx.samples());
+  LONGS_EQUAL(0, rx.torn());
+}
+
+TEST(CanImu, ACorruptedPayloadFailsTheCrc) {
+  hal::CanFrame a[firmware::kImuFrames];
+  firmware::encode_imu(sample(1.0), 3u, 0x090, a);
+  firmware::CanImuReceiver<double> rx(0x090);
+  for (int bit = 0; bit < 8 * 8 * firmware::kImuFrames; ++bit) {  // every single-bit flip
+    hal::CanFrame g[firmware::kImuFrames];
+    for (int i = 0; i < firmware::kImuFrames; ++i) g[i] = a[i];
+    g[bit / 64].data[(bit % 64) / 8] ^= static_cast<std::uint8_t>(1u << (bit % 8));
+    for (const auto& fr : g) rx.accept(fr);
+  }
+  LONGS_EQUAL(0, rx.samples());
+  LONGS_EQUAL(8 * 8 * firmware::kImuFrames, rx.torn());
 }
 
 // Found by tests/fuzz (fuzz_lockstep; corpus/lockstep/regression_remote_sync): a remote frame
