@@ -12,6 +12,11 @@ hqpctl_add_firmware_image(NAME fw_exit_code_passes_through SOURCES exit_code_ima
   EXIT_CODE 42 OUTPUT_REGEX "exit with 42" TIMEOUT 30)
 hqpctl_add_firmware_image(NAME fw_instruction_counter SOURCES instruction_counter_image.cpp
   COUNT_INSTRUCTIONS OUTPUT_REGEX "monotonic over 50000 reads: ok" TIMEOUT 60)
+# hal on the target: its codecs, supervisor and MCU ring-buffer bus in the target's arithmetic,
+# and instructions per frame operation (hal/README.md's table). It lives here, not in hal/,
+# because it needs firmware/target's runtime (console, instruction counter) and hal stands alone.
+hqpctl_add_firmware_image(NAME hal_target_check SOURCES hal_target_check.cpp
+  LIBS hqpctl_hal COUNT_INSTRUCTIONS OUTPUT_REGEX "hal target checks: all passed")
 
 # No heap, no exceptions, no RTTI, proved by symbol tables (see check_symbols.cmake):
 #  - every static library of the cross build from core/, hal/ and firmware/ references none
