@@ -1,5 +1,6 @@
 #include "firmware/control_loop/control_loop.h"
 
+#include "hal/joint/joint_dispatch.h"
 #include "hal/supervision/supervised_action.h"
 
 namespace hqpctl::firmware {
@@ -34,15 +35,11 @@ ControlLoop<Scalar>::ControlLoop(hal::CanBus& bus, hal::JointDriver* const (&dri
 
 template <typename Scalar>
 void ControlLoop<Scalar>::read_bus() {
-  report_.frames_read = 0;
-  report_.frames_unclaimed = 0;
-  hal::CanFrame f;
-  while (report_.frames_read < opt_.max_frames_per_cycle && bus_.receive(f, 0) == hal::RxStatus::kOk) {
-    ++report_.frames_read;
-    hal::FrameMatch m = hal::FrameMatch::kNotMine;
-    for (int i = 0; i < kNumJoints && m == hal::FrameMatch::kNotMine; ++i) m = drives_[i]->on_frame(f);
-    if (m == hal::FrameMatch::kNotMine && !imu_.accept(f)) ++report_.frames_unclaimed;
-  }
+  hal::DispatchCounters c;
+  report_.frames_read = static_cast<std::uint32_t>(
+      hal::dispatch_frames(bus_, drives_, kNumJoints, opt_.max_frames_per_cycle, c,
+                           [this](const hal::CanFrame& f) { return imu_.accept(f); }));
+  report_.frames_unclaimed = c.unclaimed;
 }
 
 template <typename Scalar>

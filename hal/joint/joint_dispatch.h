@@ -16,9 +16,13 @@ struct DispatchCounters {
 };
 
 /// Reads at most max_frames frames without waiting (timeout 0) and offers each to the drivers
-/// in order until one claims it. Bounded: O(max_frames * n_drivers). Returns the frames read.
-inline std::size_t dispatch_frames(CanBus& bus, JointDriver* const* drivers, std::size_t n_drivers,
-                                   std::size_t max_frames, DispatchCounters& counters) {
+/// in order until one claims it; a frame no driver claims goes to `other` (a callable
+/// `bool(const CanFrame&)`, true = consumed: e.g. an IMU receiver on the same bus) and is
+/// unclaimed only if `other` declines it too. Bounded: O(max_frames * n_drivers). Returns the
+/// frames read.
+template <class Other>
+std::size_t dispatch_frames(CanBus& bus, JointDriver* const* drivers, std::size_t n_drivers,
+                            std::size_t max_frames, DispatchCounters& counters, Other&& other) {
   std::size_t read = 0;
   CanFrame f;
   while (read < max_frames && bus.receive(f, 0) == RxStatus::kOk) {
@@ -28,9 +32,15 @@ inline std::size_t dispatch_frames(CanBus& bus, JointDriver* const* drivers, std
     for (std::size_t i = 0; i < n_drivers && m == FrameMatch::kNotMine; ++i) m = drivers[i]->on_frame(f);
     if (m == FrameMatch::kAccepted) ++counters.accepted;
     if (m == FrameMatch::kRejected) ++counters.rejected;
-    if (m == FrameMatch::kNotMine) ++counters.unclaimed;
+    if (m == FrameMatch::kNotMine && !other(f)) ++counters.unclaimed;
   }
   return read;
+}
+
+/// The same without a consumer of foreign frames.
+inline std::size_t dispatch_frames(CanBus& bus, JointDriver* const* drivers, std::size_t n_drivers,
+                                   std::size_t max_frames, DispatchCounters& counters) {
+  return dispatch_frames(bus, drivers, n_drivers, max_frames, counters, [](const CanFrame&) { return false; });
 }
 
 }  // namespace hqpctl::hal
