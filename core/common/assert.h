@@ -14,7 +14,8 @@
 // Without a handler: on Linux "file:line: HQPCTL_ASSERT(cond) failed" on stderr and abort();
 // elsewhere (bare-metal targets, no stdio) a trap instruction.
 //
-// This header is project infrastructure, not math: it is the one core/ header hal/ includes.
+// This header is project infrastructure, not math: core/common (this and joint_setpoint.h) is
+// the part of core/ that hal/ includes.
 #ifndef HQPCTL_ASSERT_ENABLED
 #define HQPCTL_ASSERT_ENABLED 0
 #endif

@@ -1,9 +1,11 @@
 #pragma once
 // Dimensions of the quadruped whole-body controller: compile-time capacities. The robot is fixed
 // (a floating base, 4 legs x 3 joints, point feet); the number of stance feet is a runtime count.
+#include "core/model/robots/quadruped.h"
+
 namespace hqpctl::wbc {
 
-inline constexpr int kNumJoints = 12;               // 4 legs x (hip abduction, hip flexion, knee)
+inline constexpr int kNumJoints = model::robots::Quadruped::kNumJoints;  // 4 legs x 3
 inline constexpr int kNumFeet = 4;                  // point feet, 3D force each
 inline constexpr int kNv = 6 + kNumJoints;          // generalized velocities u = [v_W, w_B, qd]
 inline constexpr int kNq = 7 + kNumJoints;          // q = [p_W, quat (w,x,y,z), q_j]

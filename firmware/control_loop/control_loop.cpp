@@ -56,8 +56,7 @@ void ControlLoop<Scalar>::assemble_state() {
 }
 
 template <typename Scalar>
-const CycleReport<Scalar>& ControlLoop<Scalar>::step(Mode mode) {
-  // read drives → state
+void ControlLoop<Scalar>::decode() {
   read_bus();
   assemble_state();
   if (imu_.samples() != imu_samples_seen_) {
@@ -72,14 +71,17 @@ const CycleReport<Scalar>& ControlLoop<Scalar>::step(Mode mode) {
     if (!stop_requested_) sup_.request_disable();
     stop_requested_ = true;
   }
-  hook_(StepPhase::kDecode);
+}
 
-  // WBC step (only while every drive is active and the base state is fresh)
+// True when out_ holds a command to send: the controller ran on a fresh base sample, or the
+// sample is late but inside its deadline and the last command is held.
+template <typename Scalar>
+bool ControlLoop<Scalar>::run_controller(Mode mode) {
   report_.controller_ns = 0;
   report_.solver_iterations = 0;
+  report_.command_held = false;
   const bool running = sup_.status().mode == hal::RobotMode::kRunning && !stop_requested_;
   bool have_command = false;
-  report_.command_held = false;
   if (running && imu_.samples() > 0 && cycles_without_imu_ == 0) {
     if (!started_) {
       controller_.start(state_);
@@ -94,8 +96,7 @@ const CycleReport<Scalar>& ControlLoop<Scalar>::step(Mode mode) {
     last_command_ok_ = have_command;
     if (!have_command) report_.faults |= kLoopFaultController;
   } else if (running && started_ && last_command_ok_ && cycles_without_imu_ < opt_.imu_deadline_cycles) {
-    // The base sample is late but inside its deadline: hold the last command (out_ keeps it).
-    have_command = true;
+    have_command = true;  // out_ keeps the last command
     report_.command_held = true;
   }
   if (running && started_ && cycles_without_imu_ >= opt_.imu_deadline_cycles) report_.faults |= kLoopFaultImu;
@@ -103,52 +104,47 @@ const CycleReport<Scalar>& ControlLoop<Scalar>::step(Mode mode) {
     sup_.request_disable();  // damping, then disable frames: the same bounded path as a fault
     stop_requested_ = true;
   }
+  return have_command;
+}
 
-  // supervise: one observation per joint, one action back
+// One observation per joint, one action back; cmd gets what each joint would be sent.
+template <typename Scalar>
+void ControlLoop<Scalar>::supervise(bool have_command, hal::JointCommand (&cmd)[kNumJoints],
+                                    hal::JointAction (&act)[kNumJoints]) {
   hal::JointObservation obs[kNumJoints];
-  hal::JointCommand cmd[kNumJoints];
   const hal::BusState bus_state = bus_.state();
   for (int i = 0; i < kNumJoints; ++i) {
-    const JointSetpoint<Scalar>& s = out_.setpoints[static_cast<std::size_t>(i)];
-    if (have_command) {
-      cmd[i].q_des = static_cast<float>(s.q_des);
-      cmd[i].qd_des = static_cast<float>(s.qd_des);
-      cmd[i].kp = static_cast<float>(s.kp);
-      cmd[i].kd = static_cast<float>(s.kd);
-      cmd[i].tau_ff = static_cast<float>(s.tau_ff);
-    } else {
-      // Before the controller's first step (or without a fresh state): damping, never a
-      // stale setpoint.
-      cmd[i] = hal::damping_command(static_cast<float>(opt_.damping_kd));
-    }
+    // Before the controller's first step (or without a command): damping, never a stale setpoint.
+    cmd[i] = have_command ? out_.setpoints[static_cast<std::size_t>(i)].template cast<float>()
+                          : hal::damping_command(static_cast<float>(opt_.damping_kd));
     obs[i] = hal::observe(*drives_[i], seen_[i], bus_state, cmd[i]);
   }
-  hal::JointAction act[kNumJoints];
   sup_.step(obs, act);
-  hook_(StepPhase::kSupervision);
+}
 
-  // write drives
-  bool any_damp = false;
-  bool all_disabled = true;
+template <typename Scalar>
+void ControlLoop<Scalar>::write_drives(const hal::JointCommand (&cmd)[kNumJoints],
+                                       const hal::JointAction (&act)[kNumJoints], bool* any_damp,
+                                       bool* all_disabled) {
+  *any_damp = false;
+  *all_disabled = true;
   for (int i = 0; i < kNumJoints; ++i) {
     hal::apply_action(*drives_[i], act[i], cmd[i], static_cast<float>(opt_.damping_kd));
     JointSetpoint<Scalar>& s = sent_[static_cast<std::size_t>(i)];
     s = JointSetpoint<Scalar>{};
     if (act[i] == hal::JointAction::kCommand) {
-      s.q_des = static_cast<Scalar>(cmd[i].q_des);
-      s.qd_des = static_cast<Scalar>(cmd[i].qd_des);
-      s.kp = static_cast<Scalar>(cmd[i].kp);
-      s.kd = static_cast<Scalar>(cmd[i].kd);
-      s.tau_ff = static_cast<Scalar>(cmd[i].tau_ff);
+      s = cmd[i].template cast<Scalar>();
     } else if (act[i] == hal::JointAction::kDamp) {
       s.kd = opt_.damping_kd;
     }
     const hal::JointMode jm = sup_.joint(static_cast<std::size_t>(i)).mode;
-    any_damp = any_damp || jm == hal::JointMode::kDamping || jm == hal::JointMode::kDisabling;
-    all_disabled = all_disabled && (jm == hal::JointMode::kFaulted || jm == hal::JointMode::kDisabled);
+    *any_damp = *any_damp || jm == hal::JointMode::kDamping || jm == hal::JointMode::kDisabling;
+    *all_disabled = *all_disabled && (jm == hal::JointMode::kFaulted || jm == hal::JointMode::kDisabled);
   }
-  hook_(StepPhase::kEncode);
+}
 
+template <typename Scalar>
+void ControlLoop<Scalar>::update_phase(bool any_damp, bool all_disabled) {
   const hal::RobotStatus& rs = sup_.status();
   report_.faults = (report_.faults & kLoopFaultMask) | rs.faults;
   report_.faulted_joint = rs.first_faulted_joint;
@@ -163,6 +159,22 @@ const CycleReport<Scalar>& ControlLoop<Scalar>::step(Mode mode) {
   } else {
     report_.phase = LoopPhase::enabling;
   }
+}
+
+template <typename Scalar>
+const CycleReport<Scalar>& ControlLoop<Scalar>::step(Mode mode) {
+  decode();  // drives and IMU → state
+  hook_(StepPhase::kDecode);
+  const bool have_command = run_controller(mode);
+  hal::JointCommand cmd[kNumJoints];
+  hal::JointAction act[kNumJoints];
+  supervise(have_command, cmd, act);
+  hook_(StepPhase::kSupervision);
+  bool any_damp = false;
+  bool all_disabled = true;
+  write_drives(cmd, act, &any_damp, &all_disabled);
+  hook_(StepPhase::kEncode);
+  update_phase(any_damp, all_disabled);
   ++cycle_;
   return report_;
 }

@@ -116,8 +116,15 @@ class ControlLoop {
   std::uint64_t cycles() const { return cycle_; }
 
  private:
+  // The phases of step(), in order.
   void read_bus();
   void assemble_state();
+  void decode();
+  bool run_controller(Mode mode);
+  void supervise(bool have_command, hal::JointCommand (&cmd)[kNumJoints], hal::JointAction (&act)[kNumJoints]);
+  void write_drives(const hal::JointCommand (&cmd)[kNumJoints], const hal::JointAction (&act)[kNumJoints],
+                    bool* any_damp, bool* all_disabled);
+  void update_phase(bool any_damp, bool all_disabled);
 
   hal::CanBus& bus_;
   hal::JointDriver* drives_[kNumJoints];

@@ -6,9 +6,13 @@
 #include <array>
 #include <cstdint>
 
+#include "core/common/joint_setpoint.h"
+#include "core/model/robots/quadruped.h"
+
 namespace hqpctl::firmware {
 
-inline constexpr int kNumJoints = 12;  // 4 legs x (hip abduction, hip flexion, knee)
+// The robot this control loop drives: its description (core/model/robots) is the one source.
+inline constexpr int kNumJoints = model::robots::Quadruped::kNumJoints;
 inline constexpr int kNumLegs = 4;
 
 template <typename Scalar>
@@ -28,15 +32,9 @@ struct RobotState {
   std::array<Scalar, kNumJoints> tau{};  // N m the drives report
 };
 
-// One MIT-mode setpoint per joint: tau = tau_ff + kp (q_des - q) + kd (qd_des - qd).
+// One MIT-mode setpoint per joint (core/common/joint_setpoint.h: the type hal and core/wbc use).
 template <typename Scalar>
-struct JointSetpoint {
-  Scalar q_des = Scalar(0);
-  Scalar qd_des = Scalar(0);
-  Scalar kp = Scalar(0);
-  Scalar kd = Scalar(0);
-  Scalar tau_ff = Scalar(0);
-};
+using JointSetpoint = ::hqpctl::JointSetpoint<Scalar>;
 
 template <typename Scalar>
 using JointSetpoints = std::array<JointSetpoint<Scalar>, kNumJoints>;

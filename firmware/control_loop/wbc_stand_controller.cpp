@@ -74,15 +74,8 @@ void WbcStandController<Scalar>::step(const RobotState<Scalar>& state, Mode mode
   }
   const wbc::WbcSolution<Scalar>& sol = wbc_.solution();
   out.solver_iterations = static_cast<std::uint16_t>(sol.hqp_iterations);
-  for (int j = 0; j < kNumJoints; ++j) {
-    const wbc::JointCommand<Scalar>& c = cmd_.joint[static_cast<std::size_t>(j)];
-    JointSetpoint<Scalar>& s = out.setpoints[static_cast<std::size_t>(j)];
-    s.q_des = c.q_des;
-    s.qd_des = c.qd_des;
-    s.kp = c.kp;
-    s.kd = c.kd;
-    s.tau_ff = c.tau_ff;
-  }
+  static_assert(kNumJoints == wbc::kNumJoints, "the loop and the controller drive the same robot");
+  for (int j = 0; j < kNumJoints; ++j) out.setpoints[static_cast<std::size_t>(j)] = cmd_.joint[static_cast<std::size_t>(j)];
   for (int k = 0; k < kNumLegs; ++k) {
     for (int a = 0; a < 3; ++a) {
       out.contact_force[static_cast<std::size_t>(k)][static_cast<std::size_t>(a)] = sol.force[static_cast<std::size_t>(k)](a);

@@ -4,16 +4,13 @@
 // protocols carry 12-16 bits, float's 24 are plenty.
 #include <cstdint>
 
+#include "core/common/joint_setpoint.h"
+
 namespace hqpctl::hal {
 
 /// Impedance setpoint: the drive applies tau = kp (q_des - q) + kd (qd_des - qd) + tau_ff.
-struct JointCommand {
-  float q_des = 0.0f;
-  float qd_des = 0.0f;
-  float kp = 0.0f;
-  float kd = 0.0f;
-  float tau_ff = 0.0f;
-};
+/// The project's one setpoint type (core/common/joint_setpoint.h) in the drives' float.
+using JointCommand = ::hqpctl::JointSetpoint<float>;
 
 /// Drive-reported fault, protocol independent. Values 0..6 equal the MIT-mode error byte.
 enum class DriveFault : std::uint8_t {

@@ -48,7 +48,11 @@ class ScriptedController final : public firmware::Controller<double> {
     ++steps;
     out.status = steps == fail_at ? firmware::ControllerStatus::solver_failed : firmware::ControllerStatus::ok;
     for (std::size_t j = 0; j < 12; ++j) {
-      out.setpoints[j] = firmware::JointSetpoint<double>{q0[j], 0.0, 60.0, 1.5, 0.0};
+      firmware::JointSetpoint<double>& s = out.setpoints[j];
+      s = firmware::JointSetpoint<double>{};
+      s.q_des = q0[j];
+      s.kp = 60.0;
+      s.kd = 1.5;
       if (steps == nan_at && j == 4) out.setpoints[j].tau_ff = std::nan("");
     }
   }

@@ -231,10 +231,7 @@ TEST(ClosedLoop, FloatControllerStandsAndLiftsAFoot) {
     gen.update(static_cast<float>(sim.time()), refs, contacts);
     const WbcStatus st = wbc.step(m, s, refs, contacts, cmdf);
     if (st != WbcStatus::kOk && st != WbcStatus::kLowerLevelNotOptimal) ++failed;
-    for (int j = 0; j < kNumJoints; ++j) {
-      const JointCommand<float>& a = cmdf.joint[j];
-      cmd.joint[j] = JointCommand<double>{a.tau_ff, a.q_des, a.qd_des, a.kp, a.kd};
-    }
+    for (int j = 0; j < kNumJoints; ++j) cmd.joint[j] = cmdf.joint[j].cast<double>();
     sim.step(cmd);
     const WbcState<double> after = sim.state();
     max_dz = std::max(max_dz, std::abs(after.q(2) - static_cast<double>(refs.base.position.z())));
