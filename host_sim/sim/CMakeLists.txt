@@ -3,7 +3,7 @@
 if(NOT TARGET hqpctl_plant)
   return()  # no MuJoCo: see host_sim/plant
 endif()
-add_library(hqpctl_sim STATIC can_bits.cpp command_check.cpp csv_log.cpp fault_bus.cpp fault_spec.cpp fault_table.cpp recorder.cpp run.cpp scenario.cpp
+add_library(hqpctl_sim STATIC bus_meter.cpp can_bits.cpp command_check.cpp csv_log.cpp fault_bus.cpp fault_spec.cpp fault_table.cpp recorder.cpp run.cpp scenario.cpp
   sim_bus.cpp sim_robot.cpp wbc_setup.cpp)
 target_include_directories(hqpctl_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(hqpctl_sim PRIVATE

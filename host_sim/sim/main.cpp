@@ -29,6 +29,7 @@ void usage(std::FILE* f) {
                "  --noise-q RAD       position noise std of the drives (default 1e-4)\n"
                "  --noise-qd RAD_S    velocity noise std of the drives (default 1e-3)\n"
                "  --reply-delay N     the drives' replies arrive N cycles late (default 0)\n"
+               "  --can-bitrate B     bit/s of the modelled CAN bus for the load summary (default 1000000)\n"
                "  --realtime          pace the lockstep to the wall clock (1 ms per cycle)\n"
                "  --out DIR           log and plot folder (default: <build>/out/<scenario>)\n"
                "  --no-plot           no PNG\n"
@@ -125,6 +126,9 @@ int main(int argc, char** argv) {
       if (!parse_double(next("--noise-q"), &o.noise_q) || o.noise_q < 0) { std::fprintf(stderr, "hqp_sim: bad --noise-q\n"); return 2; }
     } else if (a == "--noise-qd") {
       if (!parse_double(next("--noise-qd"), &o.noise_qd) || o.noise_qd < 0) { std::fprintf(stderr, "hqp_sim: bad --noise-qd\n"); return 2; }
+    } else if (a == "--can-bitrate") {
+      if (!parse_double(next("--can-bitrate"), &v) || v < 10000 || v > 8e6) { std::fprintf(stderr, "hqp_sim: bad --can-bitrate\n"); return 2; }
+      o.can_bitrate = static_cast<std::int64_t>(v);
     } else if (a == "--reply-delay") {
       if (!parse_double(next("--reply-delay"), &v) || v < 0 || v > 1000) { std::fprintf(stderr, "hqp_sim: bad --reply-delay\n"); return 2; }
       o.reply_delay_cycles = static_cast<unsigned>(v);

@@ -100,6 +100,7 @@ struct Run {
   std::unique_ptr<FaultBus> wire;  // only with --fault
   std::unique_ptr<LockstepControllerBus> lbus;
   std::unique_ptr<RecordingBus> rec;  // only with --record: between the loop and lbus
+  std::unique_ptr<BusMeter> meter;    // between the loop and rec/lbus: what a real bus would take
   hal::CanBus* robot_bus = nullptr;
   std::vector<hal::MitJointDriver> drivers;
   hal::JointDriver* ptrs[kNj] = {};
@@ -203,6 +204,12 @@ int setup_controller(Run& r) {
     }
     bus = r.rec.get();
   }
+  if (r.o.can_bitrate <= 0) {
+    r.s.error = "the CAN bitrate must be positive";
+    return 2;
+  }
+  r.meter = std::make_unique<BusMeter>(*bus, r.o.can_bitrate, r.dt);
+  bus = r.meter.get();
   r.drivers.reserve(kNj);
   for (int j = 0; j < kNj; ++j) {
     hal::MitDriverConfig c;
@@ -308,6 +315,7 @@ bool step_cycle(Run& r, long long k) {
   r.lbus->set_time_ns(now_ns);
   const firmware::CycleReport<double>& rep = r.loop->step(mode);
   if (r.rec) r.rec->end_cycle(static_cast<std::uint8_t>(mode), static_cast<std::uint8_t>(rep.phase), rep.faults);
+  r.meter->end_cycle();
   if (r.lbus->status() != LockstepStatus::ok) {
     r.s.error = std::string("controller side: ") + to_string(r.lbus->status());
     return false;
@@ -461,6 +469,7 @@ void finish_run(Run& r) {
   s.completed = s.error.empty() && s.cycles == r.cycles;
   s.fault_bits = r.loop->report().faults;
   s.unread_frames = static_cast<long long>(r.lbus->unread());
+  s.bus_load = r.meter->stats();
   for (const hal::MitJointDriver& d : r.drivers) s.nonfinite_commands += d.counters().rejected_nonfinite;
   if (r.wire) {
     s.bus_fault_cycle = r.wire->first_fault_cycle();
@@ -522,6 +531,20 @@ std::string format_summary(const RunSummary& s) {
                          : "",
       s.fell ? "yes" : "no");
   std::string r = buf;
+  if (s.bus_load.cycles > 0) {
+    const BusLoadStats& b = s.bus_load;
+    std::snprintf(buf, sizeof(buf),
+                  "bus load        %.0f%% median, %.0f%% max of the %.3f ms period: one %lld kbit/s classic CAN bus,\n"
+                  "                worst-case stuffing, up to %d frames per cycle; %lld of %lld cycles with frames\n"
+                  "                completing after the period (%lld frames)\n%s",
+                  100.0 * b.load_median, 100.0 * b.load_max, 1e3 * s.sim_seconds / static_cast<double>(s.cycles),
+                  static_cast<long long>(b.bitrate / 1000), b.frames_per_cycle_max, b.cycles_with_late, b.cycles,
+                  b.late_frames,
+                  b.load_max > 1.0 ? "                OVERLOADED: this configuration cannot run on such a bus (the\n"
+                                     "                simulation still delivers every frame within its cycle)\n"
+                                   : "");
+    r += buf;
+  }
   if (s.bus_fault_cycle >= 0 || !s.commands.first_bad.empty() || s.commands.commands > 0) {
     std::snprintf(buf, sizeof(buf),
                   "bus faults      first acted in cycle %lld; damping from cycle %lld (%s); every drive damped %s\n"

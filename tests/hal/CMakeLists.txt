@@ -3,7 +3,7 @@
 find_package(Threads REQUIRED)
 hqpctl_add_test(NAME test_hal
   SOURCES test_can_buses.cpp test_mit.cpp test_odrive.cpp test_supervision.cpp test_sim_drive.cpp
-          test_dbc.cpp test_codec_domain.cpp test_feedback_check.cpp test_slcan.cpp
+          test_dbc.cpp test_codec_domain.cpp test_feedback_check.cpp test_slcan.cpp test_can_timing.cpp
   LIBS hqpctl_hal hqpctl_hal_sim hqpctl_hal_linux Threads::Threads
   TIMEOUT 60)
 if(HQPCTL_SANITIZE)

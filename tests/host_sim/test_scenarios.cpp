@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "host_sim/sim/run.h"
@@ -65,6 +66,27 @@ TEST_GROUP(Scenarios) {
   void setup() override { MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads(); }
   void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
 };
+
+// The bus a real robot would need: in every running cycle the controller sends 12 MIT commands
+// and reads 12 replies and the 7 IMU frames, all 8 bytes (these drives send the long reply):
+// 31 x 135 bit times (worst-case stuffing) = 4.185 ms on one 1 Mbit/s bus, 4.185 periods. A
+// 1 ms cycle fits floor(1000 / 135) = 7 of them, so 24 complete late; at 500 kbit/s, 3 and 28.
+TEST(Scenarios, OneBusForTheWholeQuadrupedIsReportedOverloaded) {
+  for (const auto& [bitrate, late] : {std::pair<long long, int>{1000000, 24}, {500000, 28}}) {
+    RunOptions o = options("stand", ControllerKind::joint_pd, "bus_load");
+    o.duration = 0.2;
+    o.can_bitrate = bitrate;
+    RunSummary s;
+    LONGS_EQUAL(0, run_scenario(o, &s));
+    DOUBLES_EQUAL(31 * 135e-6 * 1e6 / static_cast<double>(bitrate) / 1e-3, s.bus_load.load_median, 1e-12);
+    LONGS_EQUAL(31, s.bus_load.frames_per_cycle_max);
+    // Every cycle but the first two (enable frames, then the first replies) is a full one.
+    CHECK_TRUE(s.bus_load.cycles_with_late >= s.bus_load.cycles - 2);
+    CHECK_TRUE(s.bus_load.late_frames >= static_cast<long long>(late) * (s.bus_load.cycles - 2));
+    CHECK_TRUE(s.bus_load.late_frames <= static_cast<long long>(late) * s.bus_load.cycles);
+    CHECK_TRUE(format_summary(s).find("OVERLOADED") != std::string::npos);
+  }
+}
 
 // Joint-PD stand (the fallback controller): it holds within 1.5 cm and 1 deg; the legs sag by
 // the weight over the joint stiffness (~1 cm), which the WBC's feed-forward removes.
