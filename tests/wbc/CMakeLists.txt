@@ -15,6 +15,11 @@ if(TARGET hqpctl_wbc_mujoco_support)
                   LIBS hqpctl_wbc_mujoco_support TIMEOUT 60)
 endif()
 
+# core/estimation against MuJoCo's truth under the whole-body controller (~3 s per case).
+if(TARGET hqpctl_wbc_mujoco_support AND TARGET hqpctl_estimation)
+  hqpctl_add_test(NAME test_base_estimator SOURCES test_base_estimator.cpp
+                  LIBS hqpctl_wbc_mujoco_support hqpctl_estimation LABELS mujoco TIMEOUT 120)
+endif()
 if(TARGET hqpctl_wbc_mujoco_support)
   hqpctl_add_test(NAME test_wbc_closed_loop SOURCES test_wbc_closed_loop.cpp
                   LIBS hqpctl_wbc_mujoco_support LABELS mujoco TIMEOUT 120)
