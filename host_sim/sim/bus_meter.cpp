@@ -14,18 +14,6 @@ hal::TimedFrame timed(const hal::CanFrame& f) {
 }
 }  // namespace
 
-hal::TxStatus BusMeter::send(const hal::CanFrame& frame) {
-  const hal::TxStatus s = inner_.send(frame);
-  if (s == hal::TxStatus::kOk) sent_.push_back(frame);
-  return s;
-}
-
-hal::RxStatus BusMeter::receive(hal::CanFrame& out, std::uint32_t timeout_us) {
-  const hal::RxStatus s = inner_.receive(out, timeout_us);
-  if (s == hal::RxStatus::kOk && !out.error()) received_.push_back(out);
-  return s;
-}
-
 double BusMeter::end_cycle() {
   double load = -1.0;
   if (!first_) {
@@ -35,6 +23,7 @@ double BusMeter::end_cycle() {
     w.reserve(sent_prev_.size() + received_.size());
     for (const hal::CanFrame& f : sent_prev_) w.push_back(timed(f));
     for (const hal::CanFrame& f : received_) {
+      if (f.error()) continue;  // the controller's own error report, not a frame on the wire
       hal::TimedFrame t = timed(f);
       if (!f.extended() && f.id == reply_id_ && f.len > 0) {
         for (std::size_t c = 0; c < sent_prev_.size(); ++c) {

@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "hal/can/can_bus.h"
+#include "host_sim/sim/tap_bus.h"
 
 namespace hqpctl::sim {
 
@@ -23,12 +23,12 @@ struct BusLoadStats {
   int frames_per_cycle_max = 0;
 };
 
-class BusMeter final : public hal::CanBus {
+class BusMeter final : public TapBus {
  public:
   // Drive replies go to `reply_id` with the drive's motor id in data[0] (MIT mode); a command
   // to motor m has id m.
   BusMeter(hal::CanBus& inner, std::int64_t bitrate, double period_s, std::uint32_t reply_id = 0)
-      : inner_(inner), bitrate_(bitrate), period_ns_(static_cast<std::int64_t>(period_s * 1e9 + 0.5)),
+      : TapBus(inner), bitrate_(bitrate), period_ns_(static_cast<std::int64_t>(period_s * 1e9 + 0.5)),
         reply_id_(reply_id) {}
 
   // Ends a controller cycle. The frames sent in the previous cycle and the ones received in
@@ -38,17 +38,12 @@ class BusMeter final : public hal::CanBus {
   BusLoadStats stats() const;
   int last_late_frames() const { return last_late_; }
 
-  hal::TxStatus send(const hal::CanFrame& frame) override;
-  hal::RxStatus receive(hal::CanFrame& out, std::uint32_t timeout_us) override;
-  hal::BusState state() const override { return inner_.state(); }
-  hal::BusCounters counters() const override { return inner_.counters(); }
 
  private:
-  hal::CanBus& inner_;
   std::int64_t bitrate_;
   std::int64_t period_ns_;
   std::uint32_t reply_id_;
-  std::vector<hal::CanFrame> sent_prev_, sent_, received_;
+  std::vector<hal::CanFrame> sent_prev_;
   bool first_ = true;
   std::vector<double> loads_;
   long long cycles_with_late_ = 0, late_frames_ = 0;

@@ -17,18 +17,6 @@ bool RecordingBus::open(const std::string& path, const replay::Header& header) {
   return ok_;
 }
 
-hal::TxStatus RecordingBus::send(const hal::CanFrame& frame) {
-  const hal::TxStatus s = inner_.send(frame);
-  if (s == hal::TxStatus::kOk) sent_.push_back(frame);
-  return s;
-}
-
-hal::RxStatus RecordingBus::receive(hal::CanFrame& out, std::uint32_t timeout_us) {
-  const hal::RxStatus s = inner_.receive(out, timeout_us);
-  if (s == hal::RxStatus::kOk) received_.push_back(out);
-  return s;
-}
-
 void RecordingBus::end_cycle(std::uint8_t mode, std::uint8_t phase, std::uint32_t faults) {
   if (file_ != nullptr && ok_) {
     replay::CycleHeader c;

@@ -9,13 +9,13 @@
 #include <vector>
 
 #include "firmware/replay/replay_format.h"
-#include "hal/can/can_bus.h"
+#include "host_sim/sim/tap_bus.h"
 
 namespace hqpctl::sim {
 
-class RecordingBus final : public hal::CanBus {
+class RecordingBus final : public TapBus {
  public:
-  explicit RecordingBus(hal::CanBus& inner) : inner_(inner) {}
+  explicit RecordingBus(hal::CanBus& inner) : TapBus(inner) {}
   ~RecordingBus();
   RecordingBus(const RecordingBus&) = delete;
   RecordingBus& operator=(const RecordingBus&) = delete;
@@ -27,16 +27,10 @@ class RecordingBus final : public hal::CanBus {
   bool close();
   bool ok() const { return ok_; }
 
-  hal::TxStatus send(const hal::CanFrame& frame) override;
-  hal::RxStatus receive(hal::CanFrame& out, std::uint32_t timeout_us) override;
-  hal::BusState state() const override { return inner_.state(); }
-  hal::BusCounters counters() const override { return inner_.counters(); }
 
  private:
-  hal::CanBus& inner_;
   std::FILE* file_ = nullptr;
   firmware::replay::Header header_{};
-  std::vector<hal::CanFrame> received_, sent_;
   bool ok_ = true;
 };
 

@@ -127,6 +127,23 @@ struct Rig {
   }
 };
 
+std::unique_ptr<Estimator> make_estimator(const Rig& rig) {
+  estimation::EstimatorOptions<double> o;
+  o.ground_height = rig.ground;
+  return std::make_unique<Estimator>(o);
+}
+
+// Prints the errors and asserts issue 17's targets: tilt <= 0.2 deg, velocity RMS <= 0.02 m/s,
+// height <= 5 mm.
+void check_targets(const char* run, const Errors& e) {
+  std::printf("\n  estimate vs MuJoCo, %s (%ld samples): tilt max %.3f deg, height max %.2f mm (RMS %.2f),"
+              " velocity max %.4f m/s (RMS %.4f)\n",
+              run, e.n, e.max_tilt_deg, 1e3 * e.max_height, 1e3 * e.height_rms(), e.max_vel, e.vel_rms());
+  CHECK(e.max_tilt_deg <= 0.2);
+  CHECK(e.vel_rms() <= 0.02);
+  CHECK(e.max_height <= 0.005);
+}
+
 }  // namespace
 
 TEST_GROUP(BaseEstimator) {
@@ -135,9 +152,7 @@ TEST_GROUP(BaseEstimator) {
 
 TEST(BaseEstimator, StandingAndPushedTheEstimateStaysWithinTheTargets) {
   Rig rig;
-  estimation::EstimatorOptions<double> o;
-  o.ground_height = rig.ground;
-  auto e = std::make_unique<Estimator>(o);
+  auto e = make_estimator(rig);
   const WbcState<double> s0 = rig.sim.state();
   // Start from a pose 1 cm and 1 degree off: the filter must pull it in.
   const Eigen::Quaterniond q0 = Eigen::Quaterniond(s0.q(3), s0.q(4), s0.q(5), s0.q(6)) *
@@ -148,35 +163,21 @@ TEST(BaseEstimator, StandingAndPushedTheEstimateStaysWithinTheTargets) {
   // compared from 2 s on, through a 40 N push of 0.2 s at 2.6 s and the recovery.
   rig.run(*e, 2500, 2.0);
   rig.run(*e, 2000, 2.0, 40.0, 2.6, 2.8);
-  std::printf("\n  estimate vs MuJoCo, stand + 40 N push (%ld samples): tilt max %.3f deg, height max %.2f mm"
-              " (RMS %.2f), velocity max %.4f m/s (RMS %.4f)\n",
-              rig.err.n, rig.err.max_tilt_deg, 1e3 * rig.err.max_height, 1e3 * rig.err.height_rms(),
-              rig.err.max_vel, rig.err.vel_rms());
-  // Issue 17's targets: tilt <= 0.2 deg, velocity RMS <= 0.02 m/s, height <= 5 mm.
-  CHECK(rig.err.max_tilt_deg <= 0.2);
-  CHECK(rig.err.vel_rms() <= 0.02);
-  CHECK(rig.err.max_height <= 0.005);
+  check_targets("stand + 40 N push", rig.err);
   // The gyroscope's roll/pitch bias is being found: less than half of it is left after 4.5 s.
   CHECK((e->gyro_bias() - rig.gyro_bias).head<2>().norm() < 0.5 * rig.gyro_bias.head<2>().norm());
 }
 
 TEST(BaseEstimator, ALiftedFootDoesNotPullTheEstimate) {
   Rig rig;
-  estimation::EstimatorOptions<double> o;
-  o.ground_height = rig.ground;
-  auto e = std::make_unique<Estimator>(o);
+  auto e = make_estimator(rig);
   const WbcState<double> s0 = rig.sim.state();
   CHECK(e->init(s0.q.head<3>(), Eigen::Quaterniond(s0.q(3), s0.q(4), s0.q(5), s0.q(6)),
                 rig.sample(s0, Eigen::Vector3d::Zero())) == estimation::EstimatorStatus::kOk);
   rig.run(*e, 500, 0.2);  // started at the true pose: the bias alone tilts the estimate
   CHECK(rig.gen.lift_foot(rig.sim.time(), 0));
   rig.run(*e, 2500, 0.2);
-  std::printf("\n  estimate vs MuJoCo, lift FL and hold (%ld samples): tilt max %.3f deg, height max %.2f mm,"
-              " velocity RMS %.4f m/s\n",
-              rig.err.n, rig.err.max_tilt_deg, 1e3 * rig.err.max_height, rig.err.vel_rms());
-  CHECK(rig.err.max_tilt_deg <= 0.2);
-  CHECK(rig.err.vel_rms() <= 0.02);
-  CHECK(rig.err.max_height <= 0.005);
+  check_targets("lift FL and hold", rig.err);
 }
 
 TEST(BaseEstimator, BadSamplesAreStatusesAndUpdateAllocatesNothing) {
