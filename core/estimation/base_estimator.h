@@ -55,12 +55,12 @@ struct EstimatorOptions {
   // Time constant of the low-pass on the base acceleration removed from the accelerometer.
   T accel_filter_tau = T(0.005);
   // Noise densities (continuous time, per sqrt(s)) and measurement deviations.
-  T accel_noise = T(0.1);           ///< m/s^2 / sqrt(Hz), drives v
+  T accel_noise = T(0.5);           ///< m/s^2 / sqrt(Hz), drives v
   T position_noise = T(1e-3);       ///< m / sqrt(s) on p (model error)
   T stance_foot_noise = T(2e-3);    ///< m / sqrt(s): a stance foot creeps this much at most
   T swing_foot_noise = T(10.0);     ///< m / sqrt(s): a swing foot can be anywhere
   T kinematic_position_sigma = T(3e-3);  ///< m, f_i - p = R r_i
-  T kinematic_velocity_sigma = T(0.03);  ///< m/s, v = -R (w x r_i + rdot_i)
+  T kinematic_velocity_sigma = T(0.01);  ///< m/s, v = -R (w x r_i + rdot_i)
   T foot_height_sigma = T(2e-3);    ///< m, foot on the ground
 };
 

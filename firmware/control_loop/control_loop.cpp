@@ -38,7 +38,9 @@ void ControlLoop<Scalar>::read_bus() {
   hal::DispatchCounters c;
   report_.frames_read = static_cast<std::uint32_t>(
       hal::dispatch_frames(bus_, drives_, kNumJoints, opt_.max_frames_per_cycle, c,
-                           [this](const hal::CanFrame& f) { return imu_.accept(f); }));
+                           [this](const hal::CanFrame& f) {
+                             return imu_.accept(f) || (imu_sensor_ != nullptr && imu_sensor_->accept(f));
+                           }));
   report_.frames_unclaimed = c.unclaimed;
 }
 
@@ -53,14 +55,21 @@ void ControlLoop<Scalar>::assemble_state() {
     state_.tau[k] = static_cast<Scalar>(js.tau);
   }
   state_.base = imu_.last();
+  if (imu_sensor_ != nullptr) state_.imu = imu_sensor_->last();
+}
+
+template <typename Scalar>
+std::uint32_t ControlLoop<Scalar>::base_samples() const {
+  if (opt_.base_source == BaseSource::kImuSensor) return imu_sensor_ != nullptr ? imu_sensor_->samples() : 0u;
+  return imu_.samples();
 }
 
 template <typename Scalar>
 void ControlLoop<Scalar>::decode() {
   read_bus();
   assemble_state();
-  if (imu_.samples() != imu_samples_seen_) {
-    imu_samples_seen_ = imu_.samples();
+  if (base_samples() != imu_samples_seen_) {
+    imu_samples_seen_ = base_samples();
     cycles_without_imu_ = 0;
   } else if (cycles_without_imu_ < 0xFFFFFFFFu) {
     ++cycles_without_imu_;
@@ -82,7 +91,7 @@ bool ControlLoop<Scalar>::run_controller(Mode mode) {
   report_.command_held = false;
   const bool running = sup_.status().mode == hal::RobotMode::kRunning && !stop_requested_;
   bool have_command = false;
-  if (running && imu_.samples() > 0 && cycles_without_imu_ == 0) {
+  if (running && base_samples() > 0 && cycles_without_imu_ == 0) {
     if (!started_) {
       controller_.start(state_);
       started_ = true;

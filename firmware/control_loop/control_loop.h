@@ -36,6 +36,8 @@ enum class LoopPhase : std::uint8_t {
   disabled = 3,  // every drive told to leave motor mode (latched after a fault)
 };
 
+enum class BaseSource : std::uint8_t { kBaseStateFrames = 0, kImuSensor = 1 };
+
 template <typename Scalar>
 struct ControlLoopOptions {
   Scalar period = Scalar(1e-3);  // s
@@ -55,6 +57,10 @@ struct ControlLoopOptions {
   // Cycles without a base measurement before the loop stops the robot (an IMU stand-in that
   // went silent). 3, as for the drives. Before that a late sample holds the last command.
   std::uint32_t imu_deadline_cycles = 3;
+  // Which sample makes the base state fresh: the base-state frames (an estimator node, the
+  // simulation's truth), or the IMU sensor's (set_imu_sensor(); the controller estimates the
+  // base itself from RobotState::imu, e.g. WbcStandOptions::estimate_base).
+  BaseSource base_source = BaseSource::kBaseStateFrames;
 };
 
 // Why the loop stopped the robot: hal's supervision bits (hal::FaultBit, bits 0..15) and the
@@ -102,6 +108,9 @@ class ControlLoop {
   // Optional: marks the end of decode, supervision and encode in every step (the controller
   // marks its own phases). Profiling; default none.
   void set_phase_hook(const PhaseHook& hook) { hook_ = hook; }
+  // Optional: the IMU sensor's frames on the same bus (RobotState::imu); required for
+  // BaseSource::kImuSensor (without it the base is never fresh and the robot stays damped).
+  void set_imu_sensor(CanImuSensorReceiver<Scalar>* receiver) { imu_sensor_ = receiver; }
 
   const RobotState<Scalar>& state() const { return state_; }
   const ControllerOutput<Scalar>& output() const { return out_; }
@@ -117,6 +126,7 @@ class ControlLoop {
 
  private:
   // The phases of step(), in order.
+  std::uint32_t base_samples() const;  // the count of the sample that makes the base fresh
   void read_bus();
   void assemble_state();
   void decode();
@@ -130,6 +140,7 @@ class ControlLoop {
   hal::JointDriver* drives_[kNumJoints];
   Controller<Scalar>& controller_;
   CanImuReceiver<Scalar>& imu_;
+  CanImuSensorReceiver<Scalar>* imu_sensor_ = nullptr;
   ControlLoopOptions<Scalar> opt_;
   CpuClock cpu_clock_;
   hal::Supervisor<kNumJoints> sup_;

@@ -23,10 +23,18 @@ struct BaseMeasurement {
   std::array<Scalar, 3> angular_vel_body{};  // rad/s
 };
 
+// An IMU's raw sample: what core/estimation's base estimator runs on.
+template <typename Scalar>
+struct ImuSample {
+  std::array<Scalar, 3> gyro{};   // rad/s, base axes
+  std::array<Scalar, 3> accel{};  // specific force, m/s^2, base axes (+9.81 up at rest)
+};
+
 template <typename Scalar>
 struct RobotState {
   Scalar time = Scalar(0);  // s since start (control cycles x period, never wall clock)
-  BaseMeasurement<Scalar> base{};
+  BaseMeasurement<Scalar> base{};  // the base-state frames (or the estimate, see ControlLoopOptions)
+  ImuSample<Scalar> imu{};         // the IMU sensor's last sample (when the loop reads one)
   std::array<Scalar, kNumJoints> q{};    // rad, from the drives' replies
   std::array<Scalar, kNumJoints> qd{};   // rad/s
   std::array<Scalar, kNumJoints> tau{};  // N m the drives report

@@ -16,6 +16,7 @@
 // WbcDocFigures): make it static or a member.
 #include <array>
 
+#include "core/estimation/base_estimator.h"
 #include "core/model/robots/quadruped.h"
 #include "core/wbc/model_adapter.h"
 #include "core/wbc/reference_generator.h"
@@ -32,6 +33,10 @@ struct WbcStandOptions {
   Scalar rise_time = Scalar(1.0);            // crouch -> stand [s]
   int lift_foot = 0;                         // three_legs: which foot (0 = FL)
   wbc::WbcOptions<Scalar> wbc{};             // gains, friction, limits (tau_max from the model)
+  // Estimate the base from RobotState::imu and the legs (core/estimation) instead of taking
+  // RobotState::base; the loop then runs on the IMU sensor's samples (BaseSource::kImuSensor).
+  bool estimate_base = false;
+  estimation::EstimatorOptions<Scalar> estimator{};  // ground_height: the feet points' z on the ground
 };
 
 template <typename Scalar>
@@ -49,9 +54,14 @@ class WbcStandController final : public Controller<Scalar> {
   std::uint32_t degraded_steps() const { return degraded_; }
   // Optional: marks the end of the model, assembly and solve phases of every step (profiling).
   void set_phase_hook(const PhaseHook& hook);
+  // With estimate_base: the base state the controller ran on in the last step, and the status.
+  const BaseMeasurement<Scalar>& estimated_base() const { return est_base_; }
+  estimation::EstimatorStatus estimator_status() const { return est_status_; }
 
  private:
   void to_wbc_state(const RobotState<Scalar>& s);
+  bool foot_kinematics(const RobotState<Scalar>& s, estimation::EstimatorInput<Scalar, kNumLegs>& in);
+  bool estimate(const RobotState<Scalar>& s, bool first);
 
   WbcStandOptions<Scalar> opt_;
   wbc::ModelAdapter<Scalar, model::robots::Quadruped> adapter_;
@@ -65,6 +75,9 @@ class WbcStandController final : public Controller<Scalar> {
   wbc::WbcStatus last_status_ = wbc::WbcStatus::kNotConfigured;
   bool lifting_ = false;
   std::uint32_t degraded_ = 0;
+  estimation::BaseEstimator<Scalar, kNumLegs> est_;
+  BaseMeasurement<Scalar> est_base_{};
+  estimation::EstimatorStatus est_status_ = estimation::EstimatorStatus::kNotInitialized;
   PhaseHook hook_{};
 };
 

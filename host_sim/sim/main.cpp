@@ -30,6 +30,8 @@ void usage(std::FILE* f) {
                "  --noise-qd RAD_S    velocity noise std of the drives (default 1e-3)\n"
                "  --reply-delay N     the drives' replies arrive N cycles late (default 0)\n"
                "  --can-bitrate B     bit/s of the modelled CAN bus for the load summary (default 1000000)\n"
+               "  --estimate-base     the controller estimates the base from a simulated IMU (gyro, accel)\n"
+               "                      and the legs (core/estimation) instead of the simulator's base state\n"
                "  --realtime          pace the lockstep to the wall clock (1 ms per cycle)\n"
                "  --out DIR           log and plot folder (default: <build>/out/<scenario>)\n"
                "  --no-plot           no PNG\n"
@@ -126,6 +128,8 @@ int main(int argc, char** argv) {
       if (!parse_double(next("--noise-q"), &o.noise_q) || o.noise_q < 0) { std::fprintf(stderr, "hqp_sim: bad --noise-q\n"); return 2; }
     } else if (a == "--noise-qd") {
       if (!parse_double(next("--noise-qd"), &o.noise_qd) || o.noise_qd < 0) { std::fprintf(stderr, "hqp_sim: bad --noise-qd\n"); return 2; }
+    } else if (a == "--estimate-base") {
+      o.estimate_base = true;
     } else if (a == "--can-bitrate") {
       if (!parse_double(next("--can-bitrate"), &v) || v < 10000 || v > 8e6) { std::fprintf(stderr, "hqp_sim: bad --can-bitrate\n"); return 2; }
       o.can_bitrate = static_cast<std::int64_t>(v);

@@ -13,6 +13,8 @@
 #include <thread>
 #include <vector>
 
+#include <mujoco/mujoco.h>
+
 #include "firmware/control_loop/can_imu.h"
 #include "firmware/control_loop/control_loop.h"
 #include "firmware/control_loop/joint_feedback_limits.h"
@@ -105,6 +107,8 @@ struct Run {
   std::vector<hal::MitJointDriver> drivers;
   hal::JointDriver* ptrs[kNj] = {};
   firmware::CanImuReceiver<double> imu{firmware::kDefaultImuBaseId};
+  firmware::CanImuSensorReceiver<double> imu_sensor{firmware::kDefaultImuSensorBaseId};
+  double est_vel_sq = 0.0;
   std::unique_ptr<firmware::StandController<double>> pd;
   std::unique_ptr<WbcSetup> wbc;
   firmware::Controller<double>* controller = nullptr;
@@ -188,6 +192,14 @@ int setup_buses(Run& r) {
   return 0;
 }
 
+// The radius of the first foot sphere: where the feet's points (sphere centres) rest above the
+// ground, for the base estimator.
+double foot_radius(const MujocoPlant& plant) {
+  const mjModel* m = plant.mj_model();
+  const int g = mj_name2id(m, mjOBJ_GEOM, "FL_foot");
+  return g >= 0 ? m->geom_size[3 * g] : 0.0;
+}
+
 // The controller side: MIT drivers, the controller, the control loop.
 int setup_controller(Run& r) {
   hal::CanBus* bus = r.lbus.get();
@@ -223,8 +235,12 @@ int setup_controller(Run& r) {
   for (std::size_t j = 0; j < kNj; ++j) pd_opt.stand_q[j] = r.stand_q[j];
   r.pd = std::make_unique<firmware::StandController<double>>(pd_opt);
   r.controller = r.pd.get();
+  if (r.o.estimate_base && r.o.controller != ControllerKind::wbc) {
+    r.s.error = "the base estimate needs the whole-body controller";
+    return 2;
+  }
   if (r.o.controller == ControllerKind::wbc) {
-    r.wbc = make_wbc_setup(r.stand_q, r.s.stand_height_m, &r.s.error);
+    r.wbc = make_wbc_setup(r.stand_q, r.s.stand_height_m, &r.s.error, r.o.estimate_base ? foot_radius(r.plant) : -1.0);
     if (!r.wbc) return 1;
     r.controller = r.wbc->controller();
   }
@@ -238,7 +254,9 @@ int setup_controller(Run& r) {
     lo.joint_limits[static_cast<std::size_t>(j)] =
         firmware::joint_feedback_limits(r.plant.joint_lower(j), r.plant.joint_upper(j), limits_for_joint(j));
   }
+  if (r.o.estimate_base) lo.base_source = firmware::BaseSource::kImuSensor;
   r.loop = std::make_unique<firmware::ControlLoop<double>>(*bus, r.ptrs, *r.controller, r.imu, lo, &thread_cpu_ns);
+  r.loop->set_imu_sensor(&r.imu_sensor);
   return 0;
 }
 
@@ -249,6 +267,7 @@ int setup_robot_and_log(Run& r) {
   ro.noise_q = r.o.noise_q;
   ro.noise_qd = r.o.noise_qd;
   ro.reply_delay_cycles = r.o.reply_delay_cycles;
+  ro.imu_sensor = r.o.estimate_base;
   if (!r.o.external_drives) r.robot = std::make_unique<SimRobot>(r.plant, ro);
   if (r.o.out_dir.empty()) return 0;
   if (!make_dirs(r.o.out_dir)) {
@@ -349,6 +368,31 @@ int drives_damped(const SimRobot& robot) {
 }
 
 // The summary's per-cycle part: faults, damping, tilt, height, forces, fall.
+// The estimate the controller ran on against the base-state frames of the same sample (the
+// simulator's truth at the instant the IMU sample was taken).
+void account_estimate(Run& r) {
+  firmware::BaseMeasurement<double> e;
+  if (!r.o.estimate_base || !r.wbc || !r.wbc->estimated_base(&e) || r.imu.samples() == 0) return;
+  if (r.loop->report().phase != firmware::LoopPhase::running) return;
+  const firmware::BaseMeasurement<double>& t = r.imu.last();
+  RunSummary& s = r.s;
+  const auto up = [](const std::array<double, 4>& q) {  // body z axis in the world
+    const double w = q[0], x = q[1], y = q[2], z = q[3];
+    return std::array<double, 3>{2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)};
+  };
+  const std::array<double, 3> a = up(t.quat_wxyz), b = up(e.quat_wxyz);
+  const double c = (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) /
+                   std::sqrt((a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) * (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]));
+  s.estimate_tilt_max_deg = std::max(s.estimate_tilt_max_deg, std::acos(std::min(1.0, c)) * 180.0 / kPi);
+  s.estimate_height_max_m = std::max(s.estimate_height_max_m, std::fabs(e.position[2] - t.position[2]));
+  double dv2 = 0.0;
+  for (std::size_t k = 0; k < 3; ++k) dv2 += std::pow(e.linear_vel_world[k] - t.linear_vel_world[k], 2);
+  s.estimate_vel_max = std::max(s.estimate_vel_max, std::sqrt(dv2));
+  r.est_vel_sq += dv2;
+  ++s.estimate_samples;
+  s.estimate_vel_rms = std::sqrt(r.est_vel_sq / static_cast<double>(s.estimate_samples));
+}
+
 void account_cycle(Run& r, long long k, const BaseState& truth, double tilt) {
   RunSummary& s = r.s;
   const firmware::CycleReport<double>& rep = r.loop->report();
@@ -378,6 +422,7 @@ void account_cycle(Run& r, long long k, const BaseState& truth, double tilt) {
     ++r.fz_ratio_n;
   }
   if (r.robot && (r.plant.base_ground_contact() || tilt > kPi / 4)) s.fell = true;
+  account_estimate(r);
   s.final_height_m = truth.position[2];
 }
 
@@ -543,6 +588,14 @@ std::string format_summary(const RunSummary& s) {
                   b.load_max > 1.0 ? "                OVERLOADED: this configuration cannot run on such a bus (the\n"
                                      "                simulation still delivers every frame within its cycle)\n"
                                    : "");
+    r += buf;
+  }
+  if (s.estimate_samples > 0) {
+    std::snprintf(buf, sizeof(buf),
+                  "base estimate   tilt %.3f deg max, height %.2f mm max, velocity %.4f m/s RMS (%.4f max) against\n"
+                  "                the simulator's base state, %lld cycles (core/estimation on the IMU sensor)\n",
+                  s.estimate_tilt_max_deg, 1e3 * s.estimate_height_max_m, s.estimate_vel_rms, s.estimate_vel_max,
+                  s.estimate_samples);
     r += buf;
   }
   if (s.bus_fault_cycle >= 0 || !s.commands.first_bad.empty() || s.commands.commands > 0) {

@@ -24,7 +24,11 @@ struct RunOptions {
   double noise_q = 1e-4;            // rad, std of the drives' position noise (encoder-like)
   double noise_qd = 1e-3;           // rad/s, std of the drives' velocity noise
   unsigned reply_delay_cycles = 0;  // extra latency of the drives' replies (cycles)
-  std::int64_t can_bitrate = 1000000;  // bit/s of the modelled bus (bus_meter.h: load, late frames)
+  std::int64_t can_bitrate = 1000000;
+  // The controller estimates the base (core/estimation) from a simulated IMU sensor (gyroscope
+  // bias and noise, accelerometer noise: SimRobotOptions) and the legs, instead of reading the
+  // simulator's base state; needs the whole-body controller.
+  bool estimate_base = false;  // bit/s of the modelled bus (bus_meter.h: load, late frames)
   std::string can_interface;        // empty: in-process loopback bus; e.g. "vcan0": SocketCAN
   bool external_drives = false;     // the robot side runs in another process (sim_drives)
   bool realtime = false;            // pace cycles to the wall clock (1 cycle per ms)
@@ -71,7 +75,13 @@ struct RunSummary {
   CommandCheckStats commands;         // every command frame the drives received, checked
   long long nonfinite_commands = 0;   // NaN/Inf commands the drivers refused to encode
   long long unread_frames = 0;        // frames the bounded read loop left (discarded at cycle end)
-  BusLoadStats bus_load;              // the controller's frames on one classic CAN bus (bus_meter.h)
+  BusLoadStats bus_load;
+  // With estimate_base: the estimate against the simulator's base state of the same instant.
+  long long estimate_samples = 0;
+  double estimate_tilt_max_deg = 0.0;
+  double estimate_height_max_m = 0.0;
+  double estimate_vel_rms = 0.0;
+  double estimate_vel_max = 0.0;              // the controller's frames on one classic CAN bus (bus_meter.h)
   std::vector<FaultEvent> fault_trace;  // with trace_faults
   bool fell = false;                  // the trunk touched the floor or tilt > 45 deg
   bool completed = false;             // ran the whole duration without an error

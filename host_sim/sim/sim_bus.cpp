@@ -14,15 +14,16 @@ constexpr std::size_t kQueue = 256;
 // Acceptance filters, so each end sees only its own traffic: kernel-side on SocketCAN, and the
 // same table on the loopback ports (as an MCU's CAN peripheral filters in hardware), so a
 // foreign frame is dropped or delivered alike on every bus.
-// Controller: MIT replies (master id 0), the IMU stand-in's window 0x090-0x097, STEP_DONE.
+// Controller: MIT replies (master id 0), the IMU stand-in's window 0x090-0x097, the IMU
+// sensor's 0x0A0-0x0A3, STEP_DONE.
 const hal::CanFilter kControllerFilters[] = {
-    {0x000, 0x7FF, false}, {0x090, 0x7F8, false}, {kStepDoneId, 0x7FF, false}};
+    {0x000, 0x7FF, false}, {0x090, 0x7F8, false}, {0x0A0, 0x7FC, false}, {kStepDoneId, 0x7FF, false}};
 // Robot side: commands to motor ids 1..15 and SYNC.
 const hal::CanFilter kRobotFilters[] = {{0x000, 0x7F0, false}, {kSyncId, 0x7FF, false}};
 
 struct LoopbackPair {
   LoopbackPair() {
-    controller.set_filters(hal::CanFilterList{kControllerFilters, 3});
+    controller.set_filters(hal::CanFilterList{kControllerFilters, 4});
     robot.set_filters(hal::CanFilterList{kRobotFilters, 2});
   }
   hal::LoopbackHub hub;
@@ -78,7 +79,7 @@ bool open_sim_buses(const std::string& interface, bool with_robot, SimBuses* out
     return true;
   }
   auto p = std::make_shared<SocketPair>();
-  if (!open_socket(p->controller, interface, kControllerFilters, 3, error)) return false;
+  if (!open_socket(p->controller, interface, kControllerFilters, sizeof(kControllerFilters) / sizeof(kControllerFilters[0]), error)) return false;
   if (with_robot && !open_socket(p->robot, interface, kRobotFilters, 2, error)) return false;
   out->controller = &p->controller;
   out->robot = with_robot ? &p->robot : nullptr;

@@ -1,5 +1,7 @@
 #include "host_sim/sim/sim_robot.h"
 
+#include <Eigen/Geometry>
+
 #include "firmware/control_loop/can_imu.h"
 
 namespace hqpctl::sim {
@@ -15,7 +17,8 @@ SimRobot::SimRobot(MujocoPlant& plant, const SimRobotOptions& options)
       opt_(options),
       rng_(options.seed),
       nq_(0.0, 1.0),
-      nqd_(0.0, 1.0) {
+      nqd_(0.0, 1.0),
+      imu_rng_(options.seed ^ 0x9E3779B97F4A7C15ull) {
   for (int j = 0; j < plant.num_joints(); ++j) {
     hal::SimMitDriveConfig c;
     c.motor_id = static_cast<std::uint8_t>(opt_.first_motor_id + static_cast<std::uint32_t>(j));
@@ -76,6 +79,7 @@ LockstepStatus SimRobot::serve_cycle(hal::CanBus& bus, std::uint32_t wall_timeou
   for (const hal::CanFrame& f : imu) {
     if (bus.send(f) != hal::TxStatus::kOk) return LockstepStatus::bus_error;
   }
+  if (opt_.imu_sensor && send_imu_sensor(bus, b) != hal::TxStatus::kOk) return LockstepStatus::bus_error;
   // 3. One physics period under the drives' torque laws.
   for (std::size_t j = 0; j < drives_.size(); ++j) {
     const int ji = static_cast<int>(j);
@@ -91,5 +95,31 @@ LockstepStatus SimRobot::serve_cycle(hal::CanBus& bus, std::uint32_t wall_timeou
 }
 
 double SimRobot::noise(std::normal_distribution<double>& d) { return d(rng_); }
+
+hal::TxStatus SimRobot::send_imu_sensor(hal::CanBus& bus, const BaseState& b) {
+  const double dt = plant_.timestep();
+  const Eigen::Quaterniond q(b.quat_wxyz[0], b.quat_wxyz[1], b.quat_wxyz[2], b.quat_wxyz[3]);
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t i = static_cast<std::size_t>(k);
+    if (have_last_vel_) a(k) = (b.linear_vel_world[i] - last_vel_[i]) / dt;
+    last_vel_[i] = b.linear_vel_world[i];
+  }
+  have_last_vel_ = true;
+  const Eigen::Vector3d f = q.normalized().conjugate() * (a + Eigen::Vector3d(0.0, 0.0, 9.81));
+  firmware::ImuSample<double> s;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t i = static_cast<std::size_t>(k);
+    s.gyro[i] = b.angular_vel_body[i] + opt_.gyro_bias[i] + opt_.gyro_noise * unit_(imu_rng_);
+    s.accel[i] = f(k) + opt_.accel_noise * unit_(imu_rng_);
+  }
+  hal::CanFrame frames[firmware::kImuSensorFrames];
+  firmware::encode_imu_sensor(s, imu_counter_ - 1, opt_.imu_sensor_base_id, frames);
+  for (const hal::CanFrame& fr : frames) {
+    const hal::TxStatus st = bus.send(fr);
+    if (st != hal::TxStatus::kOk) return st;
+  }
+  return hal::TxStatus::kOk;
+}
 
 }  // namespace hqpctl::sim

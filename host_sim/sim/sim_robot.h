@@ -30,6 +30,15 @@ struct SimRobotOptions {
   // Extra latency of the drives' replies, in control cycles: a reply to the command of cycle k
   // reaches the bus in cycle k + reply_delay_cycles (a slow or congested bus). 0 = at once.
   std::uint32_t reply_delay_cycles = 0;
+  // An IMU sensor (gyroscope + accelerometer at the base origin, base axes) on CAN, sampled with
+  // the base state (firmware/control_loop/can_imu.h, 4 frames from imu_sensor_base_id): the
+  // gyroscope reads the true angular velocity + gyro_bias + white noise, the accelerometer the
+  // specific force R^T (a + g0) from the base velocity's backward difference + white noise.
+  bool imu_sensor = false;
+  std::uint32_t imu_sensor_base_id = 0x0A0;
+  std::array<double, 3> gyro_bias{0.004, -0.003, 0.002};  // rad/s
+  double gyro_noise = 2e-3;                                // rad/s, per sample
+  double accel_noise = 0.05;                               // m/s^2, per sample
 };
 
 // Drives of the bundled quadruped: AK80-6 V2 on the hips; on the knees the AK80-6 V2 behind a
@@ -59,6 +68,7 @@ class SimRobot {
 
  private:
   double noise(std::normal_distribution<double>& d);
+  hal::TxStatus send_imu_sensor(hal::CanBus& bus, const BaseState& b);
 
   // Collects the drives' replies for later release (reply_delay_cycles > 0).
   class DelayBus final : public hal::CanBus {
@@ -88,6 +98,10 @@ class SimRobot {
   std::normal_distribution<double> nqd_;
   std::uint32_t cycle_ = 0;
   std::uint32_t imu_counter_ = 0;
+  std::mt19937_64 imu_rng_;  // its own stream: the joints' noise stays the same with or without it
+  std::normal_distribution<double> unit_{0.0, 1.0};
+  std::array<double, 3> last_vel_{};
+  bool have_last_vel_ = false;
   std::uint32_t foreign_ = 0;
   PlantStatus plant_status_ = PlantStatus::ok;
 };

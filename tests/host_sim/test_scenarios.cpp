@@ -178,6 +178,42 @@ TEST(Scenarios, WbcLiftsOneFootAndHoldsOnThreeLegs) {
   }
 }
 
+// The whole-body controller on its own base estimate (core/estimation: a simulated IMU with
+// gyroscope bias (4, -3, 2) mrad/s and noise, and the legs), not on the simulator's base state:
+// each scenario passes its own bounds above, and the estimate stays near the truth. Issue 17's
+// targets (tilt <= 0.2 deg, velocity RMS <= 0.02 m/s, height <= 5 mm) hold standing; during the
+// push and on three legs the tilt reaches ~0.26-0.28 deg (README: the attitude filter's bias
+// learning), so the tilt bound here is 0.35 deg.
+TEST(Scenarios, WbcOnTheEstimatedBaseStandsIsPushedAndLiftsAFoot) {
+  struct Case {
+    const char* scenario;
+    double tilt_deg, height_m;
+  };
+  for (const Case& c : {Case{"stand", 0.5, 0.003}, Case{"push", 2.0, 0.01}, Case{"three-legs", 1.0, 0.01}}) {
+    RunOptions o = options(c.scenario, ControllerKind::wbc, std::string("est_") + c.scenario);
+    o.estimate_base = true;
+    RunSummary s;
+    LONGS_EQUAL(0, run_scenario(o, &s));
+    CHECK_TRUE(s.completed);
+    CHECK_FALSE(s.fell);
+    CHECK_TRUE(s.max_tilt_deg < c.tilt_deg);
+    CHECK_TRUE(s.max_height_error_m < c.height_m);
+    LONGS_EQUAL(0, s.faults_seen);
+    CHECK_TRUE(s.estimate_samples > s.cycles - 10);  // the controller ran on the estimate throughout
+    std::printf("\n  %s on the estimate: robot tilt %.3f deg, height %.2f mm; estimate tilt %.3f deg, height %.2f mm,"
+                " velocity RMS %.4f (max %.4f) m/s",
+                c.scenario, s.max_tilt_deg, 1e3 * s.max_height_error_m, s.estimate_tilt_max_deg,
+                1e3 * s.estimate_height_max_m, s.estimate_vel_rms, s.estimate_vel_max);
+    CHECK_TRUE(s.estimate_tilt_max_deg < 0.35);
+    CHECK_TRUE(s.estimate_height_max_m < 0.005);
+    CHECK_TRUE(s.estimate_vel_rms < 0.03);
+    if (std::string(c.scenario) == "stand") {
+      CHECK_TRUE(s.estimate_tilt_max_deg <= 0.2);
+      CHECK_TRUE(s.estimate_vel_rms <= 0.02);
+    }
+  }
+}
+
 TEST(Scenarios, WbcThreeLegsRequestedDuringTheRiseFromTheCrouchEndsAtTheStandHeight) {
   // The stand scenario's crouched start, with three legs requested half-way through the 1 s rise.
   RunOptions o = options("three-legs", ControllerKind::wbc, "wbc_three_from_crouch");
