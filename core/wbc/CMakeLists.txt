@@ -18,3 +18,8 @@ endif()
 if(TARGET hqpctl_model)
   target_link_libraries(hqpctl_wbc PUBLIC hqpctl_model)
 endif()
+
+# The paper's passivity-based multi-contact balancing controller (passivity/README.md).
+add_library(hqpctl_wbc_passivity STATIC passivity/passivity_core.cpp)
+target_include_directories(hqpctl_wbc_passivity PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hqpctl_wbc_passivity PUBLIC hqpctl_model hqpctl_hqp hqpctl_target_rules)

@@ -19,3 +19,7 @@ if(TARGET hqpctl_wbc_mujoco_support)
   hqpctl_add_test(NAME test_wbc_closed_loop SOURCES test_wbc_closed_loop.cpp
                   LIBS hqpctl_wbc_mujoco_support LABELS mujoco TIMEOUT 120)
 endif()
+
+# The paper's passivity-based balancing controller on the humanoid (core/wbc/passivity).
+hqpctl_add_test(NAME test_passivity_units SOURCES test_passivity_units.cpp
+                LIBS hqpctl_wbc_passivity TIMEOUT 30)
