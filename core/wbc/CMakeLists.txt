@@ -7,6 +7,7 @@ add_library(hqpctl_wbc STATIC
   tasks/motion_tasks.cpp
   wbc_controller.cpp
   reference_generator.cpp
+  balance/wrench_distribution.cpp
 )
 target_include_directories(hqpctl_wbc PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hqpctl_wbc PUBLIC hqpctl_target_rules)
