@@ -23,4 +23,4 @@ endif()
 # The paper's passivity-based multi-contact balancing controller (passivity/README.md).
 add_library(hqpctl_wbc_passivity STATIC passivity/passivity_core.cpp)
 target_include_directories(hqpctl_wbc_passivity PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hqpctl_wbc_passivity PUBLIC hqpctl_model hqpctl_hqp hqpctl_target_rules)
+target_link_libraries(hqpctl_wbc_passivity PUBLIC hqpctl_wbc hqpctl_model hqpctl_hqp hqpctl_target_rules)

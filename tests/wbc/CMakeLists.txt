@@ -23,3 +23,5 @@ endif()
 # The paper's passivity-based balancing controller on the humanoid (core/wbc/passivity).
 hqpctl_add_test(NAME test_passivity_units SOURCES test_passivity_units.cpp
                 LIBS hqpctl_wbc_passivity TIMEOUT 30)
+hqpctl_add_test(NAME test_passivity_controller SOURCES test_passivity_controller.cpp
+                LIBS hqpctl_wbc_passivity TIMEOUT 30)
