@@ -25,3 +25,9 @@ hqpctl_add_test(NAME test_passivity_units SOURCES test_passivity_units.cpp
                 LIBS hqpctl_wbc_passivity TIMEOUT 30)
 hqpctl_add_test(NAME test_passivity_controller SOURCES test_passivity_controller.cpp
                 LIBS hqpctl_wbc_passivity TIMEOUT 30)
+if(TARGET hqpctl_mujoco)
+  hqpctl_add_test(NAME test_passivity_closed_loop SOURCES test_passivity_closed_loop.cpp
+                  LIBS hqpctl_wbc_passivity hqpctl_mujoco LABELS mujoco TIMEOUT 60)
+  target_compile_definitions(test_passivity_closed_loop PRIVATE
+    HQPCTL_HUMANOID_XML="${PROJECT_SOURCE_DIR}/host_sim/models/humanoid.xml")
+endif()
