@@ -19,3 +19,8 @@ if(TARGET hqpctl_wbc_mujoco_support)
   hqpctl_add_test(NAME test_wbc_closed_loop SOURCES test_wbc_closed_loop.cpp
                   LIBS hqpctl_wbc_mujoco_support LABELS mujoco TIMEOUT 120)
 endif()
+
+# core/wbc/balance: contact model, activation ramp and the distribution QP (5)-(7) against
+# references computed in the test (Newton-Euler, KKT certificate). ~2 s (Release), ~10 s ASan.
+hqpctl_add_test(NAME test_wrench_distribution SOURCES test_wrench_distribution.cpp
+                LIBS hqpctl_wbc TIMEOUT 60)

@@ -1,5 +1,9 @@
-// Stub: the distribution QP is not implemented yet (build() reports kSolverFailed).
+// The balancing-wrench distribution QP (5)-(7) (wrench_distribution.h) and the contact model (6)
+// (contact.h), compiled once per scalar. Derivations: core/wbc/balance/README.md.
 #include "core/wbc/balance/wrench_distribution.h"
+
+#include <cmath>
+#include <cstring>
 
 namespace hqpctl::wbc {
 
@@ -14,18 +18,117 @@ const char* to_string(DistributionStatus s) {
   return "unknown";
 }
 
+namespace {
+
 template <class T>
-ContactSpecStatus validate(const ContactSpec<T>& spec) {
-  return contact_dim(spec.kind) == 0 ? ContactSpecStatus::kUnknownKind : ContactSpecStatus::kOk;
+bool finite(T v) {
+  return std::isfinite(v);
 }
 
 template <class T>
-T torsion_coefficient(const ContactSpec<T>& spec) {
-  return spec.mu_torsion;
+T max_abs(T a, T b) {
+  const T x = std::fabs(a);
+  const T y = std::fabs(b);
+  return x > y ? x : y;
+}
+
+/// Writes rows of A (row-major, leading dimension lda, ncols active columns) and remembers
+/// whether any entry differs bit for bit from what was there (the kUnchanged decision).
+template <class T>
+struct RowWriter {
+  T* A;
+  T* l;
+  T* u;
+  int lda;
+  int ncols;
+  int row = 0;
+  bool changed = false;
+
+  void put(T* dst, T v) {
+    if (std::memcmp(dst, &v, sizeof(T)) != 0) {
+      changed = true;
+      *dst = v;
+    }
+  }
+  /// Starts a row: zeroes its ncols entries and sets its bounds.
+  T* begin(T lo, T hi) {
+    T* r = A + row * lda;
+    for (int j = 0; j < ncols; ++j) put(r + j, T(0));
+    l[row] = lo;
+    u[row] = hi;
+    ++row;
+    return r;
+  }
+  /// Two-sided row  c1 x_j1 + c2 x_j2  in [lo, hi].
+  void pair(int j1, T c1, int j2, T c2, T lo, T hi) {
+    T* r = begin(lo, hi);
+    put(r + j1, c1);
+    put(r + j2, c2);
+  }
+};
+
+/// Rows (6) of one contact whose first component is column o. Row order (README "Contact
+/// model"): f_z bounds; friction f_x -+ mu f_z, f_y -+ mu f_z; CoP -tau_y, tau_x against f_z;
+/// torsion tau_z -+ mu_t f_z. One-sided rows have the other bound at -/+ qp::kInfinity.
+template <class T>
+void contact_rows(const ContactSpec<T>& c, int o, T a, RowWriter<T>& w) {
+  const T inf = T(qp::kInfinity);
+  const int iz = o + contact_fz_index(c.kind);
+  w.put(w.begin(a * c.fz_min, a * c.fz_max) + iz, T(1));  // a fz_min <= f_z <= a fz_max
+  if (c.kind == ContactKind::kNormal) return;
+  for (int t = 0; t < 2; ++t) {               // |f_t| <= mu f_z as two one-sided rows each
+    w.pair(o + t, T(1), iz, -c.mu, -inf, T(0));  // f_t - mu f_z <= 0
+    w.pair(o + t, T(1), iz, c.mu, T(0), inf);    // f_t + mu f_z >= 0
+  }
+  if (c.kind != ContactKind::kSurface) return;
+  // p_x = -tau_y / f_z in [px_min, px_max]  <=>  px_min f_z <= -tau_y <= px_max f_z (f_z >= 0)
+  w.pair(o + 4, T(-1), iz, -c.px_max, -inf, T(0));  // -tau_y - px_max f_z <= 0
+  w.pair(o + 4, T(-1), iz, -c.px_min, T(0), inf);   // -tau_y - px_min f_z >= 0
+  // p_y = tau_x / f_z in [py_min, py_max]
+  w.pair(o + 3, T(1), iz, -c.py_max, -inf, T(0));
+  w.pair(o + 3, T(1), iz, -c.py_min, T(0), inf);
+  const T mt = torsion_coefficient(c);
+  w.pair(o + 5, T(1), iz, -mt, -inf, T(0));  // tau_z - mu_t f_z <= 0
+  w.pair(o + 5, T(1), iz, mt, T(0), inf);    // tau_z + mu_t f_z >= 0
+}
+
+template <class T>
+bool all_finite(const T* v, int n) {
+  for (int i = 0; i < n; ++i)
+    if (!finite(v[i])) return false;
+  return true;
+}
+
+}  // namespace
+
+template <class T>
+ContactSpecStatus validate(const ContactSpec<T>& s) {
+  const int dim = contact_dim(s.kind);
+  if (dim == 0) return ContactSpecStatus::kUnknownKind;
+  const T vals[] = {s.fz_min, s.fz_max, s.mu, s.px_min, s.px_max, s.py_min, s.py_max,
+                    s.transition_time, s.mu_torsion};
+  if (!all_finite(vals, 9) || !all_finite(s.weight, dim) || !all_finite(s.f_def, dim))
+    return ContactSpecStatus::kNonFinite;
+  if (s.frame < 0) return ContactSpecStatus::kBadFrame;
+  if (!(s.fz_min >= T(0)) || !(s.fz_min <= s.fz_max)) return ContactSpecStatus::kBadForceBounds;
+  if (s.kind != ContactKind::kNormal && !(s.mu >= T(0))) return ContactSpecStatus::kBadFriction;
+  if (s.kind == ContactKind::kSurface && (!(s.px_min <= s.px_max) || !(s.py_min <= s.py_max)))
+    return ContactSpecStatus::kBadCopArea;
+  for (int i = 0; i < dim; ++i)
+    if (!(s.weight[i] > T(0))) return ContactSpecStatus::kBadWeight;
+  if (!(s.transition_time >= T(0))) return ContactSpecStatus::kBadTransitionTime;
+  return ContactSpecStatus::kOk;
+}
+
+template <class T>
+T torsion_coefficient(const ContactSpec<T>& s) {
+  if (s.mu_torsion >= T(0)) return s.mu_torsion;
+  return s.mu * (max_abs(s.px_min, s.px_max) + max_abs(s.py_min, s.py_max));
 }
 
 template <class T>
 int balancing_dim(const ContactSpec<T>* contacts, int num_contacts) {
+  if (contacts == nullptr || num_contacts < 0) return -1;
   int m = 0;
   for (int k = 0; k < num_contacts; ++k) {
     const int d = contact_dim(contacts[k].kind);
@@ -36,14 +139,117 @@ int balancing_dim(const ContactSpec<T>* contacts, int num_contacts) {
 }
 
 template <class T>
-DistributionStatus WrenchDistributionCore<T>::build(const DistributionInput<T>&, qp::ProblemView<T>*,
-                                                    qp::Matrices*) {
-  return DistributionStatus::kSolverFailed;
+DistributionStatus WrenchDistributionCore<T>::validate_input(const DistributionInput<T>& in,
+                                                             int* m_bal) const {
+  if (in.num_contacts > s_.max_contacts || in.n > s_.max_joints)
+    return DistributionStatus::kCapacityExceeded;
+  if (in.contacts == nullptr || in.num_contacts <= 0 || in.n < 0 || in.xi_bal == nullptr ||
+      in.wrench_u == nullptr || (in.n > 0 && in.tau_max == nullptr))
+    return DistributionStatus::kInvalidInput;
+  for (int k = 0; k < in.num_contacts; ++k) {
+    if (validate(in.contacts[k]) != ContactSpecStatus::kOk) return DistributionStatus::kInvalidInput;
+    if (in.activation != nullptr) {
+      const T a = in.activation[k];
+      if (!(a >= T(0) && a <= T(1))) return DistributionStatus::kInvalidInput;  // also NaN
+    }
+  }
+  const int m = balancing_dim(in.contacts, in.num_contacts);
+  const int rows = 6 + in.n;
+  if (m <= 0 || m > s_.max_vars) return DistributionStatus::kInvalidInput;
+  if (!all_finite(in.xi_bal, rows * m) || !all_finite(in.wrench_u, 6) ||
+      (in.xi_rest != nullptr && !all_finite(in.xi_rest, rows)))
+    return DistributionStatus::kInvalidInput;
+  for (int i = 0; i < in.n; ++i)
+    if (!(in.tau_max[i] >= T(0))) return DistributionStatus::kInvalidInput;  // NaN, negative
+  *m_bal = m;
+  return DistributionStatus::kOk;
 }
 
 template <class T>
-DistributionStatus WrenchDistributionCore<T>::finish(qp::Status, const T*, T*) {
-  return DistributionStatus::kSolverFailed;
+bool WrenchDistributionCore<T>::write_matrices(const DistributionInput<T>& in, int m) {
+  RowWriter<T> w{s_.A, s_.l, s_.u, s_.max_vars, m};
+  // P = Q (diagonal), q = -Q F_def: 1/2 F'QF - F_def'QF has the minimizer of (5).
+  int o = 0;
+  for (int k = 0; k < in.num_contacts; ++k) {
+    const ContactSpec<T>& c = in.contacts[k];
+    for (int i = 0; i < contact_dim(c.kind); ++i) {
+      T* prow = s_.P + (o + i) * s_.max_vars;
+      for (int j = 0; j < m; ++j) w.put(prow + j, j == o + i ? c.weight[i] : T(0));
+      s_.q[o + i] = -c.weight[i] * c.f_def[i];
+    }
+    o += contact_dim(c.kind);
+  }
+  // (5) and (7): rows of Xi_bal (column-major, leading dimension 6+n); bounds in write_bounds.
+  const int ld = 6 + in.n;
+  for (int i = 0; i < ld; ++i) {
+    T* r = w.begin(T(0), T(0));
+    for (int j = 0; j < m; ++j) w.put(r + j, in.xi_bal[i + j * ld]);
+  }
+  o = 0;
+  for (int k = 0; k < in.num_contacts; ++k) {
+    const T a = in.activation != nullptr ? in.activation[k] : T(1);
+    contact_rows(in.contacts[k], o, a, w);
+    const int d = contact_dim(in.contacts[k].kind);
+    for (int i = 0; i < d; ++i) s_.zero_var[o + i] = a == T(0) ? 1 : 0;
+    o += d;
+  }
+  nr_ = w.row;
+  return w.changed;
+}
+
+template <class T>
+void WrenchDistributionCore<T>::write_bounds(const DistributionInput<T>& in) {
+  const T inf = T(qp::kInfinity);
+  for (int i = 0; i < 6 + in.n; ++i) {
+    const T rest = in.xi_rest != nullptr ? in.xi_rest[i] : T(0);
+    if (i < 6) {
+      s_.l[i] = in.wrench_u[i] - rest;
+      s_.u[i] = s_.l[i];
+    } else {
+      const T tm = in.tau_max[i - 6];
+      s_.l[i] = finite(tm) ? -tm - rest : -inf;
+      s_.u[i] = finite(tm) ? tm - rest : inf;
+    }
+  }
+}
+
+template <class T>
+DistributionStatus WrenchDistributionCore<T>::build(const DistributionInput<T>& in,
+                                                    qp::ProblemView<T>* view,
+                                                    qp::Matrices* matrices) {
+  int m = 0;
+  const DistributionStatus st = validate_input(in, &m);
+  if (st != DistributionStatus::kOk) return st;
+  const int old_nv = nv_;
+  const int old_nr = nr_;
+  const bool changed = write_matrices(in, m);
+  write_bounds(in);
+  nv_ = m;
+  *matrices = (have_prev_ && !changed && old_nv == nv_ && old_nr == nr_) ? qp::Matrices::kUnchanged
+                                                                       : qp::Matrices::kChanged;
+  have_prev_ = true;
+  view->n = nv_;
+  view->m = nr_;
+  view->P = s_.P;
+  view->ldp = s_.max_vars;
+  view->q = s_.q;
+  view->A = s_.A;
+  view->lda = s_.max_vars;
+  view->l = s_.l;
+  view->u = s_.u;
+  return DistributionStatus::kOk;
+}
+
+template <class T>
+DistributionStatus WrenchDistributionCore<T>::finish(qp::Status qp_status, const T* x, T* f) {
+  DistributionStatus st = DistributionStatus::kSolverFailed;
+  if (qp_status == qp::Status::kOptimal && x != nullptr && all_finite(x, nv_))
+    st = DistributionStatus::kOk;
+  else if (qp_status == qp::Status::kInfeasible)
+    st = DistributionStatus::kInfeasible;
+  for (int i = 0; i < nv_; ++i)
+    f[i] = (st == DistributionStatus::kOk && s_.zero_var[i] == 0) ? x[i] : T(0);
+  return st;
 }
 
 template <class T>

@@ -64,6 +64,7 @@ struct DistributionStorage {
   T* A = nullptr;  ///< max_rows x max_vars
   T* l = nullptr;  ///< max_rows
   T* u = nullptr;  ///< max_rows
+  std::uint8_t* zero_var = nullptr;  ///< max_vars: 1 = variable of a released (a = 0) contact
 };
 
 /// The algorithm: builds the QP (build), maps core/qp's result back (finish).
@@ -76,7 +77,8 @@ class WrenchDistributionCore {
   /// *matrices (kUnchanged only when P, A and the sizes are bit-identical to the last build).
   DistributionStatus build(const DistributionInput<T>& in, qp::ProblemView<T>* view,
                            qp::Matrices* matrices);
-  /// Maps the QP status; writes the m_bal solution (zeros unless kOk).
+  /// Maps the QP status; writes the m_bal solution (zeros unless kOk). Components of released
+  /// contacts (a = 0) are written as exactly 0: their rows force 0, the QP returns 0 to rounding.
   DistributionStatus finish(qp::Status qp_status, const T* x, T* f_bal_out);
   /// Writes m zeros; m = the last build's m_bal (used after a failed build).
   void zero_output(T* f_bal_out, int m) const;
@@ -166,6 +168,7 @@ class WrenchDistribution {
     s.A = A_;
     s.l = l_;
     s.u = u_;
+    s.zero_var = zero_var_;
     return s;
   }
 
@@ -174,6 +177,7 @@ class WrenchDistribution {
   T A_[kMaxRows * kMaxVars] = {};
   T l_[kMaxRows] = {};
   T u_[kMaxRows] = {};
+  std::uint8_t zero_var_[kMaxVars] = {};
   Solver solver_;
   WrenchDistributionCore<T> core_;
   DistributionStatus status_ = DistributionStatus::kInvalidInput;
