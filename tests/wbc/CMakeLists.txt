@@ -31,3 +31,8 @@ if(TARGET hqpctl_mujoco)
   target_compile_definitions(test_passivity_closed_loop PRIVATE
     HQPCTL_HUMANOID_XML="${PROJECT_SOURCE_DIR}/host_sim/models/humanoid.xml")
 endif()
+
+# core/wbc/balance: contact model, activation ramp and the distribution QP (5)-(7) against
+# references computed in the test (Newton-Euler, KKT certificate). ~2 s (Release), ~10 s ASan.
+hqpctl_add_test(NAME test_wrench_distribution SOURCES test_wrench_distribution.cpp
+                LIBS hqpctl_wbc TIMEOUT 60)
