@@ -213,13 +213,14 @@ bool factor_level(const CoreWorkspace<T>& ws, int l, int k) {
     for (int j = 0; j < nv; ++j)
       if (mi[j] != T(0)) linalg::axpy(mi[j], Zt + j * nv, mz, k);
   }
+  // S is symmetric: accumulate the lower triangle (row c, columns 0..c), which cholesky() reads.
   for (int c = 0; c < k; ++c)
-    for (int e = 0; e < k; ++e) S[c * nv + e] = T(0);
+    for (int e = 0; e <= c; ++e) S[c * nv + e] = T(0);
   for (int i = 0; i < nv; ++i) {
     const T* zi = Zt + i * nv;
     const T* mz = MZ + i * nv;
     for (int c = 0; c < k; ++c)
-      if (zi[c] != T(0)) linalg::axpy(zi[c], mz, S + c * nv, k);
+      if (zi[c] != T(0)) linalg::axpy(zi[c], mz, S + c * nv, c + 1);
   }
   return cholesky(S, k, nv);
 }
@@ -232,18 +233,34 @@ int next_basis(const CoreWorkspace<T>& ws, int l, int rows, int k, T tol, int* r
   T* Zn = ws.Zt + (l + 1) * nv * nv;
   for (int r = 0; r < rows; ++r) {
     T* b = ws.B + r * nv;
-    for (int c = 0; c < k; ++c) b[c] = T(0);
     const T* j = ws.rows + r * nv;
+    if (l == 0) {  // Z_0 = I
+      for (int c = 0; c < k; ++c) b[c] = j[c];
+      continue;
+    }
+    for (int c = 0; c < k; ++c) b[c] = T(0);
     for (int i = 0; i < nv; ++i)
       if (j[i] != T(0)) linalg::axpy(j[i], Zt + i * nv, b, k);
   }
-  for (int i = 0; i < nv * nv; ++i) Zn[i] = Zt[i];
+  for (int i = 0; i < nv; ++i)
+    for (int c = 0; c < k; ++c) Zn[i * nv + c] = Zt[i * nv + c];
   *rank = 0;
   if (rows == 0 || k == 0) return k;
   const hqp::LqFactor<T> f =
       hqp::lq_factorize<T>(ws.B, rows, k, nv, ws.row_scale, tol, ws.lq_tau, ws.lq_perm, ws.lq_work);
-  hqp::lq_apply_q_right<T>(ws.B, nv, ws.lq_tau, f, Zn, nv, nv);
   const int r = f.rank;
+  if (l == 0) {
+    // Z_0 = I: the basis is Q's columns r..nv-1, Q e_j (cheaper than I Q on all nv columns).
+    T* e = ws.tmp + 2 * nv;
+    for (int j = r; j < k; ++j) {
+      for (int i = 0; i < k; ++i) e[i] = i == j ? T(1) : T(0);
+      hqp::lq_apply_q<T>(ws.B, nv, ws.lq_tau, f, e);
+      for (int i = 0; i < nv; ++i) Zn[i * nv + (j - r)] = e[i];
+    }
+    *rank = r;
+    return k - r;
+  }
+  hqp::lq_apply_q_right<T>(ws.B, nv, ws.lq_tau, f, Zn, nv, nv);
   for (int i = 0; i < nv; ++i) {
     T* z = Zn + i * nv;
     for (int c = 0; c + r < k; ++c) z[c] = z[c + r];

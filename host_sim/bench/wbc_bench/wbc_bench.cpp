@@ -1,8 +1,10 @@
 // wbc_bench: median / max time of the WBC control step and HQP iterations, per scenario.
-//   build/host/bin/wbc_bench [--steps N] [--double-only]   (double, then float: the M4F scalar)
+//   build/host/bin/wbc_bench [--steps N] [--double-only] [--passivity-only]
+//   (double, then float: the M4F scalar)
 // Times are thread CPU time (immune to other processes holding the core, not to cache effects)
 // of: model = ModelAdapter::fill (FK + CRBA + RNEA + 4 foot Jacobians/J̇u), step =
-// WbcController::step (task rows + HQP + torque map), full = both.
+// WbcController::step (task rows + HQP + torque map), full = both. Then the humanoid passivity
+// controller (passivity_bench.cpp): full step only.
 #include <time.h>
 
 #include <algorithm>
@@ -18,6 +20,7 @@
 #include "core/wbc/reference_generator.h"
 #include "core/wbc/wbc_controller.h"
 #include "cpu_time.h"
+#include "passivity_bench.h"
 
 namespace {
 
@@ -132,17 +135,24 @@ void run(const Scenario& sc, int steps, bool header, const char* scalar) {
 int main(int argc, char** argv) {
   int steps = 5000;
   bool with_float = true;
+  bool passivity_only = false;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--steps") == 0 && i + 1 < argc) {
       steps = std::atoi(argv[++i]);
     } else if (std::strcmp(argv[i], "--double-only") == 0) {
       with_float = false;
+    } else if (std::strcmp(argv[i], "--passivity-only") == 0) {
+      passivity_only = true;
     } else {
-      std::fprintf(stderr, "usage: wbc_bench [--steps N] [--double-only]\n");
+      std::fprintf(stderr, "usage: wbc_bench [--steps N] [--double-only] [--passivity-only]\n");
       return 2;
     }
   }
   if (steps < 1) steps = 1;
+  if (passivity_only) {
+    run_passivity_bench(steps, with_float);
+    return 0;
+  }
   std::printf("wbc_bench: full WBC step (model + tasks + HQP), warm, 1 kHz ideal plant\n");
   std::printf("target: full median <= 80 us, max <= 200 us (thread CPU time)\n\n");
   const Scenario scenarios[] = {
@@ -158,5 +168,6 @@ int main(int argc, char** argv) {
   if (with_float) {
     for (const Scenario& sc : scenarios) run<float>(sc, steps, false, "float");
   }
+  run_passivity_bench(steps, with_float);
   return 0;
 }
