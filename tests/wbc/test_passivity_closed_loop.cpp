@@ -41,14 +41,25 @@ struct Result {
   double max_tilt_deg = 0;
   double max_com_err = 0;       // |CoM - reference| [m], MuJoCo's subtree CoM
   double final_com_err = 0;
+  double peak_com_err = 0;      // over the whole run (also before settle_from)
+  double peak_tilt_deg = 0;
   double max_tau_ratio = 0;     // |tau| / ctrlrange
   int failed = 0;
   int steps = 0;
   bool base_touched_floor = false;
 };
 
-/// Runs `seconds` at 1 kHz; a push (world force on the pelvis) during [t0, t0 + dur).
-Result simulate(double seconds, const Eigen::Vector3d& push, double t0, double dur, double settle_from) {
+struct Scenario {
+  double seconds = 5.0;
+  Eigen::Vector3d push = Eigen::Vector3d::Zero();  ///< world force on the pelvis [N]
+  double push_t0 = 0, push_dur = 0;                ///< during [push_t0, push_t0 + push_dur)
+  double settle_from = 0;                          ///< errors are judged from this time on
+  Eigen::Vector3d com_shift = Eigen::Vector3d::Zero();  ///< CoM reference moves by this [m]
+  double shift_t0 = 0, shift_T = 1;                     ///< smoothly (3x^2 - 2x^3) over shift_T
+};
+
+/// Runs the scenario at 1 kHz (one MuJoCo step of 1 ms per control period).
+Result simulate(const Scenario& sc) {
   Result r;
   mjData* d = mj_makeData(g_model);
   const int key = mj_name2id(g_model, mjOBJ_KEY, "stand");
@@ -61,7 +72,7 @@ Result simulate(double seconds, const Eigen::Vector3d& push, double t0, double d
   HTangent v;
   for (int i = 0; i < kHNq; ++i) q(i) = d->qpos[i];
   CHECK(hold_configuration(c, q) == PassivityStatus::kOk);
-  const Eigen::Vector3d com_ref = c.com_reference().position;
+  const Eigen::Vector3d com_ref0 = c.com_reference().position;
   // Actuator j drives core/model joint j (same names, same order): check, then use the dof.
   int dof[kHN];
   for (int j = 0; j < kHN; ++j) {
@@ -70,8 +81,13 @@ Result simulate(double seconds, const Eigen::Vector3d& push, double t0, double d
     LONGS_EQUAL(Humanoid::kJoints[j].iv, dof[j]);
   }
   HumanoidPassivity<double>::Commands cmd;
-  const int steps = static_cast<int>(std::lround(seconds / g_model->opt.timestep));
+  const int steps = static_cast<int>(std::lround(sc.seconds / g_model->opt.timestep));
   for (int i = 0; i < steps; ++i) {
+    const double x = std::min(1.0, std::max(0.0, (d->time - sc.shift_t0) / sc.shift_T));
+    const Eigen::Vector3d com_ref = com_ref0 + sc.com_shift * (x * x * (3 - 2 * x));
+    const bool moving = d->time > sc.shift_t0 && x < 1.0;
+    c.com_reference().position = com_ref;
+    c.com_reference().velocity = moving ? Eigen::Vector3d(sc.com_shift * (6 * x * (1 - x) / sc.shift_T)) : Eigen::Vector3d::Zero();
     for (int k = 0; k < kHNq; ++k) q(k) = d->qpos[k];
     for (int k = 0; k < kHNv; ++k) v(k) = d->qvel[k];
     if (c.step(q, v, cmd) != PassivityStatus::kOk) ++r.failed;
@@ -83,17 +99,19 @@ Result simulate(double seconds, const Eigen::Vector3d& push, double t0, double d
       d->ctrl[j] = std::max(-lim, std::min(lim, tau));
     }
     const double t = d->time;
-    const bool pushing = t >= t0 && t < t0 + dur;
-    for (int a = 0; a < 3; ++a) d->xfrc_applied[6 * pelvis + a] = pushing ? push(a) : 0.0;
+    const bool pushing = t >= sc.push_t0 && t < sc.push_t0 + sc.push_dur;
+    for (int a = 0; a < 3; ++a) d->xfrc_applied[6 * pelvis + a] = pushing ? sc.push(a) : 0.0;
     mj_step(g_model, d);
     for (int ci = 0; ci < d->ncon; ++ci) {
       const int b1 = g_model->geom_bodyid[d->contact[ci].geom1], b2 = g_model->geom_bodyid[d->contact[ci].geom2];
       if (b1 == pelvis || b2 == pelvis) r.base_touched_floor = true;
     }
-    if (d->time < settle_from) continue;
     const double* R = d->xmat + 9 * pelvis;  // row-major: R[8] = body z . world z
     const double tilt = std::acos(std::min(1.0, std::max(-1.0, R[8]))) * 180.0 / M_PI;
     const Eigen::Vector3d com(d->subtree_com[3 * pelvis], d->subtree_com[3 * pelvis + 1], d->subtree_com[3 * pelvis + 2]);
+    r.peak_com_err = std::max(r.peak_com_err, (com - com_ref).norm());
+    r.peak_tilt_deg = std::max(r.peak_tilt_deg, tilt);
+    if (d->time < sc.settle_from) continue;
     r.max_tilt_deg = std::max(r.max_tilt_deg, tilt);
     r.final_com_err = (com - com_ref).norm();
     r.max_com_err = std::max(r.max_com_err, r.final_com_err);
@@ -110,7 +128,7 @@ TEST_GROUP(PassivityClosedLoop) {
 };
 
 TEST(PassivityClosedLoop, HumanoidStandsOnBothSolesFiveSeconds) {
-  const Result r = simulate(5.0, Eigen::Vector3d::Zero(), 0, 0, 0.0);
+  const Result r = simulate(Scenario{});
   std::printf("\npassivity stand 5 s: max tilt %.3f deg, max CoM error %.2f mm, final %.2f mm, "
               "max |tau|/limit %.2f, failed steps %d of %d\n",
               r.max_tilt_deg, 1e3 * r.max_com_err, 1e3 * r.final_com_err, r.max_tau_ratio, r.failed, r.steps);
@@ -122,12 +140,36 @@ TEST(PassivityClosedLoop, HumanoidStandsOnBothSolesFiveSeconds) {
 
 TEST(PassivityClosedLoop, HumanoidRecoversFromAPushOnThePelvis) {
   // 60 N forward for 0.2 s (12 N s) at t = 1 s; judged from t = 3 s (recovered) to t = 5 s.
-  const Result r = simulate(5.0, Eigen::Vector3d(60, 0, 0), 1.0, 0.2, 3.0);
-  std::printf("\npassivity push 60 N x 0.2 s: after 3 s max tilt %.3f deg, max CoM error %.2f mm, "
-              "final %.2f mm, failed steps %d\n",
+  Scenario sc;
+  sc.push = Eigen::Vector3d(60, 0, 0);
+  sc.push_t0 = 1.0;
+  sc.push_dur = 0.2;
+  sc.settle_from = 3.0;
+  const Result r = simulate(sc);
+  std::printf("\npassivity push 60 N x 0.2 s: peak tilt %.3f deg, peak CoM error %.2f mm; from t = 3 s max tilt "
+              "%.3f deg, max CoM error %.2f mm, final %.2f mm, failed steps %d\n",
+              r.peak_tilt_deg, 1e3 * r.peak_com_err, r.max_tilt_deg, 1e3 * r.max_com_err, 1e3 * r.final_com_err,
+              r.failed);
+  LONGS_EQUAL(0, r.failed);
+  CHECK(!r.base_touched_floor);
+  CHECK(r.max_tilt_deg <= 1.0);
+  CHECK(r.max_com_err <= 0.01);
+}
+
+TEST(PassivityClosedLoop, CoMFollowsAShiftedReference) {
+  // The CoM reference moves 3 cm towards the left sole and 1 cm forward over 1 s (t = 0.5..1.5 s)
+  // and holds; the CoM must stay within 1 cm of the moving reference the whole 5 s.
+  Scenario sc;
+  sc.com_shift = Eigen::Vector3d(0.01, 0.03, 0);
+  sc.shift_t0 = 0.5;
+  sc.shift_T = 1.0;
+  const Result r = simulate(sc);
+  std::printf("\npassivity CoM shift (1, 3, 0) cm in 1 s: max tilt %.3f deg, max CoM error %.2f mm, final %.2f mm, "
+              "failed steps %d\n",
               r.max_tilt_deg, 1e3 * r.max_com_err, 1e3 * r.final_com_err, r.failed);
   LONGS_EQUAL(0, r.failed);
   CHECK(!r.base_touched_floor);
   CHECK(r.max_tilt_deg <= 1.0);
   CHECK(r.max_com_err <= 0.01);
+  CHECK(r.final_com_err <= 0.002);
 }
