@@ -13,6 +13,7 @@
 
 #include "alloc_counter.h"
 #include "core/model/dynamics.h"
+#include "core/model/robots/quadruped.h"
 #include "core/wbc/passivity/humanoid_setup.h"
 #include "passivity_test_util.h"
 
@@ -26,6 +27,9 @@ namespace mdl = hqpctl::model;
 namespace {
 
 HumanoidPassivity<double>* const g_ctrl = new HumanoidPassivity<double>;
+using Quadruped = mdl::robots::Quadruped;
+using QuadPassivity = PassivityController<double, Quadruped, 4, 0>;
+QuadPassivity* const g_quad = new QuadPassivity;
 HumanoidPassivity<float>* const g_ctrl_f = new HumanoidPassivity<float>;
 
 /// A standing configuration with arm/torso offsets (feet flat as in the keyframe).
@@ -108,24 +112,19 @@ TEST(PassivityController, StaticEquilibriumOnBothSolesSatisfiesTheFullDynamics) 
 TEST(PassivityController, KneesEngagedStillSatisfyEquilibriumAndContactModel) {
   HumanoidPassivity<double>& c = *g_ctrl;
   LONGS_EQUAL(static_cast<int>(PassivityStatus::kOk), static_cast<int>(configure_humanoid(c)));
-  // A kneeling-like posture is not needed for the algebra: the knee pads' normal forces act at
-  // their frames wherever they are; equilibrium and (6) must hold with fz >= fz_min.
+  // The algebra does not need a kneeling posture: the knee pads' normal forces (>= 50 N each,
+  // along the pads' z axes) act at their frames wherever they are, and the soles' friction
+  // (0.4 x ~750 N) can balance them. Equilibrium and (6) must hold for all four contacts.
   c.set_activation(static_cast<int>(HumanoidContact::kLKnee), 1.0);
   c.set_activation(static_cast<int>(HumanoidContact::kRKnee), 1.0);
   const HConfig q = humanoid_stand();
   hold_configuration(c, q);
   HumanoidPassivity<double>::Commands cmd;
-  const PassivityStatus s = c.step(q, HTangent::Zero(), cmd);
-  if (s != PassivityStatus::kOk) std::printf("knees: %s / %s\n", to_string(s), to_string(c.distribution().status()));
-  if (s == PassivityStatus::kOk) {
-    CHECK(equilibrium_residual(c, q) <= 1e-8);
-    for (int k = 0; k < 4; ++k) check_contact_model(c, k, 1e-6);
-  } else {
-    // Standing upright, the knee pads face forward: a pure normal force >= 50 N on each with the
-    // soles' friction 0.4 may be infeasible; then the status must be the QP's checked one.
-    LONGS_EQUAL(static_cast<int>(PassivityStatus::kDistributionFailed), static_cast<int>(s));
-    LONGS_EQUAL(static_cast<int>(DistributionStatus::kInfeasible), static_cast<int>(c.distribution().status()));
-  }
+  LONGS_EQUAL(static_cast<int>(PassivityStatus::kOk), static_cast<int>(c.step(q, HTangent::Zero(), cmd)));
+  LONGS_EQUAL(14, c.assembly().info().m_bal);
+  CHECK(equilibrium_residual(c, q) <= 1e-8);
+  for (int k = 0; k < 4; ++k) check_contact_model(c, k, 1e-6);
+  CHECK(c.contact_wrench(2)[0] >= 50.0 - 1e-6);
 }
 
 TEST(PassivityController, FloatTorquesCloseToDouble) {
@@ -187,4 +186,55 @@ TEST(PassivityController, FailureGivesSafeDamping) {
   q = humanoid_stand();
   for (int k = 0; k < 6; ++k) c.set_activation(k, 0.0);
   LONGS_EQUAL(static_cast<int>(PassivityStatus::kNotConfigured), static_cast<int>(c.step(q, HTangent::Zero(), cmd)));
+}
+
+TEST(PassivityController, QuadrupedIsAnotherConfigurationOfTheSameCode) {
+  // Any robot core/model describes: the quadruped with 4 point feet, no interaction end effector,
+  // "CoM over Int." (its empty interaction level contributes nothing). The foot sites' z axes
+  // run along the shanks (not vertical), hence the wide pyramid mu = 2 of this algebra check.
+  QuadPassivity& c = *g_quad;
+  const char* names[4] = {"FL_foot", "FR_foot", "RL_foot", "RR_foot"};
+  const int frames[4] = {mdl::find_frame<Quadruped>("FL_foot"), mdl::find_frame<Quadruped>("FR_foot"),
+                         mdl::find_frame<Quadruped>("RL_foot"), mdl::find_frame<Quadruped>("RR_foot")};
+  ContactSpec<double> feet[4];
+  for (int k = 0; k < 4; ++k) {
+    CHECK_TEXT(frames[k] >= 0, names[k]);
+    feet[k].kind = ContactKind::kPoint;
+    feet[k].frame = frames[k];
+    feet[k].fz_min = 5;
+    feet[k].fz_max = 300;
+    feet[k].mu = 2;
+  }
+  LONGS_EQUAL(static_cast<int>(PassivityStatus::kOk), static_cast<int>(c.set_contacts(feet, 4)));
+  for (int k = 0; k < 4; ++k) c.set_activation(k, 1.0);
+  c.set_hierarchy(Hierarchy::preset(HierarchyPreset::kComOverInt));
+  c.options().com_gains.k_lin.setConstant(500);
+  c.options().com_gains.d_lin.setConstant(50);
+  c.options().com_gains.k_ang.setConstant(100);
+  c.options().com_gains.d_ang.setConstant(10);
+  QuadPassivity::ConfigVector q;
+  for (int i = 0; i < Quadruped::kNq; ++i) q(i) = Quadruped::kKey_stand[i];
+  mdl::Model<double, Quadruped> m;
+  mdl::Data<double, Quadruped> d;
+  mdl::forward_kinematics(m, d, q);
+  mdl::center_of_mass(m, d);
+  mdl::gravity(m, d);
+  c.com_reference().position = d.com;
+  c.posture_reference() = q.tail<Quadruped::kNumJoints>();
+  QuadPassivity::Commands cmd;
+  LONGS_EQUAL(static_cast<int>(PassivityStatus::kOk),
+              static_cast<int>(c.step(q, QuadPassivity::TangentVector::Zero(), cmd)));
+  LONGS_EQUAL(12, c.assembly().info().m_bal);
+  Eigen::Matrix<double, Quadruped::kNv, 1> f = Eigen::Matrix<double, Quadruped::kNv, 1>::Zero();
+  f.tail<Quadruped::kNumJoints>() = c.torques();
+  Eigen::Matrix<double, 6, Quadruped::kNv> J;
+  for (int k = 0; k < 4; ++k) {
+    mdl::frame_jacobian(m, d, frames[k], mdl::Ref::kLocal, J);
+    const double* F = c.contact_wrench(k);
+    f += J.topRows<3>().transpose() * Eigen::Vector3d(F[0], F[1], F[2]);
+    CHECK(F[2] >= 5 - 1e-6);
+  }
+  const double r = (d.g - f).norm() / d.g.norm();
+  std::printf("\nquadruped static equilibrium residual %.2e\n", r);
+  CHECK(r <= 1e-8);
 }

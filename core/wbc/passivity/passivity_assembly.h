@@ -9,6 +9,16 @@
 
 namespace hqpctl::wbc::passivity {
 
+/// True when actuated joint j of the robot's table is dof 6 + j (free base first, then the
+/// joints in table order): the controller's joint vectors are indexed that way.
+template <class Robot>
+constexpr bool joints_in_dof_order() {
+  if (Robot::kNodes[0].joint != model::JointType::kFree || Robot::kNodes[0].iv != 0) return false;
+  for (int j = 0; j < Robot::kNumJoints; ++j)
+    if (Robot::kJoints[j].iv != 6 + j || Robot::kJoints[j].iq != 7 + j) return false;
+  return true;
+}
+
 template <class T, class Robot, int MaxContacts, int MaxInteractions>
 class PassivityAssembly {
  public:
@@ -20,7 +30,9 @@ class PassivityAssembly {
   static constexpr int kMaxRows = kMaxBal + 6 + 6 * MaxInteractions + kN;
   static constexpr int kLevels = Hierarchy::kMaxLevels;
   static_assert(Robot::kNumJoints == kN, "the passivity controller needs a free base and 1-dof joints");
+  static_assert(joints_in_dof_order<Robot>(), "free base first, then 1-dof joints in table order");
   static_assert(MaxContacts >= 1 && MaxInteractions >= 0, "capacities");
+  static_assert(kMaxRows >= kNv, "the M_nu change of coordinates uses B (kMaxRows x nv) as nv x nv scratch");
   using ConfigVector = Eigen::Matrix<T, kNq, 1>;
   using TangentVector = Eigen::Matrix<T, kNv, 1>;
 

@@ -393,6 +393,8 @@ PassivityStatus assemble(const model::ModelView<T>& m, const model::DataView<T>&
     }
     if (l + 1 < h.num_levels) k = next_basis<T>(ws, l, rows, k, in.options->rank_tol, &info->rank[l]);
   }
+  // NaN/Inf gains or posture scales surface here (q, v and references were checked above).
+  if (!all_finite(ws.xi_rest, nv) || !all_finite(info->com_wrench, 6)) return PassivityStatus::kInvalidInput;
   return PassivityStatus::kOk;
 }
 
