@@ -21,13 +21,14 @@ if(TARGET hqpctl_wbc_mujoco_support)
 endif()
 
 # The paper's passivity-based balancing controller on the humanoid (core/wbc/passivity).
+# Each < 1 s (Release), < 5 s under ASan (host-debug).
 hqpctl_add_test(NAME test_passivity_units SOURCES test_passivity_units.cpp
                 LIBS hqpctl_wbc_passivity TIMEOUT 30)
 hqpctl_add_test(NAME test_passivity_controller SOURCES test_passivity_controller.cpp
                 LIBS hqpctl_wbc_passivity TIMEOUT 30)
 if(TARGET hqpctl_mujoco)
   hqpctl_add_test(NAME test_passivity_closed_loop SOURCES test_passivity_closed_loop.cpp
-                  LIBS hqpctl_wbc_passivity hqpctl_mujoco LABELS mujoco TIMEOUT 60)
+                  LIBS hqpctl_wbc_passivity hqpctl_mujoco LABELS mujoco TIMEOUT 60)  # ~5 s; ~5 s ASan (0.05 s runs)
   target_compile_definitions(test_passivity_closed_loop PRIVATE
     HQPCTL_HUMANOID_XML="${PROJECT_SOURCE_DIR}/host_sim/models/humanoid.xml")
 endif()

@@ -19,6 +19,15 @@ using namespace hqpctl::wbc::test;
 
 namespace {
 
+// Unoptimized / sanitizer builds (host-debug) are ~50x slower (fixed-size Eigen at -O0): there
+// every scenario runs its first 0.05 s only, for the memory and UB checks; the balance criteria
+// (tilt, CoM) are asserted on the full 5 s in optimized builds.
+#if defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)
+constexpr bool kFullLength = true;
+#else
+constexpr bool kFullLength = false;
+#endif
+
 void mujoco_error(const char* msg) {
   std::fprintf(stderr, "MuJoCo error: %s\n", msg);
   std::abort();
@@ -59,7 +68,11 @@ struct Scenario {
 };
 
 /// Runs the scenario at 1 kHz (one MuJoCo step of 1 ms per control period).
-Result simulate(const Scenario& sc) {
+Result simulate(Scenario sc) {
+  if (!kFullLength) {
+    sc.seconds = 0.05;
+    sc.settle_from = 0.0;
+  }
   Result r;
   mjData* d = mj_makeData(g_model);
   const int key = mj_name2id(g_model, mjOBJ_KEY, "stand");
@@ -134,6 +147,7 @@ TEST(PassivityClosedLoop, HumanoidStandsOnBothSolesFiveSeconds) {
               r.max_tilt_deg, 1e3 * r.max_com_err, 1e3 * r.final_com_err, r.max_tau_ratio, r.failed, r.steps);
   LONGS_EQUAL(0, r.failed);
   CHECK(!r.base_touched_floor);
+  if (!kFullLength) return;
   CHECK(r.max_tilt_deg <= 1.0);
   CHECK(r.max_com_err <= 0.01);
 }
@@ -152,6 +166,7 @@ TEST(PassivityClosedLoop, HumanoidRecoversFromAPushOnThePelvis) {
               r.failed);
   LONGS_EQUAL(0, r.failed);
   CHECK(!r.base_touched_floor);
+  if (!kFullLength) return;
   CHECK(r.max_tilt_deg <= 1.0);
   CHECK(r.max_com_err <= 0.01);
 }
@@ -169,6 +184,7 @@ TEST(PassivityClosedLoop, CoMFollowsAShiftedReference) {
               r.max_tilt_deg, 1e3 * r.max_com_err, 1e3 * r.final_com_err, r.failed);
   LONGS_EQUAL(0, r.failed);
   CHECK(!r.base_touched_floor);
+  if (!kFullLength) return;
   CHECK(r.max_tilt_deg <= 1.0);
   CHECK(r.max_com_err <= 0.01);
   CHECK(r.final_com_err <= 0.002);
