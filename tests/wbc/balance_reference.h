@@ -54,7 +54,8 @@ inline Problem build(const std::vector<ContactSpec<double>>& cs, const std::vect
   p.w.resize(m);
   p.fd.resize(m);
   p.G.resize(0, m);
-  const Vec r = rest.size() ? rest : Vec::Zero(6 + n);
+  Vec r = Vec::Zero(6 + n);
+  if (rest.size()) r = rest;
   p.E = Xi.topRows(6);
   p.e = wrench_u - r.head(6);
   int o = 0;
@@ -157,14 +158,19 @@ inline Certificate certify(const Problem& p, const Vec& F, double act_tol = 1e-7
   const Vec gF = p.G * F;
   const Vec eF = p.E * F;
   std::vector<int> act;
+  // Row scale: |bound| + sum |g_ij F_j| plus the rounding level of the answer's largest entry
+  // (1e-7 |g_i|_1 max|F|: a bound of 0 is judged against 1e-15 max|F|, not against 0).
+  const double fmax = F.cwiseAbs().maxCoeff();
   for (int i = 0; i < p.G.rows(); ++i) {
-    const double scale = std::fabs(p.h(i)) + p.G.row(i).cwiseAbs().dot(F.cwiseAbs()) + 1e-300;
+    const double scale = std::fabs(p.h(i)) + p.G.row(i).cwiseAbs().dot(F.cwiseAbs()) +
+                         1e-7 * p.G.row(i).cwiseAbs().sum() * fmax + 1e-300;
     const double v = gF(i) - p.h(i);
     if (v > 0) c.primal_rel = std::max(c.primal_rel, v / scale);
     if (v >= -act_tol * scale) act.push_back(i);
   }
   for (int i = 0; i < p.E.rows(); ++i) {
-    const double scale = std::fabs(p.e(i)) + p.E.row(i).cwiseAbs().dot(F.cwiseAbs()) + 1e-300;
+    const double scale = std::fabs(p.e(i)) + p.E.row(i).cwiseAbs().dot(F.cwiseAbs()) +
+                         1e-7 * p.E.row(i).cwiseAbs().sum() * fmax + 1e-300;
     c.primal_rel = std::max(c.primal_rel, std::fabs(eF(i) - p.e(i)) / scale);
   }
   c.active = static_cast<int>(act.size());

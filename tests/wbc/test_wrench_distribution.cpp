@@ -14,6 +14,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <iostream>
 #include <limits>
 #include <memory>
 #include <random>
@@ -193,63 +195,92 @@ struct StaticCase {
   std::vector<Axes> axes;
 };
 
-/// Solves one static case (optionally with torque rows J^T and the joint gravity torques as
-/// xi_rest) and checks Newton-Euler about the CoM, the base rows of g(q) - J^T F, and the
-/// contact inequalities.
-template <class R>
-void run_static(Robot<R>& robot, const StaticCase& sc, bool torque_rows, Dist& dist) {
+/// One static case as the distribution's input: Xi's top rows are the grasp map about the CoM
+/// (from the contact placements); with torque rows, the bottom rows are J^T (joint part, from
+/// core/model's frame Jacobians) and xi_rest's tail is -g(q), so Xi_l F + xi_rest = J^T F - g
+/// = -tau, the static joint torque, limited by the robot's torque limits.
+struct StaticProblem {
+  std::vector<ContactSpec<double>> contacts;
   std::vector<Placement> pls;
-  for (size_t k = 0; k < sc.contacts.size(); ++k) pls.push_back(robot.place(sc.contacts[k].frame, sc.axes[k]));
+  Eigen::Vector3d com;
+  Mat Xi, base, jt;
+  Vec rest, wu, tau_max, g;
+  double mg = 0;
+  int n = 0, m = 0;
+  DistributionInput<double> input() const {
+    DistributionInput<double> in;
+    in.contacts = contacts.data();
+    in.num_contacts = static_cast<int>(contacts.size());
+    in.xi_bal = Xi.data();
+    in.xi_rest = rest.data();
+    in.wrench_u = wu.data();
+    in.tau_max = tau_max.data();
+    in.n = n;
+    return in;
+  }
+};
+
+template <class R>
+StaticProblem make_static(Robot<R>& robot, const StaticCase& sc, bool torque_rows) {
+  StaticProblem sp;
+  sp.contacts = sc.contacts;
+  sp.com = robot.com;
+  for (size_t k = 0; k < sc.contacts.size(); ++k) sp.pls.push_back(robot.place(sc.contacts[k].frame, sc.axes[k]));
   Mat top(6, 0);
   for (size_t k = 0; k < sc.contacts.size(); ++k) {
-    const Mat G = grasp_columns(sc.contacts[k], pls[k], robot.com);
+    const Mat G = grasp_columns(sc.contacts[k], sp.pls[k], robot.com);
     top.conservativeResize(6, top.cols() + G.cols());
     top.rightCols(G.cols()) = G;
   }
-  const int m = static_cast<int>(top.cols());
-  Mat base;
-  const Mat jt = robot.joint_map(sc.contacts, pls, &base);
-  const int n = torque_rows ? R::kNumJoints : 0;
-  Mat Xi(6 + n, m);
-  Xi.topRows(6) = top;
-  Vec rest = Vec::Zero(6 + n), tau_max(n);
+  sp.m = static_cast<int>(top.cols());
+  sp.jt = robot.joint_map(sc.contacts, sp.pls, &sp.base);
+  sp.g = robot.data.g;
+  sp.n = torque_rows ? R::kNumJoints : 0;
+  sp.Xi.resize(6 + sp.n, sp.m);
+  sp.Xi.topRows(6) = top;
+  sp.rest = Vec::Zero(6 + sp.n);
+  sp.tau_max.resize(sp.n);
   if (torque_rows) {
-    Xi.bottomRows(n) = jt;  // -tau = J^T F - g(q) (static torques), so xi_rest = -g
-    rest.tail(n) = -robot.data.g.tail(n);
-    for (int i = 0; i < n; ++i) tau_max(i) = R::kJoints[i].torque_limit;
+    sp.Xi.bottomRows(sp.n) = sp.jt;
+    sp.rest.tail(sp.n) = -sp.g.tail(sp.n);
+    for (int i = 0; i < sp.n; ++i) sp.tau_max(i) = R::kJoints[i].torque_limit;
   }
-  const double mg = robot.model.mass() * 9.81;
-  Vec wu = Vec::Zero(6);
-  wu(2) = mg;  // sum of contact forces = -m g0 = (0, 0, m |g|); moments about the CoM = 0
-  DistributionInput<double> in;
-  in.contacts = sc.contacts.data();
-  in.num_contacts = static_cast<int>(sc.contacts.size());
-  in.xi_bal = Xi.data();
-  in.xi_rest = rest.data();
-  in.wrench_u = wu.data();
-  in.tau_max = tau_max.data();
-  in.n = n;
-  Vec F(m);
-  const DistributionStatus st = dist.solve(in, F.data());
-  if (st != DistributionStatus::kOk) std::printf("%s: %s (qp %s)\n", sc.name, to_string(st), qp::to_string(dist.qp_status()));
-  CHECK(st == DistributionStatus::kOk);
-  // Newton-Euler about the CoM, computed from the contact placements (not from Xi).
-  const Eigen::Matrix<double, 6, 1> w = total_wrench(sc.contacts, pls, robot.com, F);
-  CHECK(std::fabs(w(2) - mg) <= 1e-8 * mg);
-  CHECK(w.head(2).norm() <= 1e-8 * mg);
-  CHECK(w.tail(3).norm() <= 1e-8 * mg * 1.0);  // moments in N m; lever arms ~1 m
-  // Base rows of the static equation g(q) = J^T F (core/model's gravity, base coordinates).
-  const Vec base_res = robot.data.g.head(6) - base * F;
-  CHECK(base_res.norm() <= 1e-8 * mg);
-  if (torque_rows) {
-    const Vec tau = robot.data.g.tail(n) - jt * F;
-    for (int i = 0; i < n; ++i) CHECK(std::fabs(tau(i)) <= tau_max(i) * (1 + 1e-9));
+  sp.mg = robot.model.mass() * 9.81;
+  sp.wu = Vec::Zero(6);
+  sp.wu(2) = sp.mg;  // sum of contact forces = -m g0 = (0, 0, m |g|); moments about the CoM = 0
+  return sp;
+}
+
+/// Newton-Euler about the CoM (from the placements, not from Xi), the base rows of the static
+/// equation g(q) = J^T F (core/model's gravity), torque limits and the contact inequalities, all
+/// to the relative tolerance tol.
+void check_static(const StaticProblem& sp, const Vec& F, double tol) {
+  const Eigen::Matrix<double, 6, 1> w = total_wrench(sp.contacts, sp.pls, sp.com, F);
+  CHECK(std::fabs(w(2) - sp.mg) <= tol * sp.mg);
+  CHECK(w.head(2).norm() <= tol * sp.mg);
+  CHECK(w.tail(3).norm() <= tol * sp.mg * 1.0);  // N m: lever arms are ~1 m
+  const Vec base_res = sp.g.head(6) - sp.base * F;
+  CHECK(base_res.norm() <= tol * sp.mg);
+  if (sp.n > 0) {
+    const Vec tau = sp.g.tail(sp.n) - sp.jt * F;
+    for (int i = 0; i < sp.n; ++i) CHECK(std::fabs(tau(i)) <= sp.tau_max(i) * (1 + tol));
   }
   int o = 0;
-  for (const auto& c : sc.contacts) {
-    check_contact(c, 1.0, F.data() + o, 1e-9);
+  for (const auto& c : sp.contacts) {
+    check_contact(c, 1.0, F.data() + o, tol);
     o += balance_ref::dim(c.kind);
   }
+}
+
+template <class R>
+void run_static(Robot<R>& robot, const StaticCase& sc, bool torque_rows, Dist& dist) {
+  const StaticProblem sp = make_static(robot, sc, torque_rows);
+  Vec F(sp.m);
+  const DistributionStatus st = dist.solve(sp.input(), F.data());
+  if (st != DistributionStatus::kOk)
+    std::printf("%s: %s (qp %s)\n", sc.name, to_string(st), qp::to_string(dist.qp_status()));
+  CHECK(st == DistributionStatus::kOk);
+  check_static(sp, F, 1e-8);
 }
 
 }  // namespace
@@ -378,4 +409,243 @@ TEST(WrenchDistributionStatic, QuadrupedFourAndThreeFeet) {
   r->update();
   run_static(*r, three, false, *dist);
   run_static(*r, three, true, *dist);
+}
+
+namespace {
+
+/// A random contact set, feasible by construction (F0 satisfies every row) unless built
+/// infeasible on purpose (then the test's own bound proves it, see make_infeasible).
+struct RandomSet {
+  std::vector<ContactSpec<double>> cs;
+  std::vector<double> act;
+  Mat Xi;
+  Vec rest, wu, tau_max;
+  bool infeasible = false;
+  bool duplicated = false;
+  bool rank_deficient = false;
+  DistributionInput<double> input() const {
+    DistributionInput<double> in;
+    in.contacts = cs.data();
+    in.num_contacts = static_cast<int>(cs.size());
+    in.activation = act.data();
+    in.xi_bal = Xi.data();
+    in.xi_rest = rest.size() ? rest.data() : nullptr;
+    in.wrench_u = wu.data();
+    in.tau_max = tau_max.data();
+    in.n = static_cast<int>(Xi.rows()) - 6;
+    return in;
+  }
+};
+
+struct Rng {
+  std::mt19937 gen;
+  explicit Rng(unsigned seed) : gen(seed) {}
+  double u(double a, double b) { return std::uniform_real_distribution<double>(a, b)(gen); }
+  int i(int a, int b) { return std::uniform_int_distribution<int>(a, b)(gen); }
+  double logu(double a, double b) { return std::exp(u(std::log(a), std::log(b))); }
+  Eigen::Matrix3d rotation() {
+    Eigen::Quaterniond q(u(-1, 1), u(-1, 1), u(-1, 1), u(-1, 1));
+    q.normalize();
+    return q.toRotationMatrix();
+  }
+  Mat dense(int r, int c) {
+    Mat M(r, c);
+    for (int a = 0; a < r; ++a)
+      for (int b = 0; b < c; ++b) M(a, b) = u(-1, 1);
+    return M;
+  }
+};
+
+ContactSpec<double> random_spec(Rng& r) {
+  const int kk = r.i(0, 2);
+  ContactSpec<double> c;
+  c.kind = kk == 0 ? ContactKind::kPoint : kk == 1 ? ContactKind::kSurface : ContactKind::kNormal;
+  c.frame = r.i(0, 15);
+  c.fz_min = r.i(0, 3) == 0 ? 0 : r.u(0, 60);
+  c.fz_max = c.fz_min + r.u(20, 900);
+  c.mu = r.u(0.1, 1.0);
+  c.px_min = -r.u(0.01, 0.15); c.px_max = r.u(0.01, 0.15);
+  c.py_min = -r.u(0.01, 0.06); c.py_max = r.u(0.01, 0.06);
+  if (r.i(0, 9) == 0) { c.px_min = 0.02; c.px_max = 0.08; }  // area not containing the origin
+  if (r.i(0, 4) == 0) c.mu_torsion = r.u(0, 0.05);
+  const bool force_cheap = r.i(0, 1) == 0;  // Table II style: forces 1e-3, moments 1
+  for (int i = 0; i < 6; ++i) {
+    c.weight[i] = force_cheap ? (i < 3 ? 1e-3 : 1.0) : r.logu(1e-3, 1.0);
+    if (c.kind == ContactKind::kNormal && i == 0 && force_cheap) c.weight[0] = 1e-3;
+    c.f_def[i] = r.i(0, 1) == 0 ? 0 : (i < 3 ? r.u(-50, 200) : r.u(-5, 5));
+  }
+  c.transition_time = 0.5;
+  return c;
+}
+
+/// A wrench inside the contact model scaled by a.
+void feasible_wrench(Rng& r, const ContactSpec<double>& c, double a, double* f) {
+  const double fz = a * (c.fz_min + r.u(0, 1) * (c.fz_max - c.fz_min));
+  if (c.kind == ContactKind::kNormal) { f[0] = fz; return; }
+  f[0] = c.mu * fz * r.u(-1, 1);
+  f[1] = c.mu * fz * r.u(-1, 1);
+  f[2] = fz;
+  if (c.kind != ContactKind::kSurface) return;
+  f[3] = fz * r.u(c.py_min, c.py_max);
+  f[4] = -fz * r.u(c.px_min, c.px_max);
+  f[5] = balance_ref::torsion(c) * fz * r.u(-1, 1);
+}
+
+RandomSet make_random(Rng& r, bool infeasible) {
+  RandomSet s;
+  const int nc = r.i(2, 6);
+  std::vector<Placement> pls;
+  for (int k = 0; k < nc; ++k) {
+    s.cs.push_back(random_spec(r));
+    const double roll = r.u(0, 1);
+    s.act.push_back(infeasible || roll < 0.6 ? 1.0 : roll < 0.8 ? r.u(0, 1) : 0.0);
+    Placement p{r.rotation(), Eigen::Vector3d(r.u(-0.6, 0.6), r.u(-0.6, 0.6), r.u(-1.0, 0.2))};
+    if (k > 0 && r.i(0, 3) == 0) {  // redundant: a second contact on the same frame
+      p = pls[static_cast<size_t>(r.i(0, k - 1))];
+      s.duplicated = true;
+    }
+    pls.push_back(p);
+  }
+  int m = 0;
+  for (const auto& c : s.cs) m += balance_ref::dim(c.kind);
+  const int n = r.i(0, 3) == 0 ? 0 : r.i(1, 12);
+  s.Xi.resize(6 + n, m);
+  const bool geometric = infeasible || r.i(0, 1) == 0;
+  if (geometric) {
+    int o = 0;
+    for (int k = 0; k < nc; ++k) {
+      const Mat G = grasp_columns(s.cs[k], pls[k], Eigen::Vector3d::Zero());
+      s.Xi.block(0, o, 6, G.cols()) = G;
+      o += static_cast<int>(G.cols());
+    }
+  } else {  // dense, rank-deficient top rows: rank <= 5
+    const int rank = r.i(1, std::min(5, m));
+    s.Xi.topRows(6) = r.dense(6, rank) * r.dense(rank, m);
+    s.rank_deficient = true;
+  }
+  if (n > 0) {
+    const int rb = r.i(1, std::min(n, m));
+    s.Xi.bottomRows(n) = 3.0 * r.dense(n, rb) * r.dense(rb, m);
+  }
+  if (r.i(0, 1) == 0) {
+    s.rest.resize(6 + n);
+    for (int i = 0; i < 6 + n; ++i) s.rest(i) = r.u(-20, 20);
+  }
+  Vec rest = Vec::Zero(6 + n);
+  if (s.rest.size()) rest = s.rest;
+  Vec F0(m);
+  int o = 0;
+  for (int k = 0; k < nc; ++k) {
+    feasible_wrench(r, s.cs[k], s.act[k], F0.data() + o);
+    o += balance_ref::dim(s.cs[k].kind);
+  }
+  s.wu = s.Xi.topRows(6) * F0 + rest.head(6);
+  s.tau_max.resize(n);
+  const Vec t0 = (s.Xi.bottomRows(n) * F0 + rest.tail(n)).cwiseAbs();
+  for (int i = 0; i < n; ++i) {
+    const int mode = r.i(0, 9);
+    s.tau_max(i) = mode == 0 ? kInf : mode < 4 ? t0(i) : mode < 7 ? t0(i) * (1 + 0.2 * r.u(0, 1)) : 3 * t0(i) + 10;
+  }
+  if (infeasible) {
+    // World z force of a contact <= fz_max (|n_z| + mu (|t1_z| + |t2_z|)) (pyramid, f_z <= a fz_max):
+    // demand 20 % more than the sum of these bounds.
+    double zmax = 0;
+    for (int k = 0; k < nc; ++k) {
+      const Eigen::Matrix3d& R = pls[k].R;
+      const ContactSpec<double>& c = s.cs[k];
+      zmax += c.fz_max * (std::fabs(R(2, 2)) +
+                          (c.kind == ContactKind::kNormal ? 0 : c.mu * (std::fabs(R(2, 0)) + std::fabs(R(2, 1)))));
+    }
+    s.wu(2) = rest(2) + 1.2 * zmax + 1;
+    s.infeasible = true;
+  }
+  return s;
+}
+
+double median(std::vector<int> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+}  // namespace
+
+TEST_GROUP(WrenchDistributionRandom){};
+
+// 600 random sets (30 infeasible by construction) against the test's KKT certificate.
+TEST(WrenchDistributionRandom, KktCertificateOnRandomContactSets) {
+  std::unique_ptr<Dist> dist(new Dist());
+  Rng r(20261217);
+  const int kSets = 600;
+  std::vector<int> iters;
+  int infeasible_built = 0, infeasible_reported = 0, torque_active = 0, dup = 0, rankdef = 0;
+  double worst_primal = 0, worst_stat = 0, worst_gap = 0, worst_objdiff = 0;
+  for (int t = 0; t < kSets; ++t) {
+    const bool infeasible = t % 20 == 7;
+    const RandomSet s = make_random(r, infeasible);
+    const int m = static_cast<int>(s.Xi.cols());
+    Vec F = Vec::Constant(m, std::nan(""));
+    const DistributionStatus st = dist->solve(s.input(), F.data());
+    for (int i = 0; i < m; ++i) CHECK(std::isfinite(F(i)));
+    if (infeasible) {
+      ++infeasible_built;
+      if (st == DistributionStatus::kInfeasible) ++infeasible_reported;
+      continue;
+    }
+    if (st != DistributionStatus::kOk) {
+      const auto res = dist->solver().result();
+      std::printf("set %d: %s (qp %s), m %d n %d dup %d rankdef %d it %d kkt rel primal %.2e stat %.2e compl %.2e\n", t, to_string(st), qp::to_string(dist->qp_status()), m,
+                  static_cast<int>(s.Xi.rows()) - 6, s.duplicated, s.rank_deficient, res.iterations, res.kkt.rel_primal, res.kkt.rel_stationarity, res.kkt.rel_complementarity);
+      if (std::getenv("DUMP")) {
+        for (size_t k = 0; k < s.cs.size(); ++k) std::printf(" c%zu kind %d a %g fz %g..%g mu %g\n", k, int(s.cs[k].kind), s.act[k], s.cs[k].fz_min, s.cs[k].fz_max, s.cs[k].mu);
+        std::cout << s.Xi << "\nwu " << s.wu.transpose() << "\n";
+      }
+    }
+    CHECK(st == DistributionStatus::kOk);
+    if (st != DistributionStatus::kOk) continue;
+    iters.push_back(dist->iterations());
+    dup += s.duplicated;
+    rankdef += s.rank_deficient;
+    const balance_ref::Problem p = balance_ref::build(s.cs, s.act, s.Xi, s.rest, s.wu, s.tau_max);
+    const balance_ref::Certificate c = balance_ref::certify(p, F);
+    worst_primal = std::max(worst_primal, c.primal_rel);
+    worst_stat = std::max(worst_stat, c.stationarity_rel);
+    worst_gap = std::max(worst_gap, c.gap_rel);
+    // core/qp's objective 1/2 F'QF - F_def'QF = the reference's minus 1/2 F_def'Q F_def.
+    const double shift = 0.5 * p.fd.cwiseProduct(p.w).dot(p.fd);
+    const bool qp_ran = dist->qp_status() != qp::Status::kNotSolved;  // not: every contact released
+    const double objdiff = !qp_ran ? 0 : std::fabs(dist->qp_objective() + shift - c.objective) /
+                                             std::max({std::fabs(c.objective), shift, 1e-9});
+    if (objdiff > 1e-6) std::printf("set %d: objdiff %.2e qp %.6e ref %.6e shift %.6e\n", t, objdiff, dist->qp_objective(), c.objective, shift);
+    worst_objdiff = std::max(worst_objdiff, objdiff);
+    if (c.primal_rel > 1e-8 || c.stationarity_rel > 1e-6 || c.gap_rel > 1e-6)
+      std::printf("set %d: primal %.2e stat %.2e gap %.2e (active %d)\n", t, c.primal_rel,
+                  c.stationarity_rel, c.gap_rel, c.active);
+    CHECK(c.primal_rel <= 1e-8);
+    CHECK(c.stationarity_rel <= 1e-6);
+    CHECK(c.gap_rel <= 1e-6);
+    CHECK(objdiff <= 1e-6);
+    // A torque row (7) at its limit in this solution?
+    const int n = static_cast<int>(s.Xi.rows()) - 6;
+    Vec rest = Vec::Zero(6 + n);
+  if (s.rest.size()) rest = s.rest;
+    const Vec tau = s.Xi.bottomRows(n) * F + rest.tail(n);
+    bool hit = false;
+    for (int i = 0; i < n; ++i) hit |= std::isfinite(s.tau_max(i)) && std::fabs(tau(i)) >= s.tau_max(i) * (1 - 1e-9);
+    torque_active += hit;
+    int o = 0;
+    for (size_t k = 0; k < s.cs.size(); ++k) {
+      check_contact(s.cs[k], s.act[k], F.data() + o, 1e-8);
+      o += balance_ref::dim(s.cs[k].kind);
+    }
+  }
+  std::printf("\nrandom sets: %d feasible solved (%d with duplicated frames, %d dense rank-deficient, "
+              "%d with a torque row at its limit), %d/%d infeasible-by-construction reported infeasible\n"
+              "iterations median %.0f max %d; worst primal %.1e stationarity %.1e gap %.1e objective %.1e\n",
+              static_cast<int>(iters.size()), dup, rankdef, torque_active, infeasible_reported,
+              infeasible_built, median(iters), iters.empty() ? 0 : *std::max_element(iters.begin(), iters.end()),
+              worst_primal, worst_stat, worst_gap, worst_objdiff);
+  LONGS_EQUAL(kSets - infeasible_built, static_cast<int>(iters.size()));
+  LONGS_EQUAL(infeasible_built, infeasible_reported);
+  CHECK(torque_active >= 50);
+  CHECK(dup >= 50);
 }

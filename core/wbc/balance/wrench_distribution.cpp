@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 namespace hqpctl::wbc {
 
@@ -166,35 +167,61 @@ DistributionStatus WrenchDistributionCore<T>::validate_input(const DistributionI
 }
 
 template <class T>
-bool WrenchDistributionCore<T>::write_matrices(const DistributionInput<T>& in, int m) {
-  RowWriter<T> w{s_.A, s_.l, s_.u, s_.max_vars, m};
-  // P = Q (diagonal), q = -Q F_def: 1/2 F'QF - F_def'QF has the minimizer of (5).
+bool WrenchDistributionCore<T>::write_matrices(const DistributionInput<T>& in) {
+  // QP variables: the components of the contacts with a > 0, in contact order (var_map).
+  int nv = 0;
   int o = 0;
   for (int k = 0; k < in.num_contacts; ++k) {
+    const int d = contact_dim(in.contacts[k].kind);
+    const bool on = in.activation == nullptr || in.activation[k] > T(0);
+    for (int i = 0; i < d && on; ++i) s_.var_map[nv++] = o + i;
+    o += d;
+  }
+  const bool resized = nv != nv_;
+  nv_ = nv;
+  RowWriter<T> w{s_.A, s_.l, s_.u, s_.max_vars, nv};
+  // P = Q (diagonal), q = -Q F_def: 1/2 F'QF - F_def'QF has the minimizer of (5).
+  int j = 0;
+  for (int k = 0; k < in.num_contacts; ++k) {
     const ContactSpec<T>& c = in.contacts[k];
-    for (int i = 0; i < contact_dim(c.kind); ++i) {
-      T* prow = s_.P + (o + i) * s_.max_vars;
-      for (int j = 0; j < m; ++j) w.put(prow + j, j == o + i ? c.weight[i] : T(0));
-      s_.q[o + i] = -c.weight[i] * c.f_def[i];
+    if (in.activation != nullptr && !(in.activation[k] > T(0))) continue;
+    for (int i = 0; i < contact_dim(c.kind); ++i, ++j) {
+      T* prow = s_.P + j * s_.max_vars;
+      for (int jj = 0; jj < nv; ++jj) w.put(prow + jj, jj == j ? c.weight[i] : T(0));
+      s_.q[j] = -c.weight[i] * c.f_def[i];
     }
-    o += contact_dim(c.kind);
   }
   // (5) and (7): rows of Xi_bal (column-major, leading dimension 6+n); bounds in write_bounds.
   const int ld = 6 + in.n;
   for (int i = 0; i < ld; ++i) {
     T* r = w.begin(T(0), T(0));
-    for (int j = 0; j < m; ++j) w.put(r + j, in.xi_bal[i + j * ld]);
+    for (int jj = 0; jj < nv; ++jj) w.put(r + jj, in.xi_bal[i + s_.var_map[jj] * ld]);
   }
-  o = 0;
+  j = 0;
   for (int k = 0; k < in.num_contacts; ++k) {
     const T a = in.activation != nullptr ? in.activation[k] : T(1);
-    contact_rows(in.contacts[k], o, a, w);
-    const int d = contact_dim(in.contacts[k].kind);
-    for (int i = 0; i < d; ++i) s_.zero_var[o + i] = a == T(0) ? 1 : 0;
-    o += d;
+    if (!(a > T(0))) continue;
+    contact_rows(in.contacts[k], j, a, w);
+    j += contact_dim(in.contacts[k].kind);
   }
   nr_ = w.row;
-  return w.changed;
+  return w.changed || resized;
+}
+
+template <class T>
+DistributionStatus WrenchDistributionCore<T>::check_zero_solution(const DistributionInput<T>& in) const {
+  const T eps = std::numeric_limits<T>::epsilon();
+  const T tol = T(64) * eps > T(1e-9) ? T(64) * eps : T(1e-9);
+  for (int i = 0; i < 6 + in.n; ++i) {
+    const T rest = in.xi_rest != nullptr ? in.xi_rest[i] : T(0);
+    if (i < 6) {
+      if (std::fabs(in.wrench_u[i] - rest) > tol * (std::fabs(in.wrench_u[i]) + std::fabs(rest)))
+        return DistributionStatus::kInfeasible;
+    } else if (std::fabs(rest) > in.tau_max[i - 6] * (T(1) + tol)) {
+      return DistributionStatus::kInfeasible;
+    }
+  }
+  return DistributionStatus::kOk;
 }
 
 template <class T>
@@ -220,13 +247,17 @@ DistributionStatus WrenchDistributionCore<T>::build(const DistributionInput<T>& 
   int m = 0;
   const DistributionStatus st = validate_input(in, &m);
   if (st != DistributionStatus::kOk) return st;
-  const int old_nv = nv_;
+  m_bal_ = m;
   const int old_nr = nr_;
-  const bool changed = write_matrices(in, m);
+  const bool changed = write_matrices(in);
   write_bounds(in);
-  nv_ = m;
-  *matrices = (have_prev_ && !changed && old_nv == nv_ && old_nr == nr_) ? qp::Matrices::kUnchanged
-                                                                       : qp::Matrices::kChanged;
+  view->n = nv_;
+  if (nv_ == 0) {
+    have_prev_ = false;
+    return check_zero_solution(in);
+  }
+  *matrices = (have_prev_ && !changed && old_nr == nr_) ? qp::Matrices::kUnchanged
+                                                        : qp::Matrices::kChanged;
   have_prev_ = true;
   view->n = nv_;
   view->m = nr_;
@@ -247,8 +278,9 @@ DistributionStatus WrenchDistributionCore<T>::finish(qp::Status qp_status, const
     st = DistributionStatus::kOk;
   else if (qp_status == qp::Status::kInfeasible)
     st = DistributionStatus::kInfeasible;
-  for (int i = 0; i < nv_; ++i)
-    f[i] = (st == DistributionStatus::kOk && s_.zero_var[i] == 0) ? x[i] : T(0);
+  for (int i = 0; i < m_bal_; ++i) f[i] = T(0);
+  if (st == DistributionStatus::kOk)
+    for (int j = 0; j < nv_; ++j) f[s_.var_map[j]] = x[j];
   return st;
 }
 

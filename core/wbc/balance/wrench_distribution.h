@@ -64,7 +64,7 @@ struct DistributionStorage {
   T* A = nullptr;  ///< max_rows x max_vars
   T* l = nullptr;  ///< max_rows
   T* u = nullptr;  ///< max_rows
-  std::uint8_t* zero_var = nullptr;  ///< max_vars: 1 = variable of a released (a = 0) contact
+  int* var_map = nullptr;  ///< max_vars: F_bal index of each QP variable (released contacts have none)
 };
 
 /// The algorithm: builds the QP (build), maps core/qp's result back (finish).
@@ -75,26 +75,31 @@ class WrenchDistributionCore {
 
   /// Validates the input and writes P, q, A, l, u. On success returns kOk, sets *view and
   /// *matrices (kUnchanged only when P, A and the sizes are bit-identical to the last build).
+  /// Released contacts (a = 0) have no QP variables: their wrench is exactly 0. With every
+  /// contact released view->n is 0 and no QP runs: kOk if (5) and (7) hold at F_bal = 0 (to
+  /// the relative tolerance max(1e-9, 64 eps)), else kInfeasible (no variable can change the
+  /// residual: it is its own certificate).
   DistributionStatus build(const DistributionInput<T>& in, qp::ProblemView<T>* view,
                            qp::Matrices* matrices);
-  /// Maps the QP status; writes the m_bal solution (zeros unless kOk). Components of released
-  /// contacts (a = 0) are written as exactly 0: their rows force 0, the QP returns 0 to rounding.
+  /// Maps the QP status; writes the m_bal solution (zeros unless kOk; released contacts 0).
   DistributionStatus finish(qp::Status qp_status, const T* x, T* f_bal_out);
   /// Writes m zeros; m = the last build's m_bal (used after a failed build).
   void zero_output(T* f_bal_out, int m) const;
 
-  int num_vars() const { return nv_; }
+  int num_vars() const { return nv_; }  ///< QP variables (components of unreleased contacts)
   int num_rows() const { return nr_; }
   /// Forget the last matrices (the next build reports kChanged).
   void invalidate() { have_prev_ = false; }
 
  private:
   DistributionStatus validate_input(const DistributionInput<T>& in, int* m_bal) const;
-  bool write_matrices(const DistributionInput<T>& in, int m_bal);
+  bool write_matrices(const DistributionInput<T>& in);
+  DistributionStatus check_zero_solution(const DistributionInput<T>& in) const;
   void write_bounds(const DistributionInput<T>& in);
   DistributionStorage<T> s_;
   int nv_ = 0;
   int nr_ = 0;
+  int m_bal_ = 0;
   bool have_prev_ = false;
 };
 
@@ -124,7 +129,9 @@ class WrenchDistribution {
     qp::Matrices matrices = qp::Matrices::kChanged;
     status_ = f_bal_out == nullptr ? DistributionStatus::kInvalidInput
                                    : core_.build(in, &view, &matrices);
-    if (status_ != DistributionStatus::kOk) {
+    // Not built, or built with every contact released (view.n == 0: F_bal = 0, status from
+    // build): no QP runs.
+    if (status_ != DistributionStatus::kOk || view.n == 0) {
       qp_status_ = qp::Status::kNotSolved;
       iterations_ = 0;
       if (f_bal_out != nullptr) core_.zero_output(f_bal_out, in_dim(in));
@@ -139,7 +146,8 @@ class WrenchDistribution {
   DistributionStatus status() const { return status_; }
   qp::Status qp_status() const { return qp_status_; }  ///< kNotSolved if the QP did not run
   int iterations() const { return iterations_; }        ///< core/qp active-set steps
-  /// core/qp's objective 1/2 x'Px + q'x of the last solve (without the constant F_def'QF_def).
+  /// core/qp's objective 1/2 x'Px + q'x of the last QP that ran (P = Q, q = -Q F_def: half of
+  /// (5)'s objective minus the constant 1/2 F_def'Q F_def).
   T qp_objective() const { return solver_.objective(); }
   int num_vars() const { return core_.num_vars(); }
   int num_rows() const { return core_.num_rows(); }
@@ -168,7 +176,7 @@ class WrenchDistribution {
     s.A = A_;
     s.l = l_;
     s.u = u_;
-    s.zero_var = zero_var_;
+    s.var_map = var_map_;
     return s;
   }
 
@@ -177,7 +185,7 @@ class WrenchDistribution {
   T A_[kMaxRows * kMaxVars] = {};
   T l_[kMaxRows] = {};
   T u_[kMaxRows] = {};
-  std::uint8_t zero_var_[kMaxVars] = {};
+  int var_map_[kMaxVars] = {};
   Solver solver_;
   WrenchDistributionCore<T> core_;
   DistributionStatus status_ = DistributionStatus::kInvalidInput;
