@@ -254,7 +254,8 @@ StaticProblem make_static(Robot<R>& robot, const StaticCase& sc, bool torque_row
 /// Newton-Euler about the CoM (from the placements, not from Xi), the base rows of the static
 /// equation g(q) = J^T F (core/model's gravity), torque limits and the contact inequalities, all
 /// to the relative tolerance tol.
-void check_static(const StaticProblem& sp, const Vec& F, double tol) {
+void check_static(const StaticProblem& sp, const Vec& F, double tol,
+                  const std::vector<double>* act = nullptr) {
   const Eigen::Matrix<double, 6, 1> w = total_wrench(sp.contacts, sp.pls, sp.com, F);
   CHECK(std::fabs(w(2) - sp.mg) <= tol * sp.mg);
   CHECK(w.head(2).norm() <= tol * sp.mg);
@@ -266,9 +267,9 @@ void check_static(const StaticProblem& sp, const Vec& F, double tol) {
     for (int i = 0; i < sp.n; ++i) CHECK(std::fabs(tau(i)) <= sp.tau_max(i) * (1 + tol));
   }
   int o = 0;
-  for (const auto& c : sp.contacts) {
-    check_contact(c, 1.0, F.data() + o, tol);
-    o += balance_ref::dim(c.kind);
+  for (size_t k = 0; k < sp.contacts.size(); ++k) {
+    check_contact(sp.contacts[k], act != nullptr ? (*act)[k] : 1.0, F.data() + o, tol);
+    o += balance_ref::dim(sp.contacts[k].kind);
   }
 }
 
@@ -579,12 +580,16 @@ TEST(WrenchDistributionRandom, KktCertificateOnRandomContactSets) {
   std::vector<int> iters;
   int infeasible_built = 0, infeasible_reported = 0, torque_active = 0, dup = 0, rankdef = 0;
   double worst_primal = 0, worst_stat = 0, worst_gap = 0, worst_objdiff = 0;
+  std::int64_t heap = 0;
   for (int t = 0; t < kSets; ++t) {
     const bool infeasible = t % 20 == 7;
     const RandomSet s = make_random(r, infeasible);
     const int m = static_cast<int>(s.Xi.cols());
     Vec F = Vec::Constant(m, std::nan(""));
-    const DistributionStatus st = dist->solve(s.input(), F.data());
+    const DistributionInput<double> in = s.input();
+    test::AllocationCounter counter;
+    const DistributionStatus st = dist->solve(in, F.data());
+    heap += counter.allocations();
     for (int i = 0; i < m; ++i) CHECK(std::isfinite(F(i)));
     if (infeasible) {
       ++infeasible_built;
@@ -644,8 +649,293 @@ TEST(WrenchDistributionRandom, KktCertificateOnRandomContactSets) {
               static_cast<int>(iters.size()), dup, rankdef, torque_active, infeasible_reported,
               infeasible_built, median(iters), iters.empty() ? 0 : *std::max_element(iters.begin(), iters.end()),
               worst_primal, worst_stat, worst_gap, worst_objdiff);
+  CHECK(test::heap_counting_active());
+  LONGS_EQUAL(0, heap);
   LONGS_EQUAL(kSets - infeasible_built, static_cast<int>(iters.size()));
   LONGS_EQUAL(infeasible_built, infeasible_reported);
   CHECK(torque_active >= 50);
   CHECK(dup >= 50);
+}
+
+namespace {
+
+/// The humanoid leaning forward (as in the static test) with soles kSurface and knees kNormal
+/// (Table II), torque rows J^T with xi_rest = -g(q).
+StaticProblem humanoid_soles_knees(Robot<Humanoid>& h, bool torque_rows) {
+  using model::find_frame;
+  constexpr int ls = find_frame<Humanoid>("l_sole"), rs = find_frame<Humanoid>("r_sole");
+  constexpr int lk = find_frame<Humanoid>("l_knee_pad"), rk = find_frame<Humanoid>("r_knee_pad");
+  h.pose(Humanoid::kKey_stand);
+  h.q[3] = std::cos(0.03); h.q[5] = std::sin(0.03);
+  h.update();
+  const StaticCase sc = {"soles + knees", {foot_surface(ls), foot_surface(rs), knee_normal(lk), knee_normal(rk)},
+                         {Axes::kFloor, Axes::kFloor, Axes::kFlipped, Axes::kFlipped}};
+  return make_static(h, sc, torque_rows);
+}
+
+}  // namespace
+
+TEST_GROUP(WrenchDistributionRamp){};
+
+// The knees are activated at t = 0.1 s and released at t = 0.9 s with transition_time 0.5 s;
+// the distribution runs at 1 kHz on a fixed configuration.
+//
+// Bound. a(t) is C1 with |a'| <= 1.5 / T_r, so |a(t + dt) - a(t)| <= 1.5 dt / T_r. The QP's
+// solution depends on a only through the knees' bounds a fz_min <= f_z <= a fz_max. While a
+// knee's f_z is strictly inside them, a small change of a leaves the solution unchanged; while
+// it sits on one, f_z = a b (b <= fz_max) and the soles s take up the difference through (5):
+// with no sole or torque row active, s = argmin over G_s s = w - G_k k, so
+// ds/da = -W_s^-1 G_s' (G_s W_s^-1 G_s')^-1 G_k b. Hence per step
+//   |delta f_z, knee| <= 1.5 dt / T_r * fz_max,   |delta s_i| <= 1.5 dt / T_r * sum_k |S_ik| fz_max_k
+// with S = W_s^-1 G_s' (G_s W_s^-1 G_s')^-1 G_k (computed here from the grasp map), and the torque
+// tau = g - J^T F changes by at most |J^T| times those. The test checks that no sole or torque
+// row is active during the run (the premise of S), so the bound is the derived one, and that
+// switching the knees on in one step would break it by more than 10x.
+TEST(WrenchDistributionRamp, PerMillisecondChangeBelowDerivedBound) {
+  std::unique_ptr<Robot<Humanoid>> h(new Robot<Humanoid>());
+  const StaticProblem sp = humanoid_soles_knees(*h, true);
+  const double Tr = sp.contacts[2].transition_time, dt = 1e-3;
+  // S: soles = columns 0..11 of the grasp map, knees = 12, 13.
+  const Mat Gs = sp.Xi.topLeftCorner(6, 12), Gk = sp.Xi.block(0, 12, 6, 2);
+  Vec ws(12);
+  for (int i = 0; i < 12; ++i) ws(i) = sp.contacts[i / 6].weight[i % 6];
+  const Mat Wi = ws.cwiseInverse().asDiagonal();
+  const Mat S = Wi * Gs.transpose() * (Gs * Wi * Gs.transpose()).inverse() * Gk;
+  const double da = 1.5 * dt / Tr;
+  Vec bound(14);
+  for (int i = 0; i < 12; ++i) bound(i) = da * (S.row(i).cwiseAbs().sum() * 900);
+  bound(12) = bound(13) = da * 900;
+  const Vec tau_bound = sp.jt.cwiseAbs() * bound;
+
+  std::unique_ptr<Dist> dist(new Dist());
+  ContactActivation<double> knee(Tr);
+  std::vector<double> act(4, 1.0);
+  DistributionInput<double> in = sp.input();
+  in.activation = act.data();
+  Vec F(14), prev(14);
+  Vec max_change = Vec::Zero(14), max_tau_change = Vec::Zero(sp.n);
+  std::int64_t heap = 0;
+  bool premise = true;
+  double plateau = 0;
+  for (int step = 0; step <= 1600; ++step) {
+    const double t = step * dt;
+    if (step == 100) knee.activate(t);
+    if (step == 900) knee.release(t);
+    act[2] = act[3] = knee.value(t);
+    test::AllocationCounter counter;
+    const DistributionStatus st = dist->solve(in, F.data());
+    heap += counter.allocations();
+    CHECK(st == DistributionStatus::kOk);
+    if (t < 0.1 || t >= 0.9 + Tr) {  // released: exactly zero
+      CHECK(F(12) == 0.0 && F(13) == 0.0);
+    }
+    if (step > 0) {
+      max_change = max_change.cwiseMax((F - prev).cwiseAbs());
+      max_tau_change = max_tau_change.cwiseMax((sp.jt * (F - prev)).cwiseAbs());
+    }
+    prev = F;
+    if (step == 700) plateau = F(12);
+    // Premise of S: no sole row and no torque row active.
+    const balance_ref::Problem p = balance_ref::build(sp.contacts, act, sp.Xi, sp.rest, sp.wu, sp.tau_max);
+    const Vec slack = p.h - p.G * F;
+    for (int i = 0; i < 2 * 11; ++i) premise &= slack(i) > 1e-6 * 900;  // the soles' 22 rows come first
+    for (int i = p.G.rows() - 2 * sp.n; i < p.G.rows(); ++i) premise &= slack(i) > 1e-6;
+    check_static(sp, F, 1e-8, &act);
+    for (int k = 2; k < 4; ++k) {
+      CHECK(F(10 + k) >= act[k] * 50 * (1 - 1e-9) - 1e-9);
+      CHECK(F(10 + k) <= act[k] * 900 * (1 + 1e-9) + 1e-9);
+    }
+  }
+  CHECK(test::heap_counting_active());
+  LONGS_EQUAL(0, heap);
+  CHECK(premise);
+  double worst = 0;
+  for (int i = 0; i < 14; ++i) {
+    CHECK(max_change(i) <= bound(i) * (1 + 1e-6) + 1e-9);
+    if (bound(i) > 1e-6) worst = std::max(worst, max_change(i) / bound(i));
+  }
+  for (int i = 0; i < sp.n; ++i) CHECK(max_tau_change(i) <= tau_bound(i) * (1 + 1e-6) + 1e-9);
+  // Without the ramp: the a = 0 -> 1 step.
+  act[2] = act[3] = 0;
+  Vec F0(14), F1(14);
+  CHECK(dist->solve(in, F0.data()) == DistributionStatus::kOk);
+  act[2] = act[3] = 1;
+  CHECK(dist->solve(in, F1.data()) == DistributionStatus::kOk);
+  const double step_ratio = ((F1 - F0).cwiseAbs().cwiseQuotient(bound)).maxCoeff();
+  std::printf("\nramp: knee f_z %.1f N when active, max change %.3f N/ms (bound %.3f); worst component "
+              "change / bound %.3f (components with bound > 1e-6); largest torque change %.3f N m/ms; "
+              "a one-step switch would be %.0fx the bound\n", plateau,
+              std::max(max_change(12), max_change(13)), bound(12), worst, max_tau_change.maxCoeff(), step_ratio);
+  CHECK(step_ratio > 10);
+}
+
+TEST_GROUP(WrenchDistributionApi){};
+
+// kUnchanged only when P and A are bit-identical: a change of activation a (bounds only) keeps
+// the matrices, a change of Xi, a weight or the set of released contacts does not.
+TEST(WrenchDistributionApi, MatricesUnchangedOnlyWhenBitIdentical) {
+  std::unique_ptr<Robot<Humanoid>> h(new Robot<Humanoid>());
+  StaticProblem sp = humanoid_soles_knees(*h, false);
+  constexpr int kV = 36, kR = 6 + kMaxContactRows * 6;
+  std::vector<double> P(kV * kV), q(kV), A(kR * kV), l(kR), u(kR);
+  std::vector<int> map(kV);
+  DistributionStorage<double> st;
+  st.max_contacts = 6; st.max_joints = 0; st.max_vars = kV; st.max_rows = kR;
+  st.P = P.data(); st.q = q.data(); st.A = A.data(); st.l = l.data(); st.u = u.data(); st.var_map = map.data();
+  WrenchDistributionCore<double> core(st);
+  std::vector<double> act = {1, 1, 0.3, 0.3};
+  DistributionInput<double> in = sp.input();
+  in.activation = act.data();
+  qp::ProblemView<double> v;
+  qp::Matrices mat = qp::Matrices::kUnchanged;
+  CHECK(core.build(in, &v, &mat) == DistributionStatus::kOk);
+  CHECK(mat == qp::Matrices::kChanged);  // first build
+  LONGS_EQUAL(14, v.n);
+  LONGS_EQUAL(6 + 2 * 11 + 2, v.m);
+  CHECK(core.build(in, &v, &mat) == DistributionStatus::kOk);
+  CHECK(mat == qp::Matrices::kUnchanged);
+  act[2] = 0.7;
+  CHECK(core.build(in, &v, &mat) == DistributionStatus::kOk);
+  CHECK(mat == qp::Matrices::kUnchanged);
+  sp.Xi(3, 4) += 1e-15;
+  CHECK(core.build(in, &v, &mat) == DistributionStatus::kOk);
+  CHECK(mat == qp::Matrices::kChanged);
+  sp.contacts[0].weight[1] *= 2;
+  CHECK(core.build(in, &v, &mat) == DistributionStatus::kOk);
+  CHECK(mat == qp::Matrices::kChanged);
+  act[2] = 0;  // left knee released: one variable fewer
+  CHECK(core.build(in, &v, &mat) == DistributionStatus::kOk);
+  CHECK(mat == qp::Matrices::kChanged);
+  LONGS_EQUAL(13, v.n);
+}
+
+TEST(WrenchDistributionApi, BadInputGivesStatusesAndNoNaN) {
+  std::unique_ptr<Robot<Humanoid>> h(new Robot<Humanoid>());
+  const StaticProblem base = humanoid_soles_knees(*h, true);
+  std::unique_ptr<Dist> dist(new Dist());
+  auto run = [&](StaticProblem sp, const std::vector<double>* act, int num_contacts, int n) {
+    int written = 0;  // m_bal of the contacts passed (unknown kind: 0)
+    const int nc = num_contacts >= 0 ? num_contacts : static_cast<int>(sp.contacts.size());
+    for (int k = 0; k < nc; ++k) written += contact_dim(sp.contacts[static_cast<size_t>(k)].kind);
+    DistributionInput<double> in = sp.input();
+    if (act != nullptr) in.activation = act->data();
+    if (num_contacts >= 0) in.num_contacts = num_contacts;
+    if (n >= 0) in.n = n;
+    std::vector<double> F(64, std::nan(""));
+    const DistributionStatus st = dist->solve(in, F.data());
+    for (int i = 0; i < written; ++i) CHECK(F[static_cast<size_t>(i)] == 0.0);  // zeros, not NaN
+    CHECK(dist->qp_status() == qp::Status::kNotSolved);
+    return st;
+  };
+  StaticProblem sp = base;
+  sp.Xi(2, 3) = std::nan("");
+  CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
+  sp = base; sp.wu(1) = kInf;
+  CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
+  sp = base; sp.rest(8) = std::nan("");
+  CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
+  sp = base; sp.tau_max(3) = -1;
+  CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
+  sp = base; sp.tau_max(3) = std::nan("");
+  CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
+  sp = base; sp.contacts[1].fz_min = 1000;  // inverted bounds
+  CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
+  sp = base; sp.contacts[0].px_max = -0.1;  // inverted CoP box
+  CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
+  sp = base; sp.contacts[2].kind = static_cast<ContactKind>(5);
+  CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
+  const std::vector<double> bad_act = {1, 1, 1.5, 1};
+  CHECK(run(base, &bad_act, -1, -1) == DistributionStatus::kInvalidInput);
+  const std::vector<double> nan_act = {1, std::nan(""), 1, 1};
+  CHECK(run(base, &nan_act, -1, -1) == DistributionStatus::kInvalidInput);
+  CHECK(run(base, nullptr, 0, -1) == DistributionStatus::kInvalidInput);
+  CHECK(run(base, nullptr, -1, kMaxJ + 1) == DistributionStatus::kCapacityExceeded);
+  // Too many contacts: 7 > MaxContacts (the storage behind the pointer has 7 entries).
+  sp = base;
+  std::vector<ContactSpec<double>> seven(7, base.contacts[0]);
+  sp.contacts = seven;
+  CHECK(run(sp, nullptr, 7, -1) == DistributionStatus::kCapacityExceeded);
+  // Null output.
+  DistributionInput<double> in = base.input();
+  CHECK(dist->solve(in, nullptr) == DistributionStatus::kInvalidInput);
+  // A valid input afterwards solves (the instance recovers).
+  Vec F(base.m);
+  CHECK(dist->solve(base.input(), F.data()) == DistributionStatus::kOk);
+  check_static(base, F, 1e-8);
+}
+
+// Released contacts only: F = 0 is the answer when (5) holds at 0, kInfeasible otherwise.
+TEST(WrenchDistributionApi, AllReleased) {
+  std::unique_ptr<Robot<Humanoid>> h(new Robot<Humanoid>());
+  StaticProblem sp = humanoid_soles_knees(*h, false);
+  std::unique_ptr<Dist> dist(new Dist());
+  std::vector<double> act(4, 0.0);
+  DistributionInput<double> in = sp.input();
+  in.activation = act.data();
+  Vec F = Vec::Constant(sp.m, 1.0);
+  CHECK(dist->solve(in, F.data()) == DistributionStatus::kInfeasible);  // the weight is unsupported
+  CHECK(F.cwiseAbs().maxCoeff() == 0.0);
+  sp.wu.setZero();
+  in = sp.input();
+  in.activation = act.data();
+  F.setConstant(1.0);
+  CHECK(dist->solve(in, F.data()) == DistributionStatus::kOk);
+  CHECK(F.cwiseAbs().maxCoeff() == 0.0);
+}
+
+TEST_GROUP(WrenchDistributionFloat){};
+
+// The float instantiation on the static cases: same checks, float-appropriate tolerance.
+TEST(WrenchDistributionFloat, StaticCasesToFloatTolerance) {
+  std::unique_ptr<Robot<Humanoid>> h(new Robot<Humanoid>());
+  std::unique_ptr<Robot<Quadruped>> r(new Robot<Quadruped>());
+  using model::find_frame;
+  constexpr int fl = find_frame<Quadruped>("FL_foot"), fr = find_frame<Quadruped>("FR_foot");
+  constexpr int rl = find_frame<Quadruped>("RL_foot"), rr = find_frame<Quadruped>("RR_foot");
+  r->pose(Quadruped::kKey_stand);
+  r->update();
+  const StaticCase four = {"4 feet", {foot_point(fl), foot_point(fr), foot_point(rl), foot_point(rr)},
+                           {Axes::kFloor, Axes::kFloor, Axes::kFloor, Axes::kFloor}};
+  const std::vector<StaticProblem> cases = {humanoid_soles_knees(*h, false), humanoid_soles_knees(*h, true),
+                                            make_static(*r, four, true)};
+  std::unique_ptr<DistF> dist(new DistF());
+  double worst = 0;
+  for (const StaticProblem& sp : cases) {
+    std::vector<ContactSpec<float>> cf;
+    for (const auto& c : sp.contacts) {
+      ContactSpec<float> f;
+      f.kind = c.kind; f.frame = c.frame;
+      f.fz_min = static_cast<float>(c.fz_min); f.fz_max = static_cast<float>(c.fz_max);
+      f.mu = static_cast<float>(c.mu);
+      f.px_min = static_cast<float>(c.px_min); f.px_max = static_cast<float>(c.px_max);
+      f.py_min = static_cast<float>(c.py_min); f.py_max = static_cast<float>(c.py_max);
+      for (int i = 0; i < 6; ++i) {
+        f.weight[i] = static_cast<float>(c.weight[i]);
+        f.f_def[i] = static_cast<float>(c.f_def[i]);
+      }
+      f.transition_time = static_cast<float>(c.transition_time);
+      f.mu_torsion = static_cast<float>(c.mu_torsion);
+      cf.push_back(f);
+    }
+    const Eigen::MatrixXf Xi = sp.Xi.cast<float>();
+    const Eigen::VectorXf rest = sp.rest.cast<float>(), wu = sp.wu.cast<float>(), tm = sp.tau_max.cast<float>();
+    DistributionInput<float> in;
+    in.contacts = cf.data();
+    in.num_contacts = static_cast<int>(cf.size());
+    in.xi_bal = Xi.data();
+    in.xi_rest = rest.data();
+    in.wrench_u = wu.data();
+    in.tau_max = tm.data();
+    in.n = sp.n;
+    Eigen::VectorXf F(sp.m);
+    test::AllocationCounter counter;
+    const DistributionStatus st = dist->solve(in, F.data());
+    LONGS_EQUAL(0, counter.allocations());
+    CHECK(st == DistributionStatus::kOk);
+    const Vec Fd = F.cast<double>();
+    check_static(sp, Fd, 1e-5);
+    const Eigen::Matrix<double, 6, 1> w = total_wrench(sp.contacts, sp.pls, sp.com, Fd);
+    worst = std::max(worst, (w - sp.wu).cwiseAbs().maxCoeff() / sp.mg);
+  }
+  std::printf("\nfloat static cases: worst Newton-Euler residual / (m g) %.1e\n", worst);
 }

@@ -33,8 +33,9 @@ T max_abs(T a, T b) {
   return x > y ? x : y;
 }
 
-/// Writes rows of A (row-major, leading dimension lda, ncols active columns) and remembers
-/// whether any entry differs bit for bit from what was there (the kUnchanged decision).
+/// Writes rows of A (row-major, leading dimension lda, ncols active columns), each entry once,
+/// and remembers whether any entry differs bit for bit from what was there (the kUnchanged
+/// decision).
 template <class T>
 struct RowWriter {
   T* A;
@@ -51,21 +52,20 @@ struct RowWriter {
       *dst = v;
     }
   }
-  /// Starts a row: zeroes its ncols entries and sets its bounds.
+  /// Next row with bounds [lo, hi]; the caller writes each of its ncols entries once (put).
   T* begin(T lo, T hi) {
     T* r = A + row * lda;
-    for (int j = 0; j < ncols; ++j) put(r + j, T(0));
     l[row] = lo;
     u[row] = hi;
     ++row;
     return r;
   }
-  /// Two-sided row  c1 x_j1 + c2 x_j2  in [lo, hi].
-  void pair(int j1, T c1, int j2, T c2, T lo, T hi) {
+  /// Sparse row  c1 x_j1 + c2 x_j2  in [lo, hi] (j2 < 0: one entry).
+  void sparse(int j1, T c1, int j2, T c2, T lo, T hi) {
     T* r = begin(lo, hi);
-    put(r + j1, c1);
-    put(r + j2, c2);
+    for (int j = 0; j < ncols; ++j) put(r + j, j == j1 ? c1 : j == j2 ? c2 : T(0));
   }
+  void pair(int j1, T c1, int j2, T c2, T lo, T hi) { sparse(j1, c1, j2, c2, lo, hi); }
 };
 
 /// Rows (6) of one contact whose first component is column o. Row order (README "Contact
@@ -75,7 +75,7 @@ template <class T>
 void contact_rows(const ContactSpec<T>& c, int o, T a, RowWriter<T>& w) {
   const T inf = T(qp::kInfinity);
   const int iz = o + contact_fz_index(c.kind);
-  w.put(w.begin(a * c.fz_min, a * c.fz_max) + iz, T(1));  // a fz_min <= f_z <= a fz_max
+  w.sparse(iz, T(1), -1, T(0), a * c.fz_min, a * c.fz_max);  // a fz_min <= f_z <= a fz_max
   if (c.kind == ContactKind::kNormal) return;
   for (int t = 0; t < 2; ++t) {               // |f_t| <= mu f_z as two one-sided rows each
     w.pair(o + t, T(1), iz, -c.mu, -inf, T(0));  // f_t - mu f_z <= 0

@@ -123,7 +123,8 @@ class WrenchDistribution {
   WrenchDistribution& operator=(const WrenchDistribution&) = delete;
 
   /// Solves (5)-(7). f_bal_out: m_bal values (balancing_dim of the contacts), written on every
-  /// status (zeros unless kOk; nothing if f_bal_out is null, which gives kInvalidInput).
+  /// status: zeros unless kOk (a contact of unknown kind counts 0 components; f_bal_out null
+  /// gives kInvalidInput).
   DistributionStatus solve(const DistributionInput<T>& in, T* f_bal_out) {
     qp::ProblemView<T> view;
     qp::Matrices matrices = qp::Matrices::kChanged;
@@ -160,10 +161,12 @@ class WrenchDistribution {
   }
 
  private:
+  /// m_bal as far as it is defined: contacts of unknown kind count 0.
   static int in_dim(const DistributionInput<T>& in) {
-    if (in.contacts == nullptr || in.num_contacts <= 0 || in.num_contacts > MaxContacts) return 0;
-    const int m = balancing_dim(in.contacts, in.num_contacts);
-    return m > 0 ? m : 0;
+    if (in.contacts == nullptr || in.num_contacts <= 0) return 0;
+    int m = 0;
+    for (int k = 0; k < in.num_contacts; ++k) m += contact_dim(in.contacts[k].kind);
+    return m;
   }
   DistributionStorage<T> storage() {
     DistributionStorage<T> s;
