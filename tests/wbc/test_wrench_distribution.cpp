@@ -14,6 +14,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <iostream>
 #include <limits>
 #include <memory>
 #include <random>
@@ -193,63 +195,93 @@ struct StaticCase {
   std::vector<Axes> axes;
 };
 
-/// Solves one static case (optionally with torque rows J^T and the joint gravity torques as
-/// xi_rest) and checks Newton-Euler about the CoM, the base rows of g(q) - J^T F, and the
-/// contact inequalities.
-template <class R>
-void run_static(Robot<R>& robot, const StaticCase& sc, bool torque_rows, Dist& dist) {
+/// One static case as the distribution's input: Xi's top rows are the grasp map about the CoM
+/// (from the contact placements); with torque rows, the bottom rows are J^T (joint part, from
+/// core/model's frame Jacobians) and xi_rest's tail is -g(q), so Xi_l F + xi_rest = J^T F - g
+/// = -tau, the static joint torque, limited by the robot's torque limits.
+struct StaticProblem {
+  std::vector<ContactSpec<double>> contacts;
   std::vector<Placement> pls;
-  for (size_t k = 0; k < sc.contacts.size(); ++k) pls.push_back(robot.place(sc.contacts[k].frame, sc.axes[k]));
+  Eigen::Vector3d com;
+  Mat Xi, base, jt;
+  Vec rest, wu, tau_max, g;
+  double mg = 0;
+  int n = 0, m = 0;
+  DistributionInput<double> input() const {
+    DistributionInput<double> in;
+    in.contacts = contacts.data();
+    in.num_contacts = static_cast<int>(contacts.size());
+    in.xi_bal = Xi.data();
+    in.xi_rest = rest.data();
+    in.wrench_u = wu.data();
+    in.tau_max = tau_max.data();
+    in.n = n;
+    return in;
+  }
+};
+
+template <class R>
+StaticProblem make_static(Robot<R>& robot, const StaticCase& sc, bool torque_rows) {
+  StaticProblem sp;
+  sp.contacts = sc.contacts;
+  sp.com = robot.com;
+  for (size_t k = 0; k < sc.contacts.size(); ++k) sp.pls.push_back(robot.place(sc.contacts[k].frame, sc.axes[k]));
   Mat top(6, 0);
   for (size_t k = 0; k < sc.contacts.size(); ++k) {
-    const Mat G = grasp_columns(sc.contacts[k], pls[k], robot.com);
+    const Mat G = grasp_columns(sc.contacts[k], sp.pls[k], robot.com);
     top.conservativeResize(6, top.cols() + G.cols());
     top.rightCols(G.cols()) = G;
   }
-  const int m = static_cast<int>(top.cols());
-  Mat base;
-  const Mat jt = robot.joint_map(sc.contacts, pls, &base);
-  const int n = torque_rows ? R::kNumJoints : 0;
-  Mat Xi(6 + n, m);
-  Xi.topRows(6) = top;
-  Vec rest = Vec::Zero(6 + n), tau_max(n);
+  sp.m = static_cast<int>(top.cols());
+  sp.jt = robot.joint_map(sc.contacts, sp.pls, &sp.base);
+  sp.g = robot.data.g;
+  sp.n = torque_rows ? R::kNumJoints : 0;
+  sp.Xi.resize(6 + sp.n, sp.m);
+  sp.Xi.topRows(6) = top;
+  sp.rest = Vec::Zero(6 + sp.n);
+  sp.tau_max.resize(sp.n);
   if (torque_rows) {
-    Xi.bottomRows(n) = jt;  // -tau = J^T F - g(q) (static torques), so xi_rest = -g
-    rest.tail(n) = -robot.data.g.tail(n);
-    for (int i = 0; i < n; ++i) tau_max(i) = R::kJoints[i].torque_limit;
+    sp.Xi.bottomRows(sp.n) = sp.jt;
+    sp.rest.tail(sp.n) = -sp.g.tail(sp.n);
+    for (int i = 0; i < sp.n; ++i) sp.tau_max(i) = R::kJoints[i].torque_limit;
   }
-  const double mg = robot.model.mass() * 9.81;
-  Vec wu = Vec::Zero(6);
-  wu(2) = mg;  // sum of contact forces = -m g0 = (0, 0, m |g|); moments about the CoM = 0
-  DistributionInput<double> in;
-  in.contacts = sc.contacts.data();
-  in.num_contacts = static_cast<int>(sc.contacts.size());
-  in.xi_bal = Xi.data();
-  in.xi_rest = rest.data();
-  in.wrench_u = wu.data();
-  in.tau_max = tau_max.data();
-  in.n = n;
-  Vec F(m);
-  const DistributionStatus st = dist.solve(in, F.data());
-  if (st != DistributionStatus::kOk) std::printf("%s: %s (qp %s)\n", sc.name, to_string(st), qp::to_string(dist.qp_status()));
-  CHECK(st == DistributionStatus::kOk);
-  // Newton-Euler about the CoM, computed from the contact placements (not from Xi).
-  const Eigen::Matrix<double, 6, 1> w = total_wrench(sc.contacts, pls, robot.com, F);
-  CHECK(std::fabs(w(2) - mg) <= 1e-8 * mg);
-  CHECK(w.head(2).norm() <= 1e-8 * mg);
-  CHECK(w.tail(3).norm() <= 1e-8 * mg * 1.0);  // moments in N m; lever arms ~1 m
-  // Base rows of the static equation g(q) = J^T F (core/model's gravity, base coordinates).
-  const Vec base_res = robot.data.g.head(6) - base * F;
-  CHECK(base_res.norm() <= 1e-8 * mg);
-  if (torque_rows) {
-    const Vec tau = robot.data.g.tail(n) - jt * F;
-    for (int i = 0; i < n; ++i) CHECK(std::fabs(tau(i)) <= tau_max(i) * (1 + 1e-9));
+  sp.mg = robot.model.mass() * 9.81;
+  sp.wu = Vec::Zero(6);
+  sp.wu(2) = sp.mg;  // sum of contact forces = -m g0 = (0, 0, m |g|); moments about the CoM = 0
+  return sp;
+}
+
+/// Newton-Euler about the CoM (from the placements, not from Xi), the base rows of the static
+/// equation g(q) = J^T F (core/model's gravity), torque limits and the contact inequalities, all
+/// to the relative tolerance tol.
+void check_static(const StaticProblem& sp, const Vec& F, double tol,
+                  const std::vector<double>* act = nullptr) {
+  const Eigen::Matrix<double, 6, 1> w = total_wrench(sp.contacts, sp.pls, sp.com, F);
+  CHECK(std::fabs(w(2) - sp.mg) <= tol * sp.mg);
+  CHECK(w.head(2).norm() <= tol * sp.mg);
+  CHECK(w.tail(3).norm() <= tol * sp.mg * 1.0);  // N m: lever arms are ~1 m
+  const Vec base_res = sp.g.head(6) - sp.base * F;
+  CHECK(base_res.norm() <= tol * sp.mg);
+  if (sp.n > 0) {
+    const Vec tau = sp.g.tail(sp.n) - sp.jt * F;
+    for (int i = 0; i < sp.n; ++i) CHECK(std::fabs(tau(i)) <= sp.tau_max(i) * (1 + tol));
   }
   int o = 0;
-  for (const auto& c : sc.contacts) {
-    check_contact(c, 1.0, F.data() + o, 1e-9);
-    o += balance_ref::dim(c.kind);
+  for (size_t k = 0; k < sp.contacts.size(); ++k) {
+    check_contact(sp.contacts[k], act != nullptr ? (*act)[k] : 1.0, F.data() + o, tol);
+    o += balance_ref::dim(sp.contacts[k].kind);
   }
+}
+
+template <class R>
+void run_static(Robot<R>& robot, const StaticCase& sc, bool torque_rows, Dist& dist) {
+  const StaticProblem sp = make_static(robot, sc, torque_rows);
+  Vec F(sp.m);
+  const DistributionStatus st = dist.solve(sp.input(), F.data());
+  if (st != DistributionStatus::kOk)
+    std::printf("%s: %s (qp %s)\n", sc.name, to_string(st), qp::to_string(dist.qp_status()));
+  CHECK(st == DistributionStatus::kOk);
+  check_static(sp, F, 1e-8);
 }
 
 }  // namespace
@@ -378,4 +410,532 @@ TEST(WrenchDistributionStatic, QuadrupedFourAndThreeFeet) {
   r->update();
   run_static(*r, three, false, *dist);
   run_static(*r, three, true, *dist);
+}
+
+namespace {
+
+/// A random contact set, feasible by construction (F0 satisfies every row) unless built
+/// infeasible on purpose (then the test's own bound proves it, see make_infeasible).
+struct RandomSet {
+  std::vector<ContactSpec<double>> cs;
+  std::vector<double> act;
+  Mat Xi;
+  Vec rest, wu, tau_max;
+  bool infeasible = false;
+  bool duplicated = false;
+  bool rank_deficient = false;
+  DistributionInput<double> input() const {
+    DistributionInput<double> in;
+    in.contacts = cs.data();
+    in.num_contacts = static_cast<int>(cs.size());
+    in.activation = act.data();
+    in.xi_bal = Xi.data();
+    in.xi_rest = rest.size() ? rest.data() : nullptr;
+    in.wrench_u = wu.data();
+    in.tau_max = tau_max.data();
+    in.n = static_cast<int>(Xi.rows()) - 6;
+    return in;
+  }
+};
+
+struct Rng {
+  std::mt19937 gen;
+  explicit Rng(unsigned seed) : gen(seed) {}
+  double u(double a, double b) { return std::uniform_real_distribution<double>(a, b)(gen); }
+  int i(int a, int b) { return std::uniform_int_distribution<int>(a, b)(gen); }
+  double logu(double a, double b) { return std::exp(u(std::log(a), std::log(b))); }
+  Eigen::Matrix3d rotation() {
+    Eigen::Quaterniond q(u(-1, 1), u(-1, 1), u(-1, 1), u(-1, 1));
+    q.normalize();
+    return q.toRotationMatrix();
+  }
+  Mat dense(int r, int c) {
+    Mat M(r, c);
+    for (int a = 0; a < r; ++a)
+      for (int b = 0; b < c; ++b) M(a, b) = u(-1, 1);
+    return M;
+  }
+};
+
+ContactSpec<double> random_spec(Rng& r) {
+  const int kk = r.i(0, 2);
+  ContactSpec<double> c;
+  c.kind = kk == 0 ? ContactKind::kPoint : kk == 1 ? ContactKind::kSurface : ContactKind::kNormal;
+  c.frame = r.i(0, 15);
+  c.fz_min = r.i(0, 3) == 0 ? 0 : r.u(0, 60);
+  c.fz_max = c.fz_min + r.u(20, 900);
+  c.mu = r.u(0.1, 1.0);
+  c.px_min = -r.u(0.01, 0.15); c.px_max = r.u(0.01, 0.15);
+  c.py_min = -r.u(0.01, 0.06); c.py_max = r.u(0.01, 0.06);
+  if (r.i(0, 9) == 0) { c.px_min = 0.02; c.px_max = 0.08; }  // area not containing the origin
+  if (r.i(0, 4) == 0) c.mu_torsion = r.u(0, 0.05);
+  const bool force_cheap = r.i(0, 1) == 0;  // Table II style: forces 1e-3, moments 1
+  for (int i = 0; i < 6; ++i) {
+    c.weight[i] = force_cheap ? (i < 3 ? 1e-3 : 1.0) : r.logu(1e-3, 1.0);
+    if (c.kind == ContactKind::kNormal && i == 0 && force_cheap) c.weight[0] = 1e-3;
+    c.f_def[i] = r.i(0, 1) == 0 ? 0 : (i < 3 ? r.u(-50, 200) : r.u(-5, 5));
+  }
+  c.transition_time = 0.5;
+  return c;
+}
+
+/// A wrench inside the contact model scaled by a.
+void feasible_wrench(Rng& r, const ContactSpec<double>& c, double a, double* f) {
+  const double fz = a * (c.fz_min + r.u(0, 1) * (c.fz_max - c.fz_min));
+  if (c.kind == ContactKind::kNormal) { f[0] = fz; return; }
+  f[0] = c.mu * fz * r.u(-1, 1);
+  f[1] = c.mu * fz * r.u(-1, 1);
+  f[2] = fz;
+  if (c.kind != ContactKind::kSurface) return;
+  f[3] = fz * r.u(c.py_min, c.py_max);
+  f[4] = -fz * r.u(c.px_min, c.px_max);
+  f[5] = balance_ref::torsion(c) * fz * r.u(-1, 1);
+}
+
+RandomSet make_random(Rng& r, bool infeasible) {
+  RandomSet s;
+  const int nc = r.i(2, 6);
+  std::vector<Placement> pls;
+  for (int k = 0; k < nc; ++k) {
+    s.cs.push_back(random_spec(r));
+    const double roll = r.u(0, 1);
+    s.act.push_back(infeasible || roll < 0.6 ? 1.0 : roll < 0.8 ? r.u(0, 1) : 0.0);
+    Placement p{r.rotation(), Eigen::Vector3d(r.u(-0.6, 0.6), r.u(-0.6, 0.6), r.u(-1.0, 0.2))};
+    if (k > 0 && r.i(0, 3) == 0) {  // redundant: a second contact on the same frame
+      p = pls[static_cast<size_t>(r.i(0, k - 1))];
+      s.duplicated = true;
+    }
+    pls.push_back(p);
+  }
+  int m = 0;
+  for (const auto& c : s.cs) m += balance_ref::dim(c.kind);
+  const int n = r.i(0, 3) == 0 ? 0 : r.i(1, 12);
+  s.Xi.resize(6 + n, m);
+  const bool geometric = infeasible || r.i(0, 1) == 0;
+  if (geometric) {
+    int o = 0;
+    for (int k = 0; k < nc; ++k) {
+      const Mat G = grasp_columns(s.cs[k], pls[k], Eigen::Vector3d::Zero());
+      s.Xi.block(0, o, 6, G.cols()) = G;
+      o += static_cast<int>(G.cols());
+    }
+  } else {  // dense, rank-deficient top rows: rank <= 5
+    const int rank = r.i(1, std::min(5, m));
+    s.Xi.topRows(6) = r.dense(6, rank) * r.dense(rank, m);
+    s.rank_deficient = true;
+  }
+  if (n > 0) {
+    const int rb = r.i(1, std::min(n, m));
+    s.Xi.bottomRows(n) = 3.0 * r.dense(n, rb) * r.dense(rb, m);
+  }
+  if (r.i(0, 1) == 0) {
+    s.rest.resize(6 + n);
+    for (int i = 0; i < 6 + n; ++i) s.rest(i) = r.u(-20, 20);
+  }
+  Vec rest = Vec::Zero(6 + n);
+  if (s.rest.size()) rest = s.rest;
+  Vec F0(m);
+  int o = 0;
+  for (int k = 0; k < nc; ++k) {
+    feasible_wrench(r, s.cs[k], s.act[k], F0.data() + o);
+    o += balance_ref::dim(s.cs[k].kind);
+  }
+  s.wu = s.Xi.topRows(6) * F0 + rest.head(6);
+  s.tau_max.resize(n);
+  const Vec t0 = (s.Xi.bottomRows(n) * F0 + rest.tail(n)).cwiseAbs();
+  for (int i = 0; i < n; ++i) {
+    const int mode = r.i(0, 9);
+    s.tau_max(i) = mode == 0 ? kInf : mode < 4 ? t0(i) : mode < 7 ? t0(i) * (1 + 0.2 * r.u(0, 1)) : 3 * t0(i) + 10;
+  }
+  if (infeasible) {
+    // World z force of a contact <= fz_max (|n_z| + mu (|t1_z| + |t2_z|)) (pyramid, f_z <= a fz_max):
+    // demand 20 % more than the sum of these bounds.
+    double zmax = 0;
+    for (int k = 0; k < nc; ++k) {
+      const Eigen::Matrix3d& R = pls[k].R;
+      const ContactSpec<double>& c = s.cs[k];
+      zmax += c.fz_max * (std::fabs(R(2, 2)) +
+                          (c.kind == ContactKind::kNormal ? 0 : c.mu * (std::fabs(R(2, 0)) + std::fabs(R(2, 1)))));
+    }
+    s.wu(2) = rest(2) + 1.2 * zmax + 1;
+    s.infeasible = true;
+  }
+  return s;
+}
+
+double median(std::vector<int> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+}  // namespace
+
+TEST_GROUP(WrenchDistributionRandom){};
+
+// 600 random sets (30 infeasible by construction) against the test's KKT certificate.
+TEST(WrenchDistributionRandom, KktCertificateOnRandomContactSets) {
+  std::unique_ptr<Dist> dist(new Dist());
+  Rng r(20261217);
+  const int kSets = 600;
+  std::vector<int> iters;
+  int infeasible_built = 0, infeasible_reported = 0, torque_active = 0, dup = 0, rankdef = 0;
+  double worst_primal = 0, worst_stat = 0, worst_gap = 0, worst_objdiff = 0;
+  std::int64_t heap = 0;
+  for (int t = 0; t < kSets; ++t) {
+    const bool infeasible = t % 20 == 7;
+    const RandomSet s = make_random(r, infeasible);
+    const int m = static_cast<int>(s.Xi.cols());
+    Vec F = Vec::Constant(m, std::nan(""));
+    const DistributionInput<double> in = s.input();
+    test::AllocationCounter counter;
+    const DistributionStatus st = dist->solve(in, F.data());
+    heap += counter.allocations();
+    for (int i = 0; i < m; ++i) CHECK(std::isfinite(F(i)));
+    if (infeasible) {
+      ++infeasible_built;
+      if (st == DistributionStatus::kInfeasible) ++infeasible_reported;
+      continue;
+    }
+    if (st != DistributionStatus::kOk) {
+      const auto res = dist->solver().result();
+      std::printf("set %d: %s (qp %s), m %d n %d dup %d rankdef %d it %d kkt rel primal %.2e stat %.2e compl %.2e\n", t, to_string(st), qp::to_string(dist->qp_status()), m,
+                  static_cast<int>(s.Xi.rows()) - 6, s.duplicated, s.rank_deficient, res.iterations, res.kkt.rel_primal, res.kkt.rel_stationarity, res.kkt.rel_complementarity);
+      if (std::getenv("DUMP")) {
+        for (size_t k = 0; k < s.cs.size(); ++k) std::printf(" c%zu kind %d a %g fz %g..%g mu %g\n", k, int(s.cs[k].kind), s.act[k], s.cs[k].fz_min, s.cs[k].fz_max, s.cs[k].mu);
+        std::cout << s.Xi << "\nwu " << s.wu.transpose() << "\n";
+      }
+    }
+    CHECK(st == DistributionStatus::kOk);
+    if (st != DistributionStatus::kOk) continue;
+    iters.push_back(dist->iterations());
+    dup += s.duplicated;
+    rankdef += s.rank_deficient;
+    const balance_ref::Problem p = balance_ref::build(s.cs, s.act, s.Xi, s.rest, s.wu, s.tau_max);
+    const balance_ref::Certificate c = balance_ref::certify(p, F);
+    worst_primal = std::max(worst_primal, c.primal_rel);
+    worst_stat = std::max(worst_stat, c.stationarity_rel);
+    worst_gap = std::max(worst_gap, c.gap_rel);
+    // core/qp's objective 1/2 F'QF - F_def'QF = the reference's minus 1/2 F_def'Q F_def.
+    const double shift = 0.5 * p.fd.cwiseProduct(p.w).dot(p.fd);
+    const bool qp_ran = dist->qp_status() != qp::Status::kNotSolved;  // not: every contact released
+    const double objdiff = !qp_ran ? 0 : std::fabs(dist->qp_objective() + shift - c.objective) /
+                                             std::max({std::fabs(c.objective), shift, 1e-9});
+    if (objdiff > 1e-6) std::printf("set %d: objdiff %.2e qp %.6e ref %.6e shift %.6e\n", t, objdiff, dist->qp_objective(), c.objective, shift);
+    worst_objdiff = std::max(worst_objdiff, objdiff);
+    if (c.primal_rel > 1e-8 || c.stationarity_rel > 1e-6 || c.gap_rel > 1e-6)
+      std::printf("set %d: primal %.2e stat %.2e gap %.2e (active %d)\n", t, c.primal_rel,
+                  c.stationarity_rel, c.gap_rel, c.active);
+    CHECK(c.primal_rel <= 1e-8);
+    CHECK(c.stationarity_rel <= 1e-6);
+    CHECK(c.gap_rel <= 1e-6);
+    CHECK(objdiff <= 1e-6);
+    // A torque row (7) at its limit in this solution?
+    const int n = static_cast<int>(s.Xi.rows()) - 6;
+    Vec rest = Vec::Zero(6 + n);
+  if (s.rest.size()) rest = s.rest;
+    const Vec tau = s.Xi.bottomRows(n) * F + rest.tail(n);
+    bool hit = false;
+    for (int i = 0; i < n; ++i) hit |= std::isfinite(s.tau_max(i)) && std::fabs(tau(i)) >= s.tau_max(i) * (1 - 1e-9);
+    torque_active += hit;
+    int o = 0;
+    for (size_t k = 0; k < s.cs.size(); ++k) {
+      check_contact(s.cs[k], s.act[k], F.data() + o, 1e-8);
+      o += balance_ref::dim(s.cs[k].kind);
+    }
+  }
+  std::printf("\nrandom sets: %d feasible solved (%d with duplicated frames, %d dense rank-deficient, "
+              "%d with a torque row at its limit), %d/%d infeasible-by-construction reported infeasible\n"
+              "iterations median %.0f max %d; worst primal %.1e stationarity %.1e gap %.1e objective %.1e\n",
+              static_cast<int>(iters.size()), dup, rankdef, torque_active, infeasible_reported,
+              infeasible_built, median(iters), iters.empty() ? 0 : *std::max_element(iters.begin(), iters.end()),
+              worst_primal, worst_stat, worst_gap, worst_objdiff);
+  CHECK(test::heap_counting_active());
+  LONGS_EQUAL(0, heap);
+  LONGS_EQUAL(kSets - infeasible_built, static_cast<int>(iters.size()));
+  LONGS_EQUAL(infeasible_built, infeasible_reported);
+  CHECK(torque_active >= 50);
+  CHECK(dup >= 50);
+}
+
+namespace {
+
+/// The humanoid leaning forward (as in the static test) with soles kSurface and knees kNormal
+/// (Table II), torque rows J^T with xi_rest = -g(q).
+StaticProblem humanoid_soles_knees(Robot<Humanoid>& h, bool torque_rows) {
+  using model::find_frame;
+  constexpr int ls = find_frame<Humanoid>("l_sole"), rs = find_frame<Humanoid>("r_sole");
+  constexpr int lk = find_frame<Humanoid>("l_knee_pad"), rk = find_frame<Humanoid>("r_knee_pad");
+  h.pose(Humanoid::kKey_stand);
+  h.q[3] = std::cos(0.03); h.q[5] = std::sin(0.03);
+  h.update();
+  const StaticCase sc = {"soles + knees", {foot_surface(ls), foot_surface(rs), knee_normal(lk), knee_normal(rk)},
+                         {Axes::kFloor, Axes::kFloor, Axes::kFlipped, Axes::kFlipped}};
+  return make_static(h, sc, torque_rows);
+}
+
+}  // namespace
+
+TEST_GROUP(WrenchDistributionRamp){};
+
+// The knees are activated at t = 0.1 s and released at t = 0.9 s with transition_time 0.5 s;
+// the distribution runs at 1 kHz on a fixed configuration.
+//
+// Bound. a(t) is C1 with |a'| <= 1.5 / T_r, so |a(t + dt) - a(t)| <= 1.5 dt / T_r. The QP's
+// solution depends on a only through the knees' bounds a fz_min <= f_z <= a fz_max. While a
+// knee's f_z is strictly inside them, a small change of a leaves the solution unchanged; while
+// it sits on one, f_z = a b (b <= fz_max) and the soles s take up the difference through (5):
+// with no sole or torque row active, s = argmin over G_s s = w - G_k k, so
+// ds/da = -W_s^-1 G_s' (G_s W_s^-1 G_s')^-1 G_k b. Hence per step
+//   |delta f_z, knee| <= 1.5 dt / T_r * fz_max,   |delta s_i| <= 1.5 dt / T_r * sum_k |S_ik| fz_max_k
+// with S = W_s^-1 G_s' (G_s W_s^-1 G_s')^-1 G_k (computed here from the grasp map), and the torque
+// tau = g - J^T F changes by at most |J^T| times those. The test checks that no sole or torque
+// row is active during the run (the premise of S), so the bound is the derived one, and that
+// switching the knees on in one step would break it by more than 10x.
+TEST(WrenchDistributionRamp, PerMillisecondChangeBelowDerivedBound) {
+  std::unique_ptr<Robot<Humanoid>> h(new Robot<Humanoid>());
+  const StaticProblem sp = humanoid_soles_knees(*h, true);
+  const double Tr = sp.contacts[2].transition_time, dt = 1e-3;
+  // S: soles = columns 0..11 of the grasp map, knees = 12, 13.
+  const Mat Gs = sp.Xi.topLeftCorner(6, 12), Gk = sp.Xi.block(0, 12, 6, 2);
+  Vec ws(12);
+  for (int i = 0; i < 12; ++i) ws(i) = sp.contacts[i / 6].weight[i % 6];
+  const Mat Wi = ws.cwiseInverse().asDiagonal();
+  const Mat S = Wi * Gs.transpose() * (Gs * Wi * Gs.transpose()).inverse() * Gk;
+  const double da = 1.5 * dt / Tr;
+  Vec bound(14);
+  for (int i = 0; i < 12; ++i) bound(i) = da * (S.row(i).cwiseAbs().sum() * 900);
+  bound(12) = bound(13) = da * 900;
+  const Vec tau_bound = sp.jt.cwiseAbs() * bound;
+
+  std::unique_ptr<Dist> dist(new Dist());
+  ContactActivation<double> knee(Tr);
+  std::vector<double> act(4, 1.0);
+  DistributionInput<double> in = sp.input();
+  in.activation = act.data();
+  Vec F(14), prev(14);
+  Vec max_change = Vec::Zero(14), max_tau_change = Vec::Zero(sp.n);
+  std::int64_t heap = 0;
+  bool premise = true;
+  double plateau = 0;
+  for (int step = 0; step <= 1600; ++step) {
+    const double t = step * dt;
+    if (step == 100) knee.activate(t);
+    if (step == 900) knee.release(t);
+    act[2] = act[3] = knee.value(t);
+    test::AllocationCounter counter;
+    const DistributionStatus st = dist->solve(in, F.data());
+    heap += counter.allocations();
+    CHECK(st == DistributionStatus::kOk);
+    if (t < 0.1 || t >= 0.9 + Tr) {  // released: exactly zero
+      CHECK(F(12) == 0.0 && F(13) == 0.0);
+    }
+    if (step > 0) {
+      max_change = max_change.cwiseMax((F - prev).cwiseAbs());
+      max_tau_change = max_tau_change.cwiseMax((sp.jt * (F - prev)).cwiseAbs());
+    }
+    prev = F;
+    if (step == 700) plateau = F(12);
+    // Premise of S: no sole row and no torque row active.
+    const balance_ref::Problem p = balance_ref::build(sp.contacts, act, sp.Xi, sp.rest, sp.wu, sp.tau_max);
+    const Vec slack = p.h - p.G * F;
+    for (int i = 0; i < 2 * 11; ++i) premise &= slack(i) > 1e-6 * 900;  // the soles' 22 rows come first
+    for (int i = p.G.rows() - 2 * sp.n; i < p.G.rows(); ++i) premise &= slack(i) > 1e-6;
+    check_static(sp, F, 1e-8, &act);
+    for (int k = 2; k < 4; ++k) {
+      CHECK(F(10 + k) >= act[k] * 50 * (1 - 1e-9) - 1e-9);
+      CHECK(F(10 + k) <= act[k] * 900 * (1 + 1e-9) + 1e-9);
+    }
+  }
+  CHECK(test::heap_counting_active());
+  LONGS_EQUAL(0, heap);
+  CHECK(premise);
+  double worst = 0;
+  for (int i = 0; i < 14; ++i) {
+    CHECK(max_change(i) <= bound(i) * (1 + 1e-6) + 1e-9);
+    if (bound(i) > 1e-6) worst = std::max(worst, max_change(i) / bound(i));
+  }
+  for (int i = 0; i < sp.n; ++i) CHECK(max_tau_change(i) <= tau_bound(i) * (1 + 1e-6) + 1e-9);
+  // Without the ramp: the a = 0 -> 1 step.
+  act[2] = act[3] = 0;
+  Vec F0(14), F1(14);
+  CHECK(dist->solve(in, F0.data()) == DistributionStatus::kOk);
+  act[2] = act[3] = 1;
+  CHECK(dist->solve(in, F1.data()) == DistributionStatus::kOk);
+  const double step_ratio = ((F1 - F0).cwiseAbs().cwiseQuotient(bound)).maxCoeff();
+  std::printf("\nramp: knee f_z %.1f N when active, max change %.3f N/ms (bound %.3f); worst component "
+              "change / bound %.3f (components with bound > 1e-6); largest torque change %.3f N m/ms; "
+              "a one-step switch would be %.0fx the bound\n", plateau,
+              std::max(max_change(12), max_change(13)), bound(12), worst, max_tau_change.maxCoeff(), step_ratio);
+  CHECK(step_ratio > 10);
+}
+
+TEST_GROUP(WrenchDistributionApi){};
+
+// kUnchanged only when P and A are bit-identical: a change of activation a (bounds only) keeps
+// the matrices, a change of Xi, a weight or the set of released contacts does not.
+TEST(WrenchDistributionApi, MatricesUnchangedOnlyWhenBitIdentical) {
+  std::unique_ptr<Robot<Humanoid>> h(new Robot<Humanoid>());
+  StaticProblem sp = humanoid_soles_knees(*h, false);
+  constexpr int kV = 36, kR = 6 + kMaxContactRows * 6;
+  std::vector<double> P(kV * kV), q(kV), A(kR * kV), l(kR), u(kR);
+  std::vector<int> map(kV);
+  DistributionStorage<double> st;
+  st.max_contacts = 6; st.max_joints = 0; st.max_vars = kV; st.max_rows = kR;
+  st.P = P.data(); st.q = q.data(); st.A = A.data(); st.l = l.data(); st.u = u.data(); st.var_map = map.data();
+  WrenchDistributionCore<double> core(st);
+  std::vector<double> act = {1, 1, 0.3, 0.3};
+  DistributionInput<double> in = sp.input();
+  in.activation = act.data();
+  qp::ProblemView<double> v;
+  qp::Matrices mat = qp::Matrices::kUnchanged;
+  CHECK(core.build(in, &v, &mat) == DistributionStatus::kOk);
+  CHECK(mat == qp::Matrices::kChanged);  // first build
+  LONGS_EQUAL(14, v.n);
+  LONGS_EQUAL(6 + 2 * 11 + 2, v.m);
+  CHECK(core.build(in, &v, &mat) == DistributionStatus::kOk);
+  CHECK(mat == qp::Matrices::kUnchanged);
+  act[2] = 0.7;
+  CHECK(core.build(in, &v, &mat) == DistributionStatus::kOk);
+  CHECK(mat == qp::Matrices::kUnchanged);
+  sp.Xi(3, 4) += 1e-15;
+  CHECK(core.build(in, &v, &mat) == DistributionStatus::kOk);
+  CHECK(mat == qp::Matrices::kChanged);
+  sp.contacts[0].weight[1] *= 2;
+  CHECK(core.build(in, &v, &mat) == DistributionStatus::kOk);
+  CHECK(mat == qp::Matrices::kChanged);
+  act[2] = 0;  // left knee released: one variable fewer
+  CHECK(core.build(in, &v, &mat) == DistributionStatus::kOk);
+  CHECK(mat == qp::Matrices::kChanged);
+  LONGS_EQUAL(13, v.n);
+}
+
+TEST(WrenchDistributionApi, BadInputGivesStatusesAndNoNaN) {
+  std::unique_ptr<Robot<Humanoid>> h(new Robot<Humanoid>());
+  const StaticProblem base = humanoid_soles_knees(*h, true);
+  std::unique_ptr<Dist> dist(new Dist());
+  auto run = [&](StaticProblem sp, const std::vector<double>* act, int num_contacts, int n) {
+    int written = 0;  // m_bal of the contacts passed (unknown kind: 0)
+    const int nc = num_contacts >= 0 ? num_contacts : static_cast<int>(sp.contacts.size());
+    for (int k = 0; k < nc; ++k) written += contact_dim(sp.contacts[static_cast<size_t>(k)].kind);
+    DistributionInput<double> in = sp.input();
+    if (act != nullptr) in.activation = act->data();
+    if (num_contacts >= 0) in.num_contacts = num_contacts;
+    if (n >= 0) in.n = n;
+    std::vector<double> F(64, std::nan(""));
+    const DistributionStatus st = dist->solve(in, F.data());
+    for (int i = 0; i < written; ++i) CHECK(F[static_cast<size_t>(i)] == 0.0);  // zeros, not NaN
+    CHECK(dist->qp_status() == qp::Status::kNotSolved);
+    return st;
+  };
+  StaticProblem sp = base;
+  sp.Xi(2, 3) = std::nan("");
+  CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
+  sp = base; sp.wu(1) = kInf;
+  CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
+  sp = base; sp.rest(8) = std::nan("");
+  CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
+  sp = base; sp.tau_max(3) = -1;
+  CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
+  sp = base; sp.tau_max(3) = std::nan("");
+  CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
+  sp = base; sp.contacts[1].fz_min = 1000;  // inverted bounds
+  CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
+  sp = base; sp.contacts[0].px_max = -0.1;  // inverted CoP box
+  CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
+  sp = base; sp.contacts[2].kind = static_cast<ContactKind>(5);
+  CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
+  const std::vector<double> bad_act = {1, 1, 1.5, 1};
+  CHECK(run(base, &bad_act, -1, -1) == DistributionStatus::kInvalidInput);
+  const std::vector<double> nan_act = {1, std::nan(""), 1, 1};
+  CHECK(run(base, &nan_act, -1, -1) == DistributionStatus::kInvalidInput);
+  CHECK(run(base, nullptr, 0, -1) == DistributionStatus::kInvalidInput);
+  CHECK(run(base, nullptr, -1, kMaxJ + 1) == DistributionStatus::kCapacityExceeded);
+  // Too many contacts: 7 > MaxContacts (the storage behind the pointer has 7 entries).
+  sp = base;
+  std::vector<ContactSpec<double>> seven(7, base.contacts[0]);
+  sp.contacts = seven;
+  CHECK(run(sp, nullptr, 7, -1) == DistributionStatus::kCapacityExceeded);
+  // Null output.
+  DistributionInput<double> in = base.input();
+  CHECK(dist->solve(in, nullptr) == DistributionStatus::kInvalidInput);
+  // A valid input afterwards solves (the instance recovers).
+  Vec F(base.m);
+  CHECK(dist->solve(base.input(), F.data()) == DistributionStatus::kOk);
+  check_static(base, F, 1e-8);
+}
+
+// Released contacts only: F = 0 is the answer when (5) holds at 0, kInfeasible otherwise.
+TEST(WrenchDistributionApi, AllReleased) {
+  std::unique_ptr<Robot<Humanoid>> h(new Robot<Humanoid>());
+  StaticProblem sp = humanoid_soles_knees(*h, false);
+  std::unique_ptr<Dist> dist(new Dist());
+  std::vector<double> act(4, 0.0);
+  DistributionInput<double> in = sp.input();
+  in.activation = act.data();
+  Vec F = Vec::Constant(sp.m, 1.0);
+  CHECK(dist->solve(in, F.data()) == DistributionStatus::kInfeasible);  // the weight is unsupported
+  CHECK(F.cwiseAbs().maxCoeff() == 0.0);
+  sp.wu.setZero();
+  in = sp.input();
+  in.activation = act.data();
+  F.setConstant(1.0);
+  CHECK(dist->solve(in, F.data()) == DistributionStatus::kOk);
+  CHECK(F.cwiseAbs().maxCoeff() == 0.0);
+}
+
+TEST_GROUP(WrenchDistributionFloat){};
+
+// The float instantiation on the static cases: same checks, float-appropriate tolerance.
+TEST(WrenchDistributionFloat, StaticCasesToFloatTolerance) {
+  std::unique_ptr<Robot<Humanoid>> h(new Robot<Humanoid>());
+  std::unique_ptr<Robot<Quadruped>> r(new Robot<Quadruped>());
+  using model::find_frame;
+  constexpr int fl = find_frame<Quadruped>("FL_foot"), fr = find_frame<Quadruped>("FR_foot");
+  constexpr int rl = find_frame<Quadruped>("RL_foot"), rr = find_frame<Quadruped>("RR_foot");
+  r->pose(Quadruped::kKey_stand);
+  r->update();
+  const StaticCase four = {"4 feet", {foot_point(fl), foot_point(fr), foot_point(rl), foot_point(rr)},
+                           {Axes::kFloor, Axes::kFloor, Axes::kFloor, Axes::kFloor}};
+  const std::vector<StaticProblem> cases = {humanoid_soles_knees(*h, false), humanoid_soles_knees(*h, true),
+                                            make_static(*r, four, true)};
+  std::unique_ptr<DistF> dist(new DistF());
+  double worst = 0;
+  for (const StaticProblem& sp : cases) {
+    std::vector<ContactSpec<float>> cf;
+    for (const auto& c : sp.contacts) {
+      ContactSpec<float> f;
+      f.kind = c.kind; f.frame = c.frame;
+      f.fz_min = static_cast<float>(c.fz_min); f.fz_max = static_cast<float>(c.fz_max);
+      f.mu = static_cast<float>(c.mu);
+      f.px_min = static_cast<float>(c.px_min); f.px_max = static_cast<float>(c.px_max);
+      f.py_min = static_cast<float>(c.py_min); f.py_max = static_cast<float>(c.py_max);
+      for (int i = 0; i < 6; ++i) {
+        f.weight[i] = static_cast<float>(c.weight[i]);
+        f.f_def[i] = static_cast<float>(c.f_def[i]);
+      }
+      f.transition_time = static_cast<float>(c.transition_time);
+      f.mu_torsion = static_cast<float>(c.mu_torsion);
+      cf.push_back(f);
+    }
+    const Eigen::MatrixXf Xi = sp.Xi.cast<float>();
+    const Eigen::VectorXf rest = sp.rest.cast<float>(), wu = sp.wu.cast<float>(), tm = sp.tau_max.cast<float>();
+    DistributionInput<float> in;
+    in.contacts = cf.data();
+    in.num_contacts = static_cast<int>(cf.size());
+    in.xi_bal = Xi.data();
+    in.xi_rest = rest.data();
+    in.wrench_u = wu.data();
+    in.tau_max = tm.data();
+    in.n = sp.n;
+    Eigen::VectorXf F(sp.m);
+    test::AllocationCounter counter;
+    const DistributionStatus st = dist->solve(in, F.data());
+    LONGS_EQUAL(0, counter.allocations());
+    CHECK(st == DistributionStatus::kOk);
+    const Vec Fd = F.cast<double>();
+    check_static(sp, Fd, 1e-5);
+    const Eigen::Matrix<double, 6, 1> w = total_wrench(sp.contacts, sp.pls, sp.com, Fd);
+    worst = std::max(worst, (w - sp.wu).cwiseAbs().maxCoeff() / sp.mg);
+  }
+  std::printf("\nfloat static cases: worst Newton-Euler residual / (m g) %.1e\n", worst);
 }
