@@ -238,3 +238,43 @@ TEST(PassivityController, QuadrupedIsAnotherConfigurationOfTheSameCode) {
   std::printf("\nquadruped static equilibrium residual %.2e\n", r);
   CHECK(r <= 1e-8);
 }
+
+TEST(PassivityController, KneeEngagementTorqueSteps) {
+  // Engaging a contact adds its rows to J_bal: the lower levels' projectors change at once
+  // (README "Contacts in the hierarchy"), while the QP's activation ramp keeps F_bal continuous.
+  // Measured at rest with a 1 cm CoM offset (non-zero compliance wrenches): the torque change at
+  // the engagement step and the largest per-millisecond change during the ramp.
+  HumanoidPassivity<double>& c = *g_ctrl;
+  configure_humanoid(c);
+  const HConfig q = humanoid_stand();
+  hold_configuration(c, q);
+  c.com_reference().position.x() += 0.01;
+  const int knee = static_cast<int>(HumanoidContact::kLKnee);
+  ContactActivation<double> act(c.contact(knee).transition_time, false);
+  act.activate(0.010);
+  HumanoidPassivity<double>::Commands cmd;
+  HumanoidPassivity<double>::JointVector prev = HumanoidPassivity<double>::JointVector::Zero();
+  double step_at_engage = 0, max_ramp = 0, max_before = 0;
+  bool engaged_before = false;
+  for (int i = 0; i < 600; ++i) {
+    const double t = 1e-3 * i;
+    c.set_activation(knee, act.value(t));
+    LONGS_EQUAL(static_cast<int>(PassivityStatus::kOk), static_cast<int>(c.step(q, HTangent::Zero(), cmd)));
+    const bool engaged = c.activation(knee) > 0;
+    if (i > 0) {
+      const double d = (c.torques() - prev).cwiseAbs().maxCoeff();
+      if (engaged && !engaged_before) step_at_engage = d;
+      else if (engaged) max_ramp = std::max(max_ramp, d);
+      else max_before = std::max(max_before, d);
+    }
+    engaged_before = engaged;
+    prev = c.torques();
+  }
+  std::printf("\nknee engagement: max |dtau| per ms before %.2e, at the engagement step %.3f N m, "
+              "during the 0.5 s ramp %.4f N m\n", max_before, step_at_engage, max_ramp);
+  DOUBLES_EQUAL(0.0, max_before, 1e-9);  // a static state gives the same torques every step
+  // Regression bounds, ~3x the measured 0.33 / 0.37 N m (the largest joint limit is 200 N m).
+  CHECK(step_at_engage <= 1.0);
+  CHECK(max_ramp <= 1.0);
+  CHECK(c.contact_wrench(knee)[0] >= 50.0 - 1e-6);  // ramp finished: the knee carries fz_min
+}
