@@ -142,9 +142,9 @@ TEST_GROUP(PassivityClosedLoop) {
 
 TEST(PassivityClosedLoop, HumanoidStandsOnBothSolesFiveSeconds) {
   const Result r = simulate(Scenario{});
-  std::printf("\npassivity stand 5 s: max tilt %.3f deg, max CoM error %.2f mm, final %.2f mm, "
+  std::printf("\npassivity stand %d ms: max tilt %.3f deg, max CoM error %.2f mm, final %.2f mm, "
               "max |tau|/limit %.2f, failed steps %d of %d\n",
-              r.max_tilt_deg, 1e3 * r.max_com_err, 1e3 * r.final_com_err, r.max_tau_ratio, r.failed, r.steps);
+              r.steps, r.max_tilt_deg, 1e3 * r.max_com_err, 1e3 * r.final_com_err, r.max_tau_ratio, r.failed, r.steps);
   LONGS_EQUAL(0, r.failed);
   CHECK(!r.base_touched_floor);
   if (!kFullLength) return;

@@ -26,6 +26,13 @@ namespace mdl = hqpctl::model;
 
 namespace {
 
+// Unoptimized / sanitizer builds (host-debug): the engagement test runs a 10x faster ramp.
+#if defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)
+constexpr bool kFullLength = true;
+#else
+constexpr bool kFullLength = false;
+#endif
+
 HumanoidPassivity<double>* const g_ctrl = new HumanoidPassivity<double>;
 using Quadruped = mdl::robots::Quadruped;
 using QuadPassivity = PassivityController<double, Quadruped, 4, 0>;
@@ -250,13 +257,15 @@ TEST(PassivityController, KneeEngagementTorqueSteps) {
   hold_configuration(c, q);
   c.com_reference().position.x() += 0.01;
   const int knee = static_cast<int>(HumanoidContact::kLKnee);
-  ContactActivation<double> act(c.contact(knee).transition_time, false);
+  const double ramp = kFullLength ? c.contact(knee).transition_time : 0.05;
+  const int steps = kFullLength ? 600 : 70;
+  ContactActivation<double> act(ramp, false);
   act.activate(0.010);
   HumanoidPassivity<double>::Commands cmd;
   HumanoidPassivity<double>::JointVector prev = HumanoidPassivity<double>::JointVector::Zero();
   double step_at_engage = 0, max_ramp = 0, max_before = 0;
   bool engaged_before = false;
-  for (int i = 0; i < 600; ++i) {
+  for (int i = 0; i < steps; ++i) {
     const double t = 1e-3 * i;
     c.set_activation(knee, act.value(t));
     LONGS_EQUAL(static_cast<int>(PassivityStatus::kOk), static_cast<int>(c.step(q, HTangent::Zero(), cmd)));
@@ -271,10 +280,11 @@ TEST(PassivityController, KneeEngagementTorqueSteps) {
     prev = c.torques();
   }
   std::printf("\nknee engagement: max |dtau| per ms before %.2e, at the engagement step %.3f N m, "
-              "during the 0.5 s ramp %.4f N m\n", max_before, step_at_engage, max_ramp);
+              "during the %.2f s ramp %.4f N m\n", max_before, step_at_engage, ramp, max_ramp);
   DOUBLES_EQUAL(0.0, max_before, 1e-9);  // a static state gives the same torques every step
+  CHECK(c.contact_wrench(knee)[0] >= 50.0 - 1e-6);  // ramp finished: the knee carries fz_min
+  if (!kFullLength) return;
   // Regression bounds, ~3x the measured 0.33 / 0.37 N m (the largest joint limit is 200 N m).
   CHECK(step_at_engage <= 1.0);
   CHECK(max_ramp <= 1.0);
-  CHECK(c.contact_wrench(knee)[0] >= 50.0 - 1e-6);  // ramp finished: the knee carries fz_min
 }
