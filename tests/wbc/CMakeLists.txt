@@ -28,7 +28,7 @@ hqpctl_add_test(NAME test_passivity_controller SOURCES test_passivity_controller
                 LIBS hqpctl_wbc_passivity TIMEOUT 30)
 if(TARGET hqpctl_mujoco)
   hqpctl_add_test(NAME test_passivity_closed_loop SOURCES test_passivity_closed_loop.cpp
-                  LIBS hqpctl_wbc_passivity hqpctl_mujoco LABELS mujoco TIMEOUT 60)  # ~5 s; ~5 s ASan (0.05 s runs)
+                  LIBS hqpctl_wbc_passivity hqpctl_mujoco LABELS mujoco TIMEOUT 60)  # ~6 s CPU; ~6 s ASan (0.05 s runs)
   target_compile_definitions(test_passivity_closed_loop PRIVATE
     HQPCTL_HUMANOID_XML="${PROJECT_SOURCE_DIR}/host_sim/models/humanoid.xml")
 endif()

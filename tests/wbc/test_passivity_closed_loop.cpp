@@ -45,6 +45,11 @@ mjModel* load_model() {
 // controllers are large; CppUTest's leak detector must not blame the first test.
 mjModel* const g_model = load_model();
 HumanoidPassivity<double>* const g_ctrl = new HumanoidPassivity<double>;
+HumanoidPassivity<float>* const g_ctrl_f = new HumanoidPassivity<float>;
+
+template <class S> HumanoidPassivity<S>& controller();
+template <> HumanoidPassivity<double>& controller<double>() { return *g_ctrl; }
+template <> HumanoidPassivity<float>& controller<float>() { return *g_ctrl_f; }
 
 struct Result {
   double max_tilt_deg = 0;
@@ -68,6 +73,7 @@ struct Scenario {
 };
 
 /// Runs the scenario at 1 kHz (one MuJoCo step of 1 ms per control period).
+template <class S>
 Result simulate(Scenario sc) {
   if (!kFullLength) {
     sc.seconds = 0.05;
@@ -79,13 +85,13 @@ Result simulate(Scenario sc) {
   mj_resetDataKeyframe(g_model, d, key);
   mj_forward(g_model, d);
   const int pelvis = mj_name2id(g_model, mjOBJ_BODY, "pelvis");
-  HumanoidPassivity<double>& c = *g_ctrl;
+  HumanoidPassivity<S>& c = controller<S>();
   CHECK(configure_humanoid(c) == PassivityStatus::kOk);
-  HConfig q;
-  HTangent v;
-  for (int i = 0; i < kHNq; ++i) q(i) = d->qpos[i];
+  typename HumanoidPassivity<S>::ConfigVector q;
+  typename HumanoidPassivity<S>::TangentVector v;
+  for (int i = 0; i < kHNq; ++i) q(i) = static_cast<S>(d->qpos[i]);
   CHECK(hold_configuration(c, q) == PassivityStatus::kOk);
-  const Eigen::Vector3d com_ref0 = c.com_reference().position;
+  const Eigen::Vector3d com_ref0 = c.com_reference().position.template cast<double>();
   // Actuator j drives core/model joint j (same names, same order): check, then use the dof.
   int dof[kHN];
   for (int j = 0; j < kHN; ++j) {
@@ -93,20 +99,24 @@ Result simulate(Scenario sc) {
     dof[j] = g_model->jnt_dofadr[jid];
     LONGS_EQUAL(Humanoid::kJoints[j].iv, dof[j]);
   }
-  HumanoidPassivity<double>::Commands cmd;
+  typename HumanoidPassivity<S>::Commands cmd;
   const int steps = static_cast<int>(std::lround(sc.seconds / g_model->opt.timestep));
   for (int i = 0; i < steps; ++i) {
     const double x = std::min(1.0, std::max(0.0, (d->time - sc.shift_t0) / sc.shift_T));
     const Eigen::Vector3d com_ref = com_ref0 + sc.com_shift * (x * x * (3 - 2 * x));
     const bool moving = d->time > sc.shift_t0 && x < 1.0;
-    c.com_reference().position = com_ref;
-    c.com_reference().velocity = moving ? Eigen::Vector3d(sc.com_shift * (6 * x * (1 - x) / sc.shift_T)) : Eigen::Vector3d::Zero();
-    for (int k = 0; k < kHNq; ++k) q(k) = d->qpos[k];
-    for (int k = 0; k < kHNv; ++k) v(k) = d->qvel[k];
+    const Eigen::Vector3d com_vel =
+        moving ? Eigen::Vector3d(sc.com_shift * (6 * x * (1 - x) / sc.shift_T)) : Eigen::Vector3d::Zero();
+    c.com_reference().position = com_ref.cast<S>();
+    c.com_reference().velocity = com_vel.cast<S>();
+    for (int k = 0; k < kHNq; ++k) q(k) = static_cast<S>(d->qpos[k]);
+    for (int k = 0; k < kHNv; ++k) v(k) = static_cast<S>(d->qvel[k]);
     if (c.step(q, v, cmd) != PassivityStatus::kOk) ++r.failed;
     for (int j = 0; j < kHN; ++j) {
-      const JointCommand<double>& jc = cmd.joint[static_cast<size_t>(j)];
-      double tau = jc.tau_ff + jc.kp * (jc.q_des - q(7 + j)) + jc.kd * (jc.qd_des - v(dof[j]));
+      const JointCommand<S>& jc = cmd.joint[static_cast<size_t>(j)];
+      const double tau = static_cast<double>(jc.tau_ff) +
+                         static_cast<double>(jc.kp) * (static_cast<double>(jc.q_des) - d->qpos[7 + j]) +
+                         static_cast<double>(jc.kd) * (static_cast<double>(jc.qd_des) - d->qvel[dof[j]]);
       const double lim = g_model->actuator_ctrlrange[2 * j + 1];
       r.max_tau_ratio = std::max(r.max_tau_ratio, std::fabs(tau) / lim);
       d->ctrl[j] = std::max(-lim, std::min(lim, tau));
@@ -141,7 +151,7 @@ TEST_GROUP(PassivityClosedLoop) {
 };
 
 TEST(PassivityClosedLoop, HumanoidStandsOnBothSolesFiveSeconds) {
-  const Result r = simulate(Scenario{});
+  const Result r = simulate<double>(Scenario{});
   std::printf("\npassivity stand %d ms: max tilt %.3f deg, max CoM error %.2f mm, final %.2f mm, "
               "max |tau|/limit %.2f, failed steps %d of %d\n",
               r.steps, r.max_tilt_deg, 1e3 * r.max_com_err, 1e3 * r.final_com_err, r.max_tau_ratio, r.failed, r.steps);
@@ -159,7 +169,7 @@ TEST(PassivityClosedLoop, HumanoidRecoversFromAPushOnThePelvis) {
   sc.push_t0 = 1.0;
   sc.push_dur = 0.2;
   sc.settle_from = 3.0;
-  const Result r = simulate(sc);
+  const Result r = simulate<double>(sc);
   std::printf("\npassivity push 60 N x 0.2 s: peak tilt %.3f deg, peak CoM error %.2f mm; from t = 3 s max tilt "
               "%.3f deg, max CoM error %.2f mm, final %.2f mm, failed steps %d\n",
               r.peak_tilt_deg, 1e3 * r.peak_com_err, r.max_tilt_deg, 1e3 * r.max_com_err, 1e3 * r.final_com_err,
@@ -178,7 +188,7 @@ TEST(PassivityClosedLoop, CoMFollowsAShiftedReference) {
   sc.com_shift = Eigen::Vector3d(0.01, 0.03, 0);
   sc.shift_t0 = 0.5;
   sc.shift_T = 1.0;
-  const Result r = simulate(sc);
+  const Result r = simulate<double>(sc);
   std::printf("\npassivity CoM shift (1, 3, 0) cm in 1 s: max tilt %.3f deg, max CoM error %.2f mm, final %.2f mm, "
               "failed steps %d\n",
               r.max_tilt_deg, 1e3 * r.max_com_err, 1e3 * r.final_com_err, r.failed);
@@ -188,4 +198,18 @@ TEST(PassivityClosedLoop, CoMFollowsAShiftedReference) {
   CHECK(r.max_tilt_deg <= 1.0);
   CHECK(r.max_com_err <= 0.01);
   CHECK(r.final_com_err <= 0.002);
+}
+
+TEST(PassivityClosedLoop, FloatControllerStandsOnBothSoles) {
+  // The Cortex-M4F scalar through the whole loop (rank tolerance 3.5e-3, float QP), 2 s.
+  Scenario sc;
+  sc.seconds = 2.0;
+  const Result r = simulate<float>(sc);
+  std::printf("\npassivity stand, float controller, %d ms: max tilt %.3f deg, max CoM error %.2f mm, "
+              "failed steps %d\n", r.steps, r.max_tilt_deg, 1e3 * r.max_com_err, r.failed);
+  LONGS_EQUAL(0, r.failed);
+  CHECK(!r.base_touched_floor);
+  if (!kFullLength) return;
+  CHECK(r.max_tilt_deg <= 1.0);
+  CHECK(r.max_com_err <= 0.01);
 }
