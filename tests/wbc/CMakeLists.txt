@@ -21,6 +21,7 @@ if(TARGET hqpctl_wbc_mujoco_support)
 endif()
 
 # core/wbc/balance: contact model, activation ramp and the distribution QP (5)-(7) against
-# references computed in the test (Newton-Euler, KKT certificate). ~2 s (Release), ~10 s ASan.
+# references computed in the test (Newton-Euler, KKT certificate). ~0.3 s (Release), ~7 s CPU
+# under ASan (host-debug).
 hqpctl_add_test(NAME test_wrench_distribution SOURCES test_wrench_distribution.cpp
                 LIBS hqpctl_wbc TIMEOUT 60)

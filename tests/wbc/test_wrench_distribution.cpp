@@ -14,8 +14,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <iostream>
 #include <limits>
 #include <memory>
 #include <random>
@@ -563,6 +561,46 @@ RandomSet make_random(Rng& r, bool infeasible) {
   return s;
 }
 
+struct Worst {
+  double primal = 0, stat = 0, gap = 0, objdiff = 0;
+  int torque_active = 0;  ///< solutions with a torque row (7) at its limit
+};
+
+/// The test's KKT certificate of one solution, core/qp's objective against the test's, and the
+/// contact inequalities evaluated from the wrench.
+void check_random_solution(const RandomSet& s, const Vec& F, const Dist& dist, int t, Worst* w) {
+  const balance_ref::Problem p = balance_ref::build(s.cs, s.act, s.Xi, s.rest, s.wu, s.tau_max);
+  const balance_ref::Certificate c = balance_ref::certify(p, F);
+  w->primal = std::max(w->primal, c.primal_rel);
+  w->stat = std::max(w->stat, c.stationarity_rel);
+  w->gap = std::max(w->gap, c.gap_rel);
+  // core/qp's objective 1/2 F'QF - F_def'QF = the reference's minus 1/2 F_def'Q F_def.
+  const double shift = 0.5 * p.fd.cwiseProduct(p.w).dot(p.fd);
+  const bool qp_ran = dist.qp_status() != qp::Status::kNotSolved;  // not: every contact released
+  const double objdiff = !qp_ran ? 0 : std::fabs(dist.qp_objective() + shift - c.objective) /
+                                           std::max({std::fabs(c.objective), shift, 1e-9});
+  w->objdiff = std::max(w->objdiff, objdiff);
+  if (c.primal_rel > 1e-8 || c.stationarity_rel > 1e-6 || c.gap_rel > 1e-6 || objdiff > 1e-6)
+    std::printf("set %d: primal %.2e stat %.2e gap %.2e objective %.2e (active %d)\n", t, c.primal_rel,
+                c.stationarity_rel, c.gap_rel, objdiff, c.active);
+  CHECK(c.primal_rel <= 1e-8);
+  CHECK(c.stationarity_rel <= 1e-6);
+  CHECK(c.gap_rel <= 1e-6);
+  CHECK(objdiff <= 1e-6);
+  const int n = static_cast<int>(s.Xi.rows()) - 6;
+  Vec rest = Vec::Zero(6 + n);
+  if (s.rest.size()) rest = s.rest;
+  const Vec tau = s.Xi.bottomRows(n) * F + rest.tail(n);
+  bool hit = false;
+  for (int i = 0; i < n; ++i) hit |= std::isfinite(s.tau_max(i)) && std::fabs(tau(i)) >= s.tau_max(i) * (1 - 1e-9);
+  w->torque_active += hit;
+  int o = 0;
+  for (size_t k = 0; k < s.cs.size(); ++k) {
+    check_contact(s.cs[k], s.act[k], F.data() + o, 1e-8);
+    o += balance_ref::dim(s.cs[k].kind);
+  }
+}
+
 double median(std::vector<int> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0 : v[v.size() / 2];
@@ -578,8 +616,8 @@ TEST(WrenchDistributionRandom, KktCertificateOnRandomContactSets) {
   Rng r(20261217);
   const int kSets = 500;
   std::vector<int> iters;
-  int infeasible_built = 0, infeasible_reported = 0, torque_active = 0, dup = 0, rankdef = 0;
-  double worst_primal = 0, worst_stat = 0, worst_gap = 0, worst_objdiff = 0;
+  int infeasible_built = 0, infeasible_reported = 0, dup = 0, rankdef = 0;
+  Worst worst;
   std::int64_t heap = 0;
   for (int t = 0; t < kSets; ++t) {
     const bool infeasible = t % 20 == 7;
@@ -596,64 +634,27 @@ TEST(WrenchDistributionRandom, KktCertificateOnRandomContactSets) {
       if (st == DistributionStatus::kInfeasible) ++infeasible_reported;
       continue;
     }
-    if (st != DistributionStatus::kOk) {
-      const auto res = dist->solver().result();
-      std::printf("set %d: %s (qp %s), m %d n %d dup %d rankdef %d it %d kkt rel primal %.2e stat %.2e compl %.2e\n", t, to_string(st), qp::to_string(dist->qp_status()), m,
-                  static_cast<int>(s.Xi.rows()) - 6, s.duplicated, s.rank_deficient, res.iterations, res.kkt.rel_primal, res.kkt.rel_stationarity, res.kkt.rel_complementarity);
-      if (std::getenv("DUMP")) {
-        for (size_t k = 0; k < s.cs.size(); ++k) std::printf(" c%zu kind %d a %g fz %g..%g mu %g\n", k, int(s.cs[k].kind), s.act[k], s.cs[k].fz_min, s.cs[k].fz_max, s.cs[k].mu);
-        std::cout << s.Xi << "\nwu " << s.wu.transpose() << "\n";
-      }
-    }
+    if (st != DistributionStatus::kOk)
+      std::printf("set %d: %s (qp %s), m %d n %d\n", t, to_string(st), qp::to_string(dist->qp_status()), m,
+                  static_cast<int>(s.Xi.rows()) - 6);
     CHECK(st == DistributionStatus::kOk);
     if (st != DistributionStatus::kOk) continue;
     iters.push_back(dist->iterations());
     dup += s.duplicated;
     rankdef += s.rank_deficient;
-    const balance_ref::Problem p = balance_ref::build(s.cs, s.act, s.Xi, s.rest, s.wu, s.tau_max);
-    const balance_ref::Certificate c = balance_ref::certify(p, F);
-    worst_primal = std::max(worst_primal, c.primal_rel);
-    worst_stat = std::max(worst_stat, c.stationarity_rel);
-    worst_gap = std::max(worst_gap, c.gap_rel);
-    // core/qp's objective 1/2 F'QF - F_def'QF = the reference's minus 1/2 F_def'Q F_def.
-    const double shift = 0.5 * p.fd.cwiseProduct(p.w).dot(p.fd);
-    const bool qp_ran = dist->qp_status() != qp::Status::kNotSolved;  // not: every contact released
-    const double objdiff = !qp_ran ? 0 : std::fabs(dist->qp_objective() + shift - c.objective) /
-                                             std::max({std::fabs(c.objective), shift, 1e-9});
-    if (objdiff > 1e-6) std::printf("set %d: objdiff %.2e qp %.6e ref %.6e shift %.6e\n", t, objdiff, dist->qp_objective(), c.objective, shift);
-    worst_objdiff = std::max(worst_objdiff, objdiff);
-    if (c.primal_rel > 1e-8 || c.stationarity_rel > 1e-6 || c.gap_rel > 1e-6)
-      std::printf("set %d: primal %.2e stat %.2e gap %.2e (active %d)\n", t, c.primal_rel,
-                  c.stationarity_rel, c.gap_rel, c.active);
-    CHECK(c.primal_rel <= 1e-8);
-    CHECK(c.stationarity_rel <= 1e-6);
-    CHECK(c.gap_rel <= 1e-6);
-    CHECK(objdiff <= 1e-6);
-    // A torque row (7) at its limit in this solution?
-    const int n = static_cast<int>(s.Xi.rows()) - 6;
-    Vec rest = Vec::Zero(6 + n);
-  if (s.rest.size()) rest = s.rest;
-    const Vec tau = s.Xi.bottomRows(n) * F + rest.tail(n);
-    bool hit = false;
-    for (int i = 0; i < n; ++i) hit |= std::isfinite(s.tau_max(i)) && std::fabs(tau(i)) >= s.tau_max(i) * (1 - 1e-9);
-    torque_active += hit;
-    int o = 0;
-    for (size_t k = 0; k < s.cs.size(); ++k) {
-      check_contact(s.cs[k], s.act[k], F.data() + o, 1e-8);
-      o += balance_ref::dim(s.cs[k].kind);
-    }
+    check_random_solution(s, F, *dist, t, &worst);
   }
   std::printf("\nrandom sets: %d feasible solved (%d with duplicated frames, %d dense rank-deficient, "
               "%d with a torque row at its limit), %d/%d infeasible-by-construction reported infeasible\n"
               "iterations median %.0f max %d; worst primal %.1e stationarity %.1e gap %.1e objective %.1e\n",
-              static_cast<int>(iters.size()), dup, rankdef, torque_active, infeasible_reported,
+              static_cast<int>(iters.size()), dup, rankdef, worst.torque_active, infeasible_reported,
               infeasible_built, median(iters), iters.empty() ? 0 : *std::max_element(iters.begin(), iters.end()),
-              worst_primal, worst_stat, worst_gap, worst_objdiff);
+              worst.primal, worst.stat, worst.gap, worst.objdiff);
   CHECK(test::heap_counting_active());
   LONGS_EQUAL(0, heap);
   LONGS_EQUAL(kSets - infeasible_built, static_cast<int>(iters.size()));
   LONGS_EQUAL(infeasible_built, infeasible_reported);
-  CHECK(torque_active >= 50);
+  CHECK(worst.torque_active >= 50);
   CHECK(dup >= 50);
 }
 
