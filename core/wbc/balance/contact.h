@@ -7,8 +7,8 @@
 //   kPoint   : [f_x, f_y, f_z]
 //   kSurface : [f_x, f_y, f_z, tau_x, tau_y, tau_z]
 //   kNormal  : [f_z]
-// The linear inequalities of one contact (eq. (6) plus what a = 0 needs, see README.md
-// "Contact model") are written by contact_rows() (contact_rows.h / wrench_distribution.cpp).
+// The linear inequalities of one contact (eq. (6) plus the torsion rows, README.md "Rows (6) of
+// one contact") are written by wrench_distribution.cpp.
 #include <cstdint>
 
 namespace hqpctl::wbc {
@@ -30,7 +30,7 @@ constexpr int contact_fz_index(ContactKind kind) {
 }
 
 /// Largest number of inequality rows one contact adds to the distribution QP (kSurface: f_z
-/// bounds 1, friction pyramid 4, CoP 4, torsion 2; see contact_rows()).
+/// bounds 1, friction pyramid 4, CoP 4, torsion 2; README.md "Rows (6) of one contact").
 inline constexpr int kMaxContactRows = 11;
 
 /// One row of the paper's Table II. Every field is used by validate(); the distribution QP

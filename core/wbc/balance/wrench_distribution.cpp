@@ -68,8 +68,8 @@ struct RowWriter {
   void pair(int j1, T c1, int j2, T c2, T lo, T hi) { sparse(j1, c1, j2, c2, lo, hi); }
 };
 
-/// Rows (6) of one contact whose first component is column o. Row order (README "Contact
-/// model"): f_z bounds; friction f_x -+ mu f_z, f_y -+ mu f_z; CoP -tau_y, tau_x against f_z;
+/// Rows (6) of one contact whose first component is column o. Row order (README "Rows (6) of
+/// one contact"): f_z bounds; friction f_x -+ mu f_z, f_y -+ mu f_z; CoP -tau_y, tau_x against f_z;
 /// torsion tau_z -+ mu_t f_z. One-sided rows have the other bound at -/+ qp::kInfinity.
 template <class T>
 void contact_rows(const ContactSpec<T>& c, int o, T a, RowWriter<T>& w) {
