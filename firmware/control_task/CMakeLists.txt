@@ -16,8 +16,8 @@ endif()
 set(HQPCTL_FW_CONTROL_STACK 16384 CACHE STRING "Stack of the fw_control image, bytes")
 hqpctl_add_firmware_image(NAME fw_control
   SOURCES image/fw_control_main.cpp image/system.cpp image/image_args.cpp image/step_stats.cpp
-          image/held_link.cpp image/replay_link.cpp image/pc_sampler.cpp
-  LIBS hqpctl_control_task hqpctl_control_loop_wbc hqpctl_replay hqpctl_hal_mit
+          image/held_link.cpp image/replay_link.cpp image/serial_link.cpp image/pc_sampler.cpp
+  LIBS hqpctl_control_task hqpctl_control_loop_wbc hqpctl_replay hqpctl_hal_mit hqpctl_hal_can
   DEFINITIONS HQPCTL_SCALAR=${HQPCTL_SCALAR} HQPCTL_CORE_NAME="${HQPCTL_TARGET_CORE}"
   NO_TEST)
 target_link_options(fw_control PRIVATE -Wl,--defsym=__stack_size=${HQPCTL_FW_CONTROL_STACK})
@@ -112,3 +112,30 @@ endforeach()
 _fw_control_test(fw_control_overrun 120
   "mode=replay|file=${_rec_dir}/stand.rec|tick_instructions=${_tick}|tol_t=1|steps=320|slow=${_slow}|slow_from=100|expect_overrun_stop=1")
 set_tests_properties(fw_control_overrun PROPERTIES FIXTURES_REQUIRED fw_control_rec_stand)
+
+# ---- Processor in the loop (image/serial_link.h; host side host_sim/sim/pil.h) -------------
+# The host build's hqp_sim (HQPCTL_HOST_SIM, as for the recordings above: CI builds the host
+# preset first) runs the scenario with the robot side (MuJoCo, simulated drives, IMU stand-in)
+# and this tree's fw_control as the controller in QEMU, CAN frames in SLCAN over UART 0, in
+# lockstep. 2 s simulated each. Bounds: the host scenario tests' (tests/host_sim/
+# test_scenarios.cpp: stand tilt < 0.5 deg, height error < 3 mm; push tilt < 2 deg, height error
+# < 10 mm). Stand runs 2 s of the 3 s scenario (0.5 s after its settle time), push the first
+# push (+y at 1.0 s) and 0.9 s after it.
+if(HQPCTL_TARGET_CORE STREQUAL "cortex-m7")
+  set(_pil_target qemu-m7)
+else()
+  set(_pil_target qemu-m4f)
+endif()
+function(_fw_control_pil_test scenario max_tilt max_height_mm)
+  set(_name fw_control_pil_${scenario})
+  set(_args "--scenario|${scenario}|--duration|2|--controller-on|${_pil_target}|--image|$<TARGET_FILE:fw_control>"
+    "--qemu|${HQPCTL_QEMU}|--no-plot|--out|${CMAKE_CURRENT_BINARY_DIR}/pil_${scenario}")
+  string(REPLACE ";" "|" _args "${_args}")
+  add_test(NAME ${_name}
+    COMMAND ${CMAKE_COMMAND} -DHOST_SIM=${HQPCTL_HOST_SIM} "-DARGS=${_args}" -DMAX_TILT_DEG=${max_tilt}
+      -DMAX_HEIGHT_MM=${max_height_mm} -DTIMEOUT=100 -DLABEL=${_name}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_pil.cmake)
+  set_tests_properties(${_name} PROPERTIES LABELS "qemu;pil" TIMEOUT 120)
+endfunction()
+_fw_control_pil_test(stand 0.5 3)
+_fw_control_pil_test(push 2 10)

@@ -31,6 +31,11 @@ inline void irq_disable(Irq irq) {
   const auto n = static_cast<std::uint32_t>(irq);
   reg(0xE000E180u + 4u * (n / 32u)) = 1u << (n % 32u);  // NVIC_ICER
 }
+// Sets the interrupt pending by software (NVIC_ISPR): its handler runs as if the device raised it.
+inline void irq_pend(Irq irq) {
+  const auto n = static_cast<std::uint32_t>(irq);
+  reg(0xE000E200u + 4u * (n / 32u)) = 1u << (n % 32u);
+}
 inline void irq_set_priority(Irq irq, std::uint8_t priority) {
   *reinterpret_cast<volatile std::uint8_t*>(0xE000E400u + static_cast<std::uint32_t>(irq)) = priority;  // NVIC_IPR
 }

@@ -22,6 +22,11 @@ void usage(std::FILE* f) {
                "  --fault-table       run every row of the documented fault table, print it as\n"
                "                      measured (markdown); exit 1 if a row differs from the documented one\n"
                "  --controller K      wbc (whole-body controller, default) | pd (joint-PD stand)\n"
+               "  --controller-on T   processor in the loop: the controller runs as the fw_control image\n"
+               "                      in QEMU, T = qemu-m7 (Cortex-M7, double) | qemu-m4f (Cortex-M4F,\n"
+               "                      float); CAN frames in SLCAN over its UART, lockstep\n"
+               "  --image FILE        the fw_control.elf for --controller-on (default: the cross build's)\n"
+               "  --qemu FILE         qemu-system-arm for --controller-on (default: from PATH)\n"
                "  --can IFACE         SocketCAN interface (e.g. vcan0); default: in-process loopback\n"
                "  --external-drives   the drives and physics run in sim_drives (needs --can)\n"
                "  --duration S        simulated seconds (default: the scenario's)\n"
@@ -114,6 +119,12 @@ int main(int argc, char** argv) {
       if (k == "wbc") o.controller = ControllerKind::wbc;
       else if (k == "pd") o.controller = ControllerKind::joint_pd;
       else { std::fprintf(stderr, "hqp_sim: unknown controller '%s'\n", k.c_str()); return 2; }
+    } else if (a == "--controller-on") {
+      o.controller_on = next("--controller-on");
+    } else if (a == "--image") {
+      o.pil_image = next("--image");
+    } else if (a == "--qemu") {
+      o.qemu = next("--qemu");
     } else if (a == "--can") {
       o.can_interface = next("--can");
     } else if (a == "--external-drives") {

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <sstream>
 #include <sys/stat.h>
 #include <thread>
 #include <vector>
@@ -22,6 +23,7 @@
 #include "host_sim/plant/mujoco_plant.h"
 #include "host_sim/sim/csv_log.h"
 #include "host_sim/sim/lockstep.h"
+#include "host_sim/sim/pil.h"
 #include "host_sim/sim/recorder.h"
 #include "host_sim/sim/sim_bus.h"
 #include "host_sim/sim/sim_robot.h"
@@ -110,6 +112,7 @@ struct Run {
   firmware::Controller<double>* controller = nullptr;
   std::unique_ptr<firmware::ControlLoop<double>> loop;
   std::unique_ptr<SimRobot> robot;
+  std::unique_ptr<QemuController> qemu;  // processor in the loop: the controller is there
   CsvLog log;
 #if HQPCTL_HAVE_RENDER
   std::unique_ptr<OffscreenRenderer> renderer;
@@ -250,7 +253,7 @@ int setup_robot_and_log(Run& r) {
   ro.noise_qd = r.o.noise_qd;
   ro.reply_delay_cycles = r.o.reply_delay_cycles;
   if (!r.o.external_drives) r.robot = std::make_unique<SimRobot>(r.plant, ro);
-  if (r.o.out_dir.empty()) return 0;
+  if (r.o.out_dir.empty() || r.qemu) return 0;  // the CSV's controller columns are not on this side with PIL
   if (!make_dirs(r.o.out_dir)) {
     r.s.error = "cannot create " + r.o.out_dir;
     return 1;
@@ -284,10 +287,46 @@ int setup_robot_and_log(Run& r) {
   return 0;
 }
 
+// Processor in the loop: QEMU with the fw_control image as the controller, the robot side here
+// on the SLCAN link. What needs the controller in this process is refused.
+int setup_pil(Run& r) {
+  RunSummary& s = r.s;
+  PilOptions po;
+  if (!find_pil_target(r.o.controller_on, &po.target)) {
+    s.error = "unknown --controller-on '" + r.o.controller_on + "' (qemu-m7, qemu-m4f)";
+    return 2;
+  }
+  if (!r.o.faults.empty() || r.o.external_drives || !r.o.record_path.empty() || !r.o.can_interface.empty() ||
+      r.o.controller != ControllerKind::wbc || r.o.scenario.three_legs_at >= 0.0) {
+    s.error = "--controller-on runs the whole-body controller with the robot side in this process: no --fault, "
+              "--external-drives, --record, --can, --controller pd, and no scenario that changes the operator mode "
+              "(the link carries no mode)";
+    return 2;
+  }
+  po.image = r.o.pil_image;
+  po.qemu = r.o.qemu;
+  po.start_timeout_ms = std::max<std::uint32_t>(r.o.wall_timeout_ms, 10000u);
+  r.qemu = std::make_unique<QemuController>();
+  if (!r.qemu->start(po, &s.error)) return 1;
+  r.robot_bus = &r.qemu->bus();
+  s.controller = "wbc in " + po.target.description + " (fw_control image, " +
+                 (po.image.empty() ? po.target.image : po.image) + ")";
+  s.bus = "SLCAN over QEMU's UART 0 (unix socket), lockstep";
+  return 0;
+}
+
 int setup_run(Run& r) {
   r.s = RunSummary{};
   r.s.scenario = r.o.scenario.name;
   if (const int rc = setup_plant(r)) return rc;
+  if (!r.o.controller_on.empty()) {
+    if (const int rc = setup_pil(r)) return rc;
+    if (const int rc = setup_robot_and_log(r)) return rc;
+    const Scenario& sc = r.o.scenario;
+    r.s.fault_cycle = sc.fault_at >= 0.0 ? std::llround(sc.fault_at / r.dt) : -1;
+    r.settle_cycle = std::llround(sc.settle_time / r.dt);
+    return 0;
+  }
   if (const int rc = setup_buses(r)) return rc;
   if (const int rc = setup_controller(r)) return rc;
   if (const int rc = setup_robot_and_log(r)) return rc;
@@ -307,6 +346,15 @@ bool step_cycle(Run& r, long long k) {
   if (r.robot) {
     r.robot->set_push(push_at(sc, t));
     if (k == r.s.fault_cycle) r.robot->set_drive_silent(sc.fault_joint, true);
+  }
+  if (r.qemu) {  // the controller steps in QEMU; this side serves its cycle
+    const LockstepStatus rs = r.robot->serve_cycle(*r.robot_bus, r.o.wall_timeout_ms * 1000u);
+    if (rs != LockstepStatus::ok) {
+      r.s.error = std::string("robot side (controller in QEMU): ") + to_string(rs) +
+                  (rs == LockstepStatus::plant_failed ? ": " + r.plant.error() : "");
+      return false;
+    }
+    return true;
   }
   if (r.wire) r.wire->begin_cycle(k);
   const firmware::Mode mode =
@@ -348,8 +396,8 @@ int drives_damped(const SimRobot& robot) {
   return n;
 }
 
-// The summary's per-cycle part: faults, damping, tilt, height, forces, fall.
-void account_cycle(Run& r, long long k, const BaseState& truth, double tilt) {
+// The controller's report (controller in this process): faults, damping, step time.
+void account_controller(Run& r, long long k) {
   RunSummary& s = r.s;
   const firmware::CycleReport<double>& rep = r.loop->report();
   if (rep.faults != r.last_faults) {
@@ -357,13 +405,21 @@ void account_cycle(Run& r, long long k, const BaseState& truth, double tilt) {
     r.last_faults = rep.faults;
   }
   if (s.damping_cycle < 0 && rep.phase >= firmware::LoopPhase::damping) s.damping_cycle = k;
+  if (rep.phase == firmware::LoopPhase::running && rep.controller_ns > 0) {
+    r.solve_us.push_back(1e-3 * static_cast<double>(rep.controller_ns));
+  }
+}
+
+// The summary's per-cycle part: faults, damping, tilt, height, forces, fall.
+void account_cycle(Run& r, long long k, const BaseState& truth, double tilt) {
+  RunSummary& s = r.s;
+  if (r.loop) account_controller(r, k);
+  // With the controller in QEMU its report stays there: damping is seen at the drives.
+  if (r.qemu && s.damping_cycle < 0 && drives_damped(*r.robot) == kNj) s.damping_cycle = k;
   if (r.robot && s.damping_cycle >= 0) {
     const int n = drives_damped(*r.robot);
     s.max_drives_damped = std::max(s.max_drives_damped, n);
     if (n == kNj && s.drives_damped_cycle < 0) s.drives_damped_cycle = k;
-  }
-  if (rep.phase == firmware::LoopPhase::running && rep.controller_ns > 0) {
-    r.solve_us.push_back(1e-3 * static_cast<double>(rep.controller_ns));
   }
   double fz = 0.0;
   for (int l = 0; l < firmware::kNumLegs; ++l) {
@@ -431,7 +487,7 @@ void render_snapshot(Run& r, long long k) {
 void run_cycles(Run& r) {
   const auto wall0 = std::chrono::steady_clock::now();
   const double cpu0 = process_cpu_s();
-  r.lbus->start();
+  if (r.lbus) r.lbus->start();
   for (long long k = 0; k < r.cycles; ++k) {
     if (!step_cycle(r, k)) break;
     BaseState truth;
@@ -457,6 +513,18 @@ void run_cycles(Run& r) {
 
 // ---- summary ----
 
+// Closes the link; QEMU's exit status is the image's verdict on the link and its loop.
+void finish_pil(Run& r) {
+  RunSummary& s = r.s;
+  std::string err;
+  if (!r.qemu->finish(&s.target_exit, &err) && s.error.empty()) s.error = err;
+  s.target_output = r.qemu->output();
+  if (s.error.empty() && s.target_exit != 0) {
+    s.error = "the image's verdict: exit status " + std::to_string(s.target_exit) +
+              " (firmware/control_task/image/exit_codes.h)";
+  }
+}
+
 void finish_run(Run& r) {
   RunSummary& s = r.s;
   const Scenario& sc = r.o.scenario;
@@ -466,7 +534,9 @@ void finish_run(Run& r) {
   s.solve_us_median = median(r.solve_us);
   s.solve_us_max = r.solve_us.empty() ? 0.0 : *std::max_element(r.solve_us.begin(), r.solve_us.end());
   s.mean_vertical_force_ratio = r.fz_ratio_n ? r.fz_ratio_sum / static_cast<double>(r.fz_ratio_n) : 0.0;
+  if (r.qemu) finish_pil(r);
   s.completed = s.error.empty() && s.cycles == r.cycles;
+  if (!r.loop) return;
   s.fault_bits = r.loop->report().faults;
   s.unread_frames = static_cast<long long>(r.lbus->unread());
   s.bus_load = r.meter->stats();
@@ -506,6 +576,12 @@ int run_scenario(const RunOptions& o, RunSummary* out) {
 
 std::string format_summary(const RunSummary& s) {
   char buf[2048];
+  std::snprintf(buf, sizeof(buf), "%.1f us median, %.1f us max (thread CPU time)", s.solve_us_median, s.solve_us_max);
+  // With the controller in QEMU its instruction counts are in the target's lines below, and
+  // its faults are not seen here (damping is, at the drives).
+  const std::string step_text = s.target_exit >= 0 || !s.target_output.empty()
+                                    ? std::string("in the target: instructions per step below")
+                                    : std::string(buf);
   std::snprintf(
       buf, sizeof(buf),
       "scenario        %s\n"
@@ -516,14 +592,13 @@ std::string format_summary(const RunSummary& s) {
       "max tilt        %.3f deg (after settling)\n"
       "height error    %.2f mm max (stand height %.4f m, final %.4f m)\n"
       "contact forces  sum f_z / (m g) = %.3f (mean after settling), max single foot %.1f N\n"
-      "controller step %.1f us median, %.1f us max (thread CPU time)\n"
+      "controller step %s\n"
       "faults seen     %lld%s\n"
       "fell            %s\n",
       s.scenario.c_str(), s.controller.c_str(), s.bus.c_str(), s.sim_seconds, s.wall_seconds,
       s.wall_seconds > 0 ? s.sim_seconds / s.wall_seconds : 0.0, s.cycles, s.cpu_seconds,
       s.cpu_seconds > 0 ? s.sim_seconds / s.cpu_seconds : 0.0, s.max_tilt_deg, 1e3 * s.max_height_error_m,
-      s.stand_height_m, s.final_height_m, s.mean_vertical_force_ratio, s.max_foot_force_n, s.solve_us_median,
-      s.solve_us_max, s.faults_seen,
+      s.stand_height_m, s.final_height_m, s.mean_vertical_force_ratio, s.max_foot_force_n, step_text.c_str(), s.faults_seen,
       s.fault_cycle >= 0 ? (std::string(" (drive fault injected at cycle ") + std::to_string(s.fault_cycle) +
                             ", all drives damping from cycle " + std::to_string(s.damping_cycle) + ": " +
                             std::to_string(s.damping_cycle - s.fault_cycle) + " cycles)")
@@ -565,6 +640,16 @@ std::string format_summary(const RunSummary& s) {
                   s.commands.non_finite, s.commands.over_limit, s.commands.first_bad.empty() ? "" : ": first ",
                   s.commands.first_bad.c_str(), s.commands.saturated, s.nonfinite_commands);
     r += buf;
+  }
+  if (!s.target_output.empty()) {
+    std::istringstream lines(s.target_output);
+    std::string line;
+    const char* head = "target          ";
+    while (std::getline(lines, line)) {
+      r += head + line + "\n";
+      head = "                ";
+    }
+    r += "                exit status " + std::to_string(s.target_exit) + "\n";
   }
   r += std::string("result          ") + (s.completed ? "completed" : "FAILED: ") + s.error + "\n";
   if (!s.csv_path.empty()) r += "log             " + s.csv_path + "\n";

@@ -40,6 +40,11 @@ struct RunOptions {
   bool trace_faults = false;        // keep every frame-level fault action in the summary
   std::string record_path;          // every frame the controller received and sent, per cycle
                                     // (firmware/replay/replay_format.h); empty: none
+  // Processor in the loop (pil.h): "qemu-m7" | "qemu-m4f" runs the controller as the fw_control
+  // image in QEMU, the robot side here; empty: the controller in this process.
+  std::string controller_on;
+  std::string pil_image;            // empty: the target's compiled-in fw_control.elf
+  std::string qemu = "qemu-system-arm";
 };
 
 struct RunSummary {
@@ -79,6 +84,8 @@ struct RunSummary {
   std::string csv_path;
   std::string png_path;
   std::string frames_path;            // rendered snapshots (with render)
+  int target_exit = -1;               // processor in the loop: QEMU's exit status (the image's verdict)
+  std::string target_output;          // ... and what the image printed
 };
 
 // Runs the scenario; returns 0 on completion, 2 on bad options, 1 on a runtime error.

@@ -23,6 +23,11 @@ hqpctl_add_test(NAME test_host_sim_faults
 target_compile_definitions(test_host_sim_faults PRIVATE
   HQPCTL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HQPCTL_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
+# Processor in the loop, host side (host_sim/sim/pil.h): the SLCAN stream bus against hand-written
+# lines, QemuController's error paths with stand-in programs (< 1 s). The closed loop with the
+# image: fw_control_pil_* in the cross builds.
+hqpctl_add_test(NAME test_host_sim_pil SOURCES test_pil.cpp LIBS hqpctl_sim TIMEOUT 20)
+target_compile_definitions(test_host_sim_pil PRIVATE HQPCTL_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
 if(TARGET hqpctl_plant_render)
   find_package(ZLIB REQUIRED)  # the test decodes the PNG writer's output itself
   hqpctl_add_test(NAME test_host_sim_render SOURCES test_render.cpp LIBS hqpctl_plant_render ZLIB::ZLIB

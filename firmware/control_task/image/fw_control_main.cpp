@@ -6,6 +6,8 @@
 //                             drivers, IMU -> state -> whole-body controller -> supervision ->
 //                             CAN transmit ring), instructions per phase, overrun policy
 //   main (idle)            -> the link's service: checks, the recording, the profile file
+//   UART 0 RX/TX (pil)     -> SLCAN to and from the host's simulation (serial_link.h); there
+//                             the step is triggered by the link, not by the running timer
 //
 // Run options come on the emulator's command line (-append "mode=... key=value"; image_args.h).
 // Exit status: 0 pass, else exit_codes.h (1 fault, 3 heap from the runtime). See
@@ -15,11 +17,13 @@
 #include "firmware/control_task/image/image_args.h"
 #include "firmware/control_task/image/pc_sampler.h"
 #include "firmware/control_task/image/replay_link.h"
+#include "firmware/control_task/image/serial_link.h"
 #include "firmware/control_task/image/step_stats.h"
 #include "firmware/control_task/image/system.h"
 #include "firmware/control_task/mps2.h"
 #include "firmware/target/console.h"
 #include "firmware/target/semihosting.h"
+#include "firmware/target/vectors.h"
 
 using namespace hqpctl::firmware;
 using namespace hqpctl::firmware::image;
@@ -28,6 +32,7 @@ namespace {
 
 HeldRobotLink g_held;
 ReplayLink g_replay;
+SerialLink g_serial;
 
 Link* select_link(const ImageArgs& args, int* error) {
   *error = 0;
@@ -39,7 +44,8 @@ Link* select_link(const ImageArgs& args, int* error) {
       *error = g_replay.begin(args);
       return &g_replay;
     case RunMode::kPil:
-      break;
+      *error = g_serial.begin(args);
+      return &g_serial;
   }
   *error = static_cast<int>(ImageExit::kBadArguments);
   return nullptr;
@@ -59,7 +65,19 @@ void start_timer(std::uint32_t clocks) {
   mps2::Timer::start(clocks);
 }
 
+// The processor-in-the-loop mode steps on the link's trigger: the timer's interrupt and the
+// step's priorities as in the timed modes, the timer itself not running.
+void start_step_interrupt() {
+  mps2::set_system_priorities(mps2::kPriorityStep, mps2::kPrioritySysTick);
+  mps2::irq_set_priority(mps2::Irq::kTimer0, mps2::kPriorityTimer);
+  mps2::irq_enable(mps2::Irq::kTimer0);
+}
+
 }  // namespace
+
+// UART 0 (the processor-in-the-loop link; the other modes leave its interrupts off).
+extern "C" void UART0RX_IRQHandler() { g_serial.on_rx(); }
+extern "C" void UART0TX_IRQHandler() { g_serial.on_tx(); }
 
 int main() {
   char line[512] = {};
@@ -85,7 +103,11 @@ int main() {
   if (args.pcprof[0] != '\0' && !start_pc_sampler(args.pcprof, args.pcprof_ticks)) {
     return static_cast<int>(ImageExit::kBadArguments);
   }
-  start_timer(clocks);
+  if (args.mode == RunMode::kPil) {
+    start_step_interrupt();  // the link pends the timer's interrupt once per STEP_DONE
+  } else {
+    start_timer(clocks);
+  }
   while (link->service()) mps2::wait_for_interrupt();
   mps2::Timer::stop();
   if (args.pcprof[0] != '\0') stop_pc_sampler();
