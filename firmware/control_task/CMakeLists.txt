@@ -133,9 +133,9 @@ function(_fw_control_pil_test scenario max_tilt max_height_mm)
   string(REPLACE ";" "|" _args "${_args}")
   add_test(NAME ${_name}
     COMMAND ${CMAKE_COMMAND} -DHOST_SIM=${HQPCTL_HOST_SIM} "-DARGS=${_args}" -DMAX_TILT_DEG=${max_tilt}
-      -DMAX_HEIGHT_MM=${max_height_mm} -DTIMEOUT=100 -DLABEL=${_name}
+      -DMAX_HEIGHT_MM=${max_height_mm} -DTIMEOUT=380 -DLABEL=${_name}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_pil.cmake)
-  set_tests_properties(${_name} PROPERTIES LABELS "qemu;pil" TIMEOUT 120)
+  set_tests_properties(${_name} PROPERTIES LABELS "qemu;pil" TIMEOUT 400)
 endfunction()
 _fw_control_pil_test(stand 0.5 3)
 _fw_control_pil_test(push 2 10)

@@ -27,6 +27,9 @@ void usage(std::FILE* f) {
                "                      float); CAN frames in SLCAN over its UART, lockstep\n"
                "  --image FILE        the fw_control.elf for --controller-on (default: the cross build's)\n"
                "  --qemu FILE         qemu-system-arm for --controller-on (default: from PATH)\n"
+               "  --qemu-icount OPTS  QEMU's -icount for --controller-on, e.g. shift=1,sleep=off: the\n"
+               "                      image's instruction counts mean something (default off: faster)\n"
+               "  --image-args ARGS   more fw_control options for --controller-on (\"key=value ...\")\n"
                "  --can IFACE         SocketCAN interface (e.g. vcan0); default: in-process loopback\n"
                "  --external-drives   the drives and physics run in sim_drives (needs --can)\n"
                "  --duration S        simulated seconds (default: the scenario's)\n"
@@ -125,6 +128,10 @@ int main(int argc, char** argv) {
       o.pil_image = next("--image");
     } else if (a == "--qemu") {
       o.qemu = next("--qemu");
+    } else if (a == "--image-args") {
+      o.pil_image_args = next("--image-args");
+    } else if (a == "--qemu-icount") {
+      o.qemu_icount = next("--qemu-icount");
     } else if (a == "--can") {
       o.can_interface = next("--can");
     } else if (a == "--external-drives") {

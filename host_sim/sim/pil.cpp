@@ -115,6 +115,13 @@ void QemuController::kill_and_reap() {
   fd_ = listen_fd_ = -1;
   if (!socket_path_.empty()) ::unlink(socket_path_.c_str());
   socket_path_.clear();
+  if (!log_path_.empty()) {  // keep what QEMU printed, then leave no temporary files
+    output_ = output();
+    ::unlink(log_path_.c_str());
+    log_path_.clear();
+  }
+  if (!dir_.empty()) ::rmdir(dir_.c_str());
+  dir_.clear();
 }
 
 bool QemuController::start(const PilOptions& o, std::string* error) {
@@ -142,14 +149,15 @@ bool QemuController::start(const PilOptions& o, std::string* error) {
     *error = "cannot listen on " + socket_path_;
     return false;
   }
-  const std::string append = "mode=pil" + (o.extra_image_args.empty() ? "" : " " + o.extra_image_args);
-  // QEMU connects to our socket (client chardev). -icount: the image needs instruction counts
-  // (it refuses to run without); sleep stays on, so an idle core waiting for the UART costs no
-  // host CPU. The step never waits, so its count is the same as in the timed replay.
+  const bool icount = !o.icount.empty() && o.icount != "off";
+  const std::string append =
+      std::string("mode=pil") + (icount ? " wfi=0" : "") + (o.extra_image_args.empty() ? "" : " " + o.extra_image_args);
+  // QEMU connects to our socket (client chardev). The step never waits for the UART, so under
+  // -icount its instruction count is the same as in the timed replay.
   std::vector<std::string> args = {o.qemu, "-M", o.target.machine, "-display", "none", "-monitor", "none",
                                    "-chardev", "socket,id=uart0,path=" + socket_path_, "-serial", "chardev:uart0",
-                                   "-semihosting-config", "enable=on,target=native", "-icount", "shift=1",
-                                   "-kernel", image, "-append", append};
+                                   "-semihosting-config", "enable=on,target=native", "-kernel", image, "-append", append};
+  if (icount) args.insert(args.end() - 4, {"-icount", o.icount});
   for (const std::string& a : args) command_ += (command_.empty() ? "" : " ") + a;
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
@@ -219,6 +227,7 @@ bool QemuController::finish(int* exit_status, std::string* error) {
 }
 
 std::string QemuController::output() const {
+  if (log_path_.empty()) return output_;
   std::ifstream f(log_path_);
   std::stringstream ss;
   ss << f.rdbuf();

@@ -36,6 +36,10 @@ struct PilOptions {
   PilTarget target;
   std::string image;               // empty: target.image
   std::string qemu = "qemu-system-arm";
+  // QEMU -icount, "off" for none. Without it the image's instruction counts are host time, but
+  // QEMU runs it faster (-icount re-translates the code around each UART register access); with
+  // it the image polls the UART (wfi=0) and QEMU should run with sleep=off (measured fastest).
+  std::string icount = "off";
   std::string extra_image_args;    // appended to the image's -append options ("key=value ...")
   std::uint32_t start_timeout_ms = 10000;  // QEMU to connect the UART
   std::uint32_t exit_timeout_ms = 10000;   // QEMU to exit after the close command
@@ -83,7 +87,7 @@ class QemuController {
   void kill_and_reap();
 
   PilOptions opt_;
-  std::string dir_, socket_path_, log_path_, command_;
+  std::string dir_, socket_path_, log_path_, command_, output_;
   int listen_fd_ = -1, fd_ = -1;
   pid_t pid_ = -1;
   std::unique_ptr<SlcanStreamBus> bus_;

@@ -305,6 +305,8 @@ int setup_pil(Run& r) {
   }
   po.image = r.o.pil_image;
   po.qemu = r.o.qemu;
+  po.icount = r.o.qemu_icount;
+  po.extra_image_args = r.o.pil_image_args;
   po.start_timeout_ms = std::max<std::uint32_t>(r.o.wall_timeout_ms, 10000u);
   r.qemu = std::make_unique<QemuController>();
   if (!r.qemu->start(po, &s.error)) return 1;

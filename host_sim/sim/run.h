@@ -45,6 +45,8 @@ struct RunOptions {
   std::string controller_on;
   std::string pil_image;            // empty: the target's compiled-in fw_control.elf
   std::string qemu = "qemu-system-arm";
+  std::string qemu_icount = "off";  // QEMU's -icount for --controller-on (pil.h)
+  std::string pil_image_args;       // more fw_control options ("key=value ...")
 };
 
 struct RunSummary {

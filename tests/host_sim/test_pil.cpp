@@ -53,7 +53,7 @@ TEST(PilLink, SendWritesTheSlcanLineOfTheFrame) {
 TEST(PilLink, ReceiveDecodesLinesSplitAnywhereAndSkipsCommandAnswers) {
   SlcanStreamBus bus(fds[0]);
   const char* a = "\rt08140700";  // a CR (an adapter's "done"), then STEP_DONE(7) in two pieces
-  const char* b = "0000\rt00130102\a";
+  const char* b = "0000\rt0013010203\r\a";
   CHECK(send(fds[1], a, std::strlen(a), 0) > 0);
   CHECK(send(fds[1], b, std::strlen(b), 0) > 0);
   hal::CanFrame f;

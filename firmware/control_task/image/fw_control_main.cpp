@@ -90,8 +90,14 @@ int main() {
   }
   unsigned shift = 0;
   if (!calibrate_clock(&shift)) {
-    Console().text("fw_control: run under -icount (instruction counts and virtual time)").newline();
-    return static_cast<int>(ImageExit::kNoIcount);
+    // The processor-in-the-loop mode steps on the link, not on the timer: without -icount it
+    // still runs (faster: QEMU's -icount re-translates the code around every UART register
+    // access), but its instruction counts are then host time and mean nothing.
+    if (args.mode != RunMode::kPil) {
+      Console().text("fw_control: run under -icount (instruction counts and virtual time)").newline();
+      return static_cast<int>(ImageExit::kNoIcount);
+    }
+    Console().text("fw_control: not under -icount: the instructions per step below are not counts").newline();
   }
   const std::uint32_t clocks = timer_clocks(args, shift);
   print_run_header(shift, clocks);

@@ -64,6 +64,12 @@ bool parse_option(const char* key, std::size_t nk, const char* v, std::size_t nv
     return true;
   }
   if (is(key, nk, "pcprof")) return copy_path(v, nv, a->pcprof);
+  if (is(key, nk, "wfi")) {
+    std::uint32_t b = 0;
+    if (!parse_u32(v, nv, &b) || b > 1) return false;
+    a->pil_wfi = b == 1;
+    return true;
+  }
   if (is(key, nk, "pcprof_ticks")) return parse_u32(v, nv, &a->pcprof_ticks) && a->pcprof_ticks >= 2;
   if (is(key, nk, "allow_beyond")) return parse_u32(v, nv, &a->allow_beyond);
   if (is(key, nk, "tol_p")) return parse_u16(v, nv, &t.p);

@@ -31,6 +31,7 @@ struct ImageArgs {
   replay::CommandTolerance tolerance{};  // replay: codes per field (default: bit-equal)
   std::uint32_t allow_beyond = 0;  // replay: cycles that may exceed the tolerance (default none;
                                    // the first one, its joint and the largest difference are printed)
+  bool pil_wfi = true;             // pil: wait for the UART in WFI (wfi=0: poll; serial_link.h)
   char pcprof[kPathChars] = {};    // development: PC samples to this file (pc_sampler.h)
   std::uint32_t pcprof_ticks = 50;  // ... every this many 25 MHz clocks
 };

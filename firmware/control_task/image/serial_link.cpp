@@ -134,7 +134,7 @@ bool SerialLink::service() {
     if (step_armed_ && step_sent_ + 1 == static_cast<std::int64_t>(task.steps()) && !task.step_running()) {
       step_armed_ = false;
       mps2::irq_pend(mps2::Irq::kTimer0);
-    } else if (!(step_done_ > step_sent_) && !closed_ && !broken_) {
+    } else if (args_.pil_wfi && !(step_done_ > step_sent_) && !closed_ && !broken_) {
       mps2::wait_for_interrupt();  // wakes on a pending interrupt with PRIMASK set
     }
     mps2::enable_interrupts();
