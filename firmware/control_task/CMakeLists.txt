@@ -126,9 +126,9 @@ if(HQPCTL_TARGET_CORE STREQUAL "cortex-m7")
 else()
   set(_pil_target qemu-m4f)
 endif()
-function(_fw_control_pil_test scenario max_tilt max_height_mm)
+function(_fw_control_pil_test scenario duration max_tilt max_height_mm)
   set(_name fw_control_pil_${scenario})
-  set(_args "--scenario|${scenario}|--duration|2|--controller-on|${_pil_target}|--image|$<TARGET_FILE:fw_control>"
+  set(_args "--scenario|${scenario}|--duration|${duration}|--controller-on|${_pil_target}|--image|$<TARGET_FILE:fw_control>"
     "--qemu|${HQPCTL_QEMU}|--no-plot|--out|${CMAKE_CURRENT_BINARY_DIR}/pil_${scenario}")
   string(REPLACE ";" "|" _args "${_args}")
   add_test(NAME ${_name}
