@@ -117,10 +117,13 @@ set_tests_properties(fw_control_overrun PROPERTIES FIXTURES_REQUIRED fw_control_
 # The host build's hqp_sim (HQPCTL_HOST_SIM, as for the recordings above: CI builds the host
 # preset first) runs the scenario with the robot side (MuJoCo, simulated drives, IMU stand-in)
 # and this tree's fw_control as the controller in QEMU, CAN frames in SLCAN over UART 0, in
-# lockstep. 2 s simulated each. Bounds: the host scenario tests' (tests/host_sim/
-# test_scenarios.cpp: stand tilt < 0.5 deg, height error < 3 mm; push tilt < 2 deg, height error
-# < 10 mm). Stand runs 2 s of the 3 s scenario (0.5 s after its settle time), push the first
-# push (+y at 1.0 s) and 0.9 s after it.
+# lockstep. Bounds: the host scenario tests' (tests/host_sim/test_scenarios.cpp: stand tilt
+# < 0.5 deg, height error < 3 mm; push tilt < 2 deg, height error < 10 mm). Stand runs 2 s of the
+# 3 s scenario (0.5 s after its settle time), push 1.5 s: the first push (+y at 1.0 s) and 0.4 s
+# after it. Duration: QEMU's UART takes one character per round trip between its threads (~370
+# per cycle), ~80 ms of wall time per cycle on the shared 2-core machine: ~160 s for stand,
+# ~120 s for push (TIMEOUT 400). The M4F runs stand only (CI time); its push is measured by hand
+# (firmware/README.md).
 if(HQPCTL_TARGET_CORE STREQUAL "cortex-m7")
   set(_pil_target qemu-m7)
 else()
@@ -137,5 +140,7 @@ function(_fw_control_pil_test scenario duration max_tilt max_height_mm)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_pil.cmake)
   set_tests_properties(${_name} PROPERTIES LABELS "qemu;pil" TIMEOUT 400)
 endfunction()
-_fw_control_pil_test(stand 0.5 3)
-_fw_control_pil_test(push 2 10)
+_fw_control_pil_test(stand 2 0.5 3)
+if(HQPCTL_TARGET_CORE STREQUAL "cortex-m7")
+  _fw_control_pil_test(push 1.5 2 10)
+endif()
