@@ -122,7 +122,7 @@ set_tests_properties(fw_control_overrun PROPERTIES FIXTURES_REQUIRED fw_control_
 # 3 s scenario (0.5 s after its settle time), push 1.5 s: the first push (+y at 1.0 s) and 0.4 s
 # after it. Duration: QEMU's UART takes one character per round trip between its threads (~370
 # per cycle), ~80 ms of wall time per cycle on the shared 2-core machine: ~160 s for stand,
-# ~120 s for push (TIMEOUT 400). The M4F runs stand only (CI time); its push is measured by hand
+# ~90 s for push (TIMEOUT 400). The M4F runs stand only (CI time); its push is measured by hand
 # (firmware/README.md).
 if(HQPCTL_TARGET_CORE STREQUAL "cortex-m7")
   set(_pil_target qemu-m7)
