@@ -144,3 +144,14 @@ _fw_control_pil_test(stand 2 0.5 3)
 if(HQPCTL_TARGET_CORE STREQUAL "cortex-m7")
   _fw_control_pil_test(push 1.5 2 10)
 endif()
+# A silent image: the image in mode=held (it never touches the UART) behind the link; hqp_sim
+# must end with the lockstep timeout (1 s) and kill QEMU (~2 s).
+set(_args "--scenario|stand|--controller-on|${_pil_target}|--image|$<TARGET_FILE:fw_control>|--qemu|${HQPCTL_QEMU}"
+  "--qemu-icount|shift=1,sleep=off|--image-args|mode=held steps=1000000|--timeout-ms|1000|--no-plot"
+  "--out|${CMAKE_CURRENT_BINARY_DIR}/pil_silent")
+string(REPLACE ";" "|" _args "${_args}")
+add_test(NAME fw_control_pil_silent_image
+  COMMAND ${CMAKE_COMMAND} -DHOST_SIM=${HQPCTL_HOST_SIM} "-DARGS=${_args}"
+    "-DEXPECT_ERROR=QEMU killed.*the other side is silent" -DTIMEOUT=30 -DLABEL=fw_control_pil_silent_image
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_pil.cmake)
+set_tests_properties(fw_control_pil_silent_image PROPERTIES LABELS "qemu;pil" TIMEOUT 40)

@@ -3,7 +3,8 @@
 # Passes only if hqp_sim exits 0 (the scenario completed and QEMU's exit status, the image's
 # verdict on the link, was 0), the summary says the robot did not fall, and the largest tilt and
 # height error after settling are below MAX_TILT_DEG and MAX_HEIGHT_MM.
-# Inputs: HOST_SIM, ARGS ('|'-separated), MAX_TILT_DEG, MAX_HEIGHT_MM, TIMEOUT, LABEL.
+# Inputs: HOST_SIM, ARGS ('|'-separated), MAX_TILT_DEG, MAX_HEIGHT_MM, TIMEOUT, LABEL;
+#         or EXPECT_ERROR (a regex) instead of the bounds: the run must fail with that message.
 string(REPLACE "|" ";" _args "${ARGS}")
 if(NOT EXISTS "${HOST_SIM}")
   message(FATAL_ERROR "${LABEL}: no ${HOST_SIM} (build the host preset first, as toolchain/test.sh does)")
@@ -16,6 +17,14 @@ execute_process(
   RESULT_VARIABLE _rc
   TIMEOUT ${TIMEOUT})
 message("${_out}${_err}")
+# The failure path: hqp_sim must fail, and say why (EXPECT_ERROR, a regex), within the timeout.
+if(DEFINED EXPECT_ERROR)
+  if("${_rc}" STREQUAL "0" OR NOT "${_out}${_err}" MATCHES "${EXPECT_ERROR}")
+    message(FATAL_ERROR "${LABEL}: expected a failure matching '${EXPECT_ERROR}', got exit status '${_rc}'")
+  endif()
+  message("${LABEL}: failed as expected (exit status ${_rc})")
+  return()
+endif()
 if(NOT "${_rc}" STREQUAL "0")
   message(FATAL_ERROR "${LABEL}: hqp_sim exit status '${_rc}', expected 0")
 endif()

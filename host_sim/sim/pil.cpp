@@ -203,14 +203,14 @@ bool QemuController::start(const PilOptions& o, std::string* error) {
   return true;
 }
 
-bool QemuController::finish(int* exit_status, std::string* error) {
+bool QemuController::finish(std::uint32_t timeout_ms, int* exit_status, std::string* error) {
   *exit_status = -1;
   if (pid_ <= 0) {
     *error = "QEMU is not running";
     return false;
   }
   if (bus_) bus_->send_command("C");
-  const std::int64_t deadline = now_ms() + opt_.exit_timeout_ms;
+  const std::int64_t deadline = now_ms() + timeout_ms;
   while (now_ms() < deadline) {
     int st = 0;
     if (::waitpid(pid_, &st, WNOHANG) == pid_) {
@@ -221,7 +221,7 @@ bool QemuController::finish(int* exit_status, std::string* error) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  *error = "QEMU did not exit within " + std::to_string(opt_.exit_timeout_ms) + " ms of the close command (killed)";
+  *error = "QEMU did not exit within " + std::to_string(timeout_ms) + " ms of the close command (killed)";
   kill_and_reap();
   return false;
 }

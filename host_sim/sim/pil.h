@@ -42,7 +42,6 @@ struct PilOptions {
   std::string icount = "off";
   std::string extra_image_args;    // appended to the image's -append options ("key=value ...")
   std::uint32_t start_timeout_ms = 10000;  // QEMU to connect the UART
-  std::uint32_t exit_timeout_ms = 10000;   // QEMU to exit after the close command
 };
 
 // CanBus over a byte stream (socket) in SLCAN framing. receive() waits at most timeout_us.
@@ -76,8 +75,9 @@ class QemuController {
 
   bool start(const PilOptions& options, std::string* error);
   hal::CanBus& bus() { return *bus_; }
-  // The close command, then QEMU's exit status (false with *error on a timeout: QEMU killed).
-  bool finish(int* exit_status, std::string* error);
+  // The close command, then QEMU's exit status within timeout_ms (false with *error on a
+  // timeout: QEMU killed).
+  bool finish(std::uint32_t timeout_ms, int* exit_status, std::string* error);
   // What QEMU and the image printed (the image's console: run header, counters, verdict).
   std::string output() const;
   std::string command_line() const { return command_; }

@@ -519,7 +519,9 @@ void run_cycles(Run& r) {
 void finish_pil(Run& r) {
   RunSummary& s = r.s;
   std::string err;
-  if (!r.qemu->finish(&s.target_exit, &err) && s.error.empty()) s.error = err;
+  // After a broken lockstep (a silent or dead image) a short grace only, then QEMU is killed.
+  const std::uint32_t grace_ms = s.error.empty() ? 10000u : 500u;
+  if (!r.qemu->finish(grace_ms, &s.target_exit, &err) && s.error.empty()) s.error = err;
   s.target_output = r.qemu->output();
   if (s.error.empty() && s.target_exit != 0) {
     s.error = "the image's verdict: exit status " + std::to_string(s.target_exit) +
@@ -651,7 +653,8 @@ std::string format_summary(const RunSummary& s) {
       r += head + line + "\n";
       head = "                ";
     }
-    r += "                exit status " + std::to_string(s.target_exit) + "\n";
+    r += s.target_exit >= 0 ? "                exit status " + std::to_string(s.target_exit) + "\n"
+                            : std::string("                no exit status (QEMU killed)\n");
   }
   r += std::string("result          ") + (s.completed ? "completed" : "FAILED: ") + s.error + "\n";
   if (!s.csv_path.empty()) r += "log             " + s.csv_path + "\n";
