@@ -9,18 +9,19 @@
 //               command per drive → SYNC(k)
 //   robot side: reads commands until SYNC(k); every drive answers its command with a reply
 //               (the drive's state before the step); IMU frames; one physics period; STEP_DONE(k)
-// SYNC is CANopen's SYNC identifier (0x080); STEP_DONE (0x081) is ours. Both carry k as a
-// little-endian uint32 so a lost or foreign frame is detected, never silently mis-stepped.
-// These two frames exist only in the simulation; on a robot the 1 kHz timer is the clock.
+// The two frames are firmware/control_task/lockstep_frames.h (the fw_control image uses them too).
 #include <cstdint>
 #include <cstring>
 
+#include "firmware/control_task/lockstep_frames.h"
 #include "hal/can/can_bus.h"
 
 namespace hqpctl::sim {
 
-inline constexpr std::uint32_t kSyncId = 0x080;
-inline constexpr std::uint32_t kStepDoneId = 0x081;
+using firmware::kStepDoneId;
+using firmware::kSyncId;
+using firmware::is_lockstep_frame;
+using firmware::make_lockstep_frame;
 
 enum class LockstepStatus : int { ok = 0, timeout = 1, out_of_step = 2, bus_error = 3, plant_failed = 4 };
 
@@ -34,23 +35,6 @@ inline const char* to_string(LockstepStatus s) {
   }
   return "unknown";
 }
-
-inline hal::CanFrame make_lockstep_frame(std::uint32_t id, std::uint32_t cycle) {
-  hal::CanFrame f;
-  f.id = id;
-  f.len = 4;
-  std::memcpy(f.data, &cycle, 4);
-  return f;
-}
-
-// Only a standard 4-byte data frame: a remote request or an error report on the id carries no
-// cycle number.
-inline bool is_lockstep_frame(const hal::CanFrame& f, std::uint32_t id, std::uint32_t* cycle) {
-  if (f.extended() || f.remote() || f.error() || f.id != id || f.len != 4) return false;
-  std::memcpy(cycle, f.data, 4);
-  return true;
-}
-
 
 // The controller's view of the bus: a CanBus that, within a cycle, hands out the robot side's
 // frames until STEP_DONE and then reports "empty" (kTimeout), however long that took in wall
