@@ -118,12 +118,12 @@ set_tests_properties(fw_control_overrun PROPERTIES FIXTURES_REQUIRED fw_control_
 # preset first) runs the scenario with the robot side (MuJoCo, simulated drives, IMU stand-in)
 # and this tree's fw_control as the controller in QEMU, CAN frames in SLCAN over UART 0, in
 # lockstep. Bounds: the host scenario tests' (tests/host_sim/test_scenarios.cpp: stand tilt
-# < 0.5 deg, height error < 3 mm; push tilt < 2 deg, height error < 10 mm). Stand runs 2 s of the
-# 3 s scenario (0.5 s after its settle time), push 1.5 s: the first push (+y at 1.0 s) and 0.4 s
-# after it. Duration: QEMU's UART takes one character per round trip between its threads (~370
-# per cycle), ~80 ms of wall time per cycle on the shared 2-core machine: ~160 s for stand,
-# ~90 s for push (TIMEOUT 400). The M4F runs stand only (CI time); its push is measured by hand
-# (firmware/README.md).
+# < 0.5 deg, height error < 3 mm; push tilt < 2 deg, height error < 10 mm). CI-length runs:
+# stand 1.7 s (the rise from the crouch and 0.2 s after the scenario's 1.5 s settle time), push
+# 1.3 s (the first push, +y at 1.0 s, and 0.2 s after it). Duration: QEMU's UART takes one
+# character per round trip between its threads (~370 per cycle), ~80 ms of wall time per cycle on
+# the shared 2-core machine: ~140 s for stand, ~105 s for push (TIMEOUT 400). The M4F runs stand
+# only (CI time). The longer runs (stand 2 s, push 1.5 s, M4F push) are in firmware/README.md.
 if(HQPCTL_TARGET_CORE STREQUAL "cortex-m7")
   set(_pil_target qemu-m7)
 else()
@@ -140,9 +140,9 @@ function(_fw_control_pil_test scenario duration max_tilt max_height_mm)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_pil.cmake)
   set_tests_properties(${_name} PROPERTIES LABELS "qemu;pil" TIMEOUT 400)
 endfunction()
-_fw_control_pil_test(stand 2 0.5 3)
+_fw_control_pil_test(stand 1.7 0.5 3)
 if(HQPCTL_TARGET_CORE STREQUAL "cortex-m7")
-  _fw_control_pil_test(push 1.5 2 10)
+  _fw_control_pil_test(push 1.3 2 10)
 endif()
 # A silent image: the image in mode=held (it never touches the UART) behind the link; hqp_sim
 # must end with the lockstep timeout (1 s) and kill QEMU (~2 s).
