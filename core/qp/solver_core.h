@@ -122,6 +122,8 @@ class SolverCore {
   template <int I>
   Status escape_along_direction(const ProblemView<T>& p);
   int n_implied_ = 0;         ///< rows marked kImplied in ws_pos (reset when a member drops)
+  int n_eq_rows_ = 0;         ///< rows with l == u (validate, every solve)
+  int n_zero_rows_ = 0;       ///< rows with a_i = 0 (check_matrices_and_row_norms, per P and A)
   int budget_ = 0;            ///< the one step budget of this solve (all paths, see README)
   int budget_override_ = -1;  ///< >= 0: the remaining budget, for the safety net's re-solves
   bool implied_reset_ = false;
@@ -132,7 +134,7 @@ class SolverCore {
   void write_farkas(const ProblemView<T>& p);
   template <int I>
   void relative_residuals(const ProblemView<T>& p, const T* px, const T* aty);
-  Status validate(const ProblemView<T>& p) const;  // sizes, pointers, q, bounds
+  Status validate(const ProblemView<T>& p);  // sizes, pointers, q, bounds; counts n_eq_rows_
   bool p_finite(const ProblemView<T>& p) const;  // only after a failed factorization
   template <int I>
   Status check_matrices_and_row_norms(const ProblemView<T>& p);  // finite A; |a_i|

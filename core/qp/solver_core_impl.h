@@ -23,6 +23,10 @@
 #include <cstring>
 #include <limits>
 
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
 namespace hqpctl::qp {
 namespace {
 
@@ -87,6 +91,134 @@ struct Floor<float> {
 
 inline double dmax(double a, double b) { return a > b ? a : b; }
 
+// Dot products of the algorithm members. The copy I = 1 (solver_core_avx2.cpp, -mavx2) runs
+// linalg::dot's four accumulators as the four lanes of one vector register: the same products
+// and the same additions in the same order (lane j sums the elements i = j mod 4, the tail
+// goes to lane 0, then (s0 + s1) + (s2 + s3)), hence the same bits as the baseline copy; GCC
+// does not form this from the scalar loop itself, and the products are most of a warm solve.
+#if defined(__AVX2__)
+// lanes 0 .. r-1 of four (1 <= r <= 3): the mask of a loop's last r elements
+inline __m256i tail_mask(int r) {
+  return _mm256_cmpgt_epi64(_mm256_set1_epi64x(r), _mm256_set_epi64x(3, 2, 1, 0));
+}
+inline double simd_dot(const double* a, const double* b, int n, bool absolute) {
+  __m256d acc = _mm256_setzero_pd();
+  const __m256d sign = _mm256_set1_pd(-0.0);
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    __m256d pr = _mm256_mul_pd(_mm256_loadu_pd(a + i), _mm256_loadu_pd(b + i));
+    if (absolute) pr = _mm256_andnot_pd(sign, pr);
+    acc = _mm256_add_pd(acc, pr);
+  }
+  const __m128d lo = _mm256_castpd256_pd128(acc);
+  const __m128d hi = _mm256_extractf128_pd(acc, 1);
+  double s0 = _mm_cvtsd_f64(lo);
+  if (i < n) {
+    // the last one to three products (masked loads: absent lanes are +0), added to s0 in
+    // order; adding +0 leaves s0 unchanged (s0 starts at +0 and a sum that is zero is +0)
+    const __m256i mask = tail_mask(n - i);
+    __m256d pr = _mm256_mul_pd(_mm256_maskload_pd(a + i, mask), _mm256_maskload_pd(b + i, mask));
+    if (absolute) pr = _mm256_andnot_pd(sign, pr);
+    const __m128d t01 = _mm256_castpd256_pd128(pr);
+    s0 += _mm_cvtsd_f64(t01);
+    s0 += _mm_cvtsd_f64(_mm_unpackhi_pd(t01, t01));
+    s0 += _mm_cvtsd_f64(_mm256_extractf128_pd(pr, 1));
+  }
+  // [s0 + s1, s2 + s3], then their sum: (s0 + s1) + (s2 + s3)
+  const __m128d pair = _mm_hadd_pd(_mm_move_sd(lo, _mm_set_sd(s0)), hi);
+  return _mm_cvtsd_f64(_mm_add_sd(pair, _mm_unpackhi_pd(pair, pair)));
+}
+inline float simd_dot(const float* a, const float* b, int n, bool absolute) {
+  __m128 acc = _mm_setzero_ps();
+  const __m128 sign = _mm_set1_ps(-0.0f);
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    __m128 pr = _mm_mul_ps(_mm_loadu_ps(a + i), _mm_loadu_ps(b + i));
+    if (absolute) pr = _mm_andnot_ps(sign, pr);
+    acc = _mm_add_ps(acc, pr);
+  }
+  alignas(16) float s[4];
+  _mm_store_ps(s, acc);
+  for (; i < n; ++i) s[0] += absolute ? std::fabs(a[i] * b[i]) : a[i] * b[i];
+  return (s[0] + s[1]) + (s[2] + s[3]);
+}
+// x += c v and xi += |c| |v| (recompute_x's column update), four elements per instruction.
+inline void simd_axpy_abs(double c, const double* v, double* x, double* xi, int n) {
+  const __m256d vc = _mm256_set1_pd(c);
+  const __m256d va = _mm256_set1_pd(std::fabs(c));
+  const __m256d sign = _mm256_set1_pd(-0.0);
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const __m256d vv = _mm256_loadu_pd(v + i);
+    _mm256_storeu_pd(x + i, _mm256_add_pd(_mm256_loadu_pd(x + i), _mm256_mul_pd(vc, vv)));
+    _mm256_storeu_pd(xi + i, _mm256_add_pd(_mm256_loadu_pd(xi + i), _mm256_mul_pd(va, _mm256_andnot_pd(sign, vv))));
+  }
+  if (i < n) {  // the last one to three elements: masked loads and stores of the same lanes
+    const __m256i mask = tail_mask(n - i);
+    const __m256d vv = _mm256_maskload_pd(v + i, mask);
+    _mm256_maskstore_pd(x + i, mask, _mm256_add_pd(_mm256_maskload_pd(x + i, mask), _mm256_mul_pd(vc, vv)));
+    _mm256_maskstore_pd(xi + i, mask,
+                        _mm256_add_pd(_mm256_maskload_pd(xi + i, mask), _mm256_mul_pd(va, _mm256_andnot_pd(sign, vv))));
+  }
+}
+// y += alpha x, elementwise as linalg::axpy (the same bits), masked tail.
+inline void simd_axpy(double alpha, const double* x, double* y, int n) {
+  const __m256d va = _mm256_set1_pd(alpha);
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    _mm256_storeu_pd(y + i, _mm256_add_pd(_mm256_loadu_pd(y + i), _mm256_mul_pd(va, _mm256_loadu_pd(x + i))));
+  }
+  if (i < n) {
+    const __m256i mask = tail_mask(n - i);
+    _mm256_maskstore_pd(y + i, mask,
+                        _mm256_add_pd(_mm256_maskload_pd(y + i, mask), _mm256_mul_pd(va, _mm256_maskload_pd(x + i, mask))));
+  }
+}
+#endif
+
+template <int I, typename T>
+inline void vaxpy(T alpha, const T* __restrict x, T* __restrict y, int n) {
+#if defined(__AVX2__)
+  if constexpr (I == 1 && sizeof(T) == sizeof(double)) {
+    simd_axpy(alpha, x, y, n);
+    return;
+  }
+#endif
+  axpy(alpha, x, y, n);
+}
+
+template <int I, typename T>
+inline void axpy_abs(T c, const T* __restrict v, T* __restrict x, T* __restrict xi, int n) {
+#if defined(__AVX2__)
+  if constexpr (I == 1 && sizeof(T) == sizeof(double)) {
+    simd_axpy_abs(c, v, x, xi, n);
+    return;
+  }
+#endif
+  const T ac = c < T(0) ? -c : c;
+  for (int i = 0; i < n; ++i) {
+    x[i] += c * v[i];
+    xi[i] += ac * (v[i] < T(0) ? -v[i] : v[i]);
+  }
+}
+
+template <int I, typename T>
+inline T vdot(const T* a, const T* b, int n) {
+#if defined(__AVX2__)
+  if constexpr (I == 1) return simd_dot(a, b, n, false);
+#endif
+  return dot(a, b, n);
+}
+
+/// sum_i |a_i b_i| (linalg::abs_dot), the same way.
+template <int I, typename T>
+inline T vabs_dot(const T* a, const T* b, int n) {
+#if defined(__AVX2__)
+  if constexpr (I == 1) return simd_dot(a, b, n, true);
+#endif
+  return linalg::abs_dot(a, b, n);
+}
+
 template <typename T>
 inline bool lower_finite(T l) {
   return l > T(-kInfinity);
@@ -108,7 +240,7 @@ constexpr int kImplied = -3;
 // Input validation
 // ------------------------------------------------------------------------------------------
 template <typename T>
-Status SolverCore<T>::validate(const ProblemView<T>& p) const {
+Status SolverCore<T>::validate(const ProblemView<T>& p) {
   if (p.n <= 0 || p.n > w_.n_max || p.m < 0 || p.m > w_.m_max) return Status::kInvalidInput;
   if (p.P == nullptr || p.q == nullptr || p.ldp < p.n) return Status::kInvalidInput;
   if (p.m > 0 && (p.A == nullptr || p.l == nullptr || p.u == nullptr || p.lda < p.n)) {
@@ -117,13 +249,15 @@ Status SolverCore<T>::validate(const ProblemView<T>& p) const {
   for (int i = 0; i < p.n; ++i) {
     if (!finite(p.q[i])) return Status::kInvalidInput;
   }
+  int n_eq = 0;  // (run_active_set: no equality scan when all of them are members)
   for (int i = 0; i < p.m; ++i) {
     const T l = p.l[i];
     const T u = p.u[i];
-    if (std::isnan(l) || std::isnan(u)) return Status::kInvalidInput;
-    if (l >= T(kInfinity) || u <= T(-kInfinity)) return Status::kInvalidInput;  // empty row
-    if (l > u) return Status::kInvalidInput;
+    // l <= u is false for a NaN on either side; l = +inf or u = -inf is an empty row
+    if (!(l <= u) || l >= T(kInfinity) || u <= T(-kInfinity)) return Status::kInvalidInput;
+    n_eq += l == u ? 1 : 0;
   }
+  n_eq_rows_ = n_eq;
   return Status::kOptimal;
 }
 
@@ -155,6 +289,7 @@ bool SolverCore<T>::p_finite(const ProblemView<T>& p) const {
 template <typename T>
 template <int I>
 Status SolverCore<T>::check_matrices_and_row_norms(const ProblemView<T>& p) {
+  n_zero_rows_ = 0;
   for (int i = 0; i < p.m; ++i) {
     const T* a = p.A + static_cast<long>(i) * p.lda;
     int nz = 0;
@@ -166,9 +301,10 @@ Status SolverCore<T>::check_matrices_and_row_norms(const ProblemView<T>& p) {
       }
     }
     w_.unit_col[i] = nz == 1 ? col : -1;
-    const T ss = dot(a, a, p.n);
+    const T ss = vdot<I>(a, a, p.n);
     if (finite(ss)) {
       w_.row_norm[i] = std::sqrt(ss);
+      n_zero_rows_ += ss == T(0) ? 1 : 0;
       continue;
     }
     for (int j = 0; j < p.n; ++j) {
@@ -317,7 +453,7 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, con
       T* Lj = L + static_cast<long>(j) * ld;
       const T sh = shift != nullptr ? shift[j] : T(0);
       const T diag = sym(j, j) + sh;
-      const T piv = diag - dot(Lj, Lj, j);
+      const T piv = diag - vdot<I>(Lj, Lj, j);
       if (!(piv > abs_min) || !(piv > rel * diag) || !(piv > abs_rel_shift * sh)) return false;
       Lj[j] = std::sqrt(piv);
       const T inv_ljj = T(1) / Lj[j];  // a multiply per entry below
@@ -332,7 +468,7 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, con
       }
       if (i < n) {
         T* Li = L + static_cast<long>(i) * ld;
-        Li[j] = (sym(i, j) - dot(Li, Lj, j)) * inv_ljj;
+        Li[j] = (sym(i, j) - vdot<I>(Li, Lj, j)) * inv_ljj;
       }
     }
     return true;
@@ -500,7 +636,7 @@ template <int I>
 T SolverCore<T>::row_dot(const ProblemView<T>& p, int row, const T* v) const {
   const T* a = p.A + static_cast<long>(row) * p.lda;
   const int c = w_.unit_col[row];
-  return c >= 0 ? a[c] * v[c] : dot(a, v, p.n);
+  return c >= 0 ? a[c] * v[c] : vdot<I>(a, v, p.n);
 }
 
 template <typename T>
@@ -516,7 +652,7 @@ void SolverCore<T>::normal_times_J(const ProblemView<T>& p, int row, int sign) {
     for (int j = 0; j < n; ++j) w_.d[j] = ac * w_.J[static_cast<long>(j) * ld + c];
     return;
   }
-  for (int j = 0; j < n; ++j) w_.d[j] = sg * dot(w_.J + static_cast<long>(j) * ld, a, n);
+  for (int j = 0; j < n; ++j) w_.d[j] = sg * vdot<I>(w_.J + static_cast<long>(j) * ld, a, n);
 }
 
 // One Householder reflection of columns k..n-1 of J makes d(k+1..n-1) = 0 and d(k) >= 0
@@ -697,11 +833,11 @@ void SolverCore<T>::recompute_primal_dual(const ProblemView<T>& p, const T* q_ef
   T* v = w_.r;
   // c = J'q_eff: all n entries for x, the first k for u alone
   const int nc = with_x ? n : k;
-  for (int j = 0; j < nc; ++j) c[j] = dot(w_.J + static_cast<long>(j) * ld, q_eff, n);
+  for (int j = 0; j < nc; ++j) c[j] = vdot<I>(w_.J + static_cast<long>(j) * ld, q_eff, n);
   for (int i = 0; i < k; ++i) {  // R' v = b (forward substitution, columns of R contiguous)
     const T* Ri = w_.R + static_cast<long>(i) * ld;
     const T b = bound_of(p, w_.ws_row[i], w_.ws_sign[i]);
-    v[i] = (b - dot(Ri, v, i)) * w_.rinv[i];
+    v[i] = (b - vdot<I>(Ri, v, i)) * w_.rinv[i];
   }
   if (with_x) recompute_x<I>(v, c);
   T* u = w_.u;
@@ -709,7 +845,7 @@ void SolverCore<T>::recompute_primal_dual(const ProblemView<T>& p, const T* q_ef
   for (int j = k - 1; j >= 0; --j) {  // R u = v + c1 (column-oriented back substitution)
     const T* Rj = w_.R + static_cast<long>(j) * ld;
     u[j] *= w_.rinv[j];
-    axpy(-u[j], Rj, u, j);
+    vaxpy<I>(-u[j], Rj, u, j);
   }
 }
 
@@ -724,12 +860,8 @@ void SolverCore<T>::recompute_x(const T* v, const T* c) {
   T* xi = w_.xi;  // the magnitudes summed into x (its rounding scale, see run_active_set)
   for (int i = 0; i < n; ++i) x[i] = T(0);
   for (int i = 0; i < n; ++i) xi[i] = T(0);
-  for (int j = 0; j < n; ++j) {
-    const T cj = j < k ? v[j] : -c[j];
-    const T* Jj = w_.J + static_cast<long>(j) * ld;
-    axpy(cj, Jj, x, n);
-    const T ac = tabs(cj);
-    for (int i = 0; i < n; ++i) xi[i] += ac * tabs(Jj[i]);
+  for (int j = 0; j < n; ++j) {  // one pass over column j for both (the same sums as two)
+    axpy_abs<I>(j < k ? v[j] : -c[j], w_.J + static_cast<long>(j) * ld, x, xi, n);
   }
 }
 
@@ -752,13 +884,13 @@ void SolverCore<T>::refine_kkt(const ProblemView<T>& p, const T* q_eff) {
   T* v = w_.r;
   T* dx = w_.d;
   for (int i = 0; i < n; ++i) {
-    r1[i] = dot(p.P + static_cast<long>(i) * p.ldp, x, n) + q_eff[i] + (prox_ ? w_.prox_d[i] * x[i] : T(0));
+    r1[i] = vdot<I>(p.P + static_cast<long>(i) * p.ldp, x, n) + q_eff[i] + (prox_ ? w_.prox_d[i] * x[i] : T(0));
   }
   if (aug_mu_ != T(0)) {  // P~ x = P x + mu A_E'(A_E x) (equality_augmentation; q_eff is q~)
     for (int e = 0; e < p.m; ++e) {
       if (p.l[e] != p.u[e]) continue;
       const T* a = p.A + static_cast<long>(e) * p.lda;
-      axpy(aug_mu_ * dot(a, x, n), a, r1, n);
+      axpy(aug_mu_ * vdot<I>(a, x, n), a, r1, n);
     }
   }
   for (int j = 0; j < k; ++j) {
@@ -767,10 +899,10 @@ void SolverCore<T>::refine_kkt(const ProblemView<T>& p, const T* q_eff) {
     axpy(-sg * u[j], a, r1, n);
     v[j] = bound_of(p, w_.ws_row[j], w_.ws_sign[j]) - sg * dot(a, x, n);  // r2, overwritten below
   }
-  for (int j = 0; j < n; ++j) c[j] = dot(w_.J + static_cast<long>(j) * ld, r1, n);
+  for (int j = 0; j < n; ++j) c[j] = vdot<I>(w_.J + static_cast<long>(j) * ld, r1, n);
   for (int i = 0; i < k; ++i) {  // R' v = r2 in place (forward substitution)
     const T* Ri = w_.R + static_cast<long>(i) * ld;
-    v[i] = (v[i] - dot(Ri, v, i)) * w_.rinv[i];
+    v[i] = (v[i] - vdot<I>(Ri, v, i)) * w_.rinv[i];
   }
   for (int i = 0; i < n; ++i) dx[i] = T(0);
   for (int j = 0; j < n; ++j) {  // dx, and the magnitudes summed into it (xi, as in recompute)
@@ -846,7 +978,10 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
   // Equality rows never leave W and each is taken at most once per call (added, or marked
   // implied): the scan for the next one resumes where the last one stopped (from the start
   // again when a drop cleared the implied marks).
-  int eq_scan = 0;
+  // (When every equality row is a member, as in a warm start, there is nothing to scan.)
+  int eq_members = 0;
+  for (int j = 0; j < k_; ++j) eq_members += p.l[w_.ws_row[j]] == p.u[w_.ws_row[j]] ? 1 : 0;
+  int eq_scan = eq_members == n_eq_rows_ ? m : 0;
   // Partial pricing: a full pass keeps its kCand most violated rows (by score) besides the
   // one it adds; the next selections re-test only those (one exact dot product each) and add
   // the most violated still violated, until none is left; only then a full pass again. Any
@@ -875,7 +1010,7 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
     const T bb = sp * tabs(b);
     if (!(v > bb)) return false;
     if (v > bb + neps * nrm * xn) return true;
-    return v > bb + neps * (linalg::abs_dot(a, x, n) + linalg::abs_dot(a, w_.xi, n));
+    return v > bb + neps * (vabs_dot<I>(a, x, n) + vabs_dot<I>(a, w_.xi, n));
   };
   for (;;) {
     if (implied_reset_) {
@@ -883,7 +1018,7 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
       implied_reset_ = false;
     }
     // --- select the row to add -----------------------------------------------------------
-    xn = std::sqrt(dot(x, x, n)) + std::sqrt(dot(w_.xi, w_.xi, n));
+    xn = std::sqrt(vdot<I>(x, x, n)) + std::sqrt(vdot<I>(w_.xi, w_.xi, n));
     int pr = -1;
     int sign = 0;
     for (int i = eq_scan; i < m; ++i) {  // equality rows first (as quadprog)
@@ -1157,7 +1292,7 @@ T SolverCore<T>::representation_error(const ProblemView<T>& p, int pr, int sign)
     const T sg = w_.ws_sign[j] > 0 ? T(1) : T(-1);
     axpy(-w_.r[j] * sg, p.A + static_cast<long>(w_.ws_row[j]) * p.lda, e, n);
   }
-  return linalg::abs_dot(e, w_.x, n);
+  return vabs_dot<I>(e, w_.x, n);
 }
 
 // The Farkas certificate of "row pr (side sign) is violated by every point of W's affine set
@@ -1352,7 +1487,7 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
   T obj = T(0);
   T gscale = T(0);  // magnitude of the terms of g (certificate_tight's reference)
   for (int i = 0; i < n; ++i) {
-    const T v = dot(p.P + static_cast<long>(i) * p.ldp, x, n);
+    const T v = vdot<I>(p.P + static_cast<long>(i) * p.ldp, x, n);
     px[i] = v;
     aty[i] = T(0);
     obj += x[i] * (T(0.5) * v + p.q[i]);
@@ -1363,27 +1498,19 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
     // remain (free rows, never in W and without a bound, enter no residual)
     for (int j = 0; j < k_; ++j) {
       const int row = w_.ws_row[j];
-      w_.s[row] = dot(p.A + static_cast<long>(row) * p.lda, x, n);
+      w_.s[row] = vdot<I>(p.A + static_cast<long>(row) * p.lda, x, n);
     }
   } else {
-    for (int i = 0; i < m; ++i) w_.s[i] = dot(p.A + static_cast<long>(i) * p.lda, x, n);
+    for (int i = 0; i < m; ++i) w_.s[i] = vdot<I>(p.A + static_cast<long>(i) * p.lda, x, n);
   }
   for (int j = 0; j < k_; ++j) {
     const int row = w_.ws_row[j];
-    axpy(w_.y[row], p.A + static_cast<long>(row) * p.lda, aty, n);
+    vaxpy<I>(w_.y[row], p.A + static_cast<long>(row) * p.lda, aty, n);
   }
   gscale_ = gscale;
   KktResiduals<T> kkt;
   for (int i = 0; i < n; ++i) kkt.stationarity = tmax(kkt.stationarity, tabs(px[i] + p.q[i] + aty[i]));
-  for (int i = 0; i < m; ++i) {
-    const bool lf = lower_finite(p.l[i]);
-    const bool uf = upper_finite(p.u[i]);
-    if (!lf && !uf) continue;  // a free row is never in W (y = 0): no residual, s not needed
-    const T si = w_.s[i];
-    const T vlo = lf ? p.l[i] - si : T(0);  // selects (see run_active_set)
-    const T vhi = uf ? si - p.u[i] : T(0);
-    kkt.primal = tmax(kkt.primal, tmax(vlo, vhi));
-  }
+  // kkt.primal: formed by relative_residuals' pass over the rows (one pass for both)
   // Dual feasibility and complementarity: only working-set rows have y != 0 (the others were
   // set to 0 above), so this loop runs over W instead of branching on y's sign for every row.
   for (int j = 0; j < k_; ++j) {
@@ -1404,7 +1531,7 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
   kkt_ = kkt;
   status_ = st;
   relative_residuals<I>(p, px, aty);
-  bool ok = finite(obj) && finite(kkt.stationarity) && finite(kkt.primal);
+  bool ok = finite(obj) && finite(kkt.stationarity) && finite(kkt_.primal);
   for (int i = 0; ok && i < n; ++i) ok = finite(w_.x_out[i]);
   for (int j = 0; ok && j < k_; ++j) ok = finite(w_.u[j]);  // y is 0 outside W
   if (!ok) {
@@ -1442,7 +1569,7 @@ void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, con
     const T g = tabs(px[i] + p.q[i] + aty[i]);
     T rel = ratio(g, tabs(px[i]) + tabs(p.q[i]) + tabs(aty[i]));
     if (rel > t.stat) {
-      T den = tabs(p.q[i]) + linalg::abs_dot(p.P + static_cast<long>(i) * p.ldp, x, n);
+      T den = tabs(p.q[i]) + vabs_dot<I>(p.P + static_cast<long>(i) * p.ldp, x, n);
       for (int j = 0; j < k_; ++j) {
         const int row = w_.ws_row[j];
         den += tabs(p.A[static_cast<long>(row) * p.lda + i] * w_.y[row]);
@@ -1471,24 +1598,32 @@ void SolverCore<T>::relative_residuals(const ProblemView<T>& p, const T* px, con
     T rel = ratio(dist, tabs(bound) + tabs(w_.s[i]));
     if (rel > t.primal) {
       const T* a = p.A + static_cast<long>(i) * p.lda;
-      const T terms = linalg::abs_dot(a, x, n);
+      const T terms = vabs_dot<I>(a, x, n);
       rel = ratio(tmax(T(0), dist - neps * terms), tabs(bound) + terms);  // (as above)
       if (rel <= t.primal) return rel;
       ensure_scales(p);
       const T zr = natural_size(x, n);
       const T nat = zr * w_.amax[i];  // the row's natural size
       // beyond the evaluation's rounding (c n eps |terms|) and x's (capped: see README)
-      const T fl = neps * terms + tmin(neps * (linalg::abs_dot(a, w_.xi, n) + nat), tmax(T(0.5) * t.primal, neps) * nat);
+      const T fl = neps * terms + tmin(neps * (vabs_dot<I>(a, w_.xi, n) + nat), tmax(T(0.5) * t.primal, neps) * nat);
       rel = ratio(tmax(T(0), dist - fl), tabs(bound) + terms);
     }
     return rel;
   };
   T pr = T(0);
+  T primal = T(0);  // kkt_.primal, the largest absolute violation (finalize's KktResiduals)
   for (int i = 0; i < p.m; ++i) {
+    const bool lf = lower_finite(p.l[i]);
+    const bool uf = upper_finite(p.u[i]);
+    if (!lf && !uf) continue;  // a free row is never in W (y = 0): no residual, s not needed
     const T si = w_.s[i];
-    if (lower_finite(p.l[i]) && si < p.l[i]) pr = tmax(pr, row_ratio(i, p.l[i] - si, p.l[i]));
-    if (upper_finite(p.u[i]) && si > p.u[i]) pr = tmax(pr, row_ratio(i, si - p.u[i], p.u[i]));
+    const T vlo = lf ? p.l[i] - si : T(0);
+    const T vhi = uf ? si - p.u[i] : T(0);
+    primal = tmax(primal, tmax(vlo, vhi));
+    if (vlo > T(0)) pr = tmax(pr, row_ratio(i, vlo, p.l[i]));
+    if (vhi > T(0)) pr = tmax(pr, row_ratio(i, vhi, p.u[i]));
   }
+  kkt_.primal = primal;
   T co = T(0);
   for (int j = 0; j < k_; ++j) {
     const int i = w_.ws_row[j];
@@ -1809,8 +1944,8 @@ bool SolverCore<T>::negative_curvature(const ProblemView<T>& p) {
   T gd = T(0);
   for (int i = 0; i < n; ++i) {
     const T* Pi = p.P + static_cast<long>(i) * p.ldp;
-    dpd += d[i] * dot(Pi, d, n);
-    gd += d[i] * (dot(Pi, w_.x, n) + p.q[i]);
+    dpd += d[i] * vdot<I>(Pi, d, n);
+    gd += d[i] * (vdot<I>(Pi, w_.x, n) + p.q[i]);
   }
   if (!(dpd < T(0))) return false;
   if (gd > T(0)) {
@@ -1832,9 +1967,9 @@ Status SolverCore<T>::escape_along_direction(const ProblemView<T>& p) {
   for (int i = 0; i < p.m; ++i) {
     if (w_.ws_pos[i] >= 0) continue;
     const T* a = p.A + static_cast<long>(i) * p.lda;
-    const T ad = dot(a, d, n);
-    const T lim = noise_eps(n) * linalg::abs_dot(a, d, n);
-    const T s = dot(a, w_.x, n);
+    const T ad = vdot<I>(a, d, n);
+    const T lim = noise_eps(n) * vabs_dot<I>(a, d, n);
+    const T s = vdot<I>(a, w_.x, n);
     if (ad > lim && upper_finite(p.u[i])) tmin = tmin < (p.u[i] - s) / ad ? tmin : tmax(T(0), (p.u[i] - s) / ad);
     if (ad < -lim && lower_finite(p.l[i])) tmin = tmin < (p.l[i] - s) / ad ? tmin : tmax(T(0), (p.l[i] - s) / ad);
   }
@@ -1858,7 +1993,7 @@ Status SolverCore<T>::run_proximal(const ProblemView<T>& p, const Options& opt, 
   if (start_from_x) {
     T terms = T(0);
     for (int i = 0; i < n; ++i)
-      terms += tabs(xc[i]) * (tabs(p.q[i]) + linalg::abs_dot(p.P + static_cast<long>(i) * p.ldp, xc, n));
+      terms += tabs(xc[i]) * (tabs(p.q[i]) + vabs_dot<I>(p.P + static_cast<long>(i) * p.ldp, xc, n));
     if (!finite(terms))
       for (int i = 0; i < n; ++i) xc[i] = T(0);
   }
@@ -1968,7 +2103,7 @@ Status SolverCore<T>::solve_impl(const ProblemView<T>& p, const Options& opt, Ma
 
   // Zero rows: feasible iff 0 is within the bounds (the relative violation of a zero row is
   // |bound| / |bound|: any l > 0 or u < 0 is infeasible, its certificate the unit vector).
-  for (int i = 0; i < m; ++i) {
+  for (int i = 0; n_zero_rows_ > 0 && i < m; ++i) {
     if (w_.row_norm[i] == T(0) && (p.l[i] > T(0) || p.u[i] < T(0))) {
       for (int j = 0; j < n; ++j) w_.x[j] = w_.xi[j] = T(0);
       k_ = 0;

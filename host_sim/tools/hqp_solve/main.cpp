@@ -1,7 +1,8 @@
 // hqp_solve: solve one QP given as JSON and print the result as JSON.
 //
 //   hqp_solve FILE.json                 {status, objective, x, y, iterations, solve_time_us, ...}
-//   hqp_solve FILE.json --repeat N      + solve_time_us_median, solve_time_us_max (cold each time)
+//   hqp_solve FILE.json --repeat N      + solve_time_us_median, solve_time_us_max (cold each time,
+//                                       after one untimed warm-up solve)
 //   hqp_solve --sequence FILE.jsonl     one problem per line, same sizes, warm-started, one
 //                                       result line per problem
 //
@@ -88,6 +89,10 @@ int run_single(const ToolOptions& opts) {
   const int reps = opts.repeat > 0 ? opts.repeat : 1;
   std::vector<double> times;
   times.reserve(static_cast<size_t>(reps));
+  // Untimed first solve (as the HQP path): the first touch of the large static workspace costs
+  // page faults (hundreds of microseconds), which is not the algorithm's time.
+  g_solver.reset();
+  g_solver.solve(g_problem);
   for (int k = 0; k < reps; ++k) {
     g_solver.reset();  // cold each time
     const double t0 = hqpctl::tools::thread_cpu_time_us();
