@@ -1,5 +1,6 @@
 #include "core/estimation/base_estimator.h"
 
+#include <Eigen/Cholesky>
 #include <cmath>
 
 namespace hqpctl::estimation {
@@ -125,14 +126,22 @@ void BaseEstimator<T, N>::correct_foot(int i, const EstimatorInput<T, N>& s) {
   rdiag.template head<3>().setConstant(opt_.kinematic_position_sigma * opt_.kinematic_position_sigma);
   rdiag.template segment<3>(3).setConstant(opt_.kinematic_velocity_sigma * opt_.kinematic_velocity_sigma);
   rdiag(6) = opt_.foot_height_sigma * opt_.foot_height_sigma;
-  const Eigen::Matrix<T, kStates, 7> PHt = P_ * H.transpose();
-  Eigen::Matrix<T, 7, 7> S = H * PHt;
+  // Coefficient-based products (lazyProduct) and one vector solve per row: Eigen's blocked
+  // matrix-matrix kernels take their workspace from malloc on targets without alloca.
+  const Eigen::Matrix<T, kStates, 7> PHt = P_.lazyProduct(H.transpose());
+  Eigen::Matrix<T, 7, 7> S = H.lazyProduct(PHt);
   S.diagonal() += rdiag;
-  const Eigen::Matrix<T, kStates, 7> K = S.ldlt().solve(PHt.transpose()).transpose();
-  x_ += K * y;
-  Covariance IKH = Covariance::Identity() - K * H;
-  Covariance P = IKH * P_ * IKH.transpose();
-  P += K * rdiag.asDiagonal() * K.transpose();
+  const Eigen::LLT<Eigen::Matrix<T, 7, 7>> llt(S);
+  Eigen::Matrix<T, kStates, 7> K;
+  for (int row = 0; row < kStates; ++row)
+    K.row(row) = llt.solve(Eigen::Matrix<T, 7, 1>(PHt.row(row).transpose())).transpose();
+  x_ += K.lazyProduct(y);
+  Covariance IKH = Covariance::Identity();
+  IKH.noalias() -= K.lazyProduct(H);
+  const Covariance IKHP = IKH.lazyProduct(P_);
+  Covariance P = IKHP.lazyProduct(IKH.transpose());
+  const Eigen::Matrix<T, kStates, 7> KR = K * rdiag.asDiagonal();
+  P.noalias() += KR.lazyProduct(K.transpose());
   P_ = T(0.5) * (P + P.transpose());
 }
 

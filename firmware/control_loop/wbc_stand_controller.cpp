@@ -1,5 +1,7 @@
 #include "firmware/control_loop/wbc_stand_controller.h"
 
+#include <cmath>
+
 namespace hqpctl::firmware {
 
 template <typename Scalar>
@@ -80,7 +82,12 @@ bool WbcStandController<Scalar>::estimate(const RobotState<Scalar>& s, bool firs
     Vec3 up = Vec3(in.foot_rel.col(3) - in.foot_rel.col(0)).cross(Vec3(in.foot_rel.col(2) - in.foot_rel.col(1)));
     if (up.z() < Scalar(0)) up = -up;
     up = up.norm() > Scalar(0) ? Vec3(up.normalized()) : Vec3::UnitZ();
-    const Eigen::Quaternion<Scalar> q0 = Eigen::Quaternion<Scalar>::FromTwoVectors(up, Vec3::UnitZ());
+    // The rotation taking `up` to e_z about their common normal (not FromTwoVectors: its
+    // antiparallel case runs an SVD, whose Householder blocks take workspace from malloc).
+    const Vec3 axis = up.cross(Vec3::UnitZ());
+    const Scalar sin_a = axis.norm(), cos_a = up.z();
+    Eigen::Quaternion<Scalar> q0 = Eigen::Quaternion<Scalar>::Identity();
+    if (sin_a > Scalar(1e-9)) q0 = Eigen::Quaternion<Scalar>(Eigen::AngleAxis<Scalar>(std::atan2(sin_a, cos_a), axis / sin_a));
     Scalar z = Scalar(0);
     for (int k = 0; k < kNumLegs; ++k) z += opt_.estimator.ground_height - (q0 * Vec3(in.foot_rel.col(k))).z();
     for (int k = 0; k < kNumLegs; ++k) in.stance[k] = true;
