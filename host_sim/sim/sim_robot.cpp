@@ -75,11 +75,12 @@ LockstepStatus SimRobot::serve_cycle(hal::CanBus& bus, std::uint32_t wall_timeou
   m.linear_vel_world = b.linear_vel_world;
   m.angular_vel_body = b.angular_vel_body;
   hal::CanFrame imu[firmware::kImuFrames];
-  firmware::encode_imu(m, imu_counter_++, opt_.imu_base_id, imu);
+  const std::uint32_t sample = imu_counter_++;  // both sets of one instant carry its number
+  firmware::encode_imu(m, sample, opt_.imu_base_id, imu);
   for (const hal::CanFrame& f : imu) {
     if (bus.send(f) != hal::TxStatus::kOk) return LockstepStatus::bus_error;
   }
-  if (opt_.imu_sensor && send_imu_sensor(bus, b) != hal::TxStatus::kOk) return LockstepStatus::bus_error;
+  if (opt_.imu_sensor && send_imu_sensor(bus, b, sample) != hal::TxStatus::kOk) return LockstepStatus::bus_error;
   // 3. One physics period under the drives' torque laws.
   for (std::size_t j = 0; j < drives_.size(); ++j) {
     const int ji = static_cast<int>(j);
@@ -96,7 +97,7 @@ LockstepStatus SimRobot::serve_cycle(hal::CanBus& bus, std::uint32_t wall_timeou
 
 double SimRobot::noise(std::normal_distribution<double>& d) { return d(rng_); }
 
-hal::TxStatus SimRobot::send_imu_sensor(hal::CanBus& bus, const BaseState& b) {
+hal::TxStatus SimRobot::send_imu_sensor(hal::CanBus& bus, const BaseState& b, std::uint32_t sample) {
   const double dt = plant_.timestep();
   const Eigen::Quaterniond q(b.quat_wxyz[0], b.quat_wxyz[1], b.quat_wxyz[2], b.quat_wxyz[3]);
   Eigen::Vector3d a = Eigen::Vector3d::Zero();
@@ -114,7 +115,7 @@ hal::TxStatus SimRobot::send_imu_sensor(hal::CanBus& bus, const BaseState& b) {
     s.accel[i] = f(k) + opt_.accel_noise * unit_(imu_rng_);
   }
   hal::CanFrame frames[firmware::kImuSensorFrames];
-  firmware::encode_imu_sensor(s, imu_counter_ - 1, opt_.imu_sensor_base_id, frames);
+  firmware::encode_imu_sensor(s, sample, opt_.imu_sensor_base_id, frames);
   for (const hal::CanFrame& fr : frames) {
     const hal::TxStatus st = bus.send(fr);
     if (st != hal::TxStatus::kOk) return st;

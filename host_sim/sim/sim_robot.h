@@ -68,7 +68,7 @@ class SimRobot {
 
  private:
   double noise(std::normal_distribution<double>& d);
-  hal::TxStatus send_imu_sensor(hal::CanBus& bus, const BaseState& b);
+  hal::TxStatus send_imu_sensor(hal::CanBus& bus, const BaseState& b, std::uint32_t sample);
 
   // Collects the drives' replies for later release (reply_delay_cycles > 0).
   class DelayBus final : public hal::CanBus {

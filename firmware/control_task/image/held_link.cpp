@@ -54,13 +54,7 @@ bool HeldRobotLink::service() {
   while (checked_ < done) {
     const std::uint32_t k = checked_++;
     stats_.add(k);
-    const StepOutcome o = outcomes_.get(k);
-    const bool running = o.phase == LoopPhase::running && o.controller_status == ControllerStatus::ok;
-    if (first_running_ < 0 && running) first_running_ = k;
-    if (first_running_ >= 0 && first_bad_ < 0 && (!running || o.faults != 0)) {
-      first_bad_ = k;
-      bad_faults_ = o.faults;
-    }
+    verdict_.observe(k, outcomes_.get(k));
   }
   return !(done_ && checked_ >= args_.steps);
 }
@@ -69,12 +63,12 @@ int HeldRobotLink::finish() {
   stats_.close();
   stats_.print();
   Console out;
-  out.text("held robot: running from step ").integer(first_running_).text(", first step not running cleanly ")
-      .integer(first_bad_);
-  if (first_bad_ >= 0) out.text(" (faults ").hex(bad_faults_).text(")");
+  out.text("held robot: running from step ").integer(verdict_.first_running).text(", first step not running cleanly ")
+      .integer(verdict_.first_bad);
+  if (verdict_.first_bad >= 0) out.text(" (faults ").hex(verdict_.bad_faults).text(")");
   out.newline();
   const ControlTask<Scalar>& t = system().task;
-  if (first_running_ < 0 || first_bad_ >= 0) return static_cast<int>(ImageExit::kNotRunning);
+  if (verdict_.first_running < 0 || verdict_.first_bad >= 0) return static_cast<int>(ImageExit::kNotRunning);
   if (t.missed_ticks() != 0) return static_cast<int>(ImageExit::kOverrun);
   if (stats_.lost() != 0) return static_cast<int>(ImageExit::kFellBehind);
   if (args_.budget != 0 && stats_.max_total() > args_.budget) return static_cast<int>(ImageExit::kOverBudget);

@@ -30,9 +30,7 @@ class HeldRobotLink final : public Link {
   std::uint32_t reply_pending_ = 0;  // bit j: drive j got a frame this period
   std::uint32_t imu_counter_ = 0;
   std::uint32_t checked_ = 0;
-  std::int64_t first_running_ = -1;
-  std::int64_t first_bad_ = -1;  // a step after the first running one that is not running cleanly
-  std::uint32_t bad_faults_ = 0;
+  RunVerdict verdict_;
   volatile bool done_ = false;
 };
 

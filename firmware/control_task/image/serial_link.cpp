@@ -103,13 +103,7 @@ void SerialLink::on_rx() {
 
 void SerialLink::account(std::uint32_t k) {
   stats_.add(k);
-  const StepOutcome o = outcomes_.get(k);
-  const bool running = o.phase == LoopPhase::running && o.controller_status == ControllerStatus::ok;
-  if (first_running_ < 0 && running) first_running_ = k;
-  if (first_running_ >= 0 && first_bad_ < 0 && (!running || o.faults != 0)) {
-    first_bad_ = k;
-    bad_faults_ = o.faults;
-  }
+  verdict_.observe(k, outcomes_.get(k));
 }
 
 bool SerialLink::service() {
@@ -151,9 +145,9 @@ int SerialLink::finish() {
       .text(", out of step ").unsigned_integer(out_of_step_).text(", receive ring full ")
       .unsigned_integer(rx_dropped_).text(", transmit bytes full ").unsigned_integer(tx_dropped_)
       .text(", other commands ").unsigned_integer(other_commands_).newline();
-  out.text("pil: running from step ").integer(first_running_).text(", first step not running cleanly ")
-      .integer(first_bad_);
-  if (first_bad_ >= 0) out.text(" (faults ").hex(bad_faults_).text(")");
+  out.text("pil: running from step ").integer(verdict_.first_running).text(", first step not running cleanly ")
+      .integer(verdict_.first_bad);
+  if (verdict_.first_bad >= 0) out.text(" (faults ").hex(verdict_.bad_faults).text(")");
   out.newline();
   // Let the close answer leave before the exit (bounded: a stuck UART must not hang the run).
   for (std::uint32_t i = 0; tx_busy_ && i < 1000000u; ++i) {
@@ -163,7 +157,7 @@ int SerialLink::finish() {
     out.text("pil: link FAILED").newline();
     return static_cast<int>(ImageExit::kLink);
   }
-  if (first_running_ < 0) return static_cast<int>(ImageExit::kNotRunning);
+  if (verdict_.first_running < 0) return static_cast<int>(ImageExit::kNotRunning);
   if (args_.budget != 0 && stats_.max_total() > args_.budget) return static_cast<int>(ImageExit::kOverBudget);
   out.text("pil: pass").newline();
   return 0;

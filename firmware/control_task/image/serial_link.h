@@ -74,9 +74,7 @@ class SerialLink final : public Link {
   volatile std::uint32_t rx_dropped_ = 0;  // frames the receive ring refused
   std::uint32_t tx_dropped_ = 0;           // frames that did not fit the transmit bytes
   std::uint32_t checked_ = 0;
-  std::int64_t first_running_ = -1;
-  std::int64_t first_bad_ = -1;
-  std::uint32_t bad_faults_ = 0;
+  RunVerdict verdict_;
 };
 
 }  // namespace hqpctl::firmware::image

@@ -37,6 +37,23 @@ class OutcomeRing {
   StepOutcome ring_[ControlTask<Scalar>::kProfileHistory];
 };
 
+// Whether a run reached running and stayed there cleanly: the first step running with the
+// controller, and the first step after it that is not (or reports a fault).
+struct RunVerdict {
+  std::int64_t first_running = -1;
+  std::int64_t first_bad = -1;
+  std::uint32_t bad_faults = 0;
+
+  void observe(std::uint32_t k, const StepOutcome& o) {
+    const bool running = o.phase == LoopPhase::running && o.controller_status == ControllerStatus::ok;
+    if (first_running < 0 && running) first_running = k;
+    if (first_running >= 0 && first_bad < 0 && (!running || o.faults != 0)) {
+      first_bad = k;
+      bad_faults = o.faults;
+    }
+  }
+};
+
 class StepStats {
  public:
   // Opens the profile file (if a path is given). False when it cannot be created.
