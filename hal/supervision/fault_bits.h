@@ -23,11 +23,12 @@ enum FaultBit : std::uint16_t {
   kFaultFeedbackDuplicate = 1u << 10, // more replies from this drive in one cycle than it sends
   kFaultFeedbackNonFinite = 1u << 11, // NaN/Inf in q, qd or tau, or the driver refused a reply
                                       // whose values were non-finite/absurd after conversion
+  kFaultFeedbackStale = 1u << 12,     // the same reply, bit for bit, while the command moved
 };
 
 /// Every feedback bit, for masks.
 inline constexpr std::uint16_t kFaultFeedbackAny = kFaultFeedbackRange | kFaultFeedbackJump | kFaultFeedbackVelocity |
                                                    kFaultFeedbackTorque | kFaultFeedbackDuplicate |
-                                                   kFaultFeedbackNonFinite;
+                                                   kFaultFeedbackNonFinite | kFaultFeedbackStale;
 
 }  // namespace hqpctl::hal

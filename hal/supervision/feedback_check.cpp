@@ -30,6 +30,32 @@ std::uint16_t limit_checks(const FeedbackSample& s, const JointFeedbackLimits& l
   return bits;
 }
 
+// Stale (feedback_check.h): updates the run and says whether it is long enough, with a command
+// that moved enough, to call the reply frozen. q, qd, tau are finite here.
+bool stale_check(const FeedbackSample& s, const JointFeedbackLimits& l, const FeedbackCheckOptions& o,
+                 FeedbackStaleState& st) {
+  if (o.stale_cycles == 0 || !std::isfinite(s.tau_command)) {
+    st.has_last = false;
+    return false;
+  }
+  const float c = std::fmin(std::fmax(s.tau_command, -l.tau_max), l.tau_max);
+  if (st.has_last && s.q == st.q && s.qd == st.qd && s.tau == st.tau) {
+    if (st.repeats < UINT32_MAX) ++st.repeats;
+    st.command_min = std::fmin(st.command_min, c);
+    st.command_max = std::fmax(st.command_max, c);
+  } else {
+    st.has_last = true;
+    st.q = s.q;
+    st.qd = s.qd;
+    st.tau = s.tau;
+    st.repeats = 0;
+    st.command_min = c;
+    st.command_max = c;
+  }
+  return st.repeats + 1 >= o.stale_cycles &&
+         st.command_max - st.command_min > o.stale_command_fraction * l.tau_max;
+}
+
 }  // namespace
 
 FeedbackLimitsStatus check_feedback_limits(const JointFeedbackLimits& l) {
@@ -44,7 +70,7 @@ FeedbackLimitsStatus check_feedback_limits(const JointFeedbackLimits& l) {
 FeedbackOptionsStatus check_feedback_options(const FeedbackCheckOptions& o) {
   if (!std::isfinite(o.period_s) || !(o.period_s > 0.0f)) return FeedbackOptionsStatus::kBadPeriod;
   if (!margin_ok(o.position_margin_rad) || !margin_ok(o.jump_margin_rad) || !margin_ok(o.velocity_margin) ||
-      !margin_ok(o.torque_margin)) {
+      !margin_ok(o.torque_margin) || !margin_ok(o.stale_command_fraction)) {
     return FeedbackOptionsStatus::kBadMargin;
   }
   if (o.max_replies_per_cycle == 0 || o.implausible_cycles == 0) return FeedbackOptionsStatus::kBadCount;
@@ -58,6 +84,7 @@ void reset_feedback_check(FeedbackCheckState& st) {
   st.run = 0;
   st.run_bits = kFaultNone;
   st.last_bits = kFaultNone;
+  st.stale = FeedbackStaleState{};
 }
 
 bool check_feedback(const FeedbackSample& s, const JointFeedbackLimits* limits, const FeedbackCheckOptions& o,
@@ -70,7 +97,10 @@ bool check_feedback(const FeedbackSample& s, const JointFeedbackLimits* limits, 
   const bool finite = std::isfinite(s.q) && std::isfinite(s.qd) && std::isfinite(s.tau);
   if (!finite || s.rejected_values > 0) bits |= kFaultFeedbackNonFinite;
   // With only refused replies, q/qd/tau are the previous reply's: nothing new to judge.
-  if (finite && s.replies > 0 && limits != nullptr) bits |= limit_checks(s, *limits, o, st);
+  if (finite && s.replies > 0 && limits != nullptr) {
+    bits |= limit_checks(s, *limits, o, st);
+    if (stale_check(s, *limits, o, st.stale)) bits |= kFaultFeedbackStale;
+  }
 
   st.last_bits = bits;
   if (bits == kFaultNone) {

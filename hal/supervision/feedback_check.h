@@ -13,8 +13,16 @@
 //   torque     |tau| > tau_max (1 + torque_margin)
 //   duplicate  more than max_replies_per_cycle accepted replies since the last cycle
 //   non-finite q, qd or tau NaN/Inf, or the driver refused a reply for its decoded values
-// range, jump, velocity and torque need the joint's limits (JointFeedbackLimits, from the
-// robot's configuration); without them only duplicate and non-finite run.
+//   stale      q, qd and tau bit-identical in stale_cycles consecutive cycles with feedback
+//              while the torque the command asks for (clamped to +-tau_max) spanned more than
+//              stale_command_fraction tau_max: a frozen encoder or stuck drive firmware that
+//              repeats its last reply. A working drive's torque reading follows its command
+//              within its current loop's response (about a millisecond), so its reply changes.
+//              A frozen drive under a steady command (standing still) is not detectable from
+//              the replies: MIT replies carry no counter, and at rest a working drive's replies
+//              are byte-identical too (noise below one position code).
+// range, jump, velocity, torque and stale need the joint's limits (JointFeedbackLimits, from
+// the robot's configuration); without them only duplicate and non-finite run.
 //
 // Policy: a cycle with feedback that fails any check is implausible; implausible_cycles (N)
 // consecutive implausible cycles fault the joint (the supervisor then damps the robot in that
@@ -67,6 +75,13 @@ struct FeedbackCheckOptions {
   // arrives together with the next one: a duplicate) or one frame of encoder glitch. 0 is taken
   // as 1.
   std::uint32_t implausible_cycles = 3;
+  // Stale: 20 cycles (20 ms at 1 kHz), twenty times a drive's current-loop response, and a
+  // command span of 5 % of tau_max (0.9 N*m on an 18 N*m knee, about 100 torque codes of the
+  // MIT reply): a working drive's reply cannot stay bit-identical through that. 0 turns the
+  // check off. tau_max must be the drive's real torque limit: a drive saturating lower holds
+  // its torque reading while the command moves above it.
+  std::uint32_t stale_cycles = 20;
+  float stale_command_fraction = 0.05f;
 };
 
 enum class FeedbackOptionsStatus : std::uint8_t {
@@ -85,8 +100,9 @@ enum class FeedbackCheck : std::uint8_t {
   kTorque = 3,
   kDuplicate = 4,
   kNonFinite = 5,
+  kStale = 6,
 };
-inline constexpr int kNumFeedbackChecks = 6;
+inline constexpr int kNumFeedbackChecks = 7;
 constexpr std::uint16_t feedback_fault_bit(FeedbackCheck c) {
   return static_cast<std::uint16_t>(kFaultFeedbackRange << static_cast<unsigned>(c));
 }
@@ -96,6 +112,17 @@ struct FeedbackSample {
   std::uint32_t replies = 0;          // replies the driver accepted since the last cycle
   std::uint32_t rejected_values = 0;  // replies it refused for their decoded values
   float q = 0.0f, qd = 0.0f, tau = 0.0f;  // driver state after them (the last reply wins)
+  // Torque the command in force asks for at that state, tau_ff + kp (q_des - q) + kd (qd_des - qd)
+  // (observe() in supervised_action.h); NaN when unknown (the stale check then restarts).
+  float tau_command = 0.0f;
+};
+
+/// The stale check's run: how long the reply has been repeating and what the command did.
+struct FeedbackStaleState {
+  bool has_last = false;
+  float q = 0.0f, qd = 0.0f, tau = 0.0f;  // the reply being repeated
+  std::uint32_t repeats = 0;              // cycles with feedback identical to it, after the first
+  float command_min = 0.0f, command_max = 0.0f;  // clamped tau_command over the run
 };
 
 /// Per-joint state of the checks.
@@ -107,6 +134,7 @@ struct FeedbackCheckState {
   std::uint16_t run_bits = kFaultNone;     // every check that failed during that run
   std::uint16_t last_bits = kFaultNone;    // checks failed in the last cycle with feedback
   std::uint32_t counts[kNumFeedbackChecks] = {};  // implausible cycles per check (saturating)
+  FeedbackStaleState stale{};
 };
 
 /// Starts over (enabling): no reference, no run. Counters are kept.

@@ -56,6 +56,9 @@ inline JointObservation observe(const JointDriver& d, ObservationCursor& last, B
   o.fault = st.fault;
   o.bus = bus;
   o.command_finite = command_finite(cmd);
+  // What the drive's torque loop is asked for at the state it reported (NaN for a non-finite
+  // command, which the stale check skips).
+  o.tau_command = cmd.tau_ff + cmd.kp * (cmd.q_des - st.q) + cmd.kd * (cmd.qd_des - st.qd);
   last.replies = st.replies;
   last.rejected_values = rejected;
   return o;

@@ -86,6 +86,7 @@ std::uint16_t SupervisorBase::detect(std::size_t i, const JointObservation& o) {
   f.q = o.q;
   f.qd = o.qd;
   f.tau = o.tau;
+  f.tau_command = o.tau_command;
   if (check_feedback(f, limits_configured_ ? &limits_[i] : nullptr, options_.feedback, s.feedback)) {
     bits |= s.feedback.run_bits;
   }

@@ -86,6 +86,7 @@ struct JointObservation {
   std::uint32_t replies = 0;             // valid replies since the last step; 0 with reply = true counts as 1
   std::uint32_t rejected_values = 0;     // replies the driver refused for their decoded values
   float q = 0.0f, qd = 0.0f, tau = 0.0f; // driver state after this cycle's replies
+  float tau_command = 0.0f;              // torque the command asks at that state (stale check)
 };
 
 struct JointSupervision {

@@ -16,6 +16,7 @@ constexpr std::uint32_t kImu = firmware::kLoopFaultImu;
 constexpr std::uint32_t kJump = hal::kFaultFeedbackJump;
 constexpr std::uint32_t kRange = hal::kFaultFeedbackRange;
 constexpr std::uint32_t kDuplicate = hal::kFaultFeedbackDuplicate;
+constexpr std::uint32_t kStale = hal::kFaultFeedbackStale;
 constexpr int kNj = firmware::kNumJoints;
 
 FaultCase row(const char* faults, const char* what, long long damping_after, long long damped_after, int damped,
@@ -95,7 +96,10 @@ const std::vector<FaultCase>& fault_cases() {
       row("frozen:at=0.5,joint=5", "the FR knee repeats its last reply", -1, -1, 0, 0, FaultOutcome::stands),
       row("frozen:at=0.5,joint=all", "every drive repeats its last reply, standing still", -1, -1, 0, 0,
           FaultOutcome::stands),
-      row("frozen:at=0.5,joint=all", "the same under the 8 N s pushes", -1, -1, 0, 0, FaultOutcome::stands, "push"),
+      row("frozen:at=0.5,joint=all", "the same under the 8 N s pushes", 508, 508, 12, kStale, FaultOutcome::damps,
+          "push"),
+      row("frozen:at=0.5,joint=5", "the FR knee repeats its last reply under the pushes", 508, 508, 12, kStale,
+          FaultOutcome::damps, "push"),
       row("garbage:at=0.5,joint=5,count=1", "one FR knee reply with random q, qd, τ", -1, -1, 0, 0,
           FaultOutcome::stands),
       row("garbage:at=0.5,joint=5", "every FR knee reply random", 3, 3, 12, kRange | kJump, FaultOutcome::damps),
@@ -119,6 +123,7 @@ std::string fault_bit_names(std::uint32_t bits) {
       {hal::kFaultFeedbackRange, "feedback range"}, {hal::kFaultFeedbackJump, "feedback jump"},
       {hal::kFaultFeedbackVelocity, "feedback velocity"}, {hal::kFaultFeedbackTorque, "feedback torque"},
       {hal::kFaultFeedbackDuplicate, "duplicate reply"}, {hal::kFaultFeedbackNonFinite, "non-finite feedback"},
+      {hal::kFaultFeedbackStale, "stale feedback"},
       {firmware::kLoopFaultController, "controller"}, {firmware::kLoopFaultImu, "IMU deadline"},
       {firmware::kLoopFaultConfig, "configuration"},
   };

@@ -3,7 +3,7 @@
 // policy (implausible from step m on -> damping in step m + N - 1), that fewer than N
 // implausible cycles never trip, and that plausible feedback at the limits of what the joint
 // can do never trips. End to end: a spoofed second MIT reply per cycle through the driver, and
-// an ODrive reporting 3e38 turns.
+// an ODrive reporting 3e38 turns, a frozen MIT drive under a moving command.
 #include <CppUTest/TestHarness.h>
 
 #include <cmath>
@@ -30,8 +30,10 @@ const JointFeedbackLimits kKnee{-2.7f, -0.5f, 76.0f, 18.0f};
 const JointFeedbackLimits kHip{-0.8f, 0.8f, 76.0f, 12.0f};
 constexpr int kM = 50;  // first implausible step in the fault tests
 
-JointObservation fb(float q, float qd = 0.0f, float tau = 3.0f, std::uint32_t replies = 1, std::uint32_t rejected = 0) {
+JointObservation fb(float q, float qd = 0.0f, float tau = 3.0f, std::uint32_t replies = 1, std::uint32_t rejected = 0,
+                    float tau_command = 0.0f) {
   JointObservation o;
+  o.tau_command = tau_command;
   o.replies = replies;
   o.reply = replies > 0;
   o.rejected_values = rejected;
@@ -307,6 +309,8 @@ struct MitLoop {
   JointAction action = JointAction::kNone;
   bool spoof = false;
   float spoof_q = 0.0f;
+  bool freeze = false;  // the drive is stuck: frozen_frame instead of its reply
+  CanFrame frozen_frame{};
 
   MitLoop() {
     const JointFeedbackLimits l[1] = {kKnee};
@@ -319,7 +323,11 @@ struct MitLoop {
     const JointObservation o = observe(driver, seen, host.state(), cmd);
     sup.step(&o, &action);
     apply_action(driver, action, cmd, 2.0f);
-    drive.service(drive_port);
+    if (freeze) {
+      drive_port.send(frozen_frame);
+    } else {
+      drive.service(drive_port);
+    }
     if (spoof) {
       MitReply r;
       r.motor_id = 3;
@@ -448,4 +456,129 @@ TEST(FeedbackCheck, RandomPositionsAreStoppedWithinAFewCycles) {
       std::printf("\n");
     }
   }
+}
+
+namespace {
+// Stale (feedback_check.h): the reply of step kM - 1 repeated from kM on, while the command's
+// torque ramps by `ramp` per step from kM on (0: steady). Before kM a working drive: q wobbles
+// by a tenth of a milliradian and its torque reading is the command.
+JointObservation frozen_after_km(int k, float ramp, float tau0 = 3.0f) {
+  const float command = tau0 + (k < kM ? 0.0f : ramp * static_cast<float>(k - kM + 1));
+  if (k >= kM) return fb(-1.6f + 1e-4f * std::sin(static_cast<float>(kM - 1)), 0.0f, tau0, 1, 0, command);
+  return fb(-1.6f + 1e-4f * std::sin(static_cast<float>(k)), 0.0f, command, 1, 0, command);
+}
+}  // namespace
+
+TEST(FeedbackCheck, AFrozenReplyUnderAMovingCommandIsStaleAtTheDocumentedCycle) {
+  Rig r;
+  const FeedbackCheckOptions& o = r.sup.options().feedback;
+  LONGS_EQUAL(20, static_cast<long>(o.stale_cycles));  // the documented defaults
+  DOUBLES_EQUAL(0.05, o.stale_command_fraction, 1e-9);
+  // 0.1 N*m per step: the span passes 0.05 * 18 = 0.9 N*m after 9 steps, before the run is
+  // long enough. The run starts with the reply of kM - 1: its stale_cycles-th cycle is
+  // kM + stale_cycles - 2, and the robot is damped N - 1 cycles later.
+  const int at = first_damping(r, 300, [](int k) { return frozen_after_km(k, 0.1f); });
+  const int first_stale = kM + static_cast<int>(o.stale_cycles) - 2;
+  LONGS_EQUAL(first_stale + static_cast<int>(o.implausible_cycles) - 1, at);
+  LONGS_EQUAL(kFaultFeedbackStale, r.sup.joint(0).faults);
+  LONGS_EQUAL(static_cast<long>(o.implausible_cycles), static_cast<long>(r.count(FeedbackCheck::kStale)));
+  CHECK(r.act[1] == JointAction::kDamp);
+}
+
+TEST(FeedbackCheck, StaleNeedsTheCommandToSpanMoreThanTheDocumentedFraction) {
+  // A frozen reply under a steady command is not detectable (feedback_check.h): never stale.
+  // Under a slow ramp a the span after the run's first j + 2 cycles is a (j + 1).
+  Rig steady;
+  LONGS_EQUAL(-1, first_damping(steady, 500, [](int k) { return frozen_after_km(k, 0.0f); }));
+  LONGS_EQUAL(0, static_cast<long>(steady.count(FeedbackCheck::kStale)));
+  Rig slow;  // 0.04 N*m per step: span 0.76 at the run's 20th cycle, above 0.9 at its 24th
+  const int at = first_damping(slow, 500, [](int k) { return frozen_after_km(k, 0.04f); });
+  LONGS_EQUAL(kM + 22 + 2, at);  // first stale cycle: the run's 24th (span 0.04 * 23 = 0.92)
+  LONGS_EQUAL(kFaultFeedbackStale, slow.sup.joint(0).faults);
+}
+
+TEST(FeedbackCheck, AWorkingDriveUnderTheSameRampIsNeverStale) {
+  Rig r;
+  const int at = first_damping(r, 400, [](int k) {
+    const float command = 3.0f + 0.1f * static_cast<float>(k % 100);  // 0..9.9 N*m saw tooth
+    return fb(-1.6f, 0.0f, command, 1, 0, command);  // q and qd still, the torque reading follows
+  });
+  LONGS_EQUAL(-1, at);
+  LONGS_EQUAL(0, static_cast<long>(r.count(FeedbackCheck::kStale)));
+}
+
+TEST(FeedbackCheck, ACommandBeyondTheTorqueLimitDoesNotCountAsMovement) {
+  // A saturated drive reports its limit while the command moves above it: clamped to
+  // +-tau_max the command does not move, so a still, saturated joint is not called frozen.
+  Rig r;
+  const int at = first_damping(r, 400, [](int k) {
+    const float command = 19.0f + 0.1f * static_cast<float>(k);
+    return fb(-1.6f, 0.0f, 18.0f, 1, 0, command);
+  });
+  LONGS_EQUAL(-1, at);
+}
+
+TEST(FeedbackCheck, StaleCyclesZeroTurnsTheCheckOffAndBadFractionsAreRejected) {
+  SupervisorOptions so = Rig::options(3);
+  so.feedback.stale_cycles = 0;
+  CHECK(check_feedback_options(so.feedback) == FeedbackOptionsStatus::kOk);
+  Supervisor<2> sup(2, so);
+  const JointFeedbackLimits l[2] = {kKnee, kHip};
+  CHECK(sup.configure_feedback(l, 2) == SupervisorConfigStatus::kOk);
+  CHECK(sup.request_enable() == RequestStatus::kAccepted);
+  JointAction act[2] = {};
+  for (int k = -2; k < 300; ++k) {
+    const JointObservation obs[2] = {k < -1 ? silence() : frozen_after_km(k, 0.1f), fb(0.1f)};
+    sup.step(obs, act);
+    CHECK(act[0] != JointAction::kDamp || k < 0);
+  }
+  CHECK(sup.status().mode == RobotMode::kRunning);
+  FeedbackCheckOptions o;
+  o.stale_command_fraction = -0.01f;
+  CHECK(check_feedback_options(o) == FeedbackOptionsStatus::kBadMargin);
+  o.stale_command_fraction = std::nanf("");
+  CHECK(check_feedback_options(o) == FeedbackOptionsStatus::kBadMargin);
+}
+
+TEST(FeedbackCheck, AFrozenMitDriveIsStoppedOnceTheCommandMoves) {
+  MitLoop l;
+  JointCommand cmd;
+  cmd.q_des = -1.6f;
+  cmd.kp = 5.0f;
+  cmd.kd = 0.3f;
+  // Working drive under a moving torque command (a 1 N*m, 5 Hz wave): never stale.
+  for (int k = 0; k < 500; ++k) {
+    cmd.tau_ff = std::sin(2.0f * 3.14159265f * 5.0f * 1e-3f * static_cast<float>(k));
+    l.cycle(cmd);
+    CHECK(l.action != JointAction::kDamp || k < 2);
+  }
+  CHECK(l.sup.status().mode == RobotMode::kRunning);
+  LONGS_EQUAL(0, static_cast<long>(l.sup.joint(0).feedback.counts[static_cast<int>(FeedbackCheck::kStale)]));
+  // From cycle s on the drive is stuck: it answers every command with one frame, the encoding
+  // of what the driver read before s. The torque command ramps (a push) by 0.1 N*m per cycle.
+  const int s = 500;
+  const JointState at_s = l.driver.state();
+  l.freeze = true;
+  MitReply r;
+  r.motor_id = 3;
+  r.q = at_s.q;
+  r.qd = at_s.qd;
+  r.tau = at_s.tau;
+  encode_mit_reply(mit_limits_for(MitDriveModel::kAk80_6_V2_Belt1_5), 0, r, true, l.frozen_frame);
+  // The frozen frame leaves in cycle s and is read from s + 1 on; its run starts there, or in
+  // s if it decodes to exactly what cycle s read.
+  int damping_at = -1;
+  JointState read_in_s{};
+  bool run_starts_at_s = false;
+  for (int k = s; k < s + 100 && damping_at < 0; ++k) {
+    cmd.tau_ff += 0.1f;
+    l.cycle(cmd);
+    const JointState now = l.driver.state();
+    if (k == s) read_in_s = now;
+    if (k == s + 1) run_starts_at_s = now.q == read_in_s.q && now.qd == read_in_s.qd && now.tau == read_in_s.tau;
+    if (l.action == JointAction::kDamp) damping_at = k;
+  }
+  const int run_start = run_starts_at_s ? s : s + 1;
+  LONGS_EQUAL(run_start + 20 - 1 + 3 - 1, damping_at);  // stale_cycles 20, N 3
+  LONGS_EQUAL(kFaultFeedbackStale, l.sup.joint(0).faults);
 }
