@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds and runs every test: host (unit, MuJoCo, vcan-in-UML), then the Cortex-M7 (double)
 # and Cortex-M4F (float) images under QEMU, then the host tests again under AddressSanitizer +
-# UndefinedBehaviorSanitizer (host-debug; vcan-in-UML skipped there: ASan cannot map its shadow
+# UndefinedBehaviorSanitizer (host-debug: Debug, asserts on, at -O1 — Eigen and MuJoCo loops at -O0
+# run about ten times slower under ASan; vcan-in-UML skipped there: ASan cannot map its shadow
 # memory inside UML), then the fuzz targets' smoke run (preset fuzz, clang + libFuzzer: each
 # target HQPCTL_FUZZ_SMOKE_SECONDS = 20 s from its seed corpus, see tests/fuzz/README.md).
 # Exit status is non-zero if anything failed.

@@ -318,6 +318,14 @@ struct MitLoop {
     drive.set_plant_state(-1.6f, 0.0f);
     CHECK(sup.request_enable() == RequestStatus::kAccepted);
   }
+  // Holds the knee at -1.6 rad (its start) with a soft position loop.
+  static JointCommand holding_command() {
+    JointCommand c;
+    c.q_des = -1.6f;
+    c.kp = 5.0f;
+    c.kd = 0.3f;
+    return c;
+  }
   void cycle(const JointCommand& cmd) {
     dispatch_frames(host, drivers, 1, 16, dispatch);
     const JointObservation o = observe(driver, seen, host.state(), cmd);
@@ -344,10 +352,7 @@ struct MitLoop {
 
 TEST(FeedbackCheck, SpoofedSecondMitReplyIsDetectedAtTheDocumentedCycle) {
   MitLoop l;
-  JointCommand cmd;
-  cmd.q_des = -1.6f;
-  cmd.kp = 5.0f;
-  cmd.kd = 0.3f;
+  JointCommand cmd = MitLoop::holding_command();
   for (int k = 0; k < 500; ++k) {
     l.cycle(cmd);
     CHECK(l.action != JointAction::kDamp || k < 2);  // damping frames only while enabling
@@ -542,10 +547,7 @@ TEST(FeedbackCheck, StaleCyclesZeroTurnsTheCheckOffAndBadFractionsAreRejected) {
 
 TEST(FeedbackCheck, AFrozenMitDriveIsStoppedOnceTheCommandMoves) {
   MitLoop l;
-  JointCommand cmd;
-  cmd.q_des = -1.6f;
-  cmd.kp = 5.0f;
-  cmd.kd = 0.3f;
+  JointCommand cmd = MitLoop::holding_command();
   // Working drive under a moving torque command (a 1 N*m, 5 Hz wave): never stale.
   for (int k = 0; k < 500; ++k) {
     cmd.tau_ff = std::sin(2.0f * 3.14159265f * 5.0f * 1e-3f * static_cast<float>(k));
