@@ -14,6 +14,8 @@ PACKAGES=(
   libmujoco-dev
   # fuzz targets (tests/fuzz, preset fuzz): clang with libFuzzer and the sanitizer runtimes
   clang libclang-rt-14-dev
+  # static checks in CI (toolchain/format.sh, toolchain/tidy.sh)
+  clang-format clang-tidy
   # a real vcan0 without a CAN-enabled host kernel (User-Mode Linux), and CAN peers
   user-mode-linux kmod iproute2 can-utils
   # plots of the simulation logs

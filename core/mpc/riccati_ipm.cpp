@@ -278,6 +278,9 @@ void RiccatiIpmCore<T>::solve_newton(T sigma_mu, bool corrector) {
   for (int k = P_ - 1; k >= 0; --k) {
     const T* A = m_.A + k * m_.A_stride;
     const T* B = m_.B + k * m_.B_stride;
+    // g points into w_.scratch, the capacity template's storage (never null; the analyzer cannot
+    // see that through the size-erased workspace).
+    // NOLINTNEXTLINE(clang-analyzer-core.NullDereference)
     for (int i = 0; i < nu; ++i) g[i] = grad_u(k, i);
     bound_terms(k, g, nullptr);
     dense::gemv_t_add(B, m_.ldb, nx, nu, p, g);  // g = g~_u + B'p

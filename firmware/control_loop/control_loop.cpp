@@ -157,7 +157,9 @@ void ControlLoop<Scalar>::update_phase(bool any_damp, bool all_disabled) {
   const hal::RobotStatus& rs = sup_.status();
   report_.faults = (report_.faults & kLoopFaultMask) | rs.faults;
   report_.faulted_joint = rs.first_faulted_joint;
-  if (config_status_ != hal::SupervisorConfigStatus::kOk) {
+  // The branches are in priority order: a configuration error is "disabled" before anything
+  // else, a stop or a latched fault only after the damping phase has run.
+  if (config_status_ != hal::SupervisorConfigStatus::kOk) {  // NOLINT(bugprone-branch-clone)
     report_.phase = LoopPhase::disabled;
   } else if (rs.mode == hal::RobotMode::kRunning && !stop_requested_) {
     report_.phase = LoopPhase::running;

@@ -162,7 +162,7 @@ MitEncodeStatus encode_mit_reply(const MitLimits& l, std::uint32_t reply_can_id,
   if (with_extras) {
     float temp = r.temperature_c + l.temperature_offset_c;
     temp = temp < 0.0f ? 0.0f : (temp > 255.0f ? 255.0f : temp);
-    f.data[6] = static_cast<std::uint8_t>(temp + 0.5f);
+    f.data[6] = static_cast<std::uint8_t>(std::lround(temp));
     f.data[7] = r.error_code;
   }
   out = f;
