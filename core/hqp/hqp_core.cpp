@@ -164,6 +164,7 @@ void HqpCore<T>::forget_warm_start() {
     w_.ws_path[i] = LevelPath::kSkipped;
   }
   for (int p = 0; p < kMaxTrackedLevels; ++p) last_path_[p] = LevelPath::kSkipped;
+  geometry_valid_ = false;
 }
 
 template <typename T>
@@ -174,7 +175,7 @@ int HqpCore<T>::total_iterations() const {
 }
 
 template <typename T>
-Status HqpCore<T>::validate(const StackView<T>& s) {
+Status HqpCore<T>::validate(const StackView<T>& s, bool matrices_known) {
   if (s.nx < 1 || s.nx > w_.nx_max || s.num_levels < 0 || s.num_levels > w_.nl_max)
     return Status::kInvalidInput;
   if (s.num_levels == 0) return Status::kOptimal;
@@ -190,28 +191,48 @@ Status HqpCore<T>::validate(const StackView<T>& s) {
   if ((me > 0 && (s.A == nullptr || s.b == nullptr || s.lda < s.nx)) ||
       (mi > 0 && (s.C == nullptr || s.lo == nullptr || s.hi == nullptr || s.ldc < s.nx)))
     return Status::kInvalidInput;
-  eq_norm_max_ = T(0);
+  if (!matrices_known) eq_norm_max_ = T(0);
   for (int i = 0; i < me; ++i) {
+    if (!sane(s.b[i])) return Status::kInvalidInput;
+    if (matrices_known) continue;
     T norm = T(0);
     if (!row_sane(s.A + i * s.lda, s.nx, &norm)) return Status::kInvalidInput;
     eq_norm_max_ = std::fmax(eq_norm_max_, norm);
-    if (!sane(s.b[i])) return Status::kInvalidInput;
     if (s.eq_weight != nullptr && !(finite(s.eq_weight[i]) && s.eq_weight[i] >= T(0)))
       return Status::kInvalidInput;
   }
   for (int i = 0; i < mi; ++i) {
     // |C_i| is kept for the cascade's rank decisions on inequality rows (begin_cascade)
-    if (!row_sane(s.C + i * s.ldc, s.nx, &w_.c_norm[i])) return Status::kInvalidInput;
+    if (!matrices_known && !row_sane(s.C + i * s.ldc, s.nx, &w_.c_norm[i]))
+      return Status::kInvalidInput;
     const T lo = s.lo[i];
     const T hi = s.hi[i];
     if (std::isnan(lo) || std::isnan(hi)) return Status::kInvalidInput;
     if ((!is_inf_lo(lo) && !sane(lo)) || (!is_inf_hi(hi) && !sane(hi)))
       return Status::kInvalidInput;
     if (lo >= T(kInfinity) || hi <= T(-kInfinity) || lo > hi) return Status::kInvalidInput;
-    if (s.in_weight != nullptr && !(finite(s.in_weight[i]) && s.in_weight[i] > T(0)))
+    if (!matrices_known && s.in_weight != nullptr &&
+        !(finite(s.in_weight[i]) && s.in_weight[i] > T(0)))
       return Status::kInvalidInput;
   }
   return Status::kOptimal;
+}
+
+// The layout and the options the geometry depends on must be the last solve's; the matrices'
+// entries are the caller's promise (kUnchanged), not checked.
+template <typename T>
+bool HqpCore<T>::geometry_reusable(const StackView<T>& s, const Options& opt) const {
+  if (!geometry_valid_ || !opt.warm_start || opt.mode != Mode::kHierarchical) return false;
+  if (s.nx != geo_nx_ || s.num_levels != geo_levels_ || tolerances(opt).rank != geo_rank_tol_)
+    return false;
+  if (s.num_levels > 0 && (s.eq_begin == nullptr || s.in_begin == nullptr)) return false;
+  for (int p = 0; p < s.num_levels; ++p) {
+    const LevelGeometry& g = w_.geo[p];
+    if (s.eq_begin[p] != g.e0 || s.eq_begin[p + 1] != g.e1 || s.in_begin[p] != g.i0 ||
+        s.in_begin[p + 1] != g.i1)
+      return false;
+  }
+  return true;
 }
 
 template <typename T>
@@ -259,12 +280,14 @@ void HqpCore<T>::store_working_set(int slot, LevelPath path, const qp::ProblemVi
 }
 
 template <typename T>
-Status HqpCore<T>::solve(const StackView<T>& s, const Options& opt) {
+Status HqpCore<T>::solve(const StackView<T>& s, const Options& opt, Matrices m) {
   num_levels_ = 0;
   nx_ = 0;
   for (int i = 0; i < w_.nx_max; ++i) w_.x[i] = T(0);
   for (int p = 0; p < w_.nl_max; ++p) w_.levels[p] = LevelResult<T>{};
-  status_ = validate(s);
+  reuse_ = m == Matrices::kUnchanged && geometry_reusable(s, opt);
+  geometry_valid_ = false;  // until the cascade below has run on these matrices
+  status_ = validate(s, reuse_);
   if (status_ != Status::kOptimal) {
     for (int p = 0; p < w_.nl_max; ++p) w_.levels[p].status = Status::kInvalidInput;
     return status_;
@@ -281,6 +304,11 @@ Status HqpCore<T>::solve(const StackView<T>& s, const Options& opt) {
     case Mode::kHierarchical:
     default:
       status_ = solve_hierarchical(s, opt);
+      geometry_valid_ = true;
+      geo_nx_ = s.nx;
+      geo_levels_ = s.num_levels;
+      geo_rank_tol_ = tolerances(opt).rank;
+      geo_z_identity_ = z_identity_;
       break;
   }
   // Never hand out a non-finite x. Every point the cascade accepts is checked, so this is a
@@ -383,22 +411,27 @@ bool HqpCore<T>::higher_equalities_kept(const StackView<T>& s, int e0, const T* 
 // Solved exactly with the same rank-revealing LQ: constraints first, objective in their null
 // space. The caller keeps whichever of the two candidates is feasible and better.
 template <typename T>
-bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, int m, int r, int k, int nrows, int i0,
-                                 T tol_rank) {
+bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, const Level& lv, T tol_rank) {
+  const int m = lv.m;
+  const int r = lv.r;
+  const int k = lv.k;
+  const int nrows = lv.nrows;
+  const int i0 = lv.i0;
   const int n = nx_;
   const int ld = w_.nx_max;
   const qp::ResultView<T> res = qp_->result();
   if (res.active == nullptr) return false;
-  // objective rows: [L 0] and the active rows of this level (row_scale[0, m) and perm[0, m)
-  // still hold step 1's scales and pivoting; the constraint rows below use row_scale[m, ...))
+  // objective rows: [L 0] (step 1's factor, kept in F with its scales and pivoting) and the
+  // active rows of this level
   int no = 0;
   for (int i = 0; i < m; ++i) {
-    const T* lrow = w_.M + i * ld;
+    const T* lrow = w_.F + (lv.e0 + i) * ld;
     const int last = i < r ? i : r - 1;
     T* g = w_.G + no * ld;
     for (int c = 0; c < k; ++c) g[c] = c <= last ? lrow[c] : T(0);
     w_.rhs2[no] = T(0);
-    w_.ref_scale[no] = w_.row_scale[w_.perm[i]];  // step 1's scale of its row: sqrt(w) |a|
+    // step 1's scale of its row: sqrt(w) |a|
+    w_.ref_scale[no] = w_.fscale[lv.e0 + w_.fperm[lv.e0 + i]];
     ++no;
   }
   int na = 0;
@@ -410,7 +443,7 @@ bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, int m, int r, int k, int
     if (a == qp::ActiveState::kInactive) continue;
     const T beta = a == qp::ActiveState::kLower ? w_.l[qi] : w_.u[qi];
     const int i = w_.qp_row[qi];
-    const T* cz = w_.CZ + i * ld;
+    const T* cz = CZc() + i * ld;
     if (i >= i0) {
       const T sw = std::sqrt(s.in_weight ? s.in_weight[i] : T(1));
       T* g = w_.G + no * ld;
@@ -472,7 +505,7 @@ bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, int m, int r, int k, int
   }
   if (na > 0) lq_apply_q(Mc, ld, w_.tau, f1, w_.d);
   for (int j = 0; j < n; ++j) w_.xalt[j] = w_.xc[j];
-  add_basis_combination(w_.xalt, w_.Z, n, ld, 0, k, w_.d);
+  add_basis_combination(w_.xalt, Zc(), n, ld, 0, k, w_.d);
   for (int j = 0; j < n; ++j)
     if (!finite(w_.xalt[j])) return false;
   return true;
@@ -486,7 +519,7 @@ template <typename T>
 T HqpCore<T>::objective_lower_bound(const StackView<T>& s, const Level& lv, T tol_rank) const {
   T lb = lv.e2;
   for (int i = lv.i0; i < lv.i1; ++i) {
-    if (!negligible_in_freedom(w_.CZ + i * w_.nx_max, lv.k, w_.c_norm[i], tol_rank)) continue;
+    if (!negligible_in_freedom(CZc() + i * w_.nx_max, lv.k, w_.c_norm[i], tol_rank)) continue;
     const T v = signed_violation(w_.g[i], s.lo[i], s.hi[i]);
     lb += (s.in_weight ? s.in_weight[i] : T(1)) * v * v;
   }
@@ -538,7 +571,7 @@ T HqpCore<T>::polish_certificate(const StackView<T>& s, const Level& lv, T reg) 
   }
   size += linalg::scaled_norm2(g0, k);
   for (int i = lv.i0; i < lv.i1; ++i) {
-    const T* cz = w_.CZ + i * ld;
+    const T* cz = CZc() + i * ld;
     const T v = signed_violation(w_.g[i] + dot(cz, d, k), s.lo[i], s.hi[i]);
     if (v == T(0)) continue;
     const T ws = (s.in_weight ? s.in_weight[i] : T(1)) * v;
@@ -606,6 +639,8 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
     lv.i0 = s.in_begin[p];
     lv.i1 = s.in_begin[p + 1];
     lv.k = k_;
+    lv.reuse = reuse_;
+    const int off = z_off_;
     factor_equalities(s, tol, lv, L);
     if (!try_closed_form(s, tol, lv, L)) {
       collect_qp_rows(lv);
@@ -616,6 +651,8 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
     eliminate_level(s, tol, lv, newly_fixed);
     L.fixed_rows = newly_fixed;
     L.nullspace_dim = k_;
+    w_.geo[p] = LevelGeometry{lv.e0, lv.e1, lv.i0, lv.i1, off, lv.k, lv.r, z_off_,
+                              L.rank_deficient};
     if (p < kMaxTrackedLevels) last_path_[p] = L.path;
   }
   return overall;
@@ -625,20 +662,34 @@ template <typename T>
 void HqpCore<T>::begin_cascade(const StackView<T>& s) {
   const int n = nx_;
   const int ld = w_.nx_max;
-  set_identity(w_.Z, n, ld);
   k_ = n;
-  z_identity_ = true;  // until the first level with rank > 0 rotates Z
+  z_off_ = 0;
   mi_total_ = s.total_in();
-  // CZ, every inequality row in the current null-space coordinates (C_i Z), is formed only
-  // when a level's QP reads it (ensure_cz): in a typical cascade only the first level, which
-  // holds the inequalities, needs a QP, and carrying CZ through every lower level's rotation
-  // of Z cost ~half of all reflector work (w_.c_norm, |C_i|, was filled by validate).
-  cz_cols_ = -1;
   for (int i = 0; i < mi_total_; ++i) {
     w_.fixed[i] = RowState::kFree;
     w_.elo[i] = s.lo[i];
     w_.ehi[i] = s.hi[i];
   }
+  if (reuse_) {
+    // Z is the last solve's (every level's columns in place). CZ over all of its columns is
+    // formed once per matrices and kept through the reusing solves.
+    z_identity_ = geo_z_identity_;
+    if (!cz_full_) {
+      for (int i = 0; i < mi_total_; ++i)
+        project_row(s.C + i * s.ldc, w_.Z, n, n, ld, w_.CZ + i * ld, z_identity_);
+      cz_full_ = true;
+    }
+    cz_cols_ = n;
+    return;
+  }
+  set_identity(w_.Z, n, ld);
+  z_identity_ = true;  // until the first level with rank > 0 rotates Z
+  cz_full_ = false;
+  // CZ, every inequality row in the current null-space coordinates (C_i Z), is formed only
+  // when a level's QP reads it (ensure_cz): in a typical cascade only the first level, which
+  // holds the inequalities, needs a QP, and carrying CZ through every lower level's rotation
+  // of Z cost ~half of all reflector work (w_.c_norm, |C_i|, was filled by validate).
+  cz_cols_ = -1;
 }
 
 // CZ_i = C_i Z over the first k columns: a fresh projection of each row (sparse rows, e.g.
@@ -648,7 +699,7 @@ void HqpCore<T>::ensure_cz(const StackView<T>& s, int k) {
   if (cz_cols_ >= k) return;
   const int ld = w_.nx_max;
   for (int i = 0; i < mi_total_; ++i) {
-    project_row(s.C + i * s.ldc, w_.Z, nx_, k, ld, w_.CZ + i * ld, z_identity_);
+    project_row(s.C + i * s.ldc, Zc(), nx_, k, ld, CZc() + i * ld, z_identity_);
   }
   cz_cols_ = k;
 }
@@ -661,18 +712,24 @@ void HqpCore<T>::factor_equalities(const StackView<T>& s, const Tolerances& tol,
   const int ld = w_.nx_max;
   const int k = lv.k;
   const T* x = w_.x;
+  if (lv.reuse) {
+    reuse_equalities(s, lv, L);
+    return;
+  }
+  T* F = w_.F + lv.e0 * ld;  // the level's factor, kept for the next solve
+  T* fscale = w_.fscale + lv.e0;
   int m = 0;
   int nonzero_rows = 0;
   for (int i = lv.e0; i < lv.e1; ++i) {
     const T wt = s.eq_weight ? s.eq_weight[i] : T(1);
     const T sw = std::sqrt(wt);
     const T* a = s.A + i * s.lda;
-    T* row = w_.M + m * ld;
-    project_row(a, w_.Z, n, k, ld, row, z_identity_);
+    T* row = F + m * ld;
+    project_row(a, Zc(), n, k, ld, row, z_identity_);
     for (int c = 0; c < k; ++c) row[c] *= sw;
     w_.rhs[m] = sw * (s.b[i] - dot(a, x, n));
-    w_.row_scale[m] = sw * linalg::scaled_norm2(a, n);
-    if (w_.row_scale[m] > T(0)) ++nonzero_rows;
+    fscale[m] = sw * linalg::scaled_norm2(a, n);
+    if (fscale[m] > T(0)) ++nonzero_rows;
     ++m;
   }
   int r = 0;
@@ -680,22 +737,55 @@ void HqpCore<T>::factor_equalities(const StackView<T>& s, const Tolerances& tol,
   lv.e2 = T(0);
   for (int i = 0; i < m; ++i) lv.e2 += w_.rhs[i] * w_.rhs[i];  // no freedom used: |r|^2
   if (m > 0 && k > 0) {
-    const LqFactor<T> f =
-        lq_factorize(w_.M, m, k, ld, w_.row_scale, tol.rank, w_.tau, w_.perm, w_.lq_work);
+    const LqFactor<T> f = lq_factorize(F, m, k, ld, fscale, tol.rank, w_.ftau + lv.e0,
+                                       w_.fperm + lv.e0, w_.lq_work);
     r = f.rank;
     if (r > 0) {
-      lq_apply_q_right(w_.M, ld, w_.tau, f, w_.Z, n, ld);
+      lq_apply_q_right(F, ld, w_.ftau + lv.e0, f, Zc(), n, ld);
       z_identity_ = false;
+      cz_full_ = false;
       cz_cols_ = -1;  // Z rotated: CZ is formed again when a QP needs it
       // e2: the least |v|^2 over the freedom (a lower bound of the level's objective)
-      lv.e2 = lq_least_squares(w_.M, ld, w_.perm, f, w_.rhs, w_.y, w_.lq_work);
-      add_basis_combination(w_.xc, w_.Z, n, ld, 0, r, w_.y);
+      lv.e2 = lq_least_squares(F, ld, w_.fperm + lv.e0, f, w_.rhs, w_.y, w_.lq_work);
+      add_basis_combination(w_.xc, Zc(), n, ld, 0, r, w_.y);
     }
   }
   lv.m = m;
   lv.r = r;
   L.rank = r;
   L.rank_deficient = r < nonzero_rows;
+}
+
+// Step 1 on the last solve's factor (same matrices, same Z): the right-hand sides at the new
+// x_{p-1} and the least-squares point from the stored L (a QR of L and a triangular solve).
+template <typename T>
+void HqpCore<T>::reuse_equalities(const StackView<T>& s, Level& lv, LevelResult<T>& L) {
+  const int n = nx_;
+  const int ld = w_.nx_max;
+  const LevelGeometry& g = w_.geo[lv.p];
+  const T* x = w_.x;
+  const int m = lv.e1 - lv.e0;
+  lv.e2 = T(0);
+  for (int i = 0; i < m; ++i) {
+    const int row = lv.e0 + i;
+    const T sw = std::sqrt(s.eq_weight ? s.eq_weight[row] : T(1));
+    w_.rhs[i] = sw * (s.b[row] - dot(s.A + row * s.lda, x, n));
+    lv.e2 += w_.rhs[i] * w_.rhs[i];
+  }
+  for (int j = 0; j < n; ++j) w_.xc[j] = x[j];
+  if (g.r > 0) {
+    LqFactor<T> f;
+    f.m = m;
+    f.k = lv.k;
+    f.rank = g.r;
+    lv.e2 = lq_least_squares(w_.F + lv.e0 * ld, ld, w_.fperm + lv.e0, f, w_.rhs, w_.y,
+                             w_.lq_work);
+    add_basis_combination(w_.xc, Zc(), n, ld, 0, g.r, w_.y);
+  }
+  lv.m = m;
+  lv.r = g.r;
+  L.rank = g.r;
+  L.rank_deficient = g.rank_deficient;
 }
 
 // Step 2: xc is optimal if it meets every inequality. Evaluates C_i xc for every unfixed row
@@ -759,7 +849,7 @@ bool HqpCore<T>::try_feasibility_qp(const StackView<T>& s, const Options& opt,
   }
   for (int qi = 0; qi < lv.nrows; ++qi) {
     const int i = w_.qp_row[qi];
-    const T* cz = w_.CZ + i * ld + r;
+    const T* cz = CZc() + i * ld + r;
     T* arow = w_.A + qi * ldq;
     // a row t cannot move is a zero row: feasible iff C_i xc already meets it
     const bool fixed_here =
@@ -789,7 +879,7 @@ bool HqpCore<T>::try_feasibility_qp(const StackView<T>& s, const Options& opt,
   // Trust, but verify: the point must meet every row (this level's hard), or the level goes
   // on to the slack QP. Costs one dot product per row.
   for (int j = 0; j < n; ++j) w_.xalt[j] = w_.xc[j];
-  add_basis_combination(w_.xalt, w_.Z, n, ld, r, nt, t);
+  add_basis_combination(w_.xalt, Zc(), n, ld, r, nt, t);
   if (!all_finite(w_.xalt, n) || !higher_equalities_kept(s, lv.e0, w_.xalt, T(10) * tol.feas))
     return false;
   bool met = higher_rows_met(s, lv.i0, w_.xalt, T(10) * tol.feas, w_.gx);
@@ -827,7 +917,7 @@ T HqpCore<T>::build_slack_qp(const StackView<T>& s, const Tolerances& tol, const
   }
   // L' L from the factor rows (row i of [L11; L21] has entries 0..min(i, r-1)).
   for (int i = 0; i < lv.m; ++i) {
-    const T* lrow = w_.M + i * ld;
+    const T* lrow = w_.F + (lv.e0 + i) * ld;
     const int last = i < lv.r ? i : lv.r - 1;
     for (int a = 0; a <= last; ++a) {
       const T la = lrow[a];
@@ -849,7 +939,7 @@ T HqpCore<T>::build_slack_qp(const StackView<T>& s, const Tolerances& tol, const
   for (int a = 0; a < k; ++a) w_.P[a * ldq + a] += reg;
   for (int qi = 0; qi < lv.nrows; ++qi) {
     const int i = w_.qp_row[qi];
-    const T* cz = w_.CZ + i * ld;
+    const T* cz = CZc() + i * ld;
     T* arow = w_.A + qi * ldq;
     // a row d cannot move keeps its value: its slack (own row) takes the violation, a higher
     // row (met at x_{p-1}, and C_i xc = C_i x_{p-1} up to rounding) constrains nothing
@@ -980,7 +1070,7 @@ bool HqpCore<T>::take_slack_answer(const StackView<T>& s, const Options& opt,
   if ((optimal || stopped) && d != nullptr) {
     T* xq = w_.xqp;
     for (int j = 0; j < n; ++j) xq[j] = w_.xc[j];
-    add_basis_combination(xq, w_.Z, n, w_.nx_max, 0, lv.k, d);
+    add_basis_combination(xq, Zc(), n, w_.nx_max, 0, lv.k, d);
     const T check = T(10) * tol.feas;
     // the QP's own point is checked only when it is needed (not when the polish is taken)
     auto usable = [&]() {
@@ -992,7 +1082,7 @@ bool HqpCore<T>::take_slack_answer(const StackView<T>& s, const Options& opt,
       // The polished point is exact for its active set and feasible; the QP's may gain up to
       // its primal tolerance by being slightly infeasible, hence the relative slack. It is the
       // level's optimum if that active set is the unregularized problem's (its certificate).
-      if (polish_slack_qp(s, lv.m, lv.r, lv.k, lv.nrows, lv.i0, tol.rank) &&
+      if (polish_slack_qp(s, lv, tol.rank) &&
           higher_rows_met(s, lv.i0, w_.xalt, tol.feas, nullptr, w_.g) &&
           higher_equalities_kept(s, lv.e0, w_.xalt, check)) {
         const T obj_qp = level_objective(s, lv.p, xq);
@@ -1065,28 +1155,35 @@ int HqpCore<T>::update_effective_bounds(const StackView<T>& s, const Tolerances&
 }
 
 // Step 5b, 5c: the null space of this level's equalities, then of its newly fixed rows
-// (C_i x = C_i x_p for all lower levels).
+// (C_i x = C_i x_p for all lower levels). The dropped columns stay in Z (z_off_ skips them):
+// with unchanged matrices and the same fixed rows, the next solve finds them in place.
 template <typename T>
 void HqpCore<T>::eliminate_level(const StackView<T>& s, const Tolerances& tol, const Level& lv,
                                  int newly_fixed) {
   const int n = nx_;
   const int ld = w_.nx_max;
-  T* Z = w_.Z;
-  T* CZ = w_.CZ;
-  drop_columns(Z, n, lv.k, ld, lv.r);
-  if (cz_cols_ >= lv.k) {  // still C Z: keep it (the next level's QP may need it)
-    drop_columns(CZ, mi_total_, lv.k, ld, lv.r);
-    cz_cols_ = lv.k - lv.r;
-  } else {
-    cz_cols_ = -1;
+  bool same_fixed = lv.reuse;
+  for (int i = lv.i0; i < lv.i1; ++i) {
+    const bool fixed_now = w_.fixed[i] == RowState::kNewlyFixed;
+    same_fixed = same_fixed && fixed_now == (w_.fixed_by[i] == lv.p);
+    w_.fixed_by[i] = fixed_now ? lv.p : -1;
   }
+  z_off_ += lv.r;
   k_ = lv.k - lv.r;
-  if (newly_fixed > 0 && k_ > 0) {
+  if (same_fixed) {  // the last solve's elimination of these rows: already in Z and CZ
+    z_off_ = w_.geo[lv.p].off_next;
+    k_ = n - z_off_;
+    cz_cols_ = k_;
+  } else {
+    reuse_ = false;  // the geometry below this level is not the last solve's any more
+    cz_cols_ = cz_cols_ >= lv.k ? lv.k - lv.r : -1;  // C Z over the columns left, if it was
+  }
+  if (!same_fixed && newly_fixed > 0 && k_ > 0) {
     ensure_cz(s, k_);
     int mf = 0;
     for (int i = lv.i0; i < lv.i1; ++i) {
       if (w_.fixed[i] != RowState::kNewlyFixed) continue;
-      const T* cz = CZ + i * ld;
+      const T* cz = CZc() + i * ld;
       T* row = w_.M + mf * ld;
       for (int c = 0; c < k_; ++c) row[c] = cz[c];
       w_.rhs[mf] = T(0);
@@ -1096,11 +1193,11 @@ void HqpCore<T>::eliminate_level(const StackView<T>& s, const Tolerances& tol, c
     const LqFactor<T> f =
         lq_factorize(w_.M, mf, k_, ld, w_.row_scale, tol.rank, w_.tau, w_.perm, w_.lq_work);
     if (f.rank > 0) {
-      lq_apply_q_right(w_.M, ld, w_.tau, f, Z, n, ld);
-      lq_apply_q_right(w_.M, ld, w_.tau, f, CZ, mi_total_, ld);  // formed just above: keep it
+      lq_apply_q_right(w_.M, ld, w_.tau, f, Zc(), n, ld);
+      lq_apply_q_right(w_.M, ld, w_.tau, f, CZc(), mi_total_, ld);  // formed just above: keep it
       z_identity_ = false;
-      drop_columns(Z, n, k_, ld, f.rank);
-      drop_columns(CZ, mi_total_, k_, ld, f.rank);
+      cz_full_ = false;
+      z_off_ += f.rank;
       k_ -= f.rank;
       cz_cols_ = k_;
     }

@@ -13,13 +13,19 @@
 
 namespace hqpctl::hqp {
 
+/// Whether the stack's matrices (A, C, weights, layout) changed since the previous solve
+/// (core/qp's enum: the same promise, for a stack).
+using Matrices = qp::Matrices;
+
 template <typename T>
 class HqpCore {
  public:
   HqpCore(const Workspace<T>& w, QpBackend<T>* qp) : w_(w), qp_(qp) { forget_warm_start(); }
 
   /// Solves the stack in opt.mode. x() has s.nx entries afterwards (finite, also on errors).
-  Status solve(const StackView<T>& s, const Options& opt);
+  /// m = kUnchanged (trusted): A, C, the weights, nx and the layout equal the previous solve's;
+  /// every level's factor and Z are reused (hierarchical mode, when the last solve ran it).
+  Status solve(const StackView<T>& s, const Options& opt, Matrices m = Matrices::kChanged);
 
   /// Drops the stored working sets (next solve is cold).
   void forget_warm_start();
@@ -57,12 +63,17 @@ class HqpCore {
     int r = 0;           ///< their rank in that freedom
     int nrows = 0;       ///< rows of the level QPs (the unfixed inequality rows < i1)
     T e2 = T(0);         ///< least |v|^2 over the freedom (its least-squares residual)
+    bool reuse = false;  ///< the last solve's factor and Z are valid for this level
     const T* g_of_x = nullptr;  ///< C_i x of the final x, when the check that accepted it has it
   };
 
   static Tolerances tolerances(const Options& opt);
   /// kOptimal if the stack is valid input; records |C_i| (w_.c_norm) and max |A_i| on the way.
-  Status validate(const StackView<T>& s);
+  /// matrices_known: A, C and the weights are the last solve's (kUnchanged, trusted): only
+  /// the layout and b, lo, hi are checked; |C_i| and max |A_i| are kept.
+  Status validate(const StackView<T>& s, bool matrices_known);
+  /// Whether the last solve's geometry (factors, Z, fixed rows) fits this stack and options.
+  bool geometry_reusable(const StackView<T>& s, const Options& opt) const;
   Status solve_hierarchical(const StackView<T>& s, const Options& opt);
   Status solve_weighted(const StackView<T>& s, const Options& opt);
   Status solve_nullspace(const StackView<T>& s, const Options& opt);
@@ -73,6 +84,8 @@ class HqpCore {
   void ensure_cz(const StackView<T>& s, int k);
   void factor_equalities(const StackView<T>& s, const Tolerances& tol, Level& lv,
                          LevelResult<T>& L);
+  /// factor_equalities with the stored factor: only the right-hand sides and xc.
+  void reuse_equalities(const StackView<T>& s, Level& lv, LevelResult<T>& L);
   bool try_closed_form(const StackView<T>& s, const Tolerances& tol, Level& lv, LevelResult<T>& L);
   void collect_qp_rows(Level& lv);
   bool try_feasibility_qp(const StackView<T>& s, const Options& opt, const Tolerances& tol,
@@ -91,6 +104,9 @@ class HqpCore {
                               const LevelResult<T>& L);
   void eliminate_level(const StackView<T>& s, const Tolerances& tol, const Level& lv,
                        int newly_fixed);
+  /// The current freedom Z[:, z_off_:] and C Z over it (row i at CZc() + i * nx_max).
+  T* Zc() const { return w_.Z + z_off_; }
+  T* CZc() const { return w_.CZ + z_off_; }
 
   /// QP solve with per-slot warm start (slot: feasibility_slot, slack_slot, weighted_slot).
   qp::Status run_qp(int slot, LevelPath path, const qp::ProblemView<T>& p, const Options& opt,
@@ -105,7 +121,7 @@ class HqpCore {
   int weighted_slot() const { return 2 * w_.nl_max; }
   /// Exact re-solve of the slack QP on its final active set (equality-constrained least
   /// squares by two rank-revealing LQs); writes the candidate to w_.xalt. False if unusable.
-  bool polish_slack_qp(const StackView<T>& s, int m, int r, int k, int nrows, int i0, T tol_rank);
+  bool polish_slack_qp(const StackView<T>& s, const Level& lv, T tol_rank);
   /// e2 + the violation of this level's rows that cannot move in the freedom: a lower bound.
   T objective_lower_bound(const StackView<T>& s, const Level& lv, T tol_rank) const;
   T rounding_of_objective(const StackView<T>& s, int p, const T* x) const;
@@ -128,6 +144,16 @@ class HqpCore {
   QpBackend<T>* qp_;
   int nx_ = 0;
   int k_ = 0;  ///< columns of Z (dimension of the remaining freedom)
+  int z_off_ = 0;  ///< first column of the remaining freedom in w_.Z (k_ = nx_ - z_off_)
+  /// The geometry of the last hierarchical solve (w_.geo, w_.F, w_.fixed_by, Z) is valid for
+  /// its matrices; geo_* are what it was computed for.
+  bool geometry_valid_ = false;
+  int geo_nx_ = 0;
+  int geo_levels_ = 0;
+  T geo_rank_tol_ = T(0);
+  bool geo_z_identity_ = true;
+  bool cz_full_ = false;  ///< CZ = C Z over all columns of the final Z (reuse solves set it)
+  bool reuse_ = false;    ///< this solve reuses the geometry (until a level's fixed rows differ)
   int mi_total_ = 0;         ///< inequality rows of the stack being solved
   bool z_identity_ = true;   ///< Z is still I (no level has rotated it yet)
   /// CZ = C Z holds for the first cz_cols_ columns of the current Z (-1: stale). CZ is formed

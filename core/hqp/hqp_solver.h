@@ -46,8 +46,18 @@ class HqpSolver {
   /// Options of the level QPs (tolerances, caps); shared by all levels.
   qp::Options& qp_options() { return qp_.options(); }
 
-  Status solve(const StackView<T>& s) { return core_.solve(s, opt_); }
-  Status solve(const StackType& s) { return core_.solve(s.view(), opt_); }
+  /// Matrices::kUnchanged: the caller guarantees that A, C, both weight vectors, nx and the
+  /// levels' row counts are bit-identical to the previous solve's (b, lo, hi may change).
+  /// Trusted, not checked: the solve reuses every level's factor and null-space basis and the
+  /// level QPs' active sets (see README.md, "Warm start"). Falls back to kChanged after
+  /// forget_warm_start(), a different layout or options, or a previous solve that did not
+  /// run the cascade (invalid input, another mode).
+  Status solve(const StackView<T>& s, Matrices m = Matrices::kChanged) {
+    return core_.solve(s, opt_, m);
+  }
+  Status solve(const StackType& s, Matrices m = Matrices::kChanged) {
+    return core_.solve(s.view(), opt_, m);
+  }
 
   void forget_warm_start() { core_.forget_warm_start(); }
 
@@ -76,6 +86,12 @@ class HqpSolver {
     w.mi_max = kMI;
     w.nq_max = kNQ;
     w.Z = Z_;
+    w.F = F_;
+    w.ftau = ftau_;
+    w.fscale = fscale_;
+    w.fperm = fperm_;
+    w.geo = geo_;
+    w.fixed_by = fixed_by_;
     w.x = x_;
     w.xc = xc_;
     w.y = y_;
@@ -118,6 +134,12 @@ class HqpSolver {
 
   Options opt_{};
   T Z_[NX * NX];
+  T F_[kME * NX];
+  T ftau_[kME];
+  T fscale_[kME];
+  int fperm_[kME];
+  LevelGeometry geo_[NL];
+  int fixed_by_[kMI];
   T x_[NX];
   T xc_[NX];
   T y_[NX];

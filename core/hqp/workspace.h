@@ -15,6 +15,20 @@ enum class RowState : std::uint8_t {
   kNewlyFixed = 2,  ///< fixed by the level being finished, not yet eliminated
 };
 
+/// What the cascade of the last hierarchical solve decided for one level from the matrices
+/// alone (given the rows its slacks fixed): where its columns sit in Z, the size and rank of
+/// its factor (rows [e0, e1) of Workspace::F). A solve told the matrices are unchanged
+/// (Matrices::kUnchanged) reuses it instead of projecting and factoring again.
+struct LevelGeometry {
+  int e0 = 0, e1 = 0;  ///< equality rows of the level
+  int i0 = 0, i1 = 0;  ///< inequality rows of the level
+  int off = 0;         ///< first column of the level's freedom in Z (columns before: dropped)
+  int k = 0;           ///< columns of that freedom on entry
+  int r = 0;           ///< rank of its equalities in that freedom
+  int off_next = 0;    ///< first column left for the next level (after its fixed rows)
+  bool rank_deficient = false;
+};
+
 template <typename T>
 struct Workspace {
   int nx_max = 0;  ///< variables
@@ -23,7 +37,15 @@ struct Workspace {
   int mi_max = 0;  ///< inequality rows (all levels)
   int nq_max = 0;  ///< QP variables = nx_max + mi_max (z and one slack per row)
 
-  T* Z = nullptr;        ///< nx_max x nx_max, row-major: basis of the remaining null space
+  /// nx_max x nx_max, row-major, orthogonal: level p's freedom is columns [off_p, nx) (a
+  /// level's range columns and its fixed rows' are never overwritten, only skipped).
+  T* Z = nullptr;
+  T* F = nullptr;        ///< me_max x nx_max: factor of level p's equalities in rows [e0, e1)
+  T* ftau = nullptr;     ///< me_max: its reflector factors (from e0)
+  T* fscale = nullptr;   ///< me_max: its row scales sqrt(w) |a_i| (original row order, from e0)
+  int* fperm = nullptr;  ///< me_max: its row pivoting (from e0)
+  LevelGeometry* geo = nullptr;  ///< nl_max
+  int* fixed_by = nullptr;       ///< mi_max: level whose slack fixed the row, -1 = none
   T* x = nullptr;        ///< nx_max: current point x_p
   T* xc = nullptr;       ///< nx_max: least-squares candidate
   T* y = nullptr;        ///< nx_max: rotated least-squares coordinates
@@ -42,7 +64,7 @@ struct Workspace {
   T* xalt = nullptr;     ///< nx_max: polished candidate
   T* xqp = nullptr;      ///< nx_max: a slack QP's point, checked before it becomes x
   T* delta = nullptr;    ///< nx_max: a candidate's step from x (the equality check)
-  T* CZ = nullptr;       ///< mi_max x nx_max: C_i Z for the rows in the level QP
+  T* CZ = nullptr;       ///< mi_max x nx_max: C_i Z (same columns as Z) for the level QPs
   T* c_norm = nullptr;   ///< mi_max: |C_i| (validate; reference of the rank decisions on them)
   T* g = nullptr;        ///< mi_max: C_i x (candidate)
   T* gx = nullptr;       ///< mi_max: C_i x of the verified feasibility-QP point

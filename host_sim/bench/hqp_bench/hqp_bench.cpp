@@ -85,8 +85,8 @@ void rhs_only(const test::QuadrupedData& base, test::QuadrupedData& d) {
 
 // A solve where the caller knows whether the stack's matrices changed since the last solve.
 template <typename Solver, typename Stack>
-void solve_known(Solver& solver, const Stack& stack, bool /*matrices_unchanged*/) {
-  solver.solve(stack);
+void solve_known(Solver& solver, const Stack& stack, bool matrices_unchanged) {
+  solver.solve(stack, matrices_unchanged ? hqp::Matrices::kUnchanged : hqp::Matrices::kChanged);
 }
 
 /// Which cases run (--case): all, or one of them (e.g. for callgrind).
