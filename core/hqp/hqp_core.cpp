@@ -236,15 +236,21 @@ bool HqpCore<T>::geometry_reusable(const StackView<T>& s, const Options& opt) co
 }
 
 template <typename T>
+const qp::ActiveState* HqpCore<T>::stored_working_set(int slot, LevelPath path,
+                                                      const qp::ProblemView<T>& p,
+                                                      const Options& opt) const {
+  if (!opt.warm_start || w_.ws_m[slot] != p.m || w_.ws_n[slot] != p.n || w_.ws_path[slot] != path)
+    return nullptr;
+  return w_.ws + slot * w_.mi_max;
+}
+
+template <typename T>
 qp::Status HqpCore<T>::run_qp(int slot, LevelPath path, const qp::ProblemView<T>& p,
                               const Options& opt, int* iterations) {
   qp_->options().max_iterations = opt.max_qp_iterations;
   qp_->reset();
-  qp::ActiveState* ws = w_.ws + slot * w_.mi_max;
-  if (opt.warm_start && w_.ws_m[slot] == p.m && w_.ws_n[slot] == p.n &&
-      w_.ws_path[slot] == path && p.m > 0) {
-    qp_->set_working_set(ws, p.m);
-  }
+  const qp::ActiveState* ws = stored_working_set(slot, path, p, opt);
+  if (ws != nullptr && p.m > 0) qp_->set_working_set(ws, p.m);
   const qp::Status st = qp_->solve(p);
   const qp::ResultView<T> r = qp_->result();
   *iterations += r.iterations;
@@ -411,7 +417,8 @@ bool HqpCore<T>::higher_equalities_kept(const StackView<T>& s, int e0, const T* 
 // Solved exactly with the same rank-revealing LQ: constraints first, objective in their null
 // space. The caller keeps whichever of the two candidates is feasible and better.
 template <typename T>
-bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, const Level& lv, T tol_rank) {
+bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, const Level& lv, T tol_rank,
+                                 const qp::ActiveState* active, const T* dq_in) {
   const int m = lv.m;
   const int r = lv.r;
   const int k = lv.k;
@@ -419,8 +426,8 @@ bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, const Level& lv, T tol_r
   const int i0 = lv.i0;
   const int n = nx_;
   const int ld = w_.nx_max;
-  const qp::ResultView<T> res = qp_->result();
-  if (res.active == nullptr) return false;
+  if (active == nullptr) return false;
+  polish_active_ = active;
   // objective rows: [L 0] (step 1's factor, kept in F with its scales and pivoting) and the
   // active rows of this level
   int no = 0;
@@ -439,7 +446,7 @@ bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, const Level& lv, T tol_r
   // region (rows m.. of M are free: m + nrows <= me_max + mi_max).
   T* Mc = w_.M + m * ld;
   for (int qi = 0; qi < nrows; ++qi) {
-    const qp::ActiveState a = res.active[qi];
+    const qp::ActiveState a = active[qi];
     if (a == qp::ActiveState::kInactive) continue;
     const T beta = a == qp::ActiveState::kLower ? w_.l[qi] : w_.u[qi];
     const int i = w_.qp_row[qi];
@@ -463,7 +470,7 @@ bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, const Level& lv, T tol_r
   // the QP's step, for the directions the active set leaves free (closest optimal point)
   T* dq = w_.xalt;  // scratch (k entries) until the final candidate is written
   for (int c = 0; c < k; ++c) {
-    dq[c] = res.x[c];
+    dq[c] = dq_in != nullptr ? dq_in[c] : T(0);
     w_.d[c] = T(0);
   }
   LqFactor<T> f1;
@@ -578,7 +585,6 @@ T HqpCore<T>::polish_certificate(const StackView<T>& s, const Level& lv, T reg) 
     for (int a = 0; a < k; ++a) g0[a] += ws * cz[a];
     size += std::fabs(ws) * linalg::scaled_norm2(cz, k);
   }
-  const qp::ResultView<T> res = qp_->result();
   const LqFactor<T>& f1 = polish_f1_;
   const int r1 = f1.rank;
   T wrong = T(0);
@@ -595,7 +601,7 @@ T HqpCore<T>::polish_certificate(const StackView<T>& s, const Level& lv, T reg) 
       const T* row = Mc + i * ld;  // factored: its norm is the row's (Q orthogonal)
       const T term = std::fabs(u[i]) * linalg::scaled_norm2(row, i + 1);
       size += term;
-      const qp::ActiveState st = res.active[w_.act_row[w_.perm[lv.m + i]]];
+      const qp::ActiveState st = polish_active_[w_.act_row[w_.perm[lv.m + i]]];
       if ((st == qp::ActiveState::kUpper && u[i] < T(0)) ||
           (st == qp::ActiveState::kLower && u[i] > T(0)))
         wrong = std::fmax(wrong, term);
@@ -870,11 +876,17 @@ bool HqpCore<T>::try_feasibility_qp(const StackView<T>& s, const Options& opt,
   pv.lda = ldq;
   pv.l = w_.l;
   pv.u = w_.u;
-  const qp::Status st =
-      run_qp(feasibility_slot(lv.p), LevelPath::kFeasibilityQp, pv, opt, &L.iterations);
-  L.prox_iterations += last_prox_;
+  // Warm: the stored active set re-checked first (its KKT conditions); the QP only if they fail
+  const qp::ActiveState* ws =
+      stored_working_set(feasibility_slot(lv.p), LevelPath::kFeasibilityQp, pv, opt);
+  qp::Status st = qp::Status::kOptimal;
+  const T* t = w_.d;
+  if (ws == nullptr || !feasibility_from_working_set(pv, ws, tol)) {
+    st = run_qp(feasibility_slot(lv.p), LevelPath::kFeasibilityQp, pv, opt, &L.iterations);
+    L.prox_iterations += last_prox_;
+    t = qp_->result().x;
+  }
   L.qp_status = st;
-  const T* t = qp_->result().x;
   if (st != qp::Status::kOptimal || t == nullptr) return false;
   // Trust, but verify: the point must meet every row (this level's hard), or the level goes
   // on to the slack QP. Costs one dot product per row.
@@ -896,6 +908,103 @@ bool HqpCore<T>::try_feasibility_qp(const StackView<T>& s, const Options& opt,
   for (int j = 0; j < n; ++j) w_.x[j] = w_.xalt[j];
   L.path = LevelPath::kFeasibilityQp;
   lv.g_of_x = w_.gx;  // every unfixed row < i1 was evaluated at this x
+  return true;
+}
+
+// The feasibility QP min 1/2 |t|^2, l <= A t <= u on a stored working set W: its solution is
+// the minimum-norm t with A_W t = beta_W (an LQ of the active rows), and t + A_W' y = 0 holds
+// by construction. It is the QP's optimum when every row is within feas (1 + |bound|) of its
+// bounds and y_i >= 0 at upper bounds, <= 0 at lower ones (any sign when l == u): the KKT
+// conditions of a strictly convex QP. Any doubt (a row no longer bounded, rank loss, a wrong
+// sign) returns false and the QP runs, warm-started from W.
+template <typename T>
+bool HqpCore<T>::feasibility_from_working_set(const qp::ProblemView<T>& p,
+                                              const qp::ActiveState* ws, const Tolerances& tol) {
+  const int nt = p.n;
+  const int ld = w_.nx_max;
+  T* t = w_.d;
+  int na = 0;
+  for (int qi = 0; qi < p.m; ++qi) {
+    const qp::ActiveState a = ws[qi];
+    if (a == qp::ActiveState::kInactive) continue;
+    const bool lower = a == qp::ActiveState::kLower;
+    const T beta = lower ? p.l[qi] : p.u[qi];
+    if (is_inf_lo(beta) || is_inf_hi(beta)) return false;
+    if (a == qp::ActiveState::kEquality && p.l[qi] != p.u[qi]) return false;
+    const T* arow = p.A + qi * p.lda;
+    T* row = w_.M + na * ld;
+    for (int c = 0; c < nt; ++c) row[c] = arow[c];
+    w_.rhs[na] = beta;
+    w_.row_scale[na] = w_.c_norm[w_.qp_row[qi]];
+    w_.act_row[na] = qi;
+    ++na;
+  }
+  for (int c = 0; c < nt; ++c) t[c] = T(0);
+  if (na > 0) {
+    const LqFactor<T> f =
+        lq_factorize(w_.M, na, nt, ld, w_.row_scale, tol.rank, w_.tau, w_.perm, w_.lq_work);
+    lq_least_squares(w_.M, ld, w_.perm, f, w_.rhs, w_.y, w_.lq_work);
+    // multipliers of the pivoted rows: L11' u = -(Q' t)_1 = -y (back substitution)
+    T* u = w_.xalt;  // scratch (r entries)
+    for (int i = f.rank - 1; i >= 0; --i) {
+      T acc = -w_.y[i];
+      for (int j = i + 1; j < f.rank; ++j) acc -= w_.M[j * ld + i] * u[j];
+      u[i] = acc / w_.M[i * ld + i];
+      const int qi = w_.act_row[w_.perm[i]];
+      if (p.l[qi] == p.u[qi]) continue;
+      const qp::ActiveState a = ws[qi];
+      if (!((a == qp::ActiveState::kUpper && u[i] >= T(0)) ||
+            (a == qp::ActiveState::kLower && u[i] <= T(0))))
+        return false;  // also NaN
+    }
+    for (int c = 0; c < f.rank; ++c) t[c] = w_.y[c];
+    lq_apply_q(w_.M, ld, w_.tau, f, t);
+  }
+  for (int qi = 0; qi < p.m; ++qi) {
+    const T v = dot(p.A + qi * p.lda, t, nt);
+    const T lo = p.l[qi];
+    const T hi = p.u[qi];
+    if ((!is_inf_hi(hi) && !(v <= hi + tol.feas * (T(1) + std::fabs(hi)))) ||
+        (!is_inf_lo(lo) && !(v >= lo - tol.feas * (T(1) + std::fabs(lo)))))
+      return false;
+  }
+  return true;
+}
+
+// The slack QP on a stored working set: its exact polish (the QP's solution for that set has
+// no component in the directions the set leaves free: the Tikhonov term holds them at 0),
+// taken when it keeps the higher rows and passes the certificate take_slack_answer requires
+// of a polished point (KKT of the unregularized level problem, or its lower bound attained).
+template <typename T>
+bool HqpCore<T>::slack_from_working_set(const StackView<T>& s, const Options& opt,
+                                        const Tolerances& tol, const Level& lv,
+                                        const qp::ProblemView<T>& p, T reg, LevelResult<T>& L) {
+  const qp::ActiveState* ws = stored_working_set(slack_slot(lv.p), LevelPath::kSlackQp, p, opt);
+  if (ws == nullptr) return false;
+  for (int qi = 0; qi < p.m; ++qi) {  // every active row at a finite bound it still has
+    const qp::ActiveState a = ws[qi];
+    if (a == qp::ActiveState::kInactive) continue;
+    const T beta = a == qp::ActiveState::kLower ? p.l[qi] : p.u[qi];
+    if (is_inf_lo(beta) || is_inf_hi(beta)) return false;
+    if (a == qp::ActiveState::kEquality && p.l[qi] != p.u[qi]) return false;
+  }
+  if (!polish_slack_qp(s, lv, tol.rank, ws, nullptr)) return false;
+  if (!higher_rows_met(s, lv.i0, w_.xalt, tol.feas, nullptr, w_.g) ||
+      !higher_equalities_kept(s, lv.e0, w_.xalt, T(10) * tol.feas))
+    return false;
+  // x_{p-1} is a feasible point of the level problem: its optimum cannot be worse
+  const T obj = level_objective(s, lv.p, w_.xalt);
+  const T obj_prev = level_objective(s, lv.p, w_.x);
+  if (!(obj <= obj_prev + T(opt.polish_acceptance) * (T(1) + obj_prev))) return false;
+  if (!(polish_certificate(s, lv, reg) <= tol.cert ||
+        obj <= objective_lower_bound(s, lv, tol.rank) * (T(1) + T(opt.polish_acceptance)) +
+                   rounding_of_objective(s, lv.p, w_.xalt)))
+    return false;
+  for (int j = 0; j < nx_; ++j) w_.x[j] = w_.xalt[j];
+  L.path = LevelPath::kSlackQp;
+  L.qp_status = qp::Status::kOptimal;
+  L.polished = true;
+  L.status = Status::kOptimal;
   return true;
 }
 
@@ -980,6 +1089,7 @@ void HqpCore<T>::solve_slack_qp(const StackView<T>& s, const Options& opt,
   const int ldq = w_.nq_max;
   qp::ProblemView<T> pv;
   T reg = build_slack_qp(s, tol, lv, pv);
+  if (slack_from_working_set(s, opt, tol, lv, pv, reg, L)) return;
   qp::Status st = run_qp(slack_slot(lv.p), LevelPath::kSlackQp, pv, opt, &L.iterations);
   if (st == qp::Status::kInfeasible) {
     // Cannot be true (x_{p-1} with s = its violation is feasible by construction); it is
@@ -1082,7 +1192,7 @@ bool HqpCore<T>::take_slack_answer(const StackView<T>& s, const Options& opt,
       // The polished point is exact for its active set and feasible; the QP's may gain up to
       // its primal tolerance by being slightly infeasible, hence the relative slack. It is the
       // level's optimum if that active set is the unregularized problem's (its certificate).
-      if (polish_slack_qp(s, lv, tol.rank) &&
+      if (polish_slack_qp(s, lv, tol.rank, qp_->result().active, d) &&
           higher_rows_met(s, lv.i0, w_.xalt, tol.feas, nullptr, w_.g) &&
           higher_equalities_kept(s, lv.e0, w_.xalt, check)) {
         const T obj_qp = level_objective(s, lv.p, xq);

@@ -119,9 +119,25 @@ class HqpCore {
   static int feasibility_slot(int p) { return 2 * p; }
   static int slack_slot(int p) { return 2 * p + 1; }
   int weighted_slot() const { return 2 * w_.nl_max; }
-  /// Exact re-solve of the slack QP on its final active set (equality-constrained least
-  /// squares by two rank-revealing LQs); writes the candidate to w_.xalt. False if unusable.
-  bool polish_slack_qp(const StackView<T>& s, const Level& lv, T tol_rank);
+  /// Exact re-solve of the slack QP on an active set (the QP's final one, or the stored one;
+  /// equality-constrained least squares by two rank-revealing LQs); directions it leaves free
+  /// take dq (null: 0). Writes the candidate to w_.xalt. False if unusable.
+  bool polish_slack_qp(const StackView<T>& s, const Level& lv, T tol_rank,
+                       const qp::ActiveState* active, const T* dq);
+  /// The level QPs' stored working set for slot if it belongs to this QP (rows, variables,
+  /// path) and warm start is on, else null.
+  const qp::ActiveState* stored_working_set(int slot, LevelPath path, const qp::ProblemView<T>& p,
+                                            const Options& opt) const;
+  /// Feasibility QP without the QP: the minimum-norm point on the stored active rows, written
+  /// to w_.d, if it meets the QP's KKT conditions (every row within its bounds, multiplier
+  /// signs). False: run the QP.
+  bool feasibility_from_working_set(const qp::ProblemView<T>& p, const qp::ActiveState* ws,
+                                    const Tolerances& tol);
+  /// Slack QP without the QP: the polish on the stored active set, taken as x when it passes
+  /// the checks and the certificate of take_slack_answer. False: run the QP.
+  bool slack_from_working_set(const StackView<T>& s, const Options& opt, const Tolerances& tol,
+                              const Level& lv, const qp::ProblemView<T>& p, T reg,
+                              LevelResult<T>& L);
   /// e2 + the violation of this level's rows that cannot move in the freedom: a lower bound.
   T objective_lower_bound(const StackView<T>& s, const Level& lv, T tol_rank) const;
   T rounding_of_objective(const StackView<T>& s, int p, const T* x) const;
@@ -160,6 +176,7 @@ class HqpCore {
   /// when a QP needs it (ensure_cz), not carried through every level's rotation of Z.
   int cz_cols_ = -1;
   LqFactor<T> polish_f1_;    ///< the last polish's factor of its active higher rows
+  const qp::ActiveState* polish_active_ = nullptr;  ///< the active set the last polish used
   T eq_norm_max_ = T(0);     ///< largest |A_i| of the stack (validate)
   int num_levels_ = 0;
   int last_prox_ = 0;

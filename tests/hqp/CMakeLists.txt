@@ -32,6 +32,9 @@ add_executable(hqp_campaign hqp_campaign_main.cpp)
 target_include_directories(hqp_campaign PRIVATE ${PROJECT_SOURCE_DIR}/tests/qp)
 target_link_libraries(hqp_campaign PRIVATE hqpctl_hqp_campaign hqpctl_warnings
   nlohmann_json::nlohmann_json)
+# Warm paths (kUnchanged reuse, active-set re-checks) vs cold solves and the certificate: ~2 s.
+hqpctl_add_test(NAME test_hqp_warm SOURCES test_hqp_warm.cpp
+  LIBS hqpctl_hqp_campaign TIMEOUT 30)
 hqpctl_add_test(NAME test_hqp_realtime SOURCES test_hqp_realtime.cpp
   LIBS hqpctl_hqp hqpctl_alloc_counter TIMEOUT 60)
 

@@ -170,6 +170,26 @@ hqp::Mode parse_mode(const std::string& m) {
   return hqp::Mode::kHierarchical;
 }
 
+// Everything Matrices::kUnchanged promises to be the previous solve's: the layout, A, C and the
+// weights (not b, lo, hi).
+std::vector<double> matrices_of(const HostHqpStack& stack) {
+  const hqp::StackView<double> v = stack.view();
+  std::vector<double> m{static_cast<double>(v.nx), static_cast<double>(v.num_levels)};
+  for (int p = 0; p <= v.num_levels; ++p) {
+    m.push_back(v.eq_begin[p]);
+    m.push_back(v.in_begin[p]);
+  }
+  for (int i = 0; i < v.total_eq(); ++i) {
+    m.insert(m.end(), v.A + i * v.lda, v.A + i * v.lda + v.nx);
+    m.push_back(v.eq_weight != nullptr ? v.eq_weight[i] : 1.0);
+  }
+  for (int i = 0; i < v.total_in(); ++i) {
+    m.insert(m.end(), v.C + i * v.ldc, v.C + i * v.ldc + v.nx);
+    m.push_back(v.in_weight != nullptr ? v.in_weight[i] : 1.0);
+  }
+  return m;
+}
+
 nlohmann::json result(double time_us, const std::string& mode) {
   nlohmann::json out;
   out["status"] = hqp::to_string(g_hqp.status());
@@ -219,13 +239,20 @@ int run_hqp_file(const nlohmann::json& doc, const ToolOptions& opts) {
     g_hqp.forget_warm_start();
     touched = true;
   }
+  // Sequences: only the caller knows whether the matrices changed; the tool checks by comparing
+  // with the previous line's, and says kUnchanged when they are the same.
+  static std::vector<double> previous;
+  std::vector<double> current = opts.sequence ? matrices_of(g_stack) : std::vector<double>{};
+  const bool unchanged = opts.sequence && current == previous;
   for (int k = 0; k < reps; ++k) {
     if (!opts.sequence) g_hqp.forget_warm_start();  // single files: cold; sequences: warm
     const double t0 = thread_cpu_time_us();
-    g_hqp.solve(g_stack);
+    g_hqp.solve(g_stack, unchanged ? hqp::Matrices::kUnchanged : hqp::Matrices::kChanged);
     times.push_back(thread_cpu_time_us() - t0);
   }
+  previous.swap(current);
   nlohmann::json out = result(times.front(), opts.mode);
+  if (opts.sequence) out["matrices_unchanged"] = unchanged;
   if (opts.repeat > 0) {
     std::vector<double> s = times;
     std::sort(s.begin(), s.end());
