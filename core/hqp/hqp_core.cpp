@@ -913,9 +913,9 @@ bool HqpCore<T>::try_feasibility_qp(const StackView<T>& s, const Options& opt,
 
 // The feasibility QP min 1/2 |t|^2, l <= A t <= u on a stored working set W: its solution is
 // the minimum-norm t with A_W t = beta_W (an LQ of the active rows), and t + A_W' y = 0 holds
-// by construction. It is the QP's optimum when every row is within feas (1 + |bound|) of its
-// bounds and y_i >= 0 at upper bounds, <= 0 at lower ones (any sign when l == u): the KKT
-// conditions of a strictly convex QP. Any doubt (a row no longer bounded, rank loss, a wrong
+// by construction. It is the QP's optimum when every row is within its bounds (to rounding)
+// and y_i >= 0 at upper bounds, <= 0 at lower ones (any sign when l == u): the KKT conditions
+// of a strictly convex QP. Any doubt (a row no longer bounded, rank loss, a wrong
 // sign) returns false and the QP runs, warm-started from W.
 template <typename T>
 bool HqpCore<T>::feasibility_from_working_set(const qp::ProblemView<T>& p,
@@ -960,12 +960,16 @@ bool HqpCore<T>::feasibility_from_working_set(const qp::ProblemView<T>& p,
     for (int c = 0; c < f.rank; ++c) t[c] = w_.y[c];
     lq_apply_q(w_.M, ld, w_.tau, f, t);
   }
+  // Rows met to rounding (or feas, if coarser): a row the QP would hold at its bound within its
+  // own tolerance sends the level to the QP, not to a point violating it by that tolerance.
+  const T ptol = std::fmin(tol.feas, T(1000) * std::numeric_limits<T>::epsilon());
   for (int qi = 0; qi < p.m; ++qi) {
     const T v = dot(p.A + qi * p.lda, t, nt);
     const T lo = p.l[qi];
     const T hi = p.u[qi];
-    if ((!is_inf_hi(hi) && !(v <= hi + tol.feas * (T(1) + std::fabs(hi)))) ||
-        (!is_inf_lo(lo) && !(v >= lo - tol.feas * (T(1) + std::fabs(lo)))))
+    const T size = T(1) + std::fabs(v);
+    if ((!is_inf_hi(hi) && !(v <= hi + ptol * (size + std::fabs(hi)))) ||
+        (!is_inf_lo(lo) && !(v >= lo - ptol * (size + std::fabs(lo)))))
       return false;
   }
   return true;
@@ -973,12 +977,17 @@ bool HqpCore<T>::feasibility_from_working_set(const qp::ProblemView<T>& p,
 
 // The slack QP on a stored working set: its exact polish (the QP's solution for that set has
 // no component in the directions the set leaves free: the Tikhonov term holds them at 0),
-// taken when it keeps the higher rows and passes the certificate take_slack_answer requires
-// of a polished point (KKT of the unregularized level problem, or its lower bound attained).
+// taken when it keeps the higher rows, is no worse than x_{p-1} and passes the certificate
+// take_slack_answer requires of a polished point (KKT of the unregularized level problem, or
+// its lower bound attained).
 template <typename T>
 bool HqpCore<T>::slack_from_working_set(const StackView<T>& s, const Options& opt,
                                         const Tolerances& tol, const Level& lv,
                                         const qp::ProblemView<T>& p, T reg, LevelResult<T>& L) {
+  // Only on the matrices the set was found for (kUnchanged): with another stack's set (a
+  // garbage warm start) the certificate alone has accepted a non-optimal polish (campaign
+  // seed 1049255), which the cold path rejects by comparing with the QP's answer.
+  if (!lv.reuse) return false;
   const qp::ActiveState* ws = stored_working_set(slack_slot(lv.p), LevelPath::kSlackQp, p, opt);
   if (ws == nullptr) return false;
   for (int qi = 0; qi < p.m; ++qi) {  // every active row at a finite bound it still has
