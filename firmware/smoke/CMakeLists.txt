@@ -20,3 +20,9 @@ hqpctl_add_firmware_image(NAME fw_smoke SOURCES smoke_main.cpp ${_generated}
   LIBS hqpctl_qp DEFINITIONS HQPCTL_SCALAR=${HQPCTL_SCALAR}
   COUNT_INSTRUCTIONS OUTPUT_REGEX "Maros-Meszaros: [0-9]+ of [0-9]+ correct" TIMEOUT 120)
 target_include_directories(fw_smoke PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+# core/hqp on the target: instructions per solve of the quadruped-shaped stack, cold and on the
+# warm paths (see README.md, "HQP warm paths"); ~1 s under QEMU.
+hqpctl_add_firmware_image(NAME fw_hqp_warm SOURCES hqp_warm_main.cpp
+  LIBS hqpctl_hqp DEFINITIONS HQPCTL_SCALAR=${HQPCTL_SCALAR}
+  COUNT_INSTRUCTIONS OUTPUT_REGEX "hqp warm: all solves accepted" TIMEOUT 60)
