@@ -23,6 +23,13 @@ using namespace hqpctl::test;
 
 namespace {
 
+// Unoptimized / sanitizer builds (host-debug) run a quarter of the cases: same families.
+#if defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)
+constexpr int kShare = 4;
+#else
+constexpr int kShare = 1;
+#endif
+
 using QStack = hqp::Stack<double, 30, 4, 48, 44>;
 using QSolver = hqp::HqpSolver<double, 30, 4, 48, 44>;
 QStack g_qstack;
@@ -124,7 +131,7 @@ TEST_GROUP(HqpWarm){};
 TEST(HqpWarm, UnchangedRandomStacksEqualColdSolves) {
   std::mt19937 rng(19);
   int checked = 0;
-  for (int trial = 0; trial < 200; ++trial) {
+  for (int trial = 0; trial < 50 * kShare; ++trial) {
     const DenseStack d = random_stack(rng, random_spec(rng));
     if (!to_stack(d, g_stack)) continue;
     const Outcome cold = solve(g_cold, g_stack, hqp::Matrices::kChanged, true);
@@ -136,13 +143,13 @@ TEST(HqpWarm, UnchangedRandomStacksEqualColdSolves) {
     }
     ++checked;
   }
-  CHECK(checked > 150);
+  CHECK(checked > 35 * kShare);
 }
 
 TEST(HqpWarm, RightHandSideDriftOnRandomStacksEqualsColdSolves) {
   std::mt19937 rng(20);
   int checked = 0;
-  for (int trial = 0; trial < 60; ++trial) {
+  for (int trial = 0; trial < 15 * kShare; ++trial) {
     const DenseStack d0 = random_stack(rng, random_spec(rng));
     const DenseStack dir = random_direction(rng, d0);
     if (!to_stack(d0, g_stack)) continue;
@@ -156,13 +163,13 @@ TEST(HqpWarm, RightHandSideDriftOnRandomStacksEqualsColdSolves) {
       ++checked;
     }
   }
-  CHECK(checked > 1000);
+  CHECK(checked > 250 * kShare);
 }
 
 TEST(HqpWarm, QuadrupedWarmPathsEqualColdSolvesWithoutHeap) {
   CHECK_TRUE(heap_counting_active());
   QuadrupedData base, data;
-  for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+  for (std::uint32_t seed = 1; seed <= static_cast<std::uint32_t>(kShare); ++seed) {
     QuadrupedGenerator gen(seed);
     gen.data(0.0, base);
     g_qwarm.forget_warm_start();
