@@ -24,3 +24,16 @@ endif()
 add_library(hqpctl_wbc_passivity STATIC passivity/passivity_core.cpp)
 target_include_directories(hqpctl_wbc_passivity PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hqpctl_wbc_passivity PUBLIC hqpctl_wbc hqpctl_model hqpctl_hqp hqpctl_target_rules)
+
+# The inverse-dynamics HQP for any robot and contact set (id_hqp/, README.md "Inverse-dynamics
+# HQP for any robot"): the size-erased core and its task library, float and double.
+add_library(hqpctl_wbc_id_hqp STATIC
+  id_hqp/id_hqp_core.cpp
+  id_hqp/tasks/registry.cpp
+  id_hqp/tasks/frame_task.cpp
+  id_hqp/tasks/com_task.cpp
+  id_hqp/tasks/posture_task.cpp
+  id_hqp/tasks/regularization_task.cpp
+)
+target_include_directories(hqpctl_wbc_id_hqp PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hqpctl_wbc_id_hqp PUBLIC hqpctl_wbc hqpctl_model hqpctl_hqp hqpctl_target_rules)

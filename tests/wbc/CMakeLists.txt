@@ -43,3 +43,12 @@ endif()
 # under ASan (host-debug).
 hqpctl_add_test(NAME test_wrench_distribution SOURCES test_wrench_distribution.cpp
                 LIBS hqpctl_wbc TIMEOUT 60)
+
+# The inverse-dynamics HQP for any robot (core/wbc/id_hqp) on the humanoid: static equilibrium
+# (Newton-Euler), the dynamics against MuJoCo's M, bias and Jacobians, heap, bad input, float.
+if(TARGET hqpctl_mujoco)
+  hqpctl_add_test(NAME test_id_hqp SOURCES test_id_hqp.cpp
+                  LIBS hqpctl_wbc_id_hqp hqpctl_wbc_passivity hqpctl_mujoco TIMEOUT 30)
+  target_compile_definitions(test_id_hqp PRIVATE
+    HQPCTL_HUMANOID_XML="${PROJECT_SOURCE_DIR}/host_sim/models/humanoid.xml")
+endif()

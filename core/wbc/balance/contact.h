@@ -33,6 +33,11 @@ constexpr int contact_fz_index(ContactKind kind) {
 /// bounds 1, friction pyramid 4, CoP 4, torsion 2; README.md "Rows (6) of one contact").
 inline constexpr int kMaxContactRows = 11;
 
+/// Number of inequality rows (6) of a contact of this kind (0 for an unknown kind).
+constexpr int contact_num_rows(ContactKind kind) {
+  return kind == ContactKind::kPoint ? 5 : kind == ContactKind::kSurface ? 11 : kind == ContactKind::kNormal ? 1 : 0;
+}
+
 /// One row of the paper's Table II. Every field is used by validate(); the distribution QP
 /// reads the ones of the contact's kind (mu: kPoint, kSurface; CoP box and mu_torsion: kSurface).
 template <class T>
@@ -65,6 +70,25 @@ enum class ContactSpecStatus : std::uint8_t {
   kBadWeight = 7,         ///< a weight of the kind's components <= 0
   kBadTransitionTime = 8, ///< transition_time < 0
 };
+
+/// One inequality row of the contact model (6): lo <= c1 F[j1] + c2 F[j2] <= hi, with j1, j2
+/// indices among the contact's own components (j2 = -1: one entry). A one-sided row has the
+/// other bound at -/+ 1e20 (core/qp's and core/hqp's "no bound").
+template <class T>
+struct ContactRow {
+  int j1 = 0;
+  T c1 = T(0);
+  int j2 = -1;
+  T c2 = T(0);
+  T lo = T(0);
+  T hi = T(0);
+};
+
+/// The rows (6) of one contact at activation a (README.md "Rows (6) of one contact", in that
+/// order) into rows[0 .. contact_num_rows(kind)); returns their number (0 for an unknown kind).
+/// The distribution QP and the inverse-dynamics HQP (id_hqp/) both write these.
+template <class T>
+int contact_model_rows(const ContactSpec<T>& spec, T a, ContactRow<T>* rows);
 
 /// Checks one spec (only the fields its kind uses, plus kind, frame, fz bounds and
 /// transition_time). The CoP box need not contain the frame origin: an offset area is a valid

@@ -68,29 +68,13 @@ struct RowWriter {
   void pair(int j1, T c1, int j2, T c2, T lo, T hi) { sparse(j1, c1, j2, c2, lo, hi); }
 };
 
-/// Rows (6) of one contact whose first component is column o. Row order (README "Rows (6) of
-/// one contact"): f_z bounds; friction f_x -+ mu f_z, f_y -+ mu f_z; CoP -tau_y, tau_x against f_z;
-/// torsion tau_z -+ mu_t f_z. One-sided rows have the other bound at -/+ qp::kInfinity.
+/// Rows (6) of one contact whose first component is column o (contact_model_rows, shifted).
 template <class T>
 void contact_rows(const ContactSpec<T>& c, int o, T a, RowWriter<T>& w) {
-  const T inf = T(qp::kInfinity);
-  const int iz = o + contact_fz_index(c.kind);
-  w.sparse(iz, T(1), -1, T(0), a * c.fz_min, a * c.fz_max);  // a fz_min <= f_z <= a fz_max
-  if (c.kind == ContactKind::kNormal) return;
-  for (int t = 0; t < 2; ++t) {               // |f_t| <= mu f_z as two one-sided rows each
-    w.pair(o + t, T(1), iz, -c.mu, -inf, T(0));  // f_t - mu f_z <= 0
-    w.pair(o + t, T(1), iz, c.mu, T(0), inf);    // f_t + mu f_z >= 0
-  }
-  if (c.kind != ContactKind::kSurface) return;
-  // p_x = -tau_y / f_z in [px_min, px_max]  <=>  px_min f_z <= -tau_y <= px_max f_z (f_z >= 0)
-  w.pair(o + 4, T(-1), iz, -c.px_max, -inf, T(0));  // -tau_y - px_max f_z <= 0
-  w.pair(o + 4, T(-1), iz, -c.px_min, T(0), inf);   // -tau_y - px_min f_z >= 0
-  // p_y = tau_x / f_z in [py_min, py_max]
-  w.pair(o + 3, T(1), iz, -c.py_max, -inf, T(0));
-  w.pair(o + 3, T(1), iz, -c.py_min, T(0), inf);
-  const T mt = torsion_coefficient(c);
-  w.pair(o + 5, T(1), iz, -mt, -inf, T(0));  // tau_z - mu_t f_z <= 0
-  w.pair(o + 5, T(1), iz, mt, T(0), inf);    // tau_z + mu_t f_z >= 0
+  ContactRow<T> rows[kMaxContactRows];
+  const int n = contact_model_rows(c, a, rows);
+  for (int i = 0; i < n; ++i)
+    w.sparse(o + rows[i].j1, rows[i].c1, rows[i].j2 < 0 ? -1 : o + rows[i].j2, rows[i].c2, rows[i].lo, rows[i].hi);
 }
 
 template <class T>
@@ -101,6 +85,40 @@ bool all_finite(const T* v, int n) {
 }
 
 }  // namespace
+
+template <class T>
+int contact_model_rows(const ContactSpec<T>& c, T a, ContactRow<T>* rows) {
+  if (contact_dim(c.kind) == 0) return 0;
+  const T inf = T(qp::kInfinity);
+  const int iz = contact_fz_index(c.kind);
+  int n = 0;
+  auto put = [&](int j1, T c1, int j2, T c2, T lo, T hi) {
+    ContactRow<T>& r = rows[n++];
+    r.j1 = j1;
+    r.c1 = c1;
+    r.j2 = j2;
+    r.c2 = c2;
+    r.lo = lo;
+    r.hi = hi;
+  };
+  put(iz, T(1), -1, T(0), a * c.fz_min, a * c.fz_max);  // a fz_min <= f_z <= a fz_max
+  if (c.kind == ContactKind::kNormal) return n;
+  for (int t = 0; t < 2; ++t) {            // |f_t| <= mu f_z as two one-sided rows each
+    put(t, T(1), iz, -c.mu, -inf, T(0));   // f_t - mu f_z <= 0
+    put(t, T(1), iz, c.mu, T(0), inf);     // f_t + mu f_z >= 0
+  }
+  if (c.kind != ContactKind::kSurface) return n;
+  // p_x = -tau_y / f_z in [px_min, px_max]  <=>  px_min f_z <= -tau_y <= px_max f_z (f_z >= 0)
+  put(4, T(-1), iz, -c.px_max, -inf, T(0));  // -tau_y - px_max f_z <= 0
+  put(4, T(-1), iz, -c.px_min, T(0), inf);   // -tau_y - px_min f_z >= 0
+  // p_y = tau_x / f_z in [py_min, py_max]
+  put(3, T(1), iz, -c.py_max, -inf, T(0));
+  put(3, T(1), iz, -c.py_min, T(0), inf);
+  const T mt = torsion_coefficient(c);
+  put(5, T(1), iz, -mt, -inf, T(0));  // tau_z - mu_t f_z <= 0
+  put(5, T(1), iz, mt, T(0), inf);    // tau_z + mu_t f_z >= 0
+  return n;
+}
 
 template <class T>
 ContactSpecStatus validate(const ContactSpec<T>& s) {
@@ -295,6 +313,8 @@ template ContactSpecStatus validate<float>(const ContactSpec<float>&);
 template ContactSpecStatus validate<double>(const ContactSpec<double>&);
 template float torsion_coefficient<float>(const ContactSpec<float>&);
 template double torsion_coefficient<double>(const ContactSpec<double>&);
+template int contact_model_rows<float>(const ContactSpec<float>&, float, ContactRow<float>*);
+template int contact_model_rows<double>(const ContactSpec<double>&, double, ContactRow<double>*);
 template int balancing_dim<float>(const ContactSpec<float>*, int);
 template int balancing_dim<double>(const ContactSpec<double>*, int);
 
