@@ -1,5 +1,5 @@
 // wbc_bench: median / max time of the WBC control step and HQP iterations, per scenario.
-//   build/host/bin/wbc_bench [--steps N] [--double-only] [--passivity-only]
+//   build/host/bin/wbc_bench [--steps N] [--double-only] [--passivity-only] [--id-hqp-only]
 //   (double, then float: the M4F scalar)
 // Times are thread CPU time (immune to other processes holding the core, not to cache effects)
 // of: model = ModelAdapter::fill (FK + CRBA + RNEA + 4 foot Jacobians/J̇u), step =
@@ -20,6 +20,7 @@
 #include "core/wbc/reference_generator.h"
 #include "core/wbc/wbc_controller.h"
 #include "cpu_time.h"
+#include "id_hqp_bench.h"
 #include "passivity_bench.h"
 
 namespace {
@@ -136,6 +137,7 @@ int main(int argc, char** argv) {
   int steps = 5000;
   bool with_float = true;
   bool passivity_only = false;
+  bool id_hqp_only = false;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--steps") == 0 && i + 1 < argc) {
       steps = std::atoi(argv[++i]);
@@ -143,14 +145,20 @@ int main(int argc, char** argv) {
       with_float = false;
     } else if (std::strcmp(argv[i], "--passivity-only") == 0) {
       passivity_only = true;
+    } else if (std::strcmp(argv[i], "--id-hqp-only") == 0) {
+      id_hqp_only = true;
     } else {
-      std::fprintf(stderr, "usage: wbc_bench [--steps N] [--double-only] [--passivity-only]\n");
+      std::fprintf(stderr, "usage: wbc_bench [--steps N] [--double-only] [--passivity-only] [--id-hqp-only]\n");
       return 2;
     }
   }
   if (steps < 1) steps = 1;
   if (passivity_only) {
     run_passivity_bench(steps, with_float);
+    return 0;
+  }
+  if (id_hqp_only) {
+    run_id_hqp_bench(steps, with_float);
     return 0;
   }
   std::printf("wbc_bench: full WBC step (model + tasks + HQP), warm, 1 kHz ideal plant\n");
@@ -169,5 +177,6 @@ int main(int argc, char** argv) {
     for (const Scenario& sc : scenarios) run<float>(sc, steps, false, "float");
   }
   run_passivity_bench(steps, with_float);
+  run_id_hqp_bench(steps, with_float);
   return 0;
 }

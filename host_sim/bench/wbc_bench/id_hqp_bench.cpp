@@ -1,0 +1,87 @@
+// wbc_bench, inverse-dynamics HQP part: core/wbc/id_hqp on the humanoid (6 contacts configured:
+// soles kSurface, knee pads and hands kNormal; tasks CoM + pelvis orientation > posture >
+// regularization). One full step = core/model (FK, CRBA, RNEA, centroidal, Jacobians) + rows +
+// HQP (core/hqp) + torque map. The state sways slowly around the stand keyframe, as in
+// passivity_bench.cpp (no plant: the HQP's warm start sees a slowly changing problem).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "alloc_counter.h"
+#include "core/wbc/id_hqp/humanoid_setup.h"
+#include "cpu_time.h"
+#include "id_hqp_bench.h"
+
+namespace {
+
+using namespace hqpctl::wbc;
+using namespace hqpctl::wbc::id_hqp;
+using HRobot = hqpctl::model::robots::Humanoid;
+
+double med(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+double pct99(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[(v.size() * 99) / 100];
+}
+double vmax(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
+
+template <class S>
+void run_case(int steps, const char* scalar) {
+  static std::unique_ptr<HumanoidIdHqp<S>> holder(new HumanoidIdHqp<S>);
+  HumanoidIdHqp<S>& c = *holder;
+  configure_humanoid(c);
+  typename HumanoidIdHqp<S>::ConfigVector q0;
+  for (int i = 0; i < HRobot::kNq; ++i) q0(i) = static_cast<S>(HRobot::kKey_stand[i]);
+  hold_configuration(c, q0);
+  typename HumanoidIdHqp<S>::ConfigVector q = q0;
+  typename HumanoidIdHqp<S>::TangentVector v;
+  v.setZero();
+  typename HumanoidIdHqp<S>::CommandsType cmd;
+  std::vector<double> us, it;
+  us.reserve(static_cast<size_t>(steps));
+  it.reserve(static_cast<size_t>(steps));
+  int failed = 0, lower = 0;
+  std::int64_t allocs = 0;
+  const int warm = 20;
+  for (int i = 0; i < steps + warm; ++i) {
+    const S t = static_cast<S>(i) * S(1e-3);
+    q(1) = q0(1) + S(0.01) * std::sin(S(1.3) * t);
+    v(1) = S(0.013) * std::cos(S(1.3) * t);
+    q(2) = q0(2) + S(0.005) * std::sin(S(2) * t);
+    v(2) = S(0.01) * std::cos(S(2) * t);
+    for (int j : {9, 10, 15, 16, 20, 26}) {
+      q(j + 1) = q0(j + 1) + S(0.03) * std::sin(S(1.7) * t + S(j));
+      v(j) = S(0.051) * std::cos(S(1.7) * t + S(j));
+    }
+    hqpctl::test::AllocationCounter counter;
+    const std::int64_t t0 = hqpctl::test::thread_cpu_time_ns();
+    const IdHqpStatus s = c.step(q, v, cmd);
+    const std::int64_t t1 = hqpctl::test::thread_cpu_time_ns();
+    allocs += counter.allocations();
+    if (s != IdHqpStatus::kOk && s != IdHqpStatus::kLowerLevelNotOptimal) ++failed;
+    if (s == IdHqpStatus::kLowerLevelNotOptimal) ++lower;
+    if (i >= warm) {
+      us.push_back(static_cast<double>(t1 - t0) * 1e-3);
+      it.push_back(c.solver().total_iterations());
+    }
+  }
+  std::printf("| humanoid ID-HQP, soles active | %s | %d | %d | %.1f / %.1f / %.1f | %.0f / %.0f | %d | %d | %lld |\n",
+              scalar, steps, c.stack().nx, med(us), pct99(us), vmax(us), med(it), vmax(it), failed, lower,
+              static_cast<long long>(allocs));
+}
+
+}  // namespace
+
+void run_id_hqp_bench(int steps, bool with_float) {
+  std::printf("\nwbc_bench: humanoid inverse-dynamics HQP (6 contacts configured), full step\n");
+  std::printf("target: full median <= 250 us (thread CPU time)\n\n");
+  std::printf("| scenario | scalar | steps | nx | full med / p99 / max us | HQP iters med/max | failed | lower-level | heap allocs |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  run_case<double>(steps, "double");
+  if (with_float) run_case<float>(steps, "float");
+}
