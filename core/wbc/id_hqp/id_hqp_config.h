@@ -70,6 +70,7 @@ template <class T>
 struct Task {
   TaskKind kind = TaskKind::kRegularization;
   int level = 1;
+  bool active = true;  ///< an inactive task writes no rows (e.g. a swing-foot task during stance)
   int frame = -1;  ///< kFramePosition / kFrameOrientation / kFramePose: frame index
   T weight = T(1);
   Eigen::Matrix<T, 3, 1> kp_lin = Eigen::Matrix<T, 3, 1>::Zero();

@@ -229,7 +229,7 @@ IdHqpStatus IdHqpCore<T>::write_tasks(const CoreInput<T>& in) {
     const int eq0 = num_eq_;
     for (int t = 0; t < in.num_tasks; ++t) {
       const Task<T>& task = in.tasks[t];
-      if (task.level != l) continue;
+      if (task.level != l || !task.active) continue;
       const int rows = task_rows(task.kind, s_.n, nx_);
       const TaskWriter<T> w = task_writer<T>(task.kind);
       if (rows < 0 || w == nullptr) return IdHqpStatus::kInvalidInput;
