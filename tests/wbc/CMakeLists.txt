@@ -52,8 +52,8 @@ if(TARGET hqpctl_mujoco)
   target_compile_definitions(test_id_hqp PRIVATE
     HQPCTL_HUMANOID_XML="${PROJECT_SOURCE_DIR}/host_sim/models/humanoid.xml")
 endif()
-# The humanoid on both soles under the ID-HQP in MuJoCo: 5 s stand, 3 s CoM shift, 2 s float
-# (Release); 0.1 s each under ASan (host-debug).
+# The humanoid on both soles under the ID-HQP in MuJoCo: 5 s stand, 4 s push, 3 s CoM shift,
+# 2 s float (each 0.5-1.5 s CPU, Release); 0.1 s each under ASan (host-debug, ~3 s each).
 if(TARGET hqpctl_mujoco)
   hqpctl_add_test(NAME test_id_hqp_closed_loop SOURCES test_id_hqp_closed_loop.cpp
                   LIBS hqpctl_wbc_id_hqp hqpctl_wbc_passivity hqpctl_mujoco LABELS mujoco TIMEOUT 60)

@@ -57,6 +57,8 @@ struct Result {
   double final_com_err = 0;
   double max_tau_ratio = 0;  // |tau| / ctrlrange
   double min_sole_fz = 1e9;  // commanded
+  double peak_tilt_deg = 0;  // over the whole run (also before settle_from)
+  double peak_com_err = 0;
   int failed = 0;            // steps with the damping command
   int lower = 0;             // kLowerLevelNotOptimal steps (valid commands)
   int steps = 0;
@@ -67,6 +69,9 @@ struct Scenario {
   double seconds = 5.0;
   Eigen::Vector3d com_shift = Eigen::Vector3d::Zero();  ///< CoM reference moves by this [m]
   double shift_t0 = 0, shift_T = 1;                     ///< smoothly (3x^2 - 2x^3) over shift_T
+  Eigen::Vector3d push = Eigen::Vector3d::Zero();       ///< world force on the pelvis [N]
+  double push_t0 = 0, push_dur = 0;                     ///< during [push_t0, push_t0 + push_dur)
+  double settle_from = 0;                               ///< tilt and CoM error judged from here
 };
 
 template <class S>
@@ -85,7 +90,10 @@ void send(const typename HumanoidIdHqp<S>::CommandsType& cmd, const int* dof, mj
 /// Runs the scenario at 1 kHz (one MuJoCo step of 1 ms per control period).
 template <class S>
 Result simulate(Scenario sc) {
-  if (!kFullLength) sc.seconds = std::min(sc.seconds, 0.1);
+  if (!kFullLength) {
+    sc.seconds = std::min(sc.seconds, 0.1);
+    sc.settle_from = 0;
+  }
   Result r;
   mjData* d = mj_makeData(g_model);
   mj_resetDataKeyframe(g_model, d, mj_name2id(g_model, mjOBJ_KEY, "stand"));
@@ -122,6 +130,8 @@ Result simulate(Scenario sc) {
     r.lower += st == IdHqpStatus::kLowerLevelNotOptimal ? 1 : 0;
     for (int k = 0; k < 2; ++k) r.min_sole_fz = std::min(r.min_sole_fz, static_cast<double>(c.contact_wrench(k)[2]));
     send<S>(cmd, dof, d, r);
+    const bool pushing = d->time >= sc.push_t0 && d->time < sc.push_t0 + sc.push_dur;
+    for (int a = 0; a < 3; ++a) d->xfrc_applied[6 * pelvis + a] = pushing ? sc.push(a) : 0.0;
     mj_step(g_model, d);
     for (int ci = 0; ci < d->ncon; ++ci) {
       const int b1 = g_model->geom_bodyid[d->contact[ci].geom1], b2 = g_model->geom_bodyid[d->contact[ci].geom2];
@@ -130,6 +140,9 @@ Result simulate(Scenario sc) {
     const double* R = d->xmat + 9 * pelvis;  // row-major: R[8] = body z . world z
     const double tilt = std::acos(std::min(1.0, std::max(-1.0, R[8]))) * 180.0 / M_PI;
     const Eigen::Vector3d com(d->subtree_com[3 * pelvis], d->subtree_com[3 * pelvis + 1], d->subtree_com[3 * pelvis + 2]);
+    r.peak_tilt_deg = std::max(r.peak_tilt_deg, tilt);
+    r.peak_com_err = std::max(r.peak_com_err, (com - com_ref).norm());
+    if (d->time < sc.settle_from) continue;
     r.max_tilt_deg = std::max(r.max_tilt_deg, tilt);
     r.final_com_err = (com - com_ref).norm();
     r.max_com_err = std::max(r.max_com_err, r.final_com_err);
@@ -158,6 +171,26 @@ TEST(IdHqpClosedLoop, HumanoidStandsOnBothSolesFiveSeconds) {
   LONGS_EQUAL(0, r.failed);
   CHECK(!r.base_touched_floor);
   if (!kFullLength) return;
+  CHECK(r.max_tilt_deg <= 1.0);
+  CHECK(r.max_com_err <= 0.01);
+}
+
+TEST(IdHqpClosedLoop, HumanoidRecoversFromAPushOnThePelvis) {
+  // 60 N forward for 0.2 s (12 N s) at t = 1 s; judged from t = 3 s (recovered) to t = 4 s.
+  Scenario sc;
+  sc.seconds = 4.0;
+  sc.push = Eigen::Vector3d(60, 0, 0);
+  sc.push_t0 = 1.0;
+  sc.push_dur = 0.2;
+  sc.settle_from = 3.0;
+  const Result r = simulate<double>(sc);
+  report("push 60 N x 0.2 s", r);
+  std::printf("  peak tilt %.3f deg, peak CoM error %.2f mm (during the push)\n", r.peak_tilt_deg,
+              1e3 * r.peak_com_err);
+  LONGS_EQUAL(0, r.failed);
+  CHECK(!r.base_touched_floor);
+  if (!kFullLength) return;
+  CHECK(r.peak_com_err > 0.002);  // the push did move the robot
   CHECK(r.max_tilt_deg <= 1.0);
   CHECK(r.max_com_err <= 0.01);
 }

@@ -11,6 +11,7 @@
 
 #include "alloc_counter.h"
 #include "core/wbc/id_hqp/humanoid_setup.h"
+#include "core/wbc/id_hqp/quadruped_setup.h"
 #include "cpu_time.h"
 #include "id_hqp_bench.h"
 
@@ -75,13 +76,67 @@ void run_case(int steps, const char* scalar) {
               static_cast<long long>(allocs));
 }
 
+/// The quadruped on the generic controller, standing with a drifting base: the ideal plant
+/// integrates the controller's own u_dot from a base offset by 5 mm and 0.02 rad (wbc_bench.cpp's
+/// "stand, drifting base" for the quadruped controller).
+template <class S>
+void run_quadruped(int steps, const char* scalar) {
+  using QRobot = hqpctl::model::robots::Quadruped;
+  static std::unique_ptr<QuadrupedIdHqp<S>> holder(new QuadrupedIdHqp<S>);
+  QuadrupedIdHqp<S>& c = *holder;
+  configure_quadruped(c);
+  typename QuadrupedIdHqp<S>::ConfigVector q;
+  for (int i = 0; i < QRobot::kNq; ++i) q(i) = static_cast<S>(QRobot::kKey_stand[i]);
+  TaskReference<S>& base = c.reference(static_cast<int>(QuadrupedTask::kBase));
+  base.position = q.template head<3>();
+  for (int j = 0; j < QRobot::kNumJoints; ++j) c.posture_reference()(j) = q(QRobot::kJoints[j].iq);
+  q(0) += S(0.005);
+  q(4) = S(0.01);  // ~0.02 rad roll
+  typename QuadrupedIdHqp<S>::TangentVector v = QuadrupedIdHqp<S>::TangentVector::Zero();
+  typename QuadrupedIdHqp<S>::CommandsType cmd;
+  std::vector<double> us, it;
+  us.reserve(static_cast<size_t>(steps));
+  it.reserve(static_cast<size_t>(steps));
+  int failed = 0, lower = 0;
+  std::int64_t allocs = 0;
+  const int warm = 20;
+  const S dt = S(1e-3);
+  for (int i = 0; i < steps + warm; ++i) {
+    hqpctl::test::AllocationCounter counter;
+    const std::int64_t t0 = hqpctl::test::thread_cpu_time_ns();
+    const IdHqpStatus s = c.step(q, v, cmd);
+    const std::int64_t t1 = hqpctl::test::thread_cpu_time_ns();
+    allocs += counter.allocations();
+    if (s != IdHqpStatus::kOk && s != IdHqpStatus::kLowerLevelNotOptimal) ++failed;
+    if (s == IdHqpStatus::kLowerLevelNotOptimal) ++lower;
+    if (i >= warm) {
+      us.push_back(static_cast<double>(t1 - t0) * 1e-3);
+      it.push_back(c.solver().total_iterations());
+    }
+    // Ideal plant: semi-implicit Euler on the commanded u_dot.
+    v += c.u_dot() * dt;
+    q.template head<3>() += v.template head<3>() * dt;
+    Eigen::Quaternion<S> r(q(3), q(4), q(5), q(6));
+    const Eigen::Matrix<S, 3, 1> w = v.template segment<3>(3) * dt;
+    if (w.norm() > S(0)) r = r * Eigen::Quaternion<S>(Eigen::AngleAxis<S>(w.norm(), w / w.norm()));
+    r.normalize();
+    q.template segment<4>(3) << r.w(), r.x(), r.y(), r.z();
+    q.template tail<QRobot::kNumJoints>() += v.template tail<QRobot::kNumJoints>() * dt;
+  }
+  std::printf("| quadruped ID-HQP, stand, drifting base | %s | %d | %d | %.1f / %.1f / %.1f | %.0f / %.0f | %d | %d | %lld |\n",
+              scalar, steps, c.stack().nx, med(us), pct99(us), vmax(us), med(it), vmax(it), failed, lower,
+              static_cast<long long>(allocs));
+}
+
 }  // namespace
 
 void run_id_hqp_bench(int steps, bool with_float) {
-  std::printf("\nwbc_bench: humanoid inverse-dynamics HQP (6 contacts configured), full step\n");
-  std::printf("target: full median <= 250 us (thread CPU time)\n\n");
+  std::printf("\nwbc_bench: generic inverse-dynamics HQP (core/wbc/id_hqp), full step (model + rows + HQP)\n");
+  std::printf("target: humanoid (6 contacts configured) full median <= 250 us (thread CPU time)\n\n");
   std::printf("| scenario | scalar | steps | nx | full med / p99 / max us | HQP iters med/max | failed | lower-level | heap allocs |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   run_case<double>(steps, "double");
   if (with_float) run_case<float>(steps, "float");
+  run_quadruped<double>(steps, "double");
+  if (with_float) run_quadruped<float>(steps, "float");
 }
