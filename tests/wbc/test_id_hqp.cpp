@@ -215,6 +215,8 @@ TEST(IdHqpHumanoid, CapacitiesFollowFromTheSetup) {
   LONGS_EQUAL(6 + 16 + 3 + 3 + 25 + 47, c.eq_rows);
   LONGS_EQUAL(25 + 22 + 4, c.ineq_rows);
   LONGS_EQUAL(5, c.levels);
+  std::printf("\nsizeof(HumanoidIdHqp<double>) = %zu KiB, <float> = %zu KiB\n", sizeof(HumanoidIdHqp<double>) / 1024,
+              sizeof(HumanoidIdHqp<float>) / 1024);
 }
 
 TEST(IdHqpHumanoid, StaticEquilibriumOnBothSoles) {
@@ -342,4 +344,50 @@ TEST(IdHqpHumanoid, FloatControllerBalancesToo) {
       worst = std::max(worst, std::fabs(static_cast<double>(c.contact_wrench(k)[i]) - cd.contact_wrench(k)[i]));
   std::printf("float vs double sole wrenches: max difference %.3e (N, N m)\n", worst);
   CHECK(worst <= 1e-3 * cd.model().mass() * 9.81);
+}
+
+TEST(IdHqpHumanoid, KneeActivationRampHasNoTorqueStep) {
+  // Both knee pads engaged with ContactActivation (T_r = 0.5 s) at 1 kHz on the standing humanoid
+  // (static state). The bounds a fz_min <= f_z <= a fz_max and a F_def move by at most
+  // 1.5 dt / T_r per step, so with a solution that depends continuously on a, each torque moves per
+  // step by about |tau(a = 1) - tau(a = 0)| 1.5 dt / T_r; asserted with a factor 4 for the
+  // piecewise-linear dependence (active-set changes). The one-step switch (a: 0 -> 1) is shown to
+  // exceed that bound, so the assertion can fail.
+  Controller& c = *g_ctrl;
+  setup_standing(c);
+  Controller::CommandsType cmd;
+  const HConfig q = stand_q();
+  const HTangent v = HTangent::Zero();
+  CHECK(c.step(q, v, cmd) == IdHqpStatus::kOk);
+  const Eigen::Matrix<double, kHN, 1> tau0 = c.torques();
+  c.set_activation(2, 1.0);
+  c.set_activation(3, 1.0);
+  const IdHqpStatus s1 = c.step(q, v, cmd);
+  CHECK(s1 == IdHqpStatus::kOk || s1 == IdHqpStatus::kLowerLevelNotOptimal);
+  const double jump = (c.torques() - tau0).cwiseAbs().maxCoeff();
+  const double dt = 1e-3, tr = 0.5;
+  const double bound = 4.0 * jump * 1.5 * dt / tr;
+  setup_standing(c);
+  ContactActivation<double> ramp(tr);
+  ramp.activate(0.1);
+  Eigen::Matrix<double, kHN, 1> prev = tau0;
+  double worst = 0, worst_knee_fz_step = 0, prev_fz = 0;
+  int lower = 0;
+  for (int i = 0; i <= 800; ++i) {
+    const double a = ramp.value(i * dt);
+    c.set_activation(2, a);
+    c.set_activation(3, a);
+    const IdHqpStatus s = c.step(q, v, cmd);
+    CHECK(s == IdHqpStatus::kOk || s == IdHqpStatus::kLowerLevelNotOptimal);
+    lower += s == IdHqpStatus::kLowerLevelNotOptimal ? 1 : 0;
+    worst = std::max(worst, (c.torques() - prev).cwiseAbs().maxCoeff());
+    worst_knee_fz_step = std::max(worst_knee_fz_step, std::fabs(c.contact_wrench(2)[0] - prev_fz));
+    prev = c.torques();
+    prev_fz = c.contact_wrench(2)[0];
+  }
+  std::printf("\nknee ramp 0.5 s: switch jump %.2f N m, bound per ms %.3f N m, worst per-ms change %.3f N m, "
+              "worst knee f_z step %.3f N, lower-level-not-optimal %d\n", jump, bound, worst, worst_knee_fz_step, lower);
+  CHECK(jump > bound);
+  CHECK(worst <= bound);
+  CHECK(std::fabs(prev_fz) >= c.contact(2).spec.fz_min - 1e-6);  // fully engaged at the end
 }
