@@ -295,6 +295,16 @@ TEST(IdHqpHumanoid, BadInputGivesStatusAndDampingCommand) {
   c.reference(0).position(0) = NAN;
   CHECK(c.step(stand_q(), HTangent::Zero(), cmd) == IdHqpStatus::kInvalidInput);
   setup_standing(c);
+  c.task(1).weight = -1.0;  // changed through the mutable accessor, after set_tasks' checks
+  CHECK(c.step(stand_q(), HTangent::Zero(), cmd) == IdHqpStatus::kInvalidInput);
+  setup_standing(c);
+  c.task(1).frame = 99;
+  CHECK(c.step(stand_q(), HTangent::Zero(), cmd) == IdHqpStatus::kInvalidInput);
+  setup_standing(c);
+  c.options().force_unit = NAN;
+  CHECK(c.step(stand_q(), HTangent::Zero(), cmd) == IdHqpStatus::kInvalidInput);
+  c.options().force_unit = 0.0;
+  setup_standing(c);
   CHECK(c.step(stand_q(), HTangent::Zero(), cmd) == IdHqpStatus::kOk);
   // Never configured: kNotConfigured and the damping command.
   CHECK(g_unconfigured->step(stand_q(), HTangent::Zero(), cmd) == IdHqpStatus::kNotConfigured);

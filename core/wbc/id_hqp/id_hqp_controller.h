@@ -168,8 +168,6 @@ class IdHqpController {
   /// The stack of the last step (level 0 first), as handed to core/hqp.
   const hqp::StackView<T>& stack() const { return view_; }
   const Hqp& solver() const { return hqp_; }
-  /// Rows of Jc (contact Jacobian in contact axes) of contact k's first component (nv entries).
-  const T* contact_jacobian_row(int k, int i) const { return Jc_ + (contact_col_[k] + i) * kNv; }
   const model::Model<T, Robot>& model() const { return model_; }
   model::Data<T, Robot>& data() { return data_; }
 
@@ -209,7 +207,7 @@ class IdHqpController {
       if (hqp_.num_levels() < 1 || hqp_.level(0).status != hqp::Status::kOptimal) return IdHqpStatus::kSolverFailed;
       result = IdHqpStatus::kLowerLevelNotOptimal;
     }
-    s = core_.finish(in, hqp_.x(), u_dot_.data(), force_, tau_.data());
+    s = core_.finish(hqp_.x(), u_dot_.data(), force_, tau_.data());
     if (s != IdHqpStatus::kOk) return s;
     for (int k = 0; k < num_contacts_; ++k) {
       if (contact_col_[k] < 0) continue;

@@ -41,8 +41,7 @@ bool task_finite(const Task<T>& t, const TaskReference<T>& r) {
          finite(r.orientation.y()) && finite(r.orientation.z());
 }
 
-/// Rows of the frame Jacobian a contact of this kind constrains, and the sign the kFlipped axes
-/// give them (R diag(1, -1, -1) turns y and z of both the linear and the angular part).
+/// Row of the frame Jacobian that component i of a contact of this kind acts on.
 int contact_jacobian_row(ContactKind kind, int i) {
   return kind == ContactKind::kNormal ? 2 : i;  // point: lin 0-2; surface: 0-5; normal: lin z
 }
@@ -73,7 +72,8 @@ IdHqpStatus IdHqpCore<T>::check_input(const CoreInput<T>& in) const {
     if (!(a >= T(0) && a <= T(1))) return IdHqpStatus::kInvalidInput;
   }
   for (int t = 0; t < in.num_tasks; ++t) {
-    if (!task_finite(in.tasks[t], in.refs[t])) return IdHqpStatus::kInvalidInput;
+    if (!task_finite(in.tasks[t], in.refs[t]) || !(in.tasks[t].weight > T(0)) || in.tasks[t].level < 1)
+      return IdHqpStatus::kInvalidInput;
     if (in.tasks[t].kind == TaskKind::kPosture && in.posture_ref == nullptr) return IdHqpStatus::kInvalidInput;
     const TaskKind k = in.tasks[t].kind;
     const bool cartesian = k == TaskKind::kFramePosition || k == TaskKind::kFrameOrientation ||
@@ -288,7 +288,7 @@ IdHqpStatus IdHqpCore<T>::assemble(const CoreInput<T>& in, hqp::StackView<T>* vi
 
 /// tau = M_a u_dot + h_a - Jc_a^T F (the actuated rows of the dynamics).
 template <class T>
-IdHqpStatus IdHqpCore<T>::finish(const CoreInput<T>& in, const T* x, T* u_dot_out, T* force_out, T* tau_out) const {
+IdHqpStatus IdHqpCore<T>::finish(const T* x, T* u_dot_out, T* force_out, T* tau_out) const {
   const int nv = m_.nv;
   for (int i = 0; i < nx_; ++i)
     if (!finite(x[i])) return IdHqpStatus::kSolverFailed;
@@ -302,7 +302,6 @@ IdHqpStatus IdHqpCore<T>::finish(const CoreInput<T>& in, const T* x, T* u_dot_ou
     if (!finite(tau)) return IdHqpStatus::kSolverFailed;
     tau_out[j] = tau;
   }
-  (void)in;
   return IdHqpStatus::kOk;
 }
 

@@ -93,7 +93,7 @@ class IdHqpCore {
   /// Validates the input, runs core/model at (q, v), writes every level's rows and fills *view.
   IdHqpStatus assemble(const CoreInput<T>& in, hqp::StackView<T>* view);
   /// From the solution x (nx values): u_dot, F, tau (tau_out: n values, unclamped).
-  IdHqpStatus finish(const CoreInput<T>& in, const T* x, T* u_dot_out, T* force_out, T* tau_out) const;
+  IdHqpStatus finish(const T* x, T* u_dot_out, T* force_out, T* tau_out) const;
 
   int nx() const { return nx_; }
   /// N per unit of a force variable in the last assembly (IdHqpOptions::force_unit).
