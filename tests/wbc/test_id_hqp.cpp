@@ -357,7 +357,7 @@ TEST(IdHqpHumanoid, FloatControllerBalancesToo) {
 }
 
 TEST(IdHqpHumanoid, KneeActivationRampHasNoTorqueStep) {
-  // Both knee pads engaged with ContactActivation (T_r = 0.5 s) at 1 kHz on the standing humanoid
+  // Both knee pads engaged with ContactActivation (T_r = 0.5 s; 0.05 s under sanitizers) at 1 kHz on the standing humanoid
   // (static state). The bounds a fz_min <= f_z <= a fz_max and a F_def move by at most
   // 1.5 dt / T_r per step, so with a solution that depends continuously on a, each torque moves per
   // step by about |tau(a = 1) - tau(a = 0)| 1.5 dt / T_r; asserted with a factor 4 for the
@@ -375,15 +375,22 @@ TEST(IdHqpHumanoid, KneeActivationRampHasNoTorqueStep) {
   const IdHqpStatus s1 = c.step(q, v, cmd);
   CHECK(s1 == IdHqpStatus::kOk || s1 == IdHqpStatus::kLowerLevelNotOptimal);
   const double jump = (c.torques() - tau0).cwiseAbs().maxCoeff();
-  const double dt = 1e-3, tr = 0.5;
+  // Unoptimized / sanitizer builds (~50x slower) ramp over 0.05 s: the bound scales with 1 / T_r.
+#if defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)
+  const double tr = 0.5;
+#else
+  const double tr = 0.05;
+#endif
+  const double dt = 1e-3, t_on = 0.01;
+  const int steps = static_cast<int>(std::lround((t_on + tr) / dt)) + 20;
   const double bound = 4.0 * jump * 1.5 * dt / tr;
   setup_standing(c);
   ContactActivation<double> ramp(tr);
-  ramp.activate(0.1);
+  ramp.activate(t_on);
   Eigen::Matrix<double, kHN, 1> prev = tau0;
   double worst = 0, worst_knee_fz_step = 0, prev_fz = 0;
   int lower = 0;
-  for (int i = 0; i <= 800; ++i) {
+  for (int i = 0; i <= steps; ++i) {
     const double a = ramp.value(i * dt);
     c.set_activation(2, a);
     c.set_activation(3, a);
@@ -395,8 +402,8 @@ TEST(IdHqpHumanoid, KneeActivationRampHasNoTorqueStep) {
     prev = c.torques();
     prev_fz = c.contact_wrench(2)[0];
   }
-  std::printf("\nknee ramp 0.5 s: switch jump %.2f N m, bound per ms %.3f N m, worst per-ms change %.3f N m, "
-              "worst knee f_z step %.3f N, lower-level-not-optimal %d\n", jump, bound, worst, worst_knee_fz_step, lower);
+  std::printf("\nknee ramp %.2f s: switch jump %.2f N m, bound per ms %.3f N m, worst per-ms change %.3f N m, "
+              "worst knee f_z step %.3f N, lower-level-not-optimal %d\n", tr, jump, bound, worst, worst_knee_fz_step, lower);
   CHECK(jump > bound);
   CHECK(worst <= bound);
   CHECK(std::fabs(prev_fz) >= c.contact(2).spec.fz_min - 1e-6);  // fully engaged at the end
