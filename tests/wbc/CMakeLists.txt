@@ -60,8 +60,8 @@ if(TARGET hqpctl_mujoco)
   target_compile_definitions(test_id_hqp_closed_loop PRIVATE
     HQPCTL_HUMANOID_XML="${PROJECT_SOURCE_DIR}/host_sim/models/humanoid.xml")
 endif()
-# The quadruped on the generic ID-HQP with the quadruped closed-loop tests' criteria (~1.5 s CPU,
-# ~4.5 s wall; 0.1 s of standing per test under ASan).
+# The quadruped on the generic ID-HQP with the quadruped closed-loop tests' criteria (4 tests,
+# 0.4-1.5 s CPU each; 0.1 s of standing per test under ASan, ~3 s each).
 if(TARGET hqpctl_wbc_mujoco_support)
   hqpctl_add_test(NAME test_id_hqp_quadruped SOURCES test_id_hqp_quadruped.cpp
                   LIBS hqpctl_wbc_id_hqp hqpctl_wbc_mujoco_support LABELS mujoco TIMEOUT 60)

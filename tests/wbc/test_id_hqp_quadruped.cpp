@@ -2,9 +2,9 @@
 // contacts, swing feet, base pose, posture, regularization) in MuJoCo, with the criteria of the
 // quadruped controller's closed-loop tests (test_wbc_closed_loop.cpp): stand 5 s (height within
 // 1 cm, tilt within 1 deg, all feet in contact, MuJoCo's contact forces carry m g within 2 %),
-// height + orientation moves, lift one foot / hold on three legs / put it back. References and
-// the contact schedule come from core/wbc's ReferenceGenerator; the contact activation is the
-// schedule's load_scale for a stance foot and 0 for a swing foot.
+// an unmodelled 1.5 kg payload, height + orientation moves, lift one foot / hold on three legs /
+// put it back. References and the contact schedule come from core/wbc's ReferenceGenerator; the
+// contact activation is the schedule's load_scale for a stance foot and 0 for a swing foot.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -148,6 +148,24 @@ TEST(IdHqpQuadruped, StandsFiveSecondsWithinOneCentimetreAndOneDegree) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (const auto& f : c.sim.foot_contact_forces()) sum += f;
   DOUBLES_EQUAL(c.sim.total_mass() * 9.81, sum.z(), 0.02 * c.sim.total_mass() * 9.81);
+}
+
+TEST(IdHqpQuadruped, StandsWithAnUnmodelledPayload) {
+  // Model error: 1.5 kg on the trunk that core/model does not know about (11 % of the mass),
+  // 5 cm off-centre, as in test_wbc_closed_loop.
+  if (short_run()) return;
+  ClosedLoop c;
+  mjModel* m = c.sim.model();
+  const int trunk = mj_name2id(m, mjOBJ_BODY, "trunk");
+  const double m0 = m->body_mass[trunk];
+  m->body_ipos[3 * trunk] = (m0 * m->body_ipos[3 * trunk] + 1.5 * 0.05) / (m0 + 1.5);
+  m->body_mass[trunk] = m0 + 1.5;
+  mj_forward(m, c.sim.data());
+  c.run(5000);
+  c.print("stand 5 s, +1.5 kg unmodelled payload");
+  LONGS_EQUAL(0, c.stats.failed);
+  CHECK(c.stats.max_height_err < 0.01);
+  CHECK(c.stats.max_tilt < 1.0);
 }
 
 TEST(IdHqpQuadruped, HeightAndOrientationChangesAreTracked) {
