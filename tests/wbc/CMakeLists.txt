@@ -53,7 +53,7 @@ if(TARGET hqpctl_mujoco)
     HQPCTL_HUMANOID_XML="${PROJECT_SOURCE_DIR}/host_sim/models/humanoid.xml")
 endif()
 # The humanoid on both soles under the ID-HQP in MuJoCo: 5 s stand, 4 s push, 3 s CoM shift,
-# 2 s float (each 0.5-1.5 s CPU, Release); 0.1 s each under ASan (host-debug, ~3 s each).
+# 2 s float (each 0.5-1.5 s CPU, Release); 0.1 s each under ASan (host-debug, < 0.5 s each).
 if(TARGET hqpctl_mujoco)
   hqpctl_add_test(NAME test_id_hqp_closed_loop SOURCES test_id_hqp_closed_loop.cpp
                   LIBS hqpctl_wbc_id_hqp hqpctl_wbc_passivity hqpctl_mujoco LABELS mujoco TIMEOUT 60)
@@ -61,7 +61,7 @@ if(TARGET hqpctl_mujoco)
     HQPCTL_HUMANOID_XML="${PROJECT_SOURCE_DIR}/host_sim/models/humanoid.xml")
 endif()
 # The quadruped on the generic ID-HQP with the quadruped closed-loop tests' criteria (4 tests,
-# 0.4-1.5 s CPU each; 0.1 s of standing per test under ASan, ~3 s each).
+# 0.4-1.5 s CPU each; 0.1 s of standing per test under ASan, < 0.3 s each).
 if(TARGET hqpctl_wbc_mujoco_support)
   hqpctl_add_test(NAME test_id_hqp_quadruped SOURCES test_id_hqp_quadruped.cpp
                   LIBS hqpctl_wbc_id_hqp hqpctl_wbc_mujoco_support LABELS mujoco TIMEOUT 60)

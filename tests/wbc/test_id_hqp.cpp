@@ -375,7 +375,7 @@ TEST(IdHqpHumanoid, KneeActivationRampHasNoTorqueStep) {
   const IdHqpStatus s1 = c.step(q, v, cmd);
   CHECK(s1 == IdHqpStatus::kOk || s1 == IdHqpStatus::kLowerLevelNotOptimal);
   const double jump = (c.torques() - tau0).cwiseAbs().maxCoeff();
-  // Unoptimized / sanitizer builds (~50x slower) ramp over 0.05 s: the bound scales with 1 / T_r.
+  // Unoptimized / sanitizer builds (several times slower) ramp over 0.05 s: the bound scales with 1 / T_r.
 #if defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)
   const double tr = 0.5;
 #else

@@ -20,7 +20,7 @@ using namespace hqpctl::wbc::test;
 
 namespace {
 
-// Unoptimized / sanitizer builds (host-debug) are ~50x slower (fixed-size Eigen at -O0): there
+// Unoptimized / sanitizer builds (host-debug: -O1, ASan + UBSan) are several times slower: there
 // every scenario runs its first 0.1 s only, for the memory and UB checks; the balance criteria
 // (tilt, CoM) are asserted on the full length in optimized builds.
 #if defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)

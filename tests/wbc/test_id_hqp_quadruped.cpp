@@ -23,7 +23,7 @@ using hqpctl::wbc::test::MujocoQuadruped;
 
 namespace {
 
-// Unoptimized / sanitizer builds (host-debug) are ~50x slower: there each test runs 0.1 s of
+// Unoptimized / sanitizer builds (host-debug) are several times slower: each test runs 0.1 s of
 // standing only (memory and UB checks); the criteria are asserted in optimized builds.
 #if defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)
 constexpr bool kFullLength = true;
