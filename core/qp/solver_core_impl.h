@@ -1171,7 +1171,10 @@ Status SolverCore<T>::add_row(const ProblemView<T>& p, const Tols& t, int pr, in
   T* d = w_.d;
   T* r = w_.r;
   T* u = w_.u;
-  const T inf = T(kInfinity);
+  // The ratio test's "nothing blocks" is IEEE infinity, not kInfinity (1e20): the multipliers
+  // of rows scaled by 1e-83 are ~1e83, and a finite sentinel would hide every such member from
+  // the ratio test (then a dependent row looks unblocked and its "certificate" does not cancel).
+  const T inf = std::numeric_limits<T>::infinity();
   const T ratio_slack = T(1) + T(8) * std::numeric_limits<T>::epsilon();
   const bool eq = p.l[pr] == p.u[pr];
   T b = bound_of(p, pr, sign);
@@ -1250,9 +1253,8 @@ Status SolverCore<T>::add_row(const ProblemView<T>& p, const Tols& t, int pr, in
     ++iterations_;
     // (sv <= 0 in exact arithmetic; a step is never taken backwards)
     const T t2 = dependent ? inf : tmax(T(0), -sv / nd2);
-    // Nothing blocks (drop < 0): the full step, however long. t1 = inf is only the finite
-    // sentinel kInfinity, which a huge t2 (a row with a tiny but independent J'n, e.g. a
-    // projected row at rounding level) exceeds; the partial step would then drop member -1.
+    // Nothing blocks (drop < 0): the full step, however long (t2 may exceed any finite
+    // sentinel: a row with a tiny but independent J'n, e.g. a projected row at rounding level).
     const bool full = !dependent && (drop < 0 || t2 <= t1);
     const T step = full ? t2 : t1;
     if (!dependent) {
@@ -1386,11 +1388,14 @@ void SolverCore<T>::write_farkas(const ProblemView<T>& p) {
 // ------------------------------------------------------------------------------------------
 // Unboundedness certificate: P d ~ 0, q'd < 0, A d inside the recession cone of the bounds.
 // ------------------------------------------------------------------------------------------
-// A direction d certifies unboundedness when, at the rounding level of its own terms,
-// P d = 0, q'd < 0, and A d lies in the
-// recession cone of the finite bounds: then x + t d stays feasible and the objective falls
-// linearly without bound. Rounding level (8 n eps), not a looser tolerance: a definite P with
-// a tiny eigenvalue (1e-12 relative) has a finite minimizer, however far.
+// A direction d certifies unboundedness when, at the rounding level (8 n eps) of its own terms
+// plus d's size in natural units (Z_d = max_k |d_k| / dv_k times max_k |P_ik| dv_k, or
+// max_j |a_ij| dv_j: a component of P d or A d whose terms all vanish, as a row of P that
+// meets d only in its rounding-level components, is judged against d's size, not against that
+// rounding), P d = 0, q'd < 0, and A d lies in the recession cone of the finite bounds: then
+// x + t d stays feasible and the objective falls linearly without bound. Rounding level, not
+// a looser tolerance: a definite P with a tiny eigenvalue (1e-12 relative) has a finite
+// minimizer, however far. Needs the natural units (proximal mode: formed by factorize).
 template <typename T>
 bool SolverCore<T>::unbounded_direction(const ProblemView<T>& p, const T* dir) const {
   const int n = p.n;
@@ -1400,15 +1405,16 @@ bool SolverCore<T>::unbounded_direction(const ProblemView<T>& p, const T* dir) c
   if (!(dmax_abs > T(0))) return false;
   const T qd = dot(p.q, dir, n);
   if (!(qd < -lev * linalg::abs_dot(p.q, dir, n))) return false;
+  const T zd = natural_size(dir, n);
   for (int i = 0; i < n; ++i) {
     const T* Pi = p.P + static_cast<long>(i) * p.ldp;
     const T pd = dot(Pi, dir, n);
-    if (tabs(pd) > lev * linalg::abs_dot(Pi, dir, n)) return false;
+    if (tabs(pd) > lev * (linalg::abs_dot(Pi, dir, n) + zd * w_.pmax[i])) return false;
   }
   for (int i = 0; i < p.m; ++i) {
     const T* a = p.A + static_cast<long>(i) * p.lda;
     const T ad = dot(a, dir, n);
-    const T lim = lev * linalg::abs_dot(a, dir, n);
+    const T lim = lev * (linalg::abs_dot(a, dir, n) + zd * w_.amax[i]);
     if (lower_finite(p.l[i]) && ad < -lim) return false;
     if (upper_finite(p.u[i]) && ad > lim) return false;
   }
