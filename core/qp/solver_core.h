@@ -120,7 +120,10 @@ class SolverCore {
   template <int I>
   bool negative_curvature(const ProblemView<T>& p);
   template <int I>
-  Status escape_along_direction(const ProblemView<T>& p);
+  Status escape_along_direction(const ProblemView<T>& p, T cap);
+  bool face_definite_ = false;  ///< negative_curvature: every pivot of Z'PZ above its threshold
+  template <int I>
+  void face_newton(const ProblemView<T>& p);
   int n_implied_ = 0;         ///< rows marked kImplied in ws_pos (reset when a member drops)
   int n_eq_rows_ = 0;         ///< rows with l == u (validate, every solve)
   int n_zero_rows_ = 0;       ///< rows with a_i = 0 (check_matrices_and_row_norms, per P and A)

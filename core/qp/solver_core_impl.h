@@ -1907,6 +1907,7 @@ bool SolverCore<T>::negative_curvature(const ProblemView<T>& p) {
   }
   int neg = -1;
   T negpiv = T(0);
+  face_definite_ = true;
   for (int c = 0; c < r && neg < 0; ++c) {
     T piv = C(c, c);
     for (int j = 0; j < c; ++j) piv -= C(c, j) * C(c, j);
@@ -1916,6 +1917,7 @@ bool SolverCore<T>::negative_curvature(const ProblemView<T>& p) {
       break;
     }
     if (piv <= tau) {  // flat: no curvature to factor, the column leaves the factor
+      face_definite_ = false;
       for (int a = c; a < r; ++a) C(a, c) = T(0);
       continue;
     }
@@ -1928,6 +1930,7 @@ bool SolverCore<T>::negative_curvature(const ProblemView<T>& p) {
     }
   }
   if (neg < 0) return false;
+  face_definite_ = false;
   (void)negpiv;
   // w = [-L11^-T l; 1; 0]: w'Cw = the negative pivot (zero columns of L11 give w_j = 0)
   T* w = w_.tmp;
@@ -1966,10 +1969,10 @@ bool SolverCore<T>::negative_curvature(const ProblemView<T>& p) {
 // unbounded below along d: kNonconvex, d the certificate. Counts as one step.
 template <typename T>
 template <int I>
-Status SolverCore<T>::escape_along_direction(const ProblemView<T>& p) {
+Status SolverCore<T>::escape_along_direction(const ProblemView<T>& p, T cap) {
   const int n = n_;
   const T* d = w_.dir;
-  T tmin = T(kInfinity);
+  T tmin = cap;
   for (int i = 0; i < p.m; ++i) {
     if (w_.ws_pos[i] >= 0) continue;
     const T* a = p.A + static_cast<long>(i) * p.lda;
@@ -1982,6 +1985,43 @@ Status SolverCore<T>::escape_along_direction(const ProblemView<T>& p) {
   if (!(tmin < T(kInfinity))) return Status::kNonconvex;
   for (int i = 0; i < n; ++i) w_.x_prox[i] = w_.x[i] + tmin * d[i];
   return Status::kOptimal;
+}
+
+// The working set's face is strictly convex (negative_curvature found every pivot of
+// C = Z'PZ above its threshold, face_definite_), but the proximal iterations approach its
+// minimizer only at the rate D / (lambda + D) per outer iteration, and convexified weights
+// are as large as P's own entries (a rate near 1). The face's minimizer is one Newton step
+// away: w = -C^-1 Z'g (g = P x + q; A_W Z = 0, so W's rows and multipliers drop out), taken
+// as far as the first row outside W allows (escape_along_direction, capped at the full step)
+// and made the next proximal centre. Uses C's factor as negative_curvature left it in R's
+// lower right block. O(n^2 + n (n - k)); counts as one step.
+template <typename T>
+template <int I>
+void SolverCore<T>::face_newton(const ProblemView<T>& p) {
+  const int n = n_;
+  const int k = k_;
+  const int r = n - k;
+  const int ld = w_.n_max;
+  auto C = [&](int a, int b) -> T { return w_.R[static_cast<long>(k + a) + static_cast<long>(k + b) * ld]; };
+  auto Z = [&](int a) { return w_.J + static_cast<long>(k + a) * ld; };
+  T* g = w_.z;
+  T* w = w_.tmp;
+  for (int i = 0; i < n; ++i) g[i] = vdot<I>(p.P + static_cast<long>(i) * p.ldp, w_.x, n) + p.q[i];
+  for (int a = 0; a < r; ++a) w[a] = -vdot<I>(Z(a), g, n);
+  for (int a = 0; a < r; ++a) {  // L y = -Z'g
+    T v = w[a];
+    for (int b = 0; b < a; ++b) v -= C(a, b) * w[b];
+    w[a] = v / C(a, a);
+  }
+  for (int a = r - 1; a >= 0; --a) {  // L' w = y
+    T v = w[a];
+    for (int b = a + 1; b < r; ++b) v -= C(b, a) * w[b];
+    w[a] = v / C(a, a);
+  }
+  T* d = w_.dir;
+  for (int i = 0; i < n; ++i) d[i] = T(0);
+  for (int a = 0; a < r; ++a) vaxpy<I>(w[a], Z(a), d, n);
+  (void)escape_along_direction<I>(p, T(1));
 }
 
 // Proximal-point outer iterations: minimize f(x) + 1/2 (x - x_c)' D (x - x_c) from x_c = the
@@ -2039,9 +2079,16 @@ Status SolverCore<T>::run_proximal(const ProblemView<T>& p, const Options& opt, 
     if (convexified_ && (converged || stable >= 2) && negative_curvature<I>(p)) {
       if (iterations_ >= budget_) break;
       ++iterations_;
-      st = escape_along_direction<I>(p);
+      st = escape_along_direction<I>(p, T(kInfinity));
       if (st != Status::kOptimal) break;
       st = Status::kMaxIterations;
+      stable = 0;
+      continue;
+    }
+    if (convexified_ && !converged && stable >= 2 && face_definite_ && k_ < n) {
+      if (iterations_ >= budget_) break;
+      ++iterations_;
+      face_newton<I>(p);
       stable = 0;
       continue;
     }
