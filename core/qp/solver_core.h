@@ -122,8 +122,13 @@ class SolverCore {
   template <int I>
   Status escape_along_direction(const ProblemView<T>& p, T cap);
   bool face_definite_ = false;  ///< negative_curvature: every pivot of Z'PZ above its threshold
+  int flat_col_ = -1;            ///< negative_curvature: the first flat pivot of Z'PZ (-1: none)
   template <int I>
-  void face_newton(const ProblemView<T>& p);
+  bool face_newton(const ProblemView<T>& p);
+  template <int I>
+  bool flat_face_step(const ProblemView<T>& p);
+  template <int I>
+  void face_direction(int col);
   int n_implied_ = 0;         ///< rows marked kImplied in ws_pos (reset when a member drops)
   int n_eq_rows_ = 0;         ///< rows with l == u (validate, every solve)
   int n_zero_rows_ = 0;       ///< rows with a_i = 0 (check_matrices_and_row_norms, per P and A)

@@ -1879,6 +1879,35 @@ T SolverCore<T>::prox_residual(const ProblemView<T>& p) {
   return worst;
 }
 
+// d = Z w with w = [-L11^-T l; 1; 0] for column c of C = Z'PZ as negative_curvature factored
+// it (L11 its first c columns, l row c of them): w'Cw is column c's pivot (negative: a
+// direction of negative curvature; ~0: a flat one). Zeroed (flat) columns of L11 give w_j = 0.
+// Written to w_.dir; O((n - k)^2 + n (n - k)).
+template <typename T>
+template <int I>
+void SolverCore<T>::face_direction(int col) {
+  const int n = n_;
+  const int k = k_;
+  const int r = n - k;
+  const int ld = w_.n_max;
+  auto C = [&](int a, int b) -> T { return w_.R[static_cast<long>(k + a) + static_cast<long>(k + b) * ld]; };
+  T* w = w_.tmp;
+  for (int a = 0; a < r; ++a) w[a] = T(0);
+  w[col] = T(1);
+  for (int j = col - 1; j >= 0; --j) {
+    const T ljj = C(j, j);
+    if (ljj == T(0)) continue;
+    T v = -C(col, j);
+    for (int a = j + 1; a < col; ++a) v -= C(a, j) * w[a];
+    w[j] = v / ljj;
+  }
+  T* d = w_.dir;
+  for (int i = 0; i < n; ++i) d[i] = T(0);
+  for (int a = 0; a < r; ++a) {
+    if (w[a] != T(0)) vaxpy<I>(w[a], w_.J + static_cast<long>(k + a) * ld, d, n);
+  }
+}
+
 // The reduced Hessian on the working set: Z = J(:, k..n-1) spans the null space of W's
 // normals with Z'(P + D)Z = I, so Z'PZ = I - Z'DZ =: C ((n-k)^2, built in the unused lower
 // right block of R's storage). A Cholesky of C with a pivot below -1e-8 (C is I-scaled: that
@@ -1908,6 +1937,7 @@ bool SolverCore<T>::negative_curvature(const ProblemView<T>& p) {
   int neg = -1;
   T negpiv = T(0);
   face_definite_ = true;
+  flat_col_ = -1;
   for (int c = 0; c < r && neg < 0; ++c) {
     T piv = C(c, c);
     for (int j = 0; j < c; ++j) piv -= C(c, j) * C(c, j);
@@ -1918,6 +1948,7 @@ bool SolverCore<T>::negative_curvature(const ProblemView<T>& p) {
     }
     if (piv <= tau) {  // flat: no curvature to factor, the column leaves the factor
       face_definite_ = false;
+      if (flat_col_ < 0) flat_col_ = c;
       for (int a = c; a < r; ++a) C(a, c) = T(0);
       continue;
     }
@@ -1932,22 +1963,8 @@ bool SolverCore<T>::negative_curvature(const ProblemView<T>& p) {
   if (neg < 0) return false;
   face_definite_ = false;
   (void)negpiv;
-  // w = [-L11^-T l; 1; 0]: w'Cw = the negative pivot (zero columns of L11 give w_j = 0)
-  T* w = w_.tmp;
-  for (int a = 0; a < r; ++a) w[a] = T(0);
-  w[neg] = T(1);
-  for (int j = neg - 1; j >= 0; --j) {
-    const T ljj = C(j, j);
-    if (ljj == T(0)) continue;
-    T v = -C(neg, j);
-    for (int a = j + 1; a < neg; ++a) v -= C(a, j) * w[a];
-    w[j] = v / ljj;
-  }
+  face_direction<I>(neg);
   T* d = w_.dir;
-  for (int i = 0; i < n; ++i) d[i] = T(0);
-  for (int a = 0; a < r; ++a) {
-    if (w[a] != T(0)) axpy(w[a], Z(a), d, n);
-  }
   // confirm on P itself (d'Pd < 0), and orient d downhill: g = P x + q (A_W d = 0)
   T dpd = T(0);
   T gd = T(0);
@@ -1997,7 +2014,7 @@ Status SolverCore<T>::escape_along_direction(const ProblemView<T>& p, T cap) {
 // lower right block. O(n^2 + n (n - k)); counts as one step.
 template <typename T>
 template <int I>
-void SolverCore<T>::face_newton(const ProblemView<T>& p) {
+bool SolverCore<T>::face_newton(const ProblemView<T>& p) {
   const int n = n_;
   const int k = k_;
   const int r = n - k;
@@ -2022,6 +2039,33 @@ void SolverCore<T>::face_newton(const ProblemView<T>& p) {
   for (int i = 0; i < n; ++i) d[i] = T(0);
   for (int a = 0; a < r; ++a) vaxpy<I>(w[a], Z(a), d, n);
   (void)escape_along_direction<I>(p, T(1));
+  return true;
+}
+
+// A face with a flat direction (a pivot of C = Z'PZ within its threshold of 0, flat_col_):
+// along d = Z w (face_direction) the objective is linear to that threshold, and the proximal
+// iterations walk it at the rate |g'd| / D per outer iteration. If d descends beyond the
+// stationarity tolerance (g'd < -stat |g|'|d|), the step goes straight to the first row
+// outside W in its way (escape_along_direction), the next proximal centre. With no row in
+// the way nothing is claimed (d'Pd is zero only to the threshold) and the iterations go on.
+template <typename T>
+template <int I>
+bool SolverCore<T>::flat_face_step(const ProblemView<T>& p) {
+  const int n = n_;
+  face_direction<I>(flat_col_);
+  T* d = w_.dir;
+  T gd = T(0);
+  T gda = T(0);
+  for (int i = 0; i < n; ++i) {
+    const T gi = vdot<I>(p.P + static_cast<long>(i) * p.ldp, w_.x, n) + p.q[i];
+    gd += gi * d[i];
+    gda += tabs(gi * d[i]);
+  }
+  if (!(tabs(gd) > tols_.stat * gda)) return false;
+  if (gd > T(0)) {
+    for (int i = 0; i < n; ++i) d[i] = -d[i];
+  }
+  return escape_along_direction<I>(p, T(kInfinity)) == Status::kOptimal;
 }
 
 // Proximal-point outer iterations: minimize f(x) + 1/2 (x - x_c)' D (x - x_c) from x_c = the
@@ -2085,12 +2129,13 @@ Status SolverCore<T>::run_proximal(const ProblemView<T>& p, const Options& opt, 
       stable = 0;
       continue;
     }
-    if (convexified_ && !converged && stable >= 2 && face_definite_ && k_ < n) {
+    if (convexified_ && !converged && stable >= 2 && (face_definite_ || flat_col_ >= 0) && k_ < n) {
       if (iterations_ >= budget_) break;
       ++iterations_;
-      face_newton<I>(p);
-      stable = 0;
-      continue;
+      if (face_definite_ ? face_newton<I>(p) : flat_face_step<I>(p)) {
+        stable = 0;
+        continue;
+      }
     }
     if (converged) {
       st = Status::kOptimal;
