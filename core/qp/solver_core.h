@@ -120,13 +120,15 @@ class SolverCore {
   template <int I>
   bool negative_curvature(const ProblemView<T>& p);
   template <int I>
-  Status escape_along_direction(const ProblemView<T>& p, T cap);
+  Status escape_along_direction(const ProblemView<T>& p, T cap, bool need_row);
   bool face_definite_ = false;  ///< negative_curvature: every pivot of Z'PZ above its threshold
   int flat_col_ = -1;            ///< negative_curvature: the first flat pivot of Z'PZ (-1: none)
   template <int I>
   bool face_newton(const ProblemView<T>& p);
   template <int I>
   bool flat_face_step(const ProblemView<T>& p);
+  template <int I>
+  bool extrapolate_step(const ProblemView<T>& p);
   template <int I>
   void face_direction(int col);
   int n_implied_ = 0;         ///< rows marked kImplied in ws_pos (reset when a member drops)

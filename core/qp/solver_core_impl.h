@@ -1986,7 +1986,7 @@ bool SolverCore<T>::negative_curvature(const ProblemView<T>& p) {
 // unbounded below along d: kNonconvex, d the certificate. Counts as one step.
 template <typename T>
 template <int I>
-Status SolverCore<T>::escape_along_direction(const ProblemView<T>& p, T cap) {
+Status SolverCore<T>::escape_along_direction(const ProblemView<T>& p, T cap, bool need_row) {
   const int n = n_;
   const T* d = w_.dir;
   T tmin = cap;
@@ -1999,6 +1999,7 @@ Status SolverCore<T>::escape_along_direction(const ProblemView<T>& p, T cap) {
     if (ad > lim && upper_finite(p.u[i])) tmin = tmin < (p.u[i] - s) / ad ? tmin : tmax(T(0), (p.u[i] - s) / ad);
     if (ad < -lim && lower_finite(p.l[i])) tmin = tmin < (p.l[i] - s) / ad ? tmin : tmax(T(0), (p.l[i] - s) / ad);
   }
+  if (need_row && !(tmin < cap)) return Status::kNotSolved;
   if (!(tmin < T(kInfinity))) return Status::kNonconvex;
   for (int i = 0; i < n; ++i) w_.x_prox[i] = w_.x[i] + tmin * d[i];
   return Status::kOptimal;
@@ -2038,8 +2039,61 @@ bool SolverCore<T>::face_newton(const ProblemView<T>& p) {
   T* d = w_.dir;
   for (int i = 0; i < n; ++i) d[i] = T(0);
   for (int a = 0; a < r; ++a) vaxpy<I>(w[a], Z(a), d, n);
-  (void)escape_along_direction<I>(p, T(1));
+  (void)escape_along_direction<I>(p, T(1), false);
   return true;
+}
+
+// On a working set that held for the last outer iteration, the proximal steps repeat: along
+// a direction without curvature (an LP's edge) by the same s = x_{k+1} - x_k each time, so a
+// long edge (Klee-Minty's, 5^n long) costs |edge| / |s| outer iterations. The step is
+// extended instead: x + t s with t the minimizer of the objective along s
+// (-g's / s'Ps, g = P x + q; unbounded for s'Ps <= 0), stopped at the first row outside W
+// in the way (escape_along_direction), and the result becomes the next proximal centre (any
+// centre is valid; the objective falls and the point stays feasible for the rows the
+// ratio test saw). Nothing is done when s does not descend or nothing stops it (the
+// unbounded test judges that case). O(n^2 + m n); one step when taken.
+template <typename T>
+template <int I>
+bool SolverCore<T>::extrapolate_step(const ProblemView<T>& p) {
+  const int n = n_;
+  const int k = k_;
+  const int ld = w_.n_max;
+  T* s = w_.dir;
+  T* g = w_.z;
+  T* c = w_.tmp;
+  for (int i = 0; i < n; ++i) g[i] = vdot<I>(p.P + static_cast<long>(i) * p.ldp, w_.x, n) + p.q[i];
+  for (int a = k; a < n; ++a) c[a] = vdot<I>(w_.J + static_cast<long>(a) * ld, g, n);
+  for (int i = 0; i < n; ++i) s[i] = T(0);
+  for (int a = k; a < n; ++a) vaxpy<I>(-c[a], w_.J + static_cast<long>(a) * ld, s, n);
+  T gs = T(0);
+  T gsa = T(0);
+  T sps = T(0);
+  T spsa = T(0);
+  for (int i = 0; i < n; ++i) {
+    const T* Pi = p.P + static_cast<long>(i) * p.ldp;
+    gs += g[i] * s[i];
+    gsa += tabs(g[i] * s[i]);
+    sps += s[i] * vdot<I>(Pi, s, n);
+    spsa += tabs(s[i]) * vabs_dot<I>(Pi, s, n);
+  }
+  if (!(gs < -tols_.stat * gsa)) return false;
+  // curvature at the rounding level of s'Ps is none (its minimizer would be anywhere)
+  // Only along a direction without curvature (s'Ps at its rounding level): with curvature the
+  // objective's minimizer along s can be arbitrarily far (a recession direction mixed with a
+  // weakly curved one), and the proximal iterations converge on curved directions themselves.
+  if (sps > noise_eps(n) * spsa) return false;
+  T cap = T(kInfinity);
+  // and not to a row 1000 times farther than the point's own size: a far row would make the
+  // iterate's rounding, not the step, the size of the next steps (a recession direction then
+  // no longer passes its rounding-level test)
+  const T zs = natural_size(s, n);
+  if (!(zs > T(0))) return false;
+  cap = tmin(cap, T(1e3) * (natural_size(w_.x, n) + zs) / zs);
+  if (!(cap > T(1))) return false;  // no further than the proximal step itself went
+  // Only to a row: the minimizer along s of a small curvature (a semidefinite P's recession
+  // direction mixed with a weakly curved one) can be arbitrarily far; the proximal
+  // iterations handle curvature themselves. The check comes before x_prox is written.
+  return escape_along_direction<I>(p, cap, true) == Status::kOptimal;
 }
 
 // A face with a flat direction (a pivot of C = Z'PZ within its threshold of 0, flat_col_):
@@ -2065,7 +2119,7 @@ bool SolverCore<T>::flat_face_step(const ProblemView<T>& p) {
   if (gd > T(0)) {
     for (int i = 0; i < n; ++i) d[i] = -d[i];
   }
-  return escape_along_direction<I>(p, T(kInfinity)) == Status::kOptimal;
+  return escape_along_direction<I>(p, T(kInfinity), false) == Status::kOptimal;
 }
 
 // Proximal-point outer iterations: minimize f(x) + 1/2 (x - x_c)' D (x - x_c) from x_c = the
@@ -2107,9 +2161,10 @@ Status SolverCore<T>::run_proximal(const ProblemView<T>& p, const Options& opt, 
     }
     T res = prox_residual(p);
     int refined = 0;
-    if (res > T(0.5) * tols_.stat) {
+    if (res > T(0.5) * tols_.stat && res < T(1e4) * tols_.stat) {
       // near the fixed point the subproblem's own rounding can be what is left: one step of
-      // iterative refinement of it (counted), then the test again
+      // iterative refinement of it (counted), then the test again (far from it, 1e4 times the
+      // tolerance and more, the outer iterations themselves are what is missing)
       if (iterations_ >= budget_) break;
       ++iterations_;
       refined = 1;
@@ -2123,7 +2178,7 @@ Status SolverCore<T>::run_proximal(const ProblemView<T>& p, const Options& opt, 
     if (convexified_ && (converged || stable >= 2) && negative_curvature<I>(p)) {
       if (iterations_ >= budget_) break;
       ++iterations_;
-      st = escape_along_direction<I>(p, T(kInfinity));
+      st = escape_along_direction<I>(p, T(kInfinity), false);
       if (st != Status::kOptimal) break;
       st = Status::kMaxIterations;
       stable = 0;
@@ -2145,6 +2200,13 @@ Status SolverCore<T>::run_proximal(const ProblemView<T>& p, const Options& opt, 
     if (unbounded_direction(p, w_.dir)) {
       st = Status::kUnbounded;
       break;
+    }
+    if (!convexified_ && k_ < n) {
+      if (iterations_ >= budget_) break;
+      if (extrapolate_step<I>(p)) {
+        ++iterations_;
+        continue;
+      }
     }
     // Stalled on a fixed working set (slow linear convergence along directions of small
     // curvature): divide the proximal weights by 100 and refactor (at most 3 times,
