@@ -7,7 +7,8 @@
 //   printed. It fails on any wrong status (wrong-optimal, false-infeasible/unbounded/
 //   nonconvex, missing or invalid certificate), crash-or-NaN or over-iteration-bound verdict
 //   and on the harness's own checks; HQPCTL_QP_CAMPAIGN_STRICT=ON adds the agreement target
-//   (>= 99.9% agree), which core/qp does not meet yet (kInaccurate and kMaxIterations cases).
+//   (>= 99.9% agree), which core/qp does not meet (kInaccurate and kMaxIterations cases); at the
+//   full CI size each family must keep its measured agreement (floors in CiCampaign).
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -300,6 +301,27 @@ TEST(QpCampaign, CiCampaign) {
   LONGS_EQUAL(0, r.tally.total(Verdict::kInvalidCertificate));
   LONGS_EQUAL(0, r.tally.total(Verdict::kCrashOrNaN));
   LONGS_EQUAL(0, r.tally.total(Verdict::kOverIterationBound));
+  // What core/qp achieves on the CI set (1,200 cases per family, seed 1), as per-family floors
+  // a little below the measured agreement (README "Measured against core/qp"): a regression of
+  // a family's statuses fails here. Only at the full CI size (the sanitizer build's 150 cases
+  // per family are too few for percentages at this resolution).
+  if (opt.cases_per_family >= 1200) {
+    // family 1..9: ill_conditioned, lp_semidefinite, infeasible, scaling, unbounded, nonconvex,
+    // degenerate_lp, invalid_input, warm_start (measured: 100, 94.25, 99.83, 97.92, 99.50,
+    // 99.42, 96.08, 100, 100 %)
+    constexpr double kMinAgree[9] = {100.0, 93.5, 99.5, 97.0, 99.0, 99.0, 95.0, 100.0, 100.0};
+    for (const auto& [family, row] : r.tally.family) {
+      long cases = 0;
+      for (long v : row) cases += v;
+      const double agree = 100.0 * static_cast<double>(row[static_cast<int>(Verdict::kAgree)]) /
+                           static_cast<double>(cases);
+      if (family >= 1 && family <= 9 && agree < kMinAgree[family - 1]) {
+        std::printf("family %d: agree %.2f%% below its floor %.2f%%\n", family, agree, kMinAgree[family - 1]);
+        FAIL("a family's agreement fell below its floor");
+      }
+    }
+    CHECK_TRUE(static_cast<double>(r.tally.total(Verdict::kAgree)) >= 0.984 * static_cast<double>(r.tally.cases()));
+  }
 #if HQPCTL_QP_CAMPAIGN_STRICT
   CHECK_TRUE(static_cast<double>(r.tally.total(Verdict::kAgree)) >= 0.999 * static_cast<double>(r.tally.cases()));
 #endif
