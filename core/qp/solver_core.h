@@ -137,6 +137,7 @@ class SolverCore {
   int budget_ = 0;            ///< the one step budget of this solve (all paths, see README)
   int budget_override_ = -1;  ///< >= 0: the remaining budget, for the safety net's re-solves
   bool implied_reset_ = false;
+  T gap_scale(const ProblemView<T>& p, int pr, T b, T gsc) const;  // add_row: a dependent row's gap scale
   template <int I>
   T representation_error(const ProblemView<T>& p, int pr, int sign);
   template <int I>

@@ -1212,11 +1212,16 @@ Status SolverCore<T>::add_row(const ProblemView<T>& p, const Tols& t, int pr, in
         for (int j = 0; j < n; ++j) d[j] = -d[j];
         for (int j = 0; j < k_; ++j) r[j] = -r[j];
       }
+      // Implied when the gap is within the primal promise's tolerance for row p at x
+      // (gap_scale), so that every point of W's affine set meets the row as finalize
+      // measures it; sum_j |r_j b_j| counts only at its rounding level: two near-duplicate
+      // members give r_j ~ +-1e8 that cancel, and primal * sum_j |r_j b_j| would then excuse a
+      // violation of 0.25 on a row of size 4.
       // The gap is known only up to the representation error e = n_p - N r: r off by dr
       // (N dr = -e) moves sum_j r_j b_j by e'x_W for a point x_W of W's affine set, so a gap
       // within primal |terms| + sum_c |e_c x_c| is consistent (duplicate rows with r_j =
       // 1 + 5e-13 have a "gap" of 1e-9 relative that is only that error).
-      if (!(gap > t.primal * gsc) || !(gap > representation_error<I>(p, pr, sign))) {
+      if (!(gap > t.primal * gap_scale(p, pr, b, gsc)) || !(gap > representation_error<I>(p, pr, sign))) {
         w_.ws_pos[pr] = kImplied;
         ++n_implied_;
         return Status::kOptimal;
@@ -1278,6 +1283,15 @@ Status SolverCore<T>::add_row(const ProblemView<T>& p, const Tols& t, int pr, in
     u[drop] = T(0);
     drop_from_working_set<I>(drop);
   }
+}
+
+// The scale of a dependent row's gap (add_row): the primal promise's terms of row pr at x,
+// |b_p| + sum_j |a_pj x_j|, plus sum_j |r_j b_j| (gsc, with |b_p|) at its rounding level
+// (c n eps / primal of it: the computed gap's own rounding, expressed in units of primal).
+template <typename T>
+T SolverCore<T>::gap_scale(const ProblemView<T>& p, int pr, T b, T gsc) const {
+  const T own = tabs(b) + linalg::abs_dot(p.A + static_cast<long>(pr) * p.lda, w_.x, n_);
+  return own + noise_eps(n_) / tols_.primal * gsc;
 }
 
 // sum_c |e_c x_c| for e = n_p - N r (r = w_.r, the k_ members): the uncertainty of the gap
