@@ -2005,7 +2005,10 @@ Status SolverCore<T>::escape_along_direction(const ProblemView<T>& p, T cap, boo
   const T* d = w_.dir;
   T tmin = cap;
   for (int i = 0; i < p.m; ++i) {
-    if (w_.ws_pos[i] >= 0) continue;
+    // (an edge extension, need_row, also passes rows implied by W: dependent on it, A_i d = 0
+    // but for rounding, which at a degenerate vertex would stop it at t = 0; the subproblem
+    // from the new centre enforces every row)
+    if (w_.ws_pos[i] >= 0 || (need_row && w_.ws_pos[i] == kImplied)) continue;
     const T* a = p.A + static_cast<long>(i) * p.lda;
     const T ad = vdot<I>(a, d, n);
     const T lim = noise_eps(n) * vabs_dot<I>(a, d, n);
@@ -2013,7 +2016,7 @@ Status SolverCore<T>::escape_along_direction(const ProblemView<T>& p, T cap, boo
     if (ad > lim && upper_finite(p.u[i])) tmin = tmin < (p.u[i] - s) / ad ? tmin : tmax(T(0), (p.u[i] - s) / ad);
     if (ad < -lim && lower_finite(p.l[i])) tmin = tmin < (p.l[i] - s) / ad ? tmin : tmax(T(0), (p.l[i] - s) / ad);
   }
-  if (need_row && !(tmin < cap)) return Status::kNotSolved;
+  if (need_row && !(tmin < cap && tmin > T(0))) return Status::kNotSolved;
   if (!(tmin < T(kInfinity))) return Status::kNonconvex;
   for (int i = 0; i < n; ++i) w_.x_prox[i] = w_.x[i] + tmin * d[i];
   return Status::kOptimal;
@@ -2091,7 +2094,6 @@ bool SolverCore<T>::extrapolate_step(const ProblemView<T>& p) {
     spsa += tabs(s[i]) * vabs_dot<I>(Pi, s, n);
   }
   if (!(gs < -tols_.stat * gsa)) return false;
-  // curvature at the rounding level of s'Ps is none (its minimizer would be anywhere)
   // Only along a direction without curvature (s'Ps at its rounding level): with curvature the
   // objective's minimizer along s can be arbitrarily far (a recession direction mixed with a
   // weakly curved one), and the proximal iterations converge on curved directions themselves.

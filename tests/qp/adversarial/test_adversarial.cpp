@@ -307,9 +307,9 @@ TEST(QpCampaign, CiCampaign) {
   // per family are too few for percentages at this resolution).
   if (opt.cases_per_family >= 1200) {
     // family 1..9: ill_conditioned, lp_semidefinite, infeasible, scaling, unbounded, nonconvex,
-    // degenerate_lp, invalid_input, warm_start (measured: 100, 99.33, 99.92, 97.92, 99.50,
-    // 99.42, 96.08, 100, 100 %; all 99.13 %)
-    constexpr double kMinAgree[9] = {100.0, 99.0, 99.5, 97.5, 99.0, 99.0, 95.5, 100.0, 100.0};
+    // degenerate_lp, invalid_input, warm_start (measured: 100, 99.33, 99.92, 98.42, 99.50,
+    // 99.42, 100, 100, 100 %; all 99.62 %)
+    constexpr double kMinAgree[9] = {100.0, 99.0, 99.5, 98.0, 99.0, 99.0, 99.5, 100.0, 100.0};
     for (const auto& [family, row] : r.tally.family) {
       long cases = 0;
       for (long v : row) cases += v;
@@ -320,7 +320,7 @@ TEST(QpCampaign, CiCampaign) {
         FAIL("a family's agreement fell below its floor");
       }
     }
-    CHECK_TRUE(static_cast<double>(r.tally.total(Verdict::kAgree)) >= 0.99 * static_cast<double>(r.tally.cases()));
+    CHECK_TRUE(static_cast<double>(r.tally.total(Verdict::kAgree)) >= 0.995 * static_cast<double>(r.tally.cases()));
   }
 #if HQPCTL_QP_CAMPAIGN_STRICT
   CHECK_TRUE(static_cast<double>(r.tally.total(Verdict::kAgree)) >= 0.999 * static_cast<double>(r.tally.cases()));
