@@ -1292,13 +1292,16 @@ Status SolverCore<T>::add_row(const ProblemView<T>& p, const Tols& t, int pr, in
   }
 }
 
-// The scale of a dependent row's gap (add_row): the primal promise's terms of row pr at x,
-// |b_p| + sum_j |a_pj x_j|, plus sum_j |r_j b_j| (gsc, with |b_p|) at its rounding level
-// (c n eps / primal of it: the computed gap's own rounding, expressed in units of primal).
+// The scale of a dependent row's gap (add_row): the smaller of the primal promise's terms of
+// row pr at x, |b_p| + sum_j |a_pj x_j|, and gsc = |b_p| + sum_j |r_j b_j|, plus gsc at its
+// rounding level (c n eps / primal of it: the computed gap's own rounding, in units of primal).
+// The smaller, because each alone can be too large: gsc when near-duplicate members give
+// r_j ~ +-1e8 that cancel, the row's terms at x when x is a far intermediate iterate of the
+// dual method (|x| ~ 1e10 before the last rows are added).
 template <typename T>
 T SolverCore<T>::gap_scale(const ProblemView<T>& p, int pr, T b, T gsc) const {
   const T own = tabs(b) + linalg::abs_dot(p.A + static_cast<long>(pr) * p.lda, w_.x, n_);
-  return own + noise_eps(n_) / tols_.primal * gsc;
+  return tmin(own, gsc) + noise_eps(n_) / tols_.primal * gsc;
 }
 
 // sum_c |e_c x_c| for e = n_p - N r (r = w_.r, the k_ members): the uncertainty of the gap
