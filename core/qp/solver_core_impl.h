@@ -1229,12 +1229,6 @@ Status SolverCore<T>::add_row(const ProblemView<T>& p, const Tols& t, int pr, in
     }
     T t1 = inf;
     int drop = -1;
-    // A step t changes every multiplier by t r_j: steps that would overflow them (garbage
-    // multipliers of ~1e295 from a warm start at +-1e300) count as not blocking, as any
-    // finite sentinel would have them.
-    T rmax = T(0);
-    for (int j = 0; j < k_; ++j) rmax = tmax(rmax, tabs(r[j]));
-    const T tcap = std::numeric_limits<T>::max() / (T(4) * tmax(rmax, T(1)));
     for (int j = 0; j < k_; ++j) {
       if (w_.ws_eq[j]) continue;
       const int row = w_.ws_row[j];
@@ -1242,12 +1236,23 @@ Status SolverCore<T>::add_row(const ProblemView<T>& p, const Tols& t, int pr, in
         // u/r can only be <= t1 if u <= t1 r up to rounding: divide only then
         if (!(u[j] <= t1 * r[j] * ratio_slack)) continue;
         const T ratio = u[j] / r[j];
-        if (!(ratio <= tcap)) continue;
         // ties: the smaller row index leaves (a Bland-like rule against cycling)
         if (ratio < t1 || (ratio == t1 && drop >= 0 && row < w_.ws_row[drop])) {
           t1 = ratio;
           drop = j;
         }
+      }
+    }
+    // A step t changes every multiplier by t r_j: a step that would overflow them (garbage
+    // multipliers of ~1e295 from a warm start at +-1e300) counts as not blocking, as any
+    // finite sentinel would have it (t1 is the smallest ratio: none is below the cap then).
+    // Checked only beyond kInfinity (1e20), the ratio test's former sentinel.
+    if (drop >= 0 && t1 > T(kInfinity)) {
+      T rmax = T(1);
+      for (int j = 0; j < k_; ++j) rmax = tmax(rmax, tabs(r[j]));
+      if (!(t1 <= std::numeric_limits<T>::max() / (T(4) * rmax))) {
+        drop = -1;
+        t1 = inf;
       }
     }
     if (drop < 0 && dependent) {
