@@ -137,6 +137,7 @@ class SolverCore {
   int budget_ = 0;            ///< the one step budget of this solve (all paths, see README)
   int budget_override_ = -1;  ///< >= 0: the remaining budget, for the safety net's re-solves
   bool implied_reset_ = false;
+  int blocking_member(const Tols& t, T norm_p, T& t1) const;  // add_row's ratio test
   T gap_scale(const ProblemView<T>& p, int pr, T b, T gsc) const;  // add_row: a dependent row's gap scale
   template <int I>
   T representation_error(const ProblemView<T>& p, int pr, int sign);
@@ -186,6 +187,8 @@ class SolverCore {
   template <int I>
   Status subproblem(const ProblemView<T>& p, const T* qv, bool defer);
   T prox_residual(const ProblemView<T>& p);
+  template <int I>
+  bool reduce_prox_weights(const ProblemView<T>& p, const Options& opt, int& level);
   template <int I>
   Status run_proximal(const ProblemView<T>& p, const Options& opt, bool start_from_x, int budget);
   template <int I>

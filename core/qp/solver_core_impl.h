@@ -1171,11 +1171,7 @@ Status SolverCore<T>::add_row(const ProblemView<T>& p, const Tols& t, int pr, in
   T* d = w_.d;
   T* r = w_.r;
   T* u = w_.u;
-  // The ratio test's "nothing blocks" is IEEE infinity, not kInfinity (1e20): the multipliers
-  // of rows scaled by 1e-83 are ~1e83, and a finite sentinel would hide every such member from
-  // the ratio test (then a dependent row looks unblocked and its "certificate" does not cancel).
-  const T inf = std::numeric_limits<T>::infinity();
-  const T ratio_slack = T(1) + T(8) * std::numeric_limits<T>::epsilon();
+  const T inf = std::numeric_limits<T>::infinity();  // (blocking_member: why not kInfinity)
   const bool eq = p.l[pr] == p.u[pr];
   T b = bound_of(p, pr, sign);
   T sv = (sign > 0 ? w_.s[pr] : -w_.s[pr]) - b;  // <= 0 (up to rounding): violation of n'x >= b
@@ -1228,33 +1224,7 @@ Status SolverCore<T>::add_row(const ProblemView<T>& p, const Tols& t, int pr, in
       }
     }
     T t1 = inf;
-    int drop = -1;
-    for (int j = 0; j < k_; ++j) {
-      if (w_.ws_eq[j]) continue;
-      const int row = w_.ws_row[j];
-      if (r[j] * w_.row_norm[row] > t.r_tiny * norm_p) {
-        // u/r can only be <= t1 if u <= t1 r up to rounding: divide only then
-        if (!(u[j] <= t1 * r[j] * ratio_slack)) continue;
-        const T ratio = u[j] / r[j];
-        // ties: the smaller row index leaves (a Bland-like rule against cycling)
-        if (ratio < t1 || (ratio == t1 && drop >= 0 && row < w_.ws_row[drop])) {
-          t1 = ratio;
-          drop = j;
-        }
-      }
-    }
-    // A step t changes every multiplier by t r_j: a step that would overflow them (garbage
-    // multipliers of ~1e295 from a warm start at +-1e300) counts as not blocking, as any
-    // finite sentinel would have it (t1 is the smallest ratio: none is below the cap then).
-    // Checked only beyond kInfinity (1e20), the ratio test's former sentinel.
-    if (drop >= 0 && t1 > T(kInfinity)) {
-      T rmax = T(1);
-      for (int j = 0; j < k_; ++j) rmax = tmax(rmax, tabs(r[j]));
-      if (!(t1 <= std::numeric_limits<T>::max() / (T(4) * rmax))) {
-        drop = -1;
-        t1 = inf;
-      }
-    }
+    const int drop = blocking_member(t, norm_p, t1);
     if (drop < 0 && dependent) {
       // dependent, violated beyond the tolerance by every point of W, nothing can leave:
       // infeasible if {p} + W form a certificate that excludes every point of sensible size;
@@ -1307,6 +1277,47 @@ template <typename T>
 T SolverCore<T>::gap_scale(const ProblemView<T>& p, int pr, T b, T gsc) const {
   const T own = tabs(b) + linalg::abs_dot(p.A + static_cast<long>(pr) * p.lda, w_.x, n_);
   return tmin(own, gsc) + noise_eps(n_) / tols_.primal * gsc;
+}
+
+// add_row's ratio test: the inequality member that blocks the step first (smallest u_j / r_j
+// over r_j > 0 beyond r_tiny; ties to the smaller row index, a Bland-like rule against
+// cycling), its ratio in t1; -1 and t1 = IEEE infinity when none blocks. The "nothing blocks"
+// value is infinity, not kInfinity (1e20): the multipliers of rows scaled by 1e-83 are ~1e83,
+// and a finite sentinel would hide every such member (then a dependent row looks unblocked
+// and its "certificate" does not cancel). A step t changes every multiplier by t r_j: one that
+// would overflow them (garbage multipliers of ~1e295 from a warm start at +-1e300) counts as
+// not blocking (t1 is the smallest ratio: none is below the cap then); checked only beyond
+// 1e20.
+template <typename T>
+int SolverCore<T>::blocking_member(const Tols& t, T norm_p, T& t1) const {
+  const T* r = w_.r;
+  const T* u = w_.u;
+  const T inf = std::numeric_limits<T>::infinity();
+  const T ratio_slack = T(1) + T(8) * std::numeric_limits<T>::epsilon();
+  t1 = inf;
+  int drop = -1;
+  for (int j = 0; j < k_; ++j) {
+    if (w_.ws_eq[j]) continue;
+    const int row = w_.ws_row[j];
+    if (r[j] * w_.row_norm[row] > t.r_tiny * norm_p) {
+      // u/r can only be <= t1 if u <= t1 r up to rounding: divide only then
+      if (!(u[j] <= t1 * r[j] * ratio_slack)) continue;
+      const T ratio = u[j] / r[j];
+      if (ratio < t1 || (ratio == t1 && drop >= 0 && row < w_.ws_row[drop])) {
+        t1 = ratio;
+        drop = j;
+      }
+    }
+  }
+  if (drop >= 0 && t1 > T(kInfinity)) {
+    T rmax = T(1);
+    for (int j = 0; j < k_; ++j) rmax = tmax(rmax, tabs(r[j]));
+    if (!(t1 <= std::numeric_limits<T>::max() / (T(4) * rmax))) {
+      drop = -1;
+      t1 = inf;
+    }
+  }
+  return drop;
 }
 
 // sum_c |e_c x_c| for e = n_p - N r (r = w_.r, the k_ members): the uncertainty of the gap
@@ -2239,24 +2250,33 @@ Status SolverCore<T>::run_proximal(const ProblemView<T>& p, const Options& opt, 
         continue;
       }
     }
-    // Stalled on a fixed working set (slow linear convergence along directions of small
-    // curvature): divide the proximal weights by 100 and refactor (at most 3 times,
-    // O(n^3 + k n^2) each). If the smaller weights lose definiteness to rounding, go back.
     if (stable >= 3 && can_refine && !convexified_ && level < 4) {
-      const int keep = k_;
-      if (factorize<I>(p, opt, tols_, level + 1) == Status::kOptimal) {
-        ++level;
-      } else {
-        can_refine = false;
-        factorize<I>(p, opt, tols_, level);
-      }
-      readd_working_set<I>(p, keep, tols_);
+      can_refine = reduce_prox_weights<I>(p, opt, level);
       stable = 0;
     }
     for (int i = 0; i < n; ++i) xc[i] = w_.x[i];
   }
   budget_ = saved_budget;
   return st;
+}
+
+// Stalled on a fixed working set (slow linear convergence along directions of small
+// curvature): divide the proximal weights by 100 and refactor (run_proximal: at most 3 times,
+// O(n^3 + k n^2) each), re-adding the working set. If the smaller weights lose definiteness to
+// rounding, go back to the current level and return false (no further reductions).
+template <typename T>
+template <int I>
+bool SolverCore<T>::reduce_prox_weights(const ProblemView<T>& p, const Options& opt, int& level) {
+  const int keep = k_;
+  bool ok = true;
+  if (factorize<I>(p, opt, tols_, level + 1) == Status::kOptimal) {
+    ++level;
+  } else {
+    ok = false;
+    factorize<I>(p, opt, tols_, level);
+  }
+  readd_working_set<I>(p, keep, tols_);
+  return ok;
 }
 
 template <typename T>
