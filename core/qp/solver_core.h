@@ -120,13 +120,25 @@ class SolverCore {
   template <int I>
   bool negative_curvature(const ProblemView<T>& p);
   template <int I>
-  Status escape_along_direction(const ProblemView<T>& p);
+  Status escape_along_direction(const ProblemView<T>& p, T cap, bool need_row);
+  bool face_definite_ = false;  ///< negative_curvature: every pivot of Z'PZ above its threshold
+  int flat_col_ = -1;            ///< negative_curvature: the first flat pivot of Z'PZ (-1: none)
+  template <int I>
+  bool face_newton(const ProblemView<T>& p);
+  template <int I>
+  bool flat_face_step(const ProblemView<T>& p);
+  template <int I>
+  bool extrapolate_step(const ProblemView<T>& p);
+  template <int I>
+  void face_direction(int col);
   int n_implied_ = 0;         ///< rows marked kImplied in ws_pos (reset when a member drops)
   int n_eq_rows_ = 0;         ///< rows with l == u (validate, every solve)
   int n_zero_rows_ = 0;       ///< rows with a_i = 0 (check_matrices_and_row_norms, per P and A)
   int budget_ = 0;            ///< the one step budget of this solve (all paths, see README)
   int budget_override_ = -1;  ///< >= 0: the remaining budget, for the safety net's re-solves
   bool implied_reset_ = false;
+  int blocking_member(const Tols& t, T norm_p, T& t1) const;  // add_row's ratio test
+  T gap_scale(const ProblemView<T>& p, int pr, T b, T gsc) const;  // add_row: a dependent row's gap scale
   template <int I>
   T representation_error(const ProblemView<T>& p, int pr, int sign);
   template <int I>
@@ -175,6 +187,8 @@ class SolverCore {
   template <int I>
   Status subproblem(const ProblemView<T>& p, const T* qv, bool defer);
   T prox_residual(const ProblemView<T>& p);
+  template <int I>
+  bool reduce_prox_weights(const ProblemView<T>& p, const Options& opt, int& level);
   template <int I>
   Status run_proximal(const ProblemView<T>& p, const Options& opt, bool start_from_x, int budget);
   template <int I>

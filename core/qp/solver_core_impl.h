@@ -1171,8 +1171,7 @@ Status SolverCore<T>::add_row(const ProblemView<T>& p, const Tols& t, int pr, in
   T* d = w_.d;
   T* r = w_.r;
   T* u = w_.u;
-  const T inf = T(kInfinity);
-  const T ratio_slack = T(1) + T(8) * std::numeric_limits<T>::epsilon();
+  const T inf = std::numeric_limits<T>::infinity();  // (blocking_member: why not kInfinity)
   const bool eq = p.l[pr] == p.u[pr];
   T b = bound_of(p, pr, sign);
   T sv = (sign > 0 ? w_.s[pr] : -w_.s[pr]) - b;  // <= 0 (up to rounding): violation of n'x >= b
@@ -1209,32 +1208,23 @@ Status SolverCore<T>::add_row(const ProblemView<T>& p, const Tols& t, int pr, in
         for (int j = 0; j < n; ++j) d[j] = -d[j];
         for (int j = 0; j < k_; ++j) r[j] = -r[j];
       }
+      // Implied when the gap is within the primal promise's tolerance for row p at x
+      // (gap_scale), so that every point of W's affine set meets the row as finalize
+      // measures it; sum_j |r_j b_j| counts only at its rounding level: two near-duplicate
+      // members give r_j ~ +-1e8 that cancel, and primal * sum_j |r_j b_j| would then excuse a
+      // violation of 0.25 on a row of size 4.
       // The gap is known only up to the representation error e = n_p - N r: r off by dr
       // (N dr = -e) moves sum_j r_j b_j by e'x_W for a point x_W of W's affine set, so a gap
       // within primal |terms| + sum_c |e_c x_c| is consistent (duplicate rows with r_j =
       // 1 + 5e-13 have a "gap" of 1e-9 relative that is only that error).
-      if (!(gap > t.primal * gsc) || !(gap > representation_error<I>(p, pr, sign))) {
+      if (!(gap > t.primal * gap_scale(p, pr, b, gsc)) || !(gap > representation_error<I>(p, pr, sign))) {
         w_.ws_pos[pr] = kImplied;
         ++n_implied_;
         return Status::kOptimal;
       }
     }
     T t1 = inf;
-    int drop = -1;
-    for (int j = 0; j < k_; ++j) {
-      if (w_.ws_eq[j]) continue;
-      const int row = w_.ws_row[j];
-      if (r[j] * w_.row_norm[row] > t.r_tiny * norm_p) {
-        // u/r can only be <= t1 if u <= t1 r up to rounding: divide only then
-        if (!(u[j] <= t1 * r[j] * ratio_slack)) continue;
-        const T ratio = u[j] / r[j];
-        // ties: the smaller row index leaves (a Bland-like rule against cycling)
-        if (ratio < t1 || (ratio == t1 && drop >= 0 && row < w_.ws_row[drop])) {
-          t1 = ratio;
-          drop = j;
-        }
-      }
-    }
+    const int drop = blocking_member(t, norm_p, t1);
     if (drop < 0 && dependent) {
       // dependent, violated beyond the tolerance by every point of W, nothing can leave:
       // infeasible if {p} + W form a certificate that excludes every point of sensible size;
@@ -1250,9 +1240,8 @@ Status SolverCore<T>::add_row(const ProblemView<T>& p, const Tols& t, int pr, in
     ++iterations_;
     // (sv <= 0 in exact arithmetic; a step is never taken backwards)
     const T t2 = dependent ? inf : tmax(T(0), -sv / nd2);
-    // Nothing blocks (drop < 0): the full step, however long. t1 = inf is only the finite
-    // sentinel kInfinity, which a huge t2 (a row with a tiny but independent J'n, e.g. a
-    // projected row at rounding level) exceeds; the partial step would then drop member -1.
+    // Nothing blocks (drop < 0): the full step, however long (t2 may exceed any finite
+    // sentinel: a row with a tiny but independent J'n, e.g. a projected row at rounding level).
     const bool full = !dependent && (drop < 0 || t2 <= t1);
     const T step = full ? t2 : t1;
     if (!dependent) {
@@ -1276,6 +1265,59 @@ Status SolverCore<T>::add_row(const ProblemView<T>& p, const Tols& t, int pr, in
     u[drop] = T(0);
     drop_from_working_set<I>(drop);
   }
+}
+
+// The scale of a dependent row's gap (add_row): the smaller of the primal promise's terms of
+// row pr at x, |b_p| + sum_j |a_pj x_j|, and gsc = |b_p| + sum_j |r_j b_j|, plus gsc at its
+// rounding level (c n eps / primal of it: the computed gap's own rounding, in units of primal).
+// The smaller, because each alone can be too large: gsc when near-duplicate members give
+// r_j ~ +-1e8 that cancel, the row's terms at x when x is a far intermediate iterate of the
+// dual method (|x| ~ 1e10 before the last rows are added).
+template <typename T>
+T SolverCore<T>::gap_scale(const ProblemView<T>& p, int pr, T b, T gsc) const {
+  const T own = tabs(b) + linalg::abs_dot(p.A + static_cast<long>(pr) * p.lda, w_.x, n_);
+  return tmin(own, gsc) + noise_eps(n_) / tols_.primal * gsc;
+}
+
+// add_row's ratio test: the inequality member that blocks the step first (smallest u_j / r_j
+// over r_j > 0 beyond r_tiny; ties to the smaller row index, a Bland-like rule against
+// cycling), its ratio in t1; -1 and t1 = IEEE infinity when none blocks. The "nothing blocks"
+// value is infinity, not kInfinity (1e20): the multipliers of rows scaled by 1e-83 are ~1e83,
+// and a finite sentinel would hide every such member (then a dependent row looks unblocked
+// and its "certificate" does not cancel). A step t changes every multiplier by t r_j: one that
+// would overflow them (garbage multipliers of ~1e295 from a warm start at +-1e300) counts as
+// not blocking (t1 is the smallest ratio: none is below the cap then); checked only beyond
+// 1e20.
+template <typename T>
+int SolverCore<T>::blocking_member(const Tols& t, T norm_p, T& t1) const {
+  const T* r = w_.r;
+  const T* u = w_.u;
+  const T inf = std::numeric_limits<T>::infinity();
+  const T ratio_slack = T(1) + T(8) * std::numeric_limits<T>::epsilon();
+  t1 = inf;
+  int drop = -1;
+  for (int j = 0; j < k_; ++j) {
+    if (w_.ws_eq[j]) continue;
+    const int row = w_.ws_row[j];
+    if (r[j] * w_.row_norm[row] > t.r_tiny * norm_p) {
+      // u/r can only be <= t1 if u <= t1 r up to rounding: divide only then
+      if (!(u[j] <= t1 * r[j] * ratio_slack)) continue;
+      const T ratio = u[j] / r[j];
+      if (ratio < t1 || (ratio == t1 && drop >= 0 && row < w_.ws_row[drop])) {
+        t1 = ratio;
+        drop = j;
+      }
+    }
+  }
+  if (drop >= 0 && t1 > T(kInfinity)) {
+    T rmax = T(1);
+    for (int j = 0; j < k_; ++j) rmax = tmax(rmax, tabs(r[j]));
+    if (!(t1 <= std::numeric_limits<T>::max() / (T(4) * rmax))) {
+      drop = -1;
+      t1 = inf;
+    }
+  }
+  return drop;
 }
 
 // sum_c |e_c x_c| for e = n_p - N r (r = w_.r, the k_ members): the uncertainty of the gap
@@ -1386,11 +1428,14 @@ void SolverCore<T>::write_farkas(const ProblemView<T>& p) {
 // ------------------------------------------------------------------------------------------
 // Unboundedness certificate: P d ~ 0, q'd < 0, A d inside the recession cone of the bounds.
 // ------------------------------------------------------------------------------------------
-// A direction d certifies unboundedness when, at the rounding level of its own terms,
-// P d = 0, q'd < 0, and A d lies in the
-// recession cone of the finite bounds: then x + t d stays feasible and the objective falls
-// linearly without bound. Rounding level (8 n eps), not a looser tolerance: a definite P with
-// a tiny eigenvalue (1e-12 relative) has a finite minimizer, however far.
+// A direction d certifies unboundedness when, at the rounding level (8 n eps) of its own terms
+// plus d's size in natural units (Z_d = max_k |d_k| / dv_k times max_k |P_ik| dv_k, or
+// max_j |a_ij| dv_j: a component of P d or A d whose terms all vanish, as a row of P that
+// meets d only in its rounding-level components, is judged against d's size, not against that
+// rounding), P d = 0, q'd < 0, and A d lies in the recession cone of the finite bounds: then
+// x + t d stays feasible and the objective falls linearly without bound. Rounding level, not
+// a looser tolerance: a definite P with a tiny eigenvalue (1e-12 relative) has a finite
+// minimizer, however far. Needs the natural units (proximal mode: formed by factorize).
 template <typename T>
 bool SolverCore<T>::unbounded_direction(const ProblemView<T>& p, const T* dir) const {
   const int n = p.n;
@@ -1400,15 +1445,16 @@ bool SolverCore<T>::unbounded_direction(const ProblemView<T>& p, const T* dir) c
   if (!(dmax_abs > T(0))) return false;
   const T qd = dot(p.q, dir, n);
   if (!(qd < -lev * linalg::abs_dot(p.q, dir, n))) return false;
+  const T zd = natural_size(dir, n);
   for (int i = 0; i < n; ++i) {
     const T* Pi = p.P + static_cast<long>(i) * p.ldp;
     const T pd = dot(Pi, dir, n);
-    if (tabs(pd) > lev * linalg::abs_dot(Pi, dir, n)) return false;
+    if (tabs(pd) > lev * (linalg::abs_dot(Pi, dir, n) + zd * w_.pmax[i])) return false;
   }
   for (int i = 0; i < p.m; ++i) {
     const T* a = p.A + static_cast<long>(i) * p.lda;
     const T ad = dot(a, dir, n);
-    const T lim = lev * linalg::abs_dot(a, dir, n);
+    const T lim = lev * (linalg::abs_dot(a, dir, n) + zd * w_.amax[i]);
     if (lower_finite(p.l[i]) && ad < -lim) return false;
     if (upper_finite(p.u[i]) && ad > lim) return false;
   }
@@ -1873,6 +1919,35 @@ T SolverCore<T>::prox_residual(const ProblemView<T>& p) {
   return worst;
 }
 
+// d = Z w with w = [-L11^-T l; 1; 0] for column c of C = Z'PZ as negative_curvature factored
+// it (L11 its first c columns, l row c of them): w'Cw is column c's pivot (negative: a
+// direction of negative curvature; ~0: a flat one). Zeroed (flat) columns of L11 give w_j = 0.
+// Written to w_.dir; O((n - k)^2 + n (n - k)).
+template <typename T>
+template <int I>
+void SolverCore<T>::face_direction(int col) {
+  const int n = n_;
+  const int k = k_;
+  const int r = n - k;
+  const int ld = w_.n_max;
+  auto C = [&](int a, int b) -> T { return w_.R[static_cast<long>(k + a) + static_cast<long>(k + b) * ld]; };
+  T* w = w_.tmp;
+  for (int a = 0; a < r; ++a) w[a] = T(0);
+  w[col] = T(1);
+  for (int j = col - 1; j >= 0; --j) {
+    const T ljj = C(j, j);
+    if (ljj == T(0)) continue;
+    T v = -C(col, j);
+    for (int a = j + 1; a < col; ++a) v -= C(a, j) * w[a];
+    w[j] = v / ljj;
+  }
+  T* d = w_.dir;
+  for (int i = 0; i < n; ++i) d[i] = T(0);
+  for (int a = 0; a < r; ++a) {
+    if (w[a] != T(0)) vaxpy<I>(w[a], w_.J + static_cast<long>(k + a) * ld, d, n);
+  }
+}
+
 // The reduced Hessian on the working set: Z = J(:, k..n-1) spans the null space of W's
 // normals with Z'(P + D)Z = I, so Z'PZ = I - Z'DZ =: C ((n-k)^2, built in the unused lower
 // right block of R's storage). A Cholesky of C with a pivot below -1e-8 (C is I-scaled: that
@@ -1901,6 +1976,8 @@ bool SolverCore<T>::negative_curvature(const ProblemView<T>& p) {
   }
   int neg = -1;
   T negpiv = T(0);
+  face_definite_ = true;
+  flat_col_ = -1;
   for (int c = 0; c < r && neg < 0; ++c) {
     T piv = C(c, c);
     for (int j = 0; j < c; ++j) piv -= C(c, j) * C(c, j);
@@ -1910,6 +1987,8 @@ bool SolverCore<T>::negative_curvature(const ProblemView<T>& p) {
       break;
     }
     if (piv <= tau) {  // flat: no curvature to factor, the column leaves the factor
+      face_definite_ = false;
+      if (flat_col_ < 0) flat_col_ = c;
       for (int a = c; a < r; ++a) C(a, c) = T(0);
       continue;
     }
@@ -1922,23 +2001,10 @@ bool SolverCore<T>::negative_curvature(const ProblemView<T>& p) {
     }
   }
   if (neg < 0) return false;
+  face_definite_ = false;
   (void)negpiv;
-  // w = [-L11^-T l; 1; 0]: w'Cw = the negative pivot (zero columns of L11 give w_j = 0)
-  T* w = w_.tmp;
-  for (int a = 0; a < r; ++a) w[a] = T(0);
-  w[neg] = T(1);
-  for (int j = neg - 1; j >= 0; --j) {
-    const T ljj = C(j, j);
-    if (ljj == T(0)) continue;
-    T v = -C(neg, j);
-    for (int a = j + 1; a < neg; ++a) v -= C(a, j) * w[a];
-    w[j] = v / ljj;
-  }
+  face_direction<I>(neg);
   T* d = w_.dir;
-  for (int i = 0; i < n; ++i) d[i] = T(0);
-  for (int a = 0; a < r; ++a) {
-    if (w[a] != T(0)) axpy(w[a], Z(a), d, n);
-  }
   // confirm on P itself (d'Pd < 0), and orient d downhill: g = P x + q (A_W d = 0)
   T dpd = T(0);
   T gd = T(0);
@@ -1960,12 +2026,15 @@ bool SolverCore<T>::negative_curvature(const ProblemView<T>& p) {
 // unbounded below along d: kNonconvex, d the certificate. Counts as one step.
 template <typename T>
 template <int I>
-Status SolverCore<T>::escape_along_direction(const ProblemView<T>& p) {
+Status SolverCore<T>::escape_along_direction(const ProblemView<T>& p, T cap, bool need_row) {
   const int n = n_;
   const T* d = w_.dir;
-  T tmin = T(kInfinity);
+  T tmin = cap;
   for (int i = 0; i < p.m; ++i) {
-    if (w_.ws_pos[i] >= 0) continue;
+    // (an edge extension, need_row, also passes rows implied by W: dependent on it, A_i d = 0
+    // but for rounding, which at a degenerate vertex would stop it at t = 0; the subproblem
+    // from the new centre enforces every row)
+    if (w_.ws_pos[i] >= 0 || (need_row && w_.ws_pos[i] == kImplied)) continue;
     const T* a = p.A + static_cast<long>(i) * p.lda;
     const T ad = vdot<I>(a, d, n);
     const T lim = noise_eps(n) * vabs_dot<I>(a, d, n);
@@ -1973,9 +2042,126 @@ Status SolverCore<T>::escape_along_direction(const ProblemView<T>& p) {
     if (ad > lim && upper_finite(p.u[i])) tmin = tmin < (p.u[i] - s) / ad ? tmin : tmax(T(0), (p.u[i] - s) / ad);
     if (ad < -lim && lower_finite(p.l[i])) tmin = tmin < (p.l[i] - s) / ad ? tmin : tmax(T(0), (p.l[i] - s) / ad);
   }
+  if (need_row && !(tmin < cap && tmin > T(0))) return Status::kNotSolved;
   if (!(tmin < T(kInfinity))) return Status::kNonconvex;
   for (int i = 0; i < n; ++i) w_.x_prox[i] = w_.x[i] + tmin * d[i];
   return Status::kOptimal;
+}
+
+// The working set's face is strictly convex (negative_curvature found every pivot of
+// C = Z'PZ above its threshold, face_definite_), but the proximal iterations approach its
+// minimizer only at the rate D / (lambda + D) per outer iteration, and convexified weights
+// are as large as P's own entries (a rate near 1). The face's minimizer is one Newton step
+// away: w = -C^-1 Z'g (g = P x + q; A_W Z = 0, so W's rows and multipliers drop out), taken
+// as far as the first row outside W allows (escape_along_direction, capped at the full step)
+// and made the next proximal centre. Uses C's factor as negative_curvature left it in R's
+// lower right block. O(n^2 + n (n - k)); counts as one step.
+template <typename T>
+template <int I>
+bool SolverCore<T>::face_newton(const ProblemView<T>& p) {
+  const int n = n_;
+  const int k = k_;
+  const int r = n - k;
+  const int ld = w_.n_max;
+  auto C = [&](int a, int b) -> T { return w_.R[static_cast<long>(k + a) + static_cast<long>(k + b) * ld]; };
+  auto Z = [&](int a) { return w_.J + static_cast<long>(k + a) * ld; };
+  T* g = w_.z;
+  T* w = w_.tmp;
+  for (int i = 0; i < n; ++i) g[i] = vdot<I>(p.P + static_cast<long>(i) * p.ldp, w_.x, n) + p.q[i];
+  for (int a = 0; a < r; ++a) w[a] = -vdot<I>(Z(a), g, n);
+  for (int a = 0; a < r; ++a) {  // L y = -Z'g
+    T v = w[a];
+    for (int b = 0; b < a; ++b) v -= C(a, b) * w[b];
+    w[a] = v / C(a, a);
+  }
+  for (int a = r - 1; a >= 0; --a) {  // L' w = y
+    T v = w[a];
+    for (int b = a + 1; b < r; ++b) v -= C(b, a) * w[b];
+    w[a] = v / C(a, a);
+  }
+  T* d = w_.dir;
+  for (int i = 0; i < n; ++i) d[i] = T(0);
+  for (int a = 0; a < r; ++a) vaxpy<I>(w[a], Z(a), d, n);
+  (void)escape_along_direction<I>(p, T(1), false);
+  return true;
+}
+
+// On a working set that held for the last outer iteration, the proximal steps repeat: along
+// a direction without curvature (an LP's edge) by the same s = x_{k+1} - x_k each time, so a
+// long edge (Klee-Minty's, 5^n long) costs |edge| / |s| outer iterations. The step is
+// extended instead: x + t s with t the minimizer of the objective along s
+// (-g's / s'Ps, g = P x + q; unbounded for s'Ps <= 0), stopped at the first row outside W
+// in the way (escape_along_direction), and the result becomes the next proximal centre (any
+// centre is valid; the objective falls and the point stays feasible for the rows the
+// ratio test saw). Nothing is done when s does not descend or nothing stops it (the
+// unbounded test judges that case). O(n^2 + m n); one step when taken.
+template <typename T>
+template <int I>
+bool SolverCore<T>::extrapolate_step(const ProblemView<T>& p) {
+  const int n = n_;
+  const int k = k_;
+  const int ld = w_.n_max;
+  T* s = w_.dir;
+  T* g = w_.z;
+  T* c = w_.tmp;
+  for (int i = 0; i < n; ++i) g[i] = vdot<I>(p.P + static_cast<long>(i) * p.ldp, w_.x, n) + p.q[i];
+  for (int a = k; a < n; ++a) c[a] = vdot<I>(w_.J + static_cast<long>(a) * ld, g, n);
+  for (int i = 0; i < n; ++i) s[i] = T(0);
+  for (int a = k; a < n; ++a) vaxpy<I>(-c[a], w_.J + static_cast<long>(a) * ld, s, n);
+  T gs = T(0);
+  T gsa = T(0);
+  T sps = T(0);
+  T spsa = T(0);
+  for (int i = 0; i < n; ++i) {
+    const T* Pi = p.P + static_cast<long>(i) * p.ldp;
+    gs += g[i] * s[i];
+    gsa += tabs(g[i] * s[i]);
+    sps += s[i] * vdot<I>(Pi, s, n);
+    spsa += tabs(s[i]) * vabs_dot<I>(Pi, s, n);
+  }
+  if (!(gs < -tols_.stat * gsa)) return false;
+  // Only along a direction without curvature (s'Ps at its rounding level): with curvature the
+  // objective's minimizer along s can be arbitrarily far (a recession direction mixed with a
+  // weakly curved one), and the proximal iterations converge on curved directions themselves.
+  if (sps > noise_eps(n) * spsa) return false;
+  T cap = T(kInfinity);
+  // and not to a row 1000 times farther than the point's own size: a far row would make the
+  // iterate's rounding, not the step, the size of the next steps (a recession direction then
+  // no longer passes its rounding-level test)
+  const T zs = natural_size(s, n);
+  if (!(zs > T(0))) return false;
+  cap = tmin(cap, T(1e3) * (natural_size(w_.x, n) + zs) / zs);
+  if (!(cap > T(1))) return false;  // no further than the proximal step itself went
+  // Only to a row: the minimizer along s of a small curvature (a semidefinite P's recession
+  // direction mixed with a weakly curved one) can be arbitrarily far; the proximal
+  // iterations handle curvature themselves. The check comes before x_prox is written.
+  return escape_along_direction<I>(p, cap, true) == Status::kOptimal;
+}
+
+// A face with a flat direction (a pivot of C = Z'PZ within its threshold of 0, flat_col_):
+// along d = Z w (face_direction) the objective is linear to that threshold, and the proximal
+// iterations walk it at the rate |g'd| / D per outer iteration. If d descends beyond the
+// stationarity tolerance (g'd < -stat |g|'|d|), the step goes straight to the first row
+// outside W in its way (escape_along_direction), the next proximal centre. With no row in
+// the way nothing is claimed (d'Pd is zero only to the threshold) and the iterations go on.
+template <typename T>
+template <int I>
+bool SolverCore<T>::flat_face_step(const ProblemView<T>& p) {
+  const int n = n_;
+  face_direction<I>(flat_col_);
+  T* d = w_.dir;
+  T gd = T(0);
+  T gda = T(0);
+  for (int i = 0; i < n; ++i) {
+    const T gi = vdot<I>(p.P + static_cast<long>(i) * p.ldp, w_.x, n) + p.q[i];
+    gd += gi * d[i];
+    gda += tabs(gi * d[i]);
+  }
+  if (!(tabs(gd) > tols_.stat * gda)) return false;
+  if (gd > T(0)) {
+    for (int i = 0; i < n; ++i) d[i] = -d[i];
+  }
+  return escape_along_direction<I>(p, T(kInfinity), false) == Status::kOptimal;
 }
 
 // Proximal-point outer iterations: minimize f(x) + 1/2 (x - x_c)' D (x - x_c) from x_c = the
@@ -2017,9 +2203,10 @@ Status SolverCore<T>::run_proximal(const ProblemView<T>& p, const Options& opt, 
     }
     T res = prox_residual(p);
     int refined = 0;
-    if (res > T(0.5) * tols_.stat) {
+    if (res > T(0.5) * tols_.stat && res < T(1e4) * tols_.stat) {
       // near the fixed point the subproblem's own rounding can be what is left: one step of
-      // iterative refinement of it (counted), then the test again
+      // iterative refinement of it (counted), then the test again (far from it, 1e4 times the
+      // tolerance and more, the outer iterations themselves are what is missing)
       if (iterations_ >= budget_) break;
       ++iterations_;
       refined = 1;
@@ -2033,11 +2220,19 @@ Status SolverCore<T>::run_proximal(const ProblemView<T>& p, const Options& opt, 
     if (convexified_ && (converged || stable >= 2) && negative_curvature<I>(p)) {
       if (iterations_ >= budget_) break;
       ++iterations_;
-      st = escape_along_direction<I>(p);
+      st = escape_along_direction<I>(p, T(kInfinity), false);
       if (st != Status::kOptimal) break;
       st = Status::kMaxIterations;
       stable = 0;
       continue;
+    }
+    if (convexified_ && !converged && stable >= 2 && (face_definite_ || flat_col_ >= 0) && k_ < n) {
+      if (iterations_ >= budget_) break;
+      ++iterations_;
+      if (face_definite_ ? face_newton<I>(p) : flat_face_step<I>(p)) {
+        stable = 0;
+        continue;
+      }
     }
     if (converged) {
       st = Status::kOptimal;
@@ -2048,24 +2243,40 @@ Status SolverCore<T>::run_proximal(const ProblemView<T>& p, const Options& opt, 
       st = Status::kUnbounded;
       break;
     }
-    // Stalled on a fixed working set (slow linear convergence along directions of small
-    // curvature): divide the proximal weights by 100 and refactor (at most 3 times,
-    // O(n^3 + k n^2) each). If the smaller weights lose definiteness to rounding, go back.
-    if (stable >= 3 && can_refine && !convexified_ && level < 4) {
-      const int keep = k_;
-      if (factorize<I>(p, opt, tols_, level + 1) == Status::kOptimal) {
-        ++level;
-      } else {
-        can_refine = false;
-        factorize<I>(p, opt, tols_, level);
+    if (!convexified_ && k_ < n) {
+      if (iterations_ >= budget_) break;
+      if (extrapolate_step<I>(p)) {
+        ++iterations_;
+        continue;
       }
-      readd_working_set<I>(p, keep, tols_);
+    }
+    if (stable >= 3 && can_refine && !convexified_ && level < 4) {
+      can_refine = reduce_prox_weights<I>(p, opt, level);
       stable = 0;
     }
     for (int i = 0; i < n; ++i) xc[i] = w_.x[i];
   }
   budget_ = saved_budget;
   return st;
+}
+
+// Stalled on a fixed working set (slow linear convergence along directions of small
+// curvature): divide the proximal weights by 100 and refactor (run_proximal: at most 3 times,
+// O(n^3 + k n^2) each), re-adding the working set. If the smaller weights lose definiteness to
+// rounding, go back to the current level and return false (no further reductions).
+template <typename T>
+template <int I>
+bool SolverCore<T>::reduce_prox_weights(const ProblemView<T>& p, const Options& opt, int& level) {
+  const int keep = k_;
+  bool ok = true;
+  if (factorize<I>(p, opt, tols_, level + 1) == Status::kOptimal) {
+    ++level;
+  } else {
+    ok = false;
+    factorize<I>(p, opt, tols_, level);
+  }
+  readd_working_set<I>(p, keep, tols_);
+  return ok;
 }
 
 template <typename T>
