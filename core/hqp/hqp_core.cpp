@@ -276,6 +276,9 @@ void HqpCore<T>::store_working_set(int slot, LevelPath path, const qp::ProblemVi
                                    qp::Status st, const qp::ResultView<T>& r) {
   qp::ActiveState* ws = w_.ws + slot * w_.mi_max;
   if (st == qp::Status::kOptimal && r.active != nullptr) {
+    // ws points into the capacity template's storage (never null; the analyzer cannot see
+    // that through the size-erased workspace).
+    // NOLINTNEXTLINE(clang-analyzer-core.NullDereference)
     for (int i = 0; i < p.m; ++i) ws[i] = r.active[i];
     w_.ws_m[slot] = p.m;
     w_.ws_n[slot] = p.n;

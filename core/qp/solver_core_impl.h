@@ -1788,7 +1788,10 @@ void SolverCore<T>::readd_working_set(const ProblemView<T>& p, int old_k, const 
 // the derivation is cheaper than the comparison.
 template <typename T>
 void SolverCore<T>::derive_tolerances(const Options& opt) {
+  // Padding bytes can only make equal Options compare unequal (one derivation more), never the
+  // reverse, so comparing the representation is safe here.
   const bool derive = sizeof(T) >= sizeof(double) || !tols_set_ ||
+                      // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison)
                       std::memcmp(&opt, &tols_for_, sizeof(Options)) != 0;
   if (!derive) return;
   tols_.primal = T(dmax(opt.primal_tol, Floor<T>::primal));

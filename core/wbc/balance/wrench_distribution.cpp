@@ -47,7 +47,9 @@ struct RowWriter {
   bool changed = false;
 
   void put(T* dst, T v) {
-    if (std::memcmp(dst, &v, sizeof(T)) != 0) {
+    // Bits, not values: -0 vs +0 or a NaN payload is a change too, since "unchanged" lets the
+    // QP reuse its factorization of exactly these bits.
+    if (std::memcmp(dst, &v, sizeof(T)) != 0) {  // NOLINT(bugprone-suspicious-memory-comparison)
       changed = true;
       *dst = v;
     }
