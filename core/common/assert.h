@@ -39,8 +39,7 @@ inline void set_assert_handler(AssertHandler handler) { detail::g_assert_handler
 inline AssertHandler assert_handler() { return detail::g_assert_handler; }
 
 /// Called by HQPCTL_ASSERT on failure.
-[[gnu::cold, gnu::noinline]] inline void assert_failed(const char* file, int line,
-                                                       const char* expression) {
+[[gnu::cold, gnu::noinline]] inline void assert_failed(const char* file, int line, const char* expression) {
   if (detail::g_assert_handler != nullptr) {
     detail::g_assert_handler(file, line, expression);
     return;
@@ -56,8 +55,7 @@ inline AssertHandler assert_handler() { return detail::g_assert_handler; }
 }  // namespace hqpctl
 
 #if HQPCTL_ASSERT_ENABLED
-#define HQPCTL_ASSERT(cond) \
-  ((cond) ? static_cast<void>(0) : ::hqpctl::assert_failed(__FILE__, __LINE__, #cond))
+#define HQPCTL_ASSERT(cond) ((cond) ? static_cast<void>(0) : ::hqpctl::assert_failed(__FILE__, __LINE__, #cond))
 #else
 #define HQPCTL_ASSERT(cond) static_cast<void>(0)
 #endif

@@ -7,10 +7,14 @@ namespace hqpctl::estimation {
 
 const char* to_string(EstimatorStatus s) {
   switch (s) {
-    case EstimatorStatus::kOk: return "ok";
-    case EstimatorStatus::kInvalidInput: return "invalid input";
-    case EstimatorStatus::kNotInitialized: return "not initialized";
-    case EstimatorStatus::kDiverged: return "diverged";
+    case EstimatorStatus::kOk:
+      return "ok";
+    case EstimatorStatus::kInvalidInput:
+      return "invalid input";
+    case EstimatorStatus::kNotInitialized:
+      return "not initialized";
+    case EstimatorStatus::kDiverged:
+      return "diverged";
   }
   return "unknown";
 }

@@ -41,8 +41,8 @@ const char* to_string(EstimatorStatus s);
 
 template <typename T>
 struct EstimatorOptions {
-  T ground_height = T(0);          ///< m, world z of the (flat) ground
-  T gravity = T(9.81);             ///< m/s^2, along -z
+  T ground_height = T(0);  ///< m, world z of the (flat) ground
+  T gravity = T(9.81);     ///< m/s^2, along -z
   // Attitude filter gains on the gravity error: proportional (1/s) and integral (bias, 1/s^2).
   // The error dynamics are second order, e'' + kp e' + ki e = 0: kp = 2, ki = 0.5 give a time
   // constant of ~1 s for a start-up tilt and ~4 s for the gyroscope bias, while keeping a push's
@@ -55,21 +55,21 @@ struct EstimatorOptions {
   // Time constant of the low-pass on the base acceleration removed from the accelerometer.
   T accel_filter_tau = T(0.005);
   // Noise densities (continuous time, per sqrt(s)) and measurement deviations.
-  T accel_noise = T(0.5);           ///< m/s^2 / sqrt(Hz), drives v
-  T position_noise = T(1e-3);       ///< m / sqrt(s) on p (model error)
-  T stance_foot_noise = T(2e-3);    ///< m / sqrt(s): a stance foot creeps this much at most
-  T swing_foot_noise = T(10.0);     ///< m / sqrt(s): a swing foot can be anywhere
+  T accel_noise = T(0.5);                ///< m/s^2 / sqrt(Hz), drives v
+  T position_noise = T(1e-3);            ///< m / sqrt(s) on p (model error)
+  T stance_foot_noise = T(2e-3);         ///< m / sqrt(s): a stance foot creeps this much at most
+  T swing_foot_noise = T(10.0);          ///< m / sqrt(s): a swing foot can be anywhere
   T kinematic_position_sigma = T(3e-3);  ///< m, f_i - p = R r_i
   T kinematic_velocity_sigma = T(0.01);  ///< m/s, v = -R (w x r_i + rdot_i)
-  T foot_height_sigma = T(2e-3);    ///< m, foot on the ground
+  T foot_height_sigma = T(2e-3);         ///< m, foot on the ground
 };
 
 /// One sample: IMU and kinematics at the same instant.
 template <typename T, int MaxFeet>
 struct EstimatorInput {
-  Eigen::Matrix<T, 3, 1> gyro = Eigen::Matrix<T, 3, 1>::Zero();   ///< rad/s, base axes
-  Eigen::Matrix<T, 3, 1> accel = Eigen::Matrix<T, 3, 1>::Zero();  ///< specific force, m/s^2, base axes
-  Eigen::Matrix<T, 3, MaxFeet> foot_rel = Eigen::Matrix<T, 3, MaxFeet>::Zero();      ///< r_i
+  Eigen::Matrix<T, 3, 1> gyro = Eigen::Matrix<T, 3, 1>::Zero();                  ///< rad/s, base axes
+  Eigen::Matrix<T, 3, 1> accel = Eigen::Matrix<T, 3, 1>::Zero();                 ///< specific force, m/s^2, base axes
+  Eigen::Matrix<T, 3, MaxFeet> foot_rel = Eigen::Matrix<T, 3, MaxFeet>::Zero();  ///< r_i
   Eigen::Matrix<T, 3, MaxFeet> foot_rel_vel = Eigen::Matrix<T, 3, MaxFeet>::Zero();  ///< rdot_i
   bool stance[MaxFeet] = {};
   T dt = T(1e-3);

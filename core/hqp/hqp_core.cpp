@@ -139,9 +139,9 @@ bool all_finite(const T* v, int n) {
 
 template <typename T>
 typename HqpCore<T>::Tolerances HqpCore<T>::tolerances(const Options& opt) {
-  Tolerances t{T(opt.rank_tolerance), T(opt.feasibility_tolerance),
-               T(opt.slack_fix_tolerance), T(opt.slack_regularization),
-               T(opt.slack_stationarity_tolerance), T(10.0 * opt.slack_stationarity_tolerance)};
+  Tolerances t{
+      T(opt.rank_tolerance),       T(opt.feasibility_tolerance),        T(opt.slack_fix_tolerance),
+      T(opt.slack_regularization), T(opt.slack_stationarity_tolerance), T(10.0 * opt.slack_stationarity_tolerance)};
   if (sizeof(T) < sizeof(double)) {
     if (t.bias < T(1e-3)) t.bias = T(1e-3);
     if (t.cert < T(1e-2)) t.cert = T(1e-2);
@@ -176,14 +176,12 @@ int HqpCore<T>::total_iterations() const {
 
 template <typename T>
 Status HqpCore<T>::validate(const StackView<T>& s, bool matrices_known) {
-  if (s.nx < 1 || s.nx > w_.nx_max || s.num_levels < 0 || s.num_levels > w_.nl_max)
-    return Status::kInvalidInput;
+  if (s.nx < 1 || s.nx > w_.nx_max || s.num_levels < 0 || s.num_levels > w_.nl_max) return Status::kInvalidInput;
   if (s.num_levels == 0) return Status::kOptimal;
   if (s.eq_begin == nullptr || s.in_begin == nullptr) return Status::kInvalidInput;
   if (s.eq_begin[0] != 0 || s.in_begin[0] != 0) return Status::kInvalidInput;
   for (int p = 0; p < s.num_levels; ++p) {
-    if (s.eq_begin[p + 1] < s.eq_begin[p] || s.in_begin[p + 1] < s.in_begin[p])
-      return Status::kInvalidInput;
+    if (s.eq_begin[p + 1] < s.eq_begin[p] || s.in_begin[p + 1] < s.in_begin[p]) return Status::kInvalidInput;
   }
   const int me = s.total_eq();
   const int mi = s.total_in();
@@ -198,21 +196,17 @@ Status HqpCore<T>::validate(const StackView<T>& s, bool matrices_known) {
     T norm = T(0);
     if (!row_sane(s.A + i * s.lda, s.nx, &norm)) return Status::kInvalidInput;
     eq_norm_max_ = std::fmax(eq_norm_max_, norm);
-    if (s.eq_weight != nullptr && !(finite(s.eq_weight[i]) && s.eq_weight[i] >= T(0)))
-      return Status::kInvalidInput;
+    if (s.eq_weight != nullptr && !(finite(s.eq_weight[i]) && s.eq_weight[i] >= T(0))) return Status::kInvalidInput;
   }
   for (int i = 0; i < mi; ++i) {
     // |C_i| is kept for the cascade's rank decisions on inequality rows (begin_cascade)
-    if (!matrices_known && !row_sane(s.C + i * s.ldc, s.nx, &w_.c_norm[i]))
-      return Status::kInvalidInput;
+    if (!matrices_known && !row_sane(s.C + i * s.ldc, s.nx, &w_.c_norm[i])) return Status::kInvalidInput;
     const T lo = s.lo[i];
     const T hi = s.hi[i];
     if (std::isnan(lo) || std::isnan(hi)) return Status::kInvalidInput;
-    if ((!is_inf_lo(lo) && !sane(lo)) || (!is_inf_hi(hi) && !sane(hi)))
-      return Status::kInvalidInput;
+    if ((!is_inf_lo(lo) && !sane(lo)) || (!is_inf_hi(hi) && !sane(hi))) return Status::kInvalidInput;
     if (lo >= T(kInfinity) || hi <= T(-kInfinity) || lo > hi) return Status::kInvalidInput;
-    if (!matrices_known && s.in_weight != nullptr &&
-        !(finite(s.in_weight[i]) && s.in_weight[i] > T(0)))
+    if (!matrices_known && s.in_weight != nullptr && !(finite(s.in_weight[i]) && s.in_weight[i] > T(0)))
       return Status::kInvalidInput;
   }
   return Status::kOptimal;
@@ -223,30 +217,26 @@ Status HqpCore<T>::validate(const StackView<T>& s, bool matrices_known) {
 template <typename T>
 bool HqpCore<T>::geometry_reusable(const StackView<T>& s, const Options& opt) const {
   if (!geometry_valid_ || !opt.warm_start || opt.mode != Mode::kHierarchical) return false;
-  if (s.nx != geo_nx_ || s.num_levels != geo_levels_ || tolerances(opt).rank != geo_rank_tol_)
-    return false;
+  if (s.nx != geo_nx_ || s.num_levels != geo_levels_ || tolerances(opt).rank != geo_rank_tol_) return false;
   if (s.num_levels > 0 && (s.eq_begin == nullptr || s.in_begin == nullptr)) return false;
   for (int p = 0; p < s.num_levels; ++p) {
     const LevelGeometry& g = w_.geo[p];
-    if (s.eq_begin[p] != g.e0 || s.eq_begin[p + 1] != g.e1 || s.in_begin[p] != g.i0 ||
-        s.in_begin[p + 1] != g.i1)
+    if (s.eq_begin[p] != g.e0 || s.eq_begin[p + 1] != g.e1 || s.in_begin[p] != g.i0 || s.in_begin[p + 1] != g.i1)
       return false;
   }
   return true;
 }
 
 template <typename T>
-const qp::ActiveState* HqpCore<T>::stored_working_set(int slot, LevelPath path,
-                                                      const qp::ProblemView<T>& p,
+const qp::ActiveState* HqpCore<T>::stored_working_set(int slot, LevelPath path, const qp::ProblemView<T>& p,
                                                       const Options& opt) const {
-  if (!opt.warm_start || w_.ws_m[slot] != p.m || w_.ws_n[slot] != p.n || w_.ws_path[slot] != path)
-    return nullptr;
+  if (!opt.warm_start || w_.ws_m[slot] != p.m || w_.ws_n[slot] != p.n || w_.ws_path[slot] != path) return nullptr;
   return w_.ws + slot * w_.mi_max;
 }
 
 template <typename T>
-qp::Status HqpCore<T>::run_qp(int slot, LevelPath path, const qp::ProblemView<T>& p,
-                              const Options& opt, int* iterations) {
+qp::Status HqpCore<T>::run_qp(int slot, LevelPath path, const qp::ProblemView<T>& p, const Options& opt,
+                              int* iterations) {
   qp_->options().max_iterations = opt.max_qp_iterations;
   qp_->reset();
   const qp::ActiveState* ws = stored_working_set(slot, path, p, opt);
@@ -260,8 +250,8 @@ qp::Status HqpCore<T>::run_qp(int slot, LevelPath path, const qp::ProblemView<T>
 }
 
 template <typename T>
-qp::Status HqpCore<T>::resolve_qp(int slot, LevelPath path, const qp::ProblemView<T>& p,
-                                  const Options& opt, int* iterations) {
+qp::Status HqpCore<T>::resolve_qp(int slot, LevelPath path, const qp::ProblemView<T>& p, const Options& opt,
+                                  int* iterations) {
   qp_->options().max_iterations = opt.max_qp_iterations;
   const qp::Status st = qp_->solve_new_q(p);
   const qp::ResultView<T> r = qp_->result();
@@ -272,8 +262,8 @@ qp::Status HqpCore<T>::resolve_qp(int slot, LevelPath path, const qp::ProblemVie
 }
 
 template <typename T>
-void HqpCore<T>::store_working_set(int slot, LevelPath path, const qp::ProblemView<T>& p,
-                                   qp::Status st, const qp::ResultView<T>& r) {
+void HqpCore<T>::store_working_set(int slot, LevelPath path, const qp::ProblemView<T>& p, qp::Status st,
+                                   const qp::ResultView<T>& r) {
   qp::ActiveState* ws = w_.ws + slot * w_.mi_max;
   if (st == qp::Status::kOptimal && r.active != nullptr) {
     // ws points into the capacity template's storage (never null; the analyzer cannot see
@@ -369,8 +359,8 @@ T HqpCore<T>::level_objective(const StackView<T>& s, int p, const T* x) const {
 }
 
 template <typename T>
-bool HqpCore<T>::higher_rows_met(const StackView<T>& s, int i0, const T* x, T tol_feas,
-                                 T* g_out, const T* g_ref) const {
+bool HqpCore<T>::higher_rows_met(const StackView<T>& s, int i0, const T* x, T tol_feas, T* g_out,
+                                 const T* g_ref) const {
   for (int i = 0; i < i0; ++i) {
     if (w_.fixed[i] != RowState::kFree) continue;
     const T g = dot(s.C + i * s.ldc, x, nx_);
@@ -387,8 +377,7 @@ bool HqpCore<T>::higher_rows_met(const StackView<T>& s, int i0, const T* x, T to
 }
 
 template <typename T>
-bool HqpCore<T>::higher_equalities_kept(const StackView<T>& s, int e0, const T* x_new,
-                                        T tol) const {
+bool HqpCore<T>::higher_equalities_kept(const StackView<T>& s, int e0, const T* x_new, T tol) const {
   const T* x = w_.x;
   T* delta = w_.delta;
   T dmax = T(0);
@@ -405,8 +394,7 @@ bool HqpCore<T>::higher_equalities_kept(const StackView<T>& s, int e0, const T* 
     if (s.eq_weight != nullptr && !(s.eq_weight[i] > T(0))) continue;  // counts in no level
     const T* a = s.A + i * s.lda;
     const T change = dot(a, delta, nx_);
-    if (!(std::fabs(change) <= tol * (T(1) + std::fabs(s.b[i]) + std::fabs(dot(a, x, nx_)))))
-      return false;
+    if (!(std::fabs(change) <= tol * (T(1) + std::fabs(s.b[i]) + std::fabs(dot(a, x, nx_))))) return false;
   }
   return true;
 }
@@ -420,8 +408,8 @@ bool HqpCore<T>::higher_equalities_kept(const StackView<T>& s, int e0, const T* 
 // Solved exactly with the same rank-revealing LQ: constraints first, objective in their null
 // space. The caller keeps whichever of the two candidates is feasible and better.
 template <typename T>
-bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, const Level& lv, T tol_rank,
-                                 const qp::ActiveState* active, const T* dq_in) {
+bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, const Level& lv, T tol_rank, const qp::ActiveState* active,
+                                 const T* dq_in) {
   const int m = lv.m;
   const int r = lv.r;
   const int k = lv.k;
@@ -502,8 +490,7 @@ bool HqpCore<T>::polish_slack_qp(const StackView<T>& s, const Level& lv, T tol_r
   }
   if (k - r1 > 0 && no > 0) {
     T* Gf = w_.G + r1;
-    const LqFactor<T> f2 =
-        lq_factorize(Gf, no, k - r1, ld, w_.row_scale, tol_rank, w_.tau2, w_.perm2, w_.lq_work);
+    const LqFactor<T> f2 = lq_factorize(Gf, no, k - r1, ld, w_.row_scale, tol_rank, w_.tau2, w_.perm2, w_.lq_work);
     T* d2 = w_.d + r1;
     T* dq2 = dq + r1;
     lq_apply_qt(Gf, ld, w_.tau2, f2, dq2);
@@ -605,8 +592,7 @@ T HqpCore<T>::polish_certificate(const StackView<T>& s, const Level& lv, T reg) 
       const T term = std::fabs(u[i]) * linalg::scaled_norm2(row, i + 1);
       size += term;
       const qp::ActiveState st = polish_active_[w_.act_row[w_.perm[lv.m + i]]];
-      if ((st == qp::ActiveState::kUpper && u[i] < T(0)) ||
-          (st == qp::ActiveState::kLower && u[i] > T(0)))
+      if ((st == qp::ActiveState::kUpper && u[i] < T(0)) || (st == qp::ActiveState::kLower && u[i] > T(0)))
         wrong = std::fmax(wrong, term);
     }
   }
@@ -660,8 +646,7 @@ Status HqpCore<T>::solve_hierarchical(const StackView<T>& s, const Options& opt)
     eliminate_level(s, tol, lv, newly_fixed);
     L.fixed_rows = newly_fixed;
     L.nullspace_dim = k_;
-    w_.geo[p] = LevelGeometry{lv.e0, lv.e1, lv.i0, lv.i1, off, lv.k, lv.r, z_off_,
-                              L.rank_deficient};
+    w_.geo[p] = LevelGeometry{lv.e0, lv.e1, lv.i0, lv.i1, off, lv.k, lv.r, z_off_, L.rank_deficient};
     if (p < kMaxTrackedLevels) last_path_[p] = L.path;
   }
   return overall;
@@ -684,8 +669,7 @@ void HqpCore<T>::begin_cascade(const StackView<T>& s) {
     // formed once per matrices and kept through the reusing solves.
     z_identity_ = geo_z_identity_;
     if (!cz_full_) {
-      for (int i = 0; i < mi_total_; ++i)
-        project_row(s.C + i * s.ldc, w_.Z, n, n, ld, w_.CZ + i * ld, z_identity_);
+      for (int i = 0; i < mi_total_; ++i) project_row(s.C + i * s.ldc, w_.Z, n, n, ld, w_.CZ + i * ld, z_identity_);
       cz_full_ = true;
     }
     cz_cols_ = n;
@@ -715,8 +699,7 @@ void HqpCore<T>::ensure_cz(const StackView<T>& s, int k) {
 
 // Step 1: the level's equalities in the current null space; xc = their least-squares point.
 template <typename T>
-void HqpCore<T>::factor_equalities(const StackView<T>& s, const Tolerances& tol, Level& lv,
-                                   LevelResult<T>& L) {
+void HqpCore<T>::factor_equalities(const StackView<T>& s, const Tolerances& tol, Level& lv, LevelResult<T>& L) {
   const int n = nx_;
   const int ld = w_.nx_max;
   const int k = lv.k;
@@ -746,8 +729,7 @@ void HqpCore<T>::factor_equalities(const StackView<T>& s, const Tolerances& tol,
   lv.e2 = T(0);
   for (int i = 0; i < m; ++i) lv.e2 += w_.rhs[i] * w_.rhs[i];  // no freedom used: |r|^2
   if (m > 0 && k > 0) {
-    const LqFactor<T> f = lq_factorize(F, m, k, ld, fscale, tol.rank, w_.ftau + lv.e0,
-                                       w_.fperm + lv.e0, w_.lq_work);
+    const LqFactor<T> f = lq_factorize(F, m, k, ld, fscale, tol.rank, w_.ftau + lv.e0, w_.fperm + lv.e0, w_.lq_work);
     r = f.rank;
     if (r > 0) {
       lq_apply_q_right(F, ld, w_.ftau + lv.e0, f, Zc(), n, ld);
@@ -787,8 +769,7 @@ void HqpCore<T>::reuse_equalities(const StackView<T>& s, Level& lv, LevelResult<
     f.m = m;
     f.k = lv.k;
     f.rank = g.r;
-    lv.e2 = lq_least_squares(w_.F + lv.e0 * ld, ld, w_.fperm + lv.e0, f, w_.rhs, w_.y,
-                             w_.lq_work);
+    lv.e2 = lq_least_squares(w_.F + lv.e0 * ld, ld, w_.fperm + lv.e0, f, w_.rhs, w_.y, w_.lq_work);
     add_basis_combination(w_.xc, Zc(), n, ld, 0, g.r, w_.y);
   }
   lv.m = m;
@@ -800,8 +781,7 @@ void HqpCore<T>::reuse_equalities(const StackView<T>& s, Level& lv, LevelResult<
 // Step 2: xc is optimal if it meets every inequality. Evaluates C_i xc for every unfixed row
 // < i1 either way (the QPs' bounds are shifted by it).
 template <typename T>
-bool HqpCore<T>::try_closed_form(const StackView<T>& s, const Tolerances& tol, Level& lv,
-                                 LevelResult<T>& L) {
+bool HqpCore<T>::try_closed_form(const StackView<T>& s, const Tolerances& tol, Level& lv, LevelResult<T>& L) {
   const int n = nx_;
   bool all_met = true;
   for (int i = 0; i < lv.i1; ++i) {
@@ -839,15 +819,14 @@ void HqpCore<T>::collect_qp_rows(Level& lv) {
 // is only a shortcut, and proving it infeasible costs a full QP. Any outcome but a verified
 // point sends the level on to the slack QP.
 template <typename T>
-bool HqpCore<T>::try_feasibility_qp(const StackView<T>& s, const Options& opt,
-                                    const Tolerances& tol, Level& lv, LevelResult<T>& L) {
+bool HqpCore<T>::try_feasibility_qp(const StackView<T>& s, const Options& opt, const Tolerances& tol, Level& lv,
+                                    LevelResult<T>& L) {
   const int n = nx_;
   const int ld = w_.nx_max;
   const int ldq = w_.nq_max;
   const int r = lv.r;
   const int nt = lv.k - r;
-  const bool skip =
-      opt.warm_start && lv.p < kMaxTrackedLevels && last_path_[lv.p] == LevelPath::kSlackQp;
+  const bool skip = opt.warm_start && lv.p < kMaxTrackedLevels && last_path_[lv.p] == LevelPath::kSlackQp;
   if (nt <= 0 || skip) return false;
   ensure_cz(s, lv.k);
   for (int a = 0; a < nt; ++a) {
@@ -861,8 +840,7 @@ bool HqpCore<T>::try_feasibility_qp(const StackView<T>& s, const Options& opt,
     const T* cz = CZc() + i * ld + r;
     T* arow = w_.A + qi * ldq;
     // a row t cannot move is a zero row: feasible iff C_i xc already meets it
-    const bool fixed_here =
-        !z_identity_ && negligible_in_freedom(cz, nt, w_.c_norm[i], tol.rank);
+    const bool fixed_here = !z_identity_ && negligible_in_freedom(cz, nt, w_.c_norm[i], tol.rank);
     for (int a = 0; a < nt; ++a) arow[a] = fixed_here ? T(0) : cz[a];
     const T lo = i >= lv.i0 ? s.lo[i] : w_.elo[i];
     const T hi = i >= lv.i0 ? s.hi[i] : w_.ehi[i];
@@ -880,8 +858,7 @@ bool HqpCore<T>::try_feasibility_qp(const StackView<T>& s, const Options& opt,
   pv.l = w_.l;
   pv.u = w_.u;
   // Warm: the stored active set re-checked first (its KKT conditions); the QP only if they fail
-  const qp::ActiveState* ws =
-      stored_working_set(feasibility_slot(lv.p), LevelPath::kFeasibilityQp, pv, opt);
+  const qp::ActiveState* ws = stored_working_set(feasibility_slot(lv.p), LevelPath::kFeasibilityQp, pv, opt);
   qp::Status st = qp::Status::kOptimal;
   const T* t = w_.d;
   if (ws == nullptr || !feasibility_from_working_set(pv, ws, tol)) {
@@ -895,8 +872,7 @@ bool HqpCore<T>::try_feasibility_qp(const StackView<T>& s, const Options& opt,
   // on to the slack QP. Costs one dot product per row.
   for (int j = 0; j < n; ++j) w_.xalt[j] = w_.xc[j];
   add_basis_combination(w_.xalt, Zc(), n, ld, r, nt, t);
-  if (!all_finite(w_.xalt, n) || !higher_equalities_kept(s, lv.e0, w_.xalt, T(10) * tol.feas))
-    return false;
+  if (!all_finite(w_.xalt, n) || !higher_equalities_kept(s, lv.e0, w_.xalt, T(10) * tol.feas)) return false;
   bool met = higher_rows_met(s, lv.i0, w_.xalt, T(10) * tol.feas, w_.gx);
   for (int i = lv.i0; i < lv.i1 && met; ++i) {
     const T g = dot(s.C + i * s.ldc, w_.xalt, n);
@@ -921,8 +897,8 @@ bool HqpCore<T>::try_feasibility_qp(const StackView<T>& s, const Options& opt,
 // of a strictly convex QP. Any doubt (a row no longer bounded, rank loss, a wrong
 // sign) returns false and the QP runs, warm-started from W.
 template <typename T>
-bool HqpCore<T>::feasibility_from_working_set(const qp::ProblemView<T>& p,
-                                              const qp::ActiveState* ws, const Tolerances& tol) {
+bool HqpCore<T>::feasibility_from_working_set(const qp::ProblemView<T>& p, const qp::ActiveState* ws,
+                                              const Tolerances& tol) {
   const int nt = p.n;
   const int ld = w_.nx_max;
   T* t = w_.d;
@@ -944,8 +920,7 @@ bool HqpCore<T>::feasibility_from_working_set(const qp::ProblemView<T>& p,
   }
   for (int c = 0; c < nt; ++c) t[c] = T(0);
   if (na > 0) {
-    const LqFactor<T> f =
-        lq_factorize(w_.M, na, nt, ld, w_.row_scale, tol.rank, w_.tau, w_.perm, w_.lq_work);
+    const LqFactor<T> f = lq_factorize(w_.M, na, nt, ld, w_.row_scale, tol.rank, w_.tau, w_.perm, w_.lq_work);
     lq_least_squares(w_.M, ld, w_.perm, f, w_.rhs, w_.y, w_.lq_work);
     // multipliers of the pivoted rows: L11' u = -(Q' t)_1 = -y (back substitution)
     T* u = w_.xalt;  // scratch (r entries)
@@ -956,8 +931,7 @@ bool HqpCore<T>::feasibility_from_working_set(const qp::ProblemView<T>& p,
       const int qi = w_.act_row[w_.perm[i]];
       if (p.l[qi] == p.u[qi]) continue;
       const qp::ActiveState a = ws[qi];
-      if (!((a == qp::ActiveState::kUpper && u[i] >= T(0)) ||
-            (a == qp::ActiveState::kLower && u[i] <= T(0))))
+      if (!((a == qp::ActiveState::kUpper && u[i] >= T(0)) || (a == qp::ActiveState::kLower && u[i] <= T(0))))
         return false;  // also NaN
     }
     for (int c = 0; c < f.rank; ++c) t[c] = w_.y[c];
@@ -984,9 +958,8 @@ bool HqpCore<T>::feasibility_from_working_set(const qp::ProblemView<T>& p,
 // take_slack_answer requires of a polished point (KKT of the unregularized level problem, or
 // its lower bound attained).
 template <typename T>
-bool HqpCore<T>::slack_from_working_set(const StackView<T>& s, const Options& opt,
-                                        const Tolerances& tol, const Level& lv,
-                                        const qp::ProblemView<T>& p, T reg, LevelResult<T>& L) {
+bool HqpCore<T>::slack_from_working_set(const StackView<T>& s, const Options& opt, const Tolerances& tol,
+                                        const Level& lv, const qp::ProblemView<T>& p, T reg, LevelResult<T>& L) {
   // Only on the matrices the set was found for (kUnchanged): with another stack's set (a
   // garbage warm start) the certificate alone has accepted a non-optimal polish (campaign
   // seed 1049255), which the cold path rejects by comparing with the QP's answer.
@@ -1023,8 +996,7 @@ bool HqpCore<T>::slack_from_working_set(const StackView<T>& s, const Options& op
 // Step 4, the QP: P = [L'L + reg I, 0; 0, diag(wi)] in (d, s); rows C_i Z d - s_i for this
 // level, C_j Z d for the higher rows, bounds shifted by C xc. Returns the Tikhonov weight.
 template <typename T>
-T HqpCore<T>::build_slack_qp(const StackView<T>& s, const Tolerances& tol, const Level& lv,
-                             qp::ProblemView<T>& pv) {
+T HqpCore<T>::build_slack_qp(const StackView<T>& s, const Tolerances& tol, const Level& lv, qp::ProblemView<T>& pv) {
   const int ld = w_.nx_max;
   const int ldq = w_.nq_max;
   const int k = lv.k;
@@ -1064,8 +1036,7 @@ T HqpCore<T>::build_slack_qp(const StackView<T>& s, const Tolerances& tol, const
     T* arow = w_.A + qi * ldq;
     // a row d cannot move keeps its value: its slack (own row) takes the violation, a higher
     // row (met at x_{p-1}, and C_i xc = C_i x_{p-1} up to rounding) constrains nothing
-    const bool fixed_here =
-        !z_identity_ && negligible_in_freedom(cz, k, w_.c_norm[i], tol.rank);
+    const bool fixed_here = !z_identity_ && negligible_in_freedom(cz, k, w_.c_norm[i], tol.rank);
     for (int a = 0; a < k; ++a) arow[a] = fixed_here ? T(0) : cz[a];
     for (int a = k; a < nq; ++a) arow[a] = T(0);
     if (i >= lv.i0) arow[k + (i - lv.i0)] = T(-1);
@@ -1096,8 +1067,8 @@ T HqpCore<T>::build_slack_qp(const StackView<T>& s, const Tolerances& tol, const
 // (a proximal step, warm-started from the working set just stored), at most slack_refinements
 // times. Only happens when the QP's active set was not the exact problem's.
 template <typename T>
-void HqpCore<T>::solve_slack_qp(const StackView<T>& s, const Options& opt,
-                                const Tolerances& tol, Level& lv, LevelResult<T>& L) {
+void HqpCore<T>::solve_slack_qp(const StackView<T>& s, const Options& opt, const Tolerances& tol, Level& lv,
+                                LevelResult<T>& L) {
   const int ldq = w_.nq_max;
   qp::ProblemView<T> pv;
   T reg = build_slack_qp(s, tol, lv, pv);
@@ -1177,9 +1148,8 @@ T HqpCore<T>::tikhonov_bias(const T* d, T reg, int k, int nq, int nrows) const {
 //  - otherwise, or if the checks fail: x_{p-1} (path kKeptPrevious).
 // The level's status says which outcome it was; the whole stack reports the first such level.
 template <typename T>
-bool HqpCore<T>::take_slack_answer(const StackView<T>& s, const Options& opt,
-                                   const Tolerances& tol, const Level& lv, qp::Status st, T reg,
-                                   bool last_round, LevelResult<T>& L) {
+bool HqpCore<T>::take_slack_answer(const StackView<T>& s, const Options& opt, const Tolerances& tol, const Level& lv,
+                                   qp::Status st, T reg, bool last_round, LevelResult<T>& L) {
   const int n = nx_;
   T* x = w_.x;
   const T* d = qp_->result().x;
@@ -1254,8 +1224,8 @@ bool HqpCore<T>::take_slack_answer(const StackView<T>& s, const Options& opt,
 // slack becomes an equality); every row's bounds widened to contain x (x was checked: moves of
 // at most the check's tolerance) so the lower QPs stay feasible at z = 0.
 template <typename T>
-int HqpCore<T>::update_effective_bounds(const StackView<T>& s, const Tolerances& tol,
-                                        const Level& lv, const LevelResult<T>& L) {
+int HqpCore<T>::update_effective_bounds(const StackView<T>& s, const Tolerances& tol, const Level& lv,
+                                        const LevelResult<T>& L) {
   const T* x = w_.x;
   int newly_fixed = 0;
   for (int i = 0; i < lv.i1; ++i) {
@@ -1264,8 +1234,7 @@ int HqpCore<T>::update_effective_bounds(const StackView<T>& s, const Tolerances&
     if (i >= lv.i0) {
       const T v = signed_violation(g, s.lo[i], s.hi[i]);
       const T bound = v > T(0) ? s.hi[i] : s.lo[i];
-      if (v != T(0) && std::fabs(v) > tol.fix * (T(1) + std::fabs(bound)) &&
-          L.path != LevelPath::kSkipped) {
+      if (v != T(0) && std::fabs(v) > tol.fix * (T(1) + std::fabs(bound)) && L.path != LevelPath::kSkipped) {
         w_.fixed[i] = RowState::kNewlyFixed;
         ++newly_fixed;
       }
@@ -1280,8 +1249,7 @@ int HqpCore<T>::update_effective_bounds(const StackView<T>& s, const Tolerances&
 // (C_i x = C_i x_p for all lower levels). The dropped columns stay in Z (z_off_ skips them):
 // with unchanged matrices and the same fixed rows, the next solve finds them in place.
 template <typename T>
-void HqpCore<T>::eliminate_level(const StackView<T>& s, const Tolerances& tol, const Level& lv,
-                                 int newly_fixed) {
+void HqpCore<T>::eliminate_level(const StackView<T>& s, const Tolerances& tol, const Level& lv, int newly_fixed) {
   const int n = nx_;
   const int ld = w_.nx_max;
   bool same_fixed = lv.reuse;
@@ -1297,7 +1265,7 @@ void HqpCore<T>::eliminate_level(const StackView<T>& s, const Tolerances& tol, c
     k_ = n - z_off_;
     cz_cols_ = k_;
   } else {
-    reuse_ = false;  // the geometry below this level is not the last solve's any more
+    reuse_ = false;                                  // the geometry below this level is not the last solve's any more
     cz_cols_ = cz_cols_ >= lv.k ? lv.k - lv.r : -1;  // C Z over the columns left, if it was
   }
   if (!same_fixed && newly_fixed > 0 && k_ > 0) {
@@ -1312,8 +1280,7 @@ void HqpCore<T>::eliminate_level(const StackView<T>& s, const Tolerances& tol, c
       w_.row_scale[mf] = linalg::scaled_norm2(s.C + i * s.ldc, n);
       ++mf;
     }
-    const LqFactor<T> f =
-        lq_factorize(w_.M, mf, k_, ld, w_.row_scale, tol.rank, w_.tau, w_.perm, w_.lq_work);
+    const LqFactor<T> f = lq_factorize(w_.M, mf, k_, ld, w_.row_scale, tol.rank, w_.tau, w_.perm, w_.lq_work);
     if (f.rank > 0) {
       lq_apply_q_right(w_.M, ld, w_.tau, f, Zc(), n, ld);
       lq_apply_q_right(w_.M, ld, w_.tau, f, CZc(), mi_total_, ld);  // formed just above: keep it
@@ -1437,8 +1404,7 @@ Status HqpCore<T>::solve_nullspace(const StackView<T>& s, const Options& opt) {
     }
     int r = 0;
     if (m > 0 && k > 0) {
-      const LqFactor<T> f =
-          lq_factorize(w_.M, m, k, ld, w_.row_scale, tol.rank, w_.tau, w_.perm, w_.lq_work);
+      const LqFactor<T> f = lq_factorize(w_.M, m, k, ld, w_.row_scale, tol.rank, w_.tau, w_.perm, w_.lq_work);
       r = f.rank;
       if (r > 0) {
         lq_apply_q_right(w_.M, ld, w_.tau, f, Z, n, ld);

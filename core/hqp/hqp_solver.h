@@ -52,12 +52,8 @@ class HqpSolver {
   /// level QPs' active sets (see README.md, "Warm start"). Falls back to kChanged after
   /// forget_warm_start(), a different layout or options, or a previous solve that did not
   /// run the cascade (invalid input, another mode).
-  Status solve(const StackView<T>& s, Matrices m = Matrices::kChanged) {
-    return core_.solve(s, opt_, m);
-  }
-  Status solve(const StackType& s, Matrices m = Matrices::kChanged) {
-    return core_.solve(s.view(), opt_, m);
-  }
+  Status solve(const StackView<T>& s, Matrices m = Matrices::kChanged) { return core_.solve(s, opt_, m); }
+  Status solve(const StackType& s, Matrices m = Matrices::kChanged) { return core_.solve(s.view(), opt_, m); }
 
   void forget_warm_start() { core_.forget_warm_start(); }
 

@@ -18,14 +18,14 @@ struct LevelResult {
   qp::Status qp_status = qp::Status::kNotSolved;  ///< of the last QP of this level (if any)
   T eq_residual_sq = T(0);
   T ineq_violation_sq = T(0);
-  int iterations = 0;          ///< QP active-set steps spent on this level (0 = closed form)
- int prox_iterations = 0;     ///< proximal outer iterations of the QP (semidefinite path)
-  int rank = 0;                ///< rank of A_p Z_{p-1} (this level's new independent rows)
-  bool rank_deficient = false; ///< rank < number of (weighted, nonzero) equality rows
-  int nullspace_dim = 0;       ///< dim of the freedom left for lower levels after this level
-  int fixed_rows = 0;          ///< inequality rows turned into equalities (slack != 0)
-  bool polished = false;       ///< slack QP answer replaced by its exact active-set solution
-                               ///< (certified unless status says otherwise)
+  int iterations = 0;           ///< QP active-set steps spent on this level (0 = closed form)
+  int prox_iterations = 0;      ///< proximal outer iterations of the QP (semidefinite path)
+  int rank = 0;                 ///< rank of A_p Z_{p-1} (this level's new independent rows)
+  bool rank_deficient = false;  ///< rank < number of (weighted, nonzero) equality rows
+  int nullspace_dim = 0;        ///< dim of the freedom left for lower levels after this level
+  int fixed_rows = 0;           ///< inequality rows turned into equalities (slack != 0)
+  bool polished = false;        ///< slack QP answer replaced by its exact active-set solution
+                                ///< (certified unless status says otherwise)
 };
 
 }  // namespace hqpctl::hqp

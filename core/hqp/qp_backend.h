@@ -34,9 +34,7 @@ class QpBackendFor final : public QpBackend<T> {
  public:
   QpSolver& solver() { return solver_; }
   qp::Status solve(const qp::ProblemView<T>& p) override { return solver_.solve(p); }
-  qp::Status solve_new_q(const qp::ProblemView<T>& p) override {
-    return solver_.solve(p, qp::Matrices::kUnchanged);
-  }
+  qp::Status solve_new_q(const qp::ProblemView<T>& p) override { return solver_.solve(p, qp::Matrices::kUnchanged); }
   qp::ResultView<T> result() const override { return solver_.result(); }
   void reset() override { solver_.reset(); }
   void set_working_set(const qp::ActiveState* a, int m) override { solver_.set_working_set(a, m); }

@@ -39,8 +39,7 @@ inline void apply_reflector_row(T* a, const T* vt, T tau, int n) {
 }  // namespace
 
 template <typename T>
-LqFactor<T> lq_factorize(T* M, int m, int k, int ld, const T* row_scale, T tol, T* tau,
-                         int* perm, T* work) {
+LqFactor<T> lq_factorize(T* M, int m, int k, int ld, const T* row_scale, T tol, T* tau, int* perm, T* work) {
   LqFactor<T> f;
   f.m = m;
   f.k = k;
@@ -144,8 +143,7 @@ inline V2d load2(const double* a) {
 inline void store2(double* a, V2d v) { std::memcpy(a, &v, sizeof v); }
 
 template <int B>
-inline int block_pairs_y_sse2(const double* z, const double* const* p, int len, double* y0,
-                              double* y1) {
+inline int block_pairs_y_sse2(const double* z, const double* const* p, int len, double* y0, double* y1) {
   V2d acc[B];
   for (int i = 0; i < B; ++i) acc[i] = V2d{y0[i], y1[i]};
   int t = B;
@@ -172,13 +170,11 @@ inline int block_pairs_update_sse2(double* z, const double* const* p, int len, c
 }
 
 template <>
-inline int block_pairs_y<double, 4>(const double* z, const double* const* p, int len, double* y0,
-                                    double* y1) {
+inline int block_pairs_y<double, 4>(const double* z, const double* const* p, int len, double* y0, double* y1) {
   return block_pairs_y_sse2<4>(z, p, len, y0, y1);
 }
 template <>
-inline int block_pairs_y<double, 2>(const double* z, const double* const* p, int len, double* y0,
-                                    double* y1) {
+inline int block_pairs_y<double, 2>(const double* z, const double* const* p, int len, double* y0, double* y1) {
   return block_pairs_y_sse2<2>(z, p, len, y0, y1);
 }
 template <>
@@ -268,8 +264,7 @@ void apply_block_right(const T* M, int ld, const T* tau, int j, int k, T* Z, int
 }
 
 template <typename T>
-void lq_apply_q_right(const T* M, int ld, const T* tau, const LqFactor<T>& f, T* Z, int n,
-                      int ldz) {
+void lq_apply_q_right(const T* M, int ld, const T* tau, const LqFactor<T>& f, T* Z, int n, int ldz) {
   const int k = f.k;
   // blocks of 4, then 2, then 1 (a remainder of 3 is 2 + 1: one kernel less in flash)
   int j = 0;
@@ -298,12 +293,11 @@ void lq_apply_qt(const T* M, int ld, const T* tau, const LqFactor<T>& f, T* v) {
 }
 
 template <typename T>
-T lq_least_squares(const T* M, int ld, const int* perm, const LqFactor<T>& f, const T* rhs,
-                   T* y, T* work) {
+T lq_least_squares(const T* M, int ld, const int* perm, const LqFactor<T>& f, const T* rhs, T* y, T* work) {
   const int m = f.m;
   const int r = f.rank;
-  T* c = work;           // m: permuted right-hand side, then U' c
-  T* G = work + m;       // m x r, row-major (ld r): [L11; L21]
+  T* c = work;      // m: permuted right-hand side, then U' c
+  T* G = work + m;  // m x r, row-major (ld r): [L11; L21]
   for (int i = 0; i < m; ++i) c[i] = rhs[perm[i]];
   if (r == 0) {
     T s = T(0);
@@ -370,21 +364,16 @@ T lq_least_squares(const T* M, int ld, const int* perm, const LqFactor<T>& f, co
   return res;
 }
 
-template LqFactor<float> lq_factorize(float*, int, int, int, const float*, float, float*, int*,
-                                      float*);
-template LqFactor<double> lq_factorize(double*, int, int, int, const double*, double, double*,
-                                       int*, double*);
-template void lq_apply_q_right(const float*, int, const float*, const LqFactor<float>&, float*,
-                               int, int);
-template void lq_apply_q_right(const double*, int, const double*, const LqFactor<double>&,
-                               double*, int, int);
+template LqFactor<float> lq_factorize(float*, int, int, int, const float*, float, float*, int*, float*);
+template LqFactor<double> lq_factorize(double*, int, int, int, const double*, double, double*, int*, double*);
+template void lq_apply_q_right(const float*, int, const float*, const LqFactor<float>&, float*, int, int);
+template void lq_apply_q_right(const double*, int, const double*, const LqFactor<double>&, double*, int, int);
 template void lq_apply_q(const float*, int, const float*, const LqFactor<float>&, float*);
 template void lq_apply_q(const double*, int, const double*, const LqFactor<double>&, double*);
 template void lq_apply_qt(const float*, int, const float*, const LqFactor<float>&, float*);
 template void lq_apply_qt(const double*, int, const double*, const LqFactor<double>&, double*);
-template float lq_least_squares(const float*, int, const int*, const LqFactor<float>&,
-                                const float*, float*, float*);
-template double lq_least_squares(const double*, int, const int*, const LqFactor<double>&,
-                                 const double*, double*, double*);
+template float lq_least_squares(const float*, int, const int*, const LqFactor<float>&, const float*, float*, float*);
+template double lq_least_squares(const double*, int, const int*, const LqFactor<double>&, const double*, double*,
+                                 double*);
 
 }  // namespace hqpctl::hqp

@@ -16,9 +16,9 @@ namespace hqpctl::hqp {
 
 template <typename T>
 struct LqFactor {
-  int m = 0;      ///< rows
-  int k = 0;      ///< columns
-  int rank = 0;   ///< r
+  int m = 0;     ///< rows
+  int k = 0;     ///< columns
+  int rank = 0;  ///< r
 };
 
 /// Factorizes M in place (M[i * ld + j]). row_scale[i] >= 0 is the reference norm of original
@@ -27,13 +27,11 @@ struct LqFactor {
 /// reflector i's tail (v_i with implicit v_i[0] = 1), tau[i] its factor (H = I - tau v v').
 /// work: m scalars. tau: min(m, k) scalars.
 template <typename T>
-LqFactor<T> lq_factorize(T* M, int m, int k, int ld, const T* row_scale, T tol, T* tau,
-                         int* perm, T* work);
+LqFactor<T> lq_factorize(T* M, int m, int k, int ld, const T* row_scale, T tol, T* tau, int* perm, T* work);
 
 /// Z (n x k, row-major, ldz) <- Z Q, with Q = H_0 ... H_{r-1} from lq_factorize.
 template <typename T>
-void lq_apply_q_right(const T* M, int ld, const T* tau, const LqFactor<T>& f, T* Z, int n,
-                      int ldz);
+void lq_apply_q_right(const T* M, int ld, const T* tau, const LqFactor<T>& f, T* Z, int n, int ldz);
 
 /// v (k entries) <- Q v (Q = H_0 ... H_{r-1}): maps rotated coordinates back.
 template <typename T>
@@ -48,26 +46,19 @@ void lq_apply_qt(const T* M, int ld, const T* tau, const LqFactor<T>& f, T* v);
 /// solution of M z = rhs. Returns the squared residual |M z - rhs|^2 (up to the neglected E).
 /// work: m * r + m scalars.
 template <typename T>
-T lq_least_squares(const T* M, int ld, const int* perm, const LqFactor<T>& f, const T* rhs,
-                   T* y, T* work);
+T lq_least_squares(const T* M, int ld, const int* perm, const LqFactor<T>& f, const T* rhs, T* y, T* work);
 
-extern template LqFactor<float> lq_factorize(float*, int, int, int, const float*, float, float*,
-                                             int*, float*);
-extern template LqFactor<double> lq_factorize(double*, int, int, int, const double*, double,
-                                              double*, int*, double*);
-extern template void lq_apply_q_right(const float*, int, const float*, const LqFactor<float>&,
-                                      float*, int, int);
-extern template void lq_apply_q_right(const double*, int, const double*, const LqFactor<double>&,
-                                      double*, int, int);
+extern template LqFactor<float> lq_factorize(float*, int, int, int, const float*, float, float*, int*, float*);
+extern template LqFactor<double> lq_factorize(double*, int, int, int, const double*, double, double*, int*, double*);
+extern template void lq_apply_q_right(const float*, int, const float*, const LqFactor<float>&, float*, int, int);
+extern template void lq_apply_q_right(const double*, int, const double*, const LqFactor<double>&, double*, int, int);
 extern template void lq_apply_q(const float*, int, const float*, const LqFactor<float>&, float*);
-extern template void lq_apply_q(const double*, int, const double*, const LqFactor<double>&,
-                                double*);
+extern template void lq_apply_q(const double*, int, const double*, const LqFactor<double>&, double*);
 extern template void lq_apply_qt(const float*, int, const float*, const LqFactor<float>&, float*);
-extern template void lq_apply_qt(const double*, int, const double*, const LqFactor<double>&,
-                                 double*);
-extern template float lq_least_squares(const float*, int, const int*, const LqFactor<float>&,
-                                       const float*, float*, float*);
-extern template double lq_least_squares(const double*, int, const int*, const LqFactor<double>&,
-                                        const double*, double*, double*);
+extern template void lq_apply_qt(const double*, int, const double*, const LqFactor<double>&, double*);
+extern template float lq_least_squares(const float*, int, const int*, const LqFactor<float>&, const float*, float*,
+                                       float*);
+extern template double lq_least_squares(const double*, int, const int*, const LqFactor<double>&, const double*, double*,
+                                        double*);
 
 }  // namespace hqpctl::hqp

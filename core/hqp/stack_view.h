@@ -12,17 +12,17 @@ inline constexpr double kInfinity = 1e20;
 
 template <typename T>
 struct StackView {
-  int nx = 0;          ///< variables
-  int num_levels = 0;  ///< levels, highest priority first
-  const T* A = nullptr;         ///< equality pool, row i at A + i * lda
+  int nx = 0;            ///< variables
+  int num_levels = 0;    ///< levels, highest priority first
+  const T* A = nullptr;  ///< equality pool, row i at A + i * lda
   int lda = 0;
   const T* b = nullptr;
-  const T* eq_weight = nullptr; ///< per equality row, >= 0 (null = all 1)
-  const T* C = nullptr;         ///< inequality pool, row i at C + i * ldc
+  const T* eq_weight = nullptr;  ///< per equality row, >= 0 (null = all 1)
+  const T* C = nullptr;          ///< inequality pool, row i at C + i * ldc
   int ldc = 0;
   const T* lo = nullptr;
   const T* hi = nullptr;
-  const T* in_weight = nullptr; ///< per inequality row slack weight, > 0 (null = all 1)
+  const T* in_weight = nullptr;   ///< per inequality row slack weight, > 0 (null = all 1)
   const int* eq_begin = nullptr;  ///< num_levels + 1 offsets into the equality pool
   const int* in_begin = nullptr;  ///< num_levels + 1 offsets into the inequality pool
 

@@ -27,12 +27,12 @@ enum class Status : std::int8_t {
 
 /// How a level was solved (hierarchical mode): the cheapest exact path that succeeded.
 enum class LevelPath : std::uint8_t {
-  kSkipped = 0,       ///< Empty level, or no freedom left (x fixed by higher levels).
-  kClosedForm = 1,    ///< Least-squares point of the equalities meets every inequality.
-  kFeasibilityQp = 2, ///< Hard inequalities in the least-squares solution set were feasible.
-  kSlackQp = 3,       ///< Full slack QP (the level's inequalities cannot all be met).
-  kWeighted = 4,      ///< Part of the single weighted QP (weighted mode).
-  kKeptPrevious = 5,  ///< The level's QP did not give a usable point: x is the higher levels'.
+  kSkipped = 0,        ///< Empty level, or no freedom left (x fixed by higher levels).
+  kClosedForm = 1,     ///< Least-squares point of the equalities meets every inequality.
+  kFeasibilityQp = 2,  ///< Hard inequalities in the least-squares solution set were feasible.
+  kSlackQp = 3,        ///< Full slack QP (the level's inequalities cannot all be met).
+  kWeighted = 4,       ///< Part of the single weighted QP (weighted mode).
+  kKeptPrevious = 5,   ///< The level's QP did not give a usable point: x is the higher levels'.
 };
 
 const char* to_string(Status s);

@@ -77,15 +77,13 @@ inline void axpy(T alpha, const T* __restrict x, T* __restrict y, int n) {
 /// y += alpha0 x0 + alpha1 x1 (y loaded and stored once for two columns). No overlap of y with
 /// x0 or x1.
 template <typename T>
-inline void axpy2(T alpha0, const T* __restrict x0, T alpha1, const T* __restrict x1, T* __restrict y,
-                  int n) {
+inline void axpy2(T alpha0, const T* __restrict x0, T alpha1, const T* __restrict x1, T* __restrict y, int n) {
   for (int i = 0; i < n; ++i) y[i] += alpha0 * x0[i] + alpha1 * x1[i];
 }
 
 /// y0 += alpha0 x, y1 += alpha1 x (x loaded once for two columns). No overlaps.
 template <typename T>
-inline void axpy_two(T alpha0, T alpha1, const T* __restrict x, T* __restrict y0,
-                     T* __restrict y1, int n) {
+inline void axpy_two(T alpha0, T alpha1, const T* __restrict x, T* __restrict y0, T* __restrict y1, int n) {
   for (int i = 0; i < n; ++i) {
     y0[i] += alpha0 * x[i];
     y1[i] += alpha1 * x[i];
@@ -128,8 +126,7 @@ inline T scaled_norm2(const T* x, int n) {
   const T ss = dot(x, x, n);
   // finite ss: no square overflowed; ss >= min / eps: squares lost to underflow are below
   // eps * ss, i.e. rounding level
-  if (ss >= std::numeric_limits<T>::min() / std::numeric_limits<T>::epsilon() &&
-      ss <= std::numeric_limits<T>::max()) {
+  if (ss >= std::numeric_limits<T>::min() / std::numeric_limits<T>::epsilon() && ss <= std::numeric_limits<T>::max()) {
     return std::sqrt(ss);
   }
   return scaled_norm2_two_pass(x, n);

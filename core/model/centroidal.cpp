@@ -10,7 +10,9 @@ Status center_of_mass(const ModelView<T>& m, const DataView<T>& d) {
   Vec3<T> s = Vec3<T>::Zero();
   for (int i = 0; i < m.nb; ++i) s += m.nodes[i].I.m * d.nodes[i].oMi.act_point(m.nodes[i].I.c);
   const Vec3<T> c = m.mass > T(0) ? Vec3<T>(s / m.mass) : Vec3<T>::Zero();
-  d.com[0] = c.x(); d.com[1] = c.y(); d.com[2] = c.z();
+  d.com[0] = c.x();
+  d.com[1] = c.y();
+  d.com[2] = c.z();
   return Status::kOk;
 }
 
@@ -28,7 +30,12 @@ Status centroidal_map(const ModelView<T>& m, const DataView<T>& d) {
   //   l = ms a x (cs - o),  k_G = Iw a + (cs - G) x l.
   auto put = [&](int col, const Vec3<T>& l, const Vec3<T>& k) {
     T* c = A.data + col * A.ld;
-    c[0] = l.x(); c[1] = l.y(); c[2] = l.z(); c[3] = k.x(); c[4] = k.y(); c[5] = k.z();
+    c[0] = l.x();
+    c[1] = l.y();
+    c[2] = l.z();
+    c[3] = k.x();
+    c[4] = k.y();
+    c[5] = k.z();
   };
   for (int i = 0; i < m.nb; ++i) {
     const NodeParams<T>& n = m.nodes[i];

@@ -23,9 +23,13 @@ template <class T>
 Status centroidal_bias(const ModelView<T>& m, const DataView<T>& d, Vec6<T>* out);
 
 template <class T, class R>
-Status center_of_mass(const Model<T, R>& m, Data<T, R>& d) { return center_of_mass<T>(m.view(), d.view()); }
+Status center_of_mass(const Model<T, R>& m, Data<T, R>& d) {
+  return center_of_mass<T>(m.view(), d.view());
+}
 template <class T, class R>
-Status centroidal_map(const Model<T, R>& m, Data<T, R>& d) { return centroidal_map<T>(m.view(), d.view()); }
+Status centroidal_map(const Model<T, R>& m, Data<T, R>& d) {
+  return centroidal_map<T>(m.view(), d.view());
+}
 template <class T, class R>
 Status centroidal_bias(const Model<T, R>& m, Data<T, R>& d, Vec6<T>& out) {
   return centroidal_bias<T>(m.view(), d.view(), &out);

@@ -56,7 +56,7 @@ enum Stage : std::uint8_t {
 template <class T>
 struct DataView {
   NodeState<T>* nodes;
-  T* M;     ///< nv x nv, column-major, ld = nv
+  T* M;  ///< nv x nv, column-major, ld = nv
   T* h;
   T* g;
   T* qdd;

@@ -27,14 +27,14 @@ enum class JointType : std::uint8_t {
 /// One node of the kinematic tree. An MJCF body with k joints becomes k nodes (the first k-1
 /// massless, identity placement), so every node has at most one joint.
 struct NodeDesc {
-  const char* name;   ///< MJCF body name (intermediate nodes of multi-joint bodies: "body#i")
-  int parent;         ///< parent node, -1 = world; always < own index
+  const char* name;  ///< MJCF body name (intermediate nodes of multi-joint bodies: "body#i")
+  int parent;        ///< parent node, -1 = world; always < own index
   JointType joint;
-  int iq;             ///< first q index (-1 for fixed)
-  int iv;             ///< first v index (-1 for fixed)
-  double axis[3];     ///< joint axis in the node frame (unit)
-  double pos[3];      ///< node frame origin in the parent frame (at q = 0)
-  double quat[4];     ///< node frame orientation in the parent frame, w x y z
+  int iq;          ///< first q index (-1 for fixed)
+  int iv;          ///< first v index (-1 for fixed)
+  double axis[3];  ///< joint axis in the node frame (unit)
+  double pos[3];   ///< node frame origin in the parent frame (at q = 0)
+  double quat[4];  ///< node frame orientation in the parent frame, w x y z
   double mass;
   double com[3];      ///< centre of mass in the node frame
   double inertia[6];  ///< rotational inertia about the com, node axes: xx yy zz xy xz yz
@@ -55,7 +55,7 @@ struct JointDesc {
   int node;
   int iq;
   int iv;
-  double lower;         ///< position limits [rad or m]; -inf/+inf style huge if unlimited
+  double lower;  ///< position limits [rad or m]; -inf/+inf style huge if unlimited
   double upper;
   double torque_limit;  ///< symmetric |tau| limit at the joint [N m or N]; 0 = no actuator
 };
@@ -66,7 +66,10 @@ constexpr int find_frame(const char* name) {
   for (int i = 0; i < Robot::kNumFrames; ++i) {
     const char* a = Robot::kFrames[i].name;
     const char* b = name;
-    while (*a != '\0' && *a == *b) { ++a; ++b; }
+    while (*a != '\0' && *a == *b) {
+      ++a;
+      ++b;
+    }
     if (*a == *b) return i;
   }
   return -1;
@@ -78,7 +81,10 @@ constexpr int find_joint(const char* name) {
   for (int i = 0; i < Robot::kNumJoints; ++i) {
     const char* a = Robot::kJoints[i].name;
     const char* b = name;
-    while (*a != '\0' && *a == *b) { ++a; ++b; }
+    while (*a != '\0' && *a == *b) {
+      ++a;
+      ++b;
+    }
     if (*a == *b) return i;
   }
   return -1;

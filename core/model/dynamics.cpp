@@ -75,12 +75,16 @@ Status crba(const ModelView<T>& m, const DataView<T>& d) {
     for (int c = 0; c < nv; ++c) {
       const Vec3<T> x(M(n.iv, c), M(n.iv + 1, c), M(n.iv + 2, c));
       const Vec3<T> y = R * x;
-      M(n.iv, c) = y.x(); M(n.iv + 1, c) = y.y(); M(n.iv + 2, c) = y.z();
+      M(n.iv, c) = y.x();
+      M(n.iv + 1, c) = y.y();
+      M(n.iv + 2, c) = y.z();
     }
     for (int r = 0; r < nv; ++r) {
       const Vec3<T> x(M(r, n.iv), M(r, n.iv + 1), M(r, n.iv + 2));
       const Vec3<T> y = R * x;
-      M(r, n.iv) = y.x(); M(r, n.iv + 1) = y.y(); M(r, n.iv + 2) = y.z();
+      M(r, n.iv) = y.x();
+      M(r, n.iv + 1) = y.y();
+      M(r, n.iv + 2) = y.z();
     }
   }
   for (int k = 0; k < nv; ++k) M(k, k) += m.armature[k];
@@ -98,13 +102,22 @@ void rnea_backward(const ModelView<T>& m, const DataView<T>& d, T* out) {
     switch (n.joint) {
       case JointType::kFree: {
         const Vec3<T> fw = s.oMi.R * s.f.lin;  // world-axes force: conjugate of v_world
-        out[n.iv] = fw.x(); out[n.iv + 1] = fw.y(); out[n.iv + 2] = fw.z();
-        out[n.iv + 3] = s.f.ang.x(); out[n.iv + 4] = s.f.ang.y(); out[n.iv + 5] = s.f.ang.z();
+        out[n.iv] = fw.x();
+        out[n.iv + 1] = fw.y();
+        out[n.iv + 2] = fw.z();
+        out[n.iv + 3] = s.f.ang.x();
+        out[n.iv + 4] = s.f.ang.y();
+        out[n.iv + 5] = s.f.ang.z();
         break;
       }
-      case JointType::kRevolute: out[n.iv] = n.axis.dot(s.f.ang); break;
-      case JointType::kPrismatic: out[n.iv] = n.axis.dot(s.f.lin); break;
-      case JointType::kFixed: break;
+      case JointType::kRevolute:
+        out[n.iv] = n.axis.dot(s.f.ang);
+        break;
+      case JointType::kPrismatic:
+        out[n.iv] = n.axis.dot(s.f.lin);
+        break;
+      case JointType::kFixed:
+        break;
     }
     if (n.parent >= 0) d.nodes[n.parent].f += s.pMi.act(s.f);
   }
@@ -200,8 +213,12 @@ Status aba(const ModelView<T>& m, const DataView<T>& d, const T* tau) {
         // Local qdd = acc - ap; MuJoCo's linear part: d/dt v_world = R (d/dt v_local + omega x v_local).
         const Motion<T> ql = s.acc - ap;
         const Vec3<T> lin = R * (ql.lin + s.v.ang.cross(s.v.lin));
-        d.qdd[n.iv] = lin.x(); d.qdd[n.iv + 1] = lin.y(); d.qdd[n.iv + 2] = lin.z();
-        d.qdd[n.iv + 3] = ql.ang.x(); d.qdd[n.iv + 4] = ql.ang.y(); d.qdd[n.iv + 5] = ql.ang.z();
+        d.qdd[n.iv] = lin.x();
+        d.qdd[n.iv + 1] = lin.y();
+        d.qdd[n.iv + 2] = lin.z();
+        d.qdd[n.iv + 3] = ql.ang.x();
+        d.qdd[n.iv + 4] = ql.ang.y();
+        d.qdd[n.iv + 5] = ql.ang.z();
         break;
       }
       case JointType::kRevolute:
@@ -220,11 +237,11 @@ Status aba(const ModelView<T>& m, const DataView<T>& d, const T* tau) {
   return Status::kOk;
 }
 
-#define HQPCTL_MODEL_INSTANTIATE(T)                                                      \
-  template Status composite_inertias<T>(const ModelView<T>&, const DataView<T>&);       \
-  template Status crba<T>(const ModelView<T>&, const DataView<T>&);                     \
-  template Status nonlinear_effects<T>(const ModelView<T>&, const DataView<T>&);        \
-  template Status gravity<T>(const ModelView<T>&, const DataView<T>&);                  \
+#define HQPCTL_MODEL_INSTANTIATE(T)                                               \
+  template Status composite_inertias<T>(const ModelView<T>&, const DataView<T>&); \
+  template Status crba<T>(const ModelView<T>&, const DataView<T>&);               \
+  template Status nonlinear_effects<T>(const ModelView<T>&, const DataView<T>&);  \
+  template Status gravity<T>(const ModelView<T>&, const DataView<T>&);            \
   template Status aba<T>(const ModelView<T>&, const DataView<T>&, const T*);
 HQPCTL_MODEL_INSTANTIATE(float)
 HQPCTL_MODEL_INSTANTIATE(double)

@@ -34,11 +34,17 @@ template <class T>
 Status aba(const ModelView<T>& m, const DataView<T>& d, const T* tau);
 
 template <class T, class R>
-Status crba(const Model<T, R>& m, Data<T, R>& d) { return crba<T>(m.view(), d.view()); }
+Status crba(const Model<T, R>& m, Data<T, R>& d) {
+  return crba<T>(m.view(), d.view());
+}
 template <class T, class R>
-Status nonlinear_effects(const Model<T, R>& m, Data<T, R>& d) { return nonlinear_effects<T>(m.view(), d.view()); }
+Status nonlinear_effects(const Model<T, R>& m, Data<T, R>& d) {
+  return nonlinear_effects<T>(m.view(), d.view());
+}
 template <class T, class R>
-Status gravity(const Model<T, R>& m, Data<T, R>& d) { return gravity<T>(m.view(), d.view()); }
+Status gravity(const Model<T, R>& m, Data<T, R>& d) {
+  return gravity<T>(m.view(), d.view());
+}
 template <class T, class R>
 Status aba(const Model<T, R>& m, Data<T, R>& d, const typename Model<T, R>::TangentVector& tau) {
   return aba<T>(m.view(), d.view(), tau.data());

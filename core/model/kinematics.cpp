@@ -140,13 +140,20 @@ Status frame_jacobian(const ModelView<T>& m, const DataView<T>& d, int frame, Re
         const Vec3<T> a = s.oMi.R * n.axis;
         const Vec3<T> l = a.cross(oMf.p - s.oMi.p);
         T* c = J.data + n.iv * J.ld;
-        c[0] = l.x(); c[1] = l.y(); c[2] = l.z(); c[3] = a.x(); c[4] = a.y(); c[5] = a.z();
+        c[0] = l.x();
+        c[1] = l.y();
+        c[2] = l.z();
+        c[3] = a.x();
+        c[4] = a.y();
+        c[5] = a.z();
         break;
       }
       case JointType::kPrismatic: {
         const Vec3<T> a = s.oMi.R * n.axis;
         T* c = J.data + n.iv * J.ld;
-        c[0] = a.x(); c[1] = a.y(); c[2] = a.z();
+        c[0] = a.x();
+        c[1] = a.y();
+        c[2] = a.z();
         break;
       }
       case JointType::kFree: {
@@ -157,7 +164,12 @@ Status frame_jacobian(const ModelView<T>& m, const DataView<T>& d, int frame, Re
           T* cw = J.data + (n.iv + 3 + k) * J.ld;
           const Vec3<T> a = s.oMi.R.col(k);
           const Vec3<T> l = a.cross(r);
-          cw[0] = l.x(); cw[1] = l.y(); cw[2] = l.z(); cw[3] = a.x(); cw[4] = a.y(); cw[5] = a.z();
+          cw[0] = l.x();
+          cw[1] = l.y();
+          cw[2] = l.z();
+          cw[3] = a.x();
+          cw[4] = a.y();
+          cw[5] = a.z();
         }
         break;
       }
@@ -174,7 +186,12 @@ Status frame_jacobian(const ModelView<T>& m, const DataView<T>& d, int frame, Re
         T* c = J.data + (n.iv + k) * J.ld;
         const Vec3<T> l = Rt * Vec3<T>(c[0], c[1], c[2]);
         const Vec3<T> a = Rt * Vec3<T>(c[3], c[4], c[5]);
-        c[0] = l.x(); c[1] = l.y(); c[2] = l.z(); c[3] = a.x(); c[4] = a.y(); c[5] = a.z();
+        c[0] = l.x();
+        c[1] = l.y();
+        c[2] = l.z();
+        c[3] = a.x();
+        c[4] = a.y();
+        c[5] = a.z();
       }
     }
   }
@@ -182,8 +199,7 @@ Status frame_jacobian(const ModelView<T>& m, const DataView<T>& d, int frame, Re
 }
 
 template <class T>
-Status frame_bias_acceleration(const ModelView<T>& m, const DataView<T>& d, int frame, Ref ref,
-                               Motion<T>* out) {
+Status frame_bias_acceleration(const ModelView<T>& m, const DataView<T>& d, int frame, Ref ref, Motion<T>* out) {
   if (frame < 0 || frame >= m.nf) return Status::kBadIndex;
   if (!(*d.stages & kStageVelocities)) return Status::kNotComputed;
   const FrameParams<T>& f = m.frames[frame];
@@ -201,10 +217,10 @@ Status frame_bias_acceleration(const ModelView<T>& m, const DataView<T>& d, int 
   return Status::kOk;
 }
 
-#define HQPCTL_MODEL_INSTANTIATE(T)                                                                   \
-  template Status forward_kinematics<T>(const ModelView<T>&, const DataView<T>&, const T*, const T*); \
-  template Status frame_placement<T>(const ModelView<T>&, const DataView<T>&, int, Transform<T>*);    \
-  template Status frame_velocity<T>(const ModelView<T>&, const DataView<T>&, int, Ref, Motion<T>*);   \
+#define HQPCTL_MODEL_INSTANTIATE(T)                                                                       \
+  template Status forward_kinematics<T>(const ModelView<T>&, const DataView<T>&, const T*, const T*);     \
+  template Status frame_placement<T>(const ModelView<T>&, const DataView<T>&, int, Transform<T>*);        \
+  template Status frame_velocity<T>(const ModelView<T>&, const DataView<T>&, int, Ref, Motion<T>*);       \
   template Status frame_jacobian<T>(const ModelView<T>&, const DataView<T>&, int, Ref, const MatRef<T>&); \
   template Status frame_bias_acceleration<T>(const ModelView<T>&, const DataView<T>&, int, Ref, Motion<T>*);
 HQPCTL_MODEL_INSTANTIATE(float)

@@ -40,8 +40,7 @@ Status frame_jacobian(const ModelView<T>& m, const DataView<T>& d, int frame, Re
 
 /// J̇ v of the frame (needs velocities).
 template <class T>
-Status frame_bias_acceleration(const ModelView<T>& m, const DataView<T>& d, int frame, Ref ref,
-                               Motion<T>* out);
+Status frame_bias_acceleration(const ModelView<T>& m, const DataView<T>& d, int frame, Ref ref, Motion<T>* out);
 
 // ---- typed convenience wrappers ----
 

@@ -34,9 +34,9 @@ struct ModelView {
   int nb;             ///< nodes
   int nq;
   int nv;
-  int nf;             ///< frames
-  Vec3<T> gravity;    ///< world gravity acceleration, e.g. (0, 0, -9.81)
-  T mass;             ///< total mass
+  int nf;           ///< frames
+  Vec3<T> gravity;  ///< world gravity acceleration, e.g. (0, 0, -9.81)
+  T mass;           ///< total mass
 };
 
 template <class T, class Robot>
@@ -67,9 +67,8 @@ class Model {
       n.X0.p = vec3(d.pos);
       n.I.m = static_cast<T>(d.mass);
       n.I.c = vec3(d.com);
-      n.I.Ic << T(d.inertia[0]), T(d.inertia[3]), T(d.inertia[4]),
-                T(d.inertia[3]), T(d.inertia[1]), T(d.inertia[5]),
-                T(d.inertia[4]), T(d.inertia[5]), T(d.inertia[2]);
+      n.I.Ic << T(d.inertia[0]), T(d.inertia[3]), T(d.inertia[4]), T(d.inertia[3]), T(d.inertia[1]), T(d.inertia[5]),
+          T(d.inertia[4]), T(d.inertia[5]), T(d.inertia[2]);
       mass_ += n.I.m;
     }
     for (int i = 0; i < kNumFrames; ++i) {
@@ -82,9 +81,7 @@ class Model {
     gravity_ = vec3(Robot::kGravity);
   }
 
-  ModelView<T> view() const {
-    return {nodes_, frames_, armature_, kNumNodes, kNq, kNv, kNumFrames, gravity_, mass_};
-  }
+  ModelView<T> view() const { return {nodes_, frames_, armature_, kNumNodes, kNq, kNv, kNumFrames, gravity_, mass_}; }
   const NodeParams<T>& node(int i) const {
     HQPCTL_ASSERT(i >= 0 && i < kNumNodes);
     return nodes_[i];

@@ -12,10 +12,14 @@
 
 namespace hqpctl::model {
 
-template <class T> using Vec3 = Eigen::Matrix<T, 3, 1>;
-template <class T> using Mat3 = Eigen::Matrix<T, 3, 3>;
-template <class T> using Vec6 = Eigen::Matrix<T, 6, 1>;
-template <class T> using Mat6 = Eigen::Matrix<T, 6, 6>;
+template <class T>
+using Vec3 = Eigen::Matrix<T, 3, 1>;
+template <class T>
+using Mat3 = Eigen::Matrix<T, 3, 3>;
+template <class T>
+using Vec6 = Eigen::Matrix<T, 6, 1>;
+template <class T>
+using Mat6 = Eigen::Matrix<T, 6, 6>;
 
 /// Skew-symmetric matrix: skew(a) * b == a.cross(b).
 template <class T>
@@ -33,8 +37,16 @@ struct Motion {
   static Motion Zero() { return {Vec3<T>::Zero(), Vec3<T>::Zero()}; }
   Motion operator+(const Motion& o) const { return {lin + o.lin, ang + o.ang}; }
   Motion operator-(const Motion& o) const { return {lin - o.lin, ang - o.ang}; }
-  Motion& operator+=(const Motion& o) { lin += o.lin; ang += o.ang; return *this; }
-  Vec6<T> vec() const { Vec6<T> r; r << lin, ang; return r; }
+  Motion& operator+=(const Motion& o) {
+    lin += o.lin;
+    ang += o.ang;
+    return *this;
+  }
+  Vec6<T> vec() const {
+    Vec6<T> r;
+    r << lin, ang;
+    return r;
+  }
   static Motion From(const Vec6<T>& x) { return {x.template head<3>(), x.template tail<3>()}; }
   /// Motion cross product (this x m), "crm".
   Motion cross(const Motion& m) const { return {ang.cross(m.lin) + lin.cross(m.ang), ang.cross(m.ang)}; }
@@ -47,9 +59,21 @@ struct Force {
   Vec3<T> ang;
   static Force Zero() { return {Vec3<T>::Zero(), Vec3<T>::Zero()}; }
   Force operator+(const Force& o) const { return {lin + o.lin, ang + o.ang}; }
-  Force& operator+=(const Force& o) { lin += o.lin; ang += o.ang; return *this; }
-  Force& operator-=(const Force& o) { lin -= o.lin; ang -= o.ang; return *this; }
-  Vec6<T> vec() const { Vec6<T> r; r << lin, ang; return r; }
+  Force& operator+=(const Force& o) {
+    lin += o.lin;
+    ang += o.ang;
+    return *this;
+  }
+  Force& operator-=(const Force& o) {
+    lin -= o.lin;
+    ang -= o.ang;
+    return *this;
+  }
+  Vec6<T> vec() const {
+    Vec6<T> r;
+    r << lin, ang;
+    return r;
+  }
   static Force From(const Vec6<T>& x) { return {x.template head<3>(), x.template tail<3>()}; }
   /// Power pairing <m, f>.
   T dot(const Motion<T>& m) const { return lin.dot(m.lin) + ang.dot(m.ang); }
@@ -177,9 +201,8 @@ inline Mat3<T> quat_to_matrix(T w, T x, T y, T z) {
   Mat3<T> R;
   const T xx = x * x, yy = y * y, zz = z * z, xy = x * y, xz = x * z, yz = y * z;
   const T wx = w * x, wy = w * y, wz = w * z;
-  R << T(1) - T(2) * (yy + zz), T(2) * (xy - wz), T(2) * (xz + wy),
-       T(2) * (xy + wz), T(1) - T(2) * (xx + zz), T(2) * (yz - wx),
-       T(2) * (xz - wy), T(2) * (yz + wx), T(1) - T(2) * (xx + yy);
+  R << T(1) - T(2) * (yy + zz), T(2) * (xy - wz), T(2) * (xz + wy), T(2) * (xy + wz), T(1) - T(2) * (xx + zz),
+      T(2) * (yz - wx), T(2) * (xz - wy), T(2) * (yz + wx), T(1) - T(2) * (xx + yy);
   return R;
 }
 
@@ -191,8 +214,8 @@ inline Mat3<T> axis_angle(const Vec3<T>& a, T q) {
   const T s = sin(q), c = cos(q), t = T(1) - c;
   Mat3<T> R;
   R << t * a.x() * a.x() + c, t * a.x() * a.y() - s * a.z(), t * a.x() * a.z() + s * a.y(),
-       t * a.x() * a.y() + s * a.z(), t * a.y() * a.y() + c, t * a.y() * a.z() - s * a.x(),
-       t * a.x() * a.z() - s * a.y(), t * a.y() * a.z() + s * a.x(), t * a.z() * a.z() + c;
+      t * a.x() * a.y() + s * a.z(), t * a.y() * a.y() + c, t * a.y() * a.z() - s * a.x(),
+      t * a.x() * a.z() - s * a.y(), t * a.y() * a.z() + s * a.x(), t * a.z() * a.z() + c;
   return R;
 }
 

@@ -69,44 +69,37 @@ T pd_tolerance(double requested) {
 template <typename T>
 Status CondensedCore<T>::validate(const ModelView<T>& m, const Options& opt) const {
   if (qp_ == nullptr) return Status::kInvalidInput;
-  if (m.nx < 1 || m.nx > w_.nx_max || m.nu < 1 || m.nu > w_.nu_max || m.ny < 0 ||
-      m.ny > w_.ny_max || m.horizon < 1 || m.horizon > w_.horizon_max ||
-      m.control_horizon < 1 || m.control_horizon > m.horizon || m.horizon > kMaxTaggedStage ||
-      m.nx > kMaxTaggedComponent || m.nu > kMaxTaggedComponent)
+  if (m.nx < 1 || m.nx > w_.nx_max || m.nu < 1 || m.nu > w_.nu_max || m.ny < 0 || m.ny > w_.ny_max || m.horizon < 1 ||
+      m.horizon > w_.horizon_max || m.control_horizon < 1 || m.control_horizon > m.horizon ||
+      m.horizon > kMaxTaggedStage || m.nx > kMaxTaggedComponent || m.nu > kMaxTaggedComponent)
     return Status::kInvalidInput;
   if (!m.A || !m.B || !m.R || !m.Pf || (m.ny > 0 && (!m.C || !m.Q))) return Status::kInvalidInput;
-  if (m.lda < m.nx || m.ldb < m.nu || m.ldr < m.nu || m.ldpf < m.nx ||
-      (m.ny > 0 && (m.ldc < m.nx || m.ldq < m.ny)) || (m.S && m.lds < m.nu))
+  if (m.lda < m.nx || m.ldb < m.nu || m.ldr < m.nu || m.ldpf < m.nx || (m.ny > 0 && (m.ldc < m.nx || m.ldq < m.ny)) ||
+      (m.S && m.lds < m.nu))
     return Status::kInvalidInput;
-  if (m.A_stride < 0 || m.B_stride < 0 || m.C_stride < 0 || m.c_stride < 0 || m.xb_stride < 0 ||
-      m.ub_stride < 0)
+  if (m.A_stride < 0 || m.B_stride < 0 || m.C_stride < 0 || m.c_stride < 0 || m.xb_stride < 0 || m.ub_stride < 0)
     return Status::kInvalidInput;
   for (int k = 0; k < m.horizon; ++k) {
     if ((k == 0 || m.A_stride) && !dense::all_finite(m.A + k * m.A_stride, m.lda, m.nx, m.nx))
       return Status::kInvalidInput;
     if ((k == 0 || m.B_stride) && !dense::all_finite(m.B + k * m.B_stride, m.ldb, m.nx, m.nu))
       return Status::kInvalidInput;
-    if (m.ny > 0 && (k == 0 || m.C_stride) &&
-        !dense::all_finite(m.C + k * m.C_stride, m.ldc, m.ny, m.nx))
+    if (m.ny > 0 && (k == 0 || m.C_stride) && !dense::all_finite(m.C + k * m.C_stride, m.ldc, m.ny, m.nx))
       return Status::kInvalidInput;
-    if (m.c && (k == 0 || m.c_stride) && !finite_vec(m.c + k * m.c_stride, m.nx))
-      return Status::kInvalidInput;
+    if (m.c && (k == 0 || m.c_stride) && !finite_vec(m.c + k * m.c_stride, m.nx)) return Status::kInvalidInput;
     if ((k == 0 || m.ub_stride) &&
-        !bounds_valid(m.u_lo ? m.u_lo + k * m.ub_stride : nullptr,
-                      m.u_hi ? m.u_hi + k * m.ub_stride : nullptr, m.nu))
+        !bounds_valid(m.u_lo ? m.u_lo + k * m.ub_stride : nullptr, m.u_hi ? m.u_hi + k * m.ub_stride : nullptr, m.nu))
       return Status::kInvalidInput;
     if ((k == 0 || m.xb_stride) &&
-        !bounds_valid(m.x_lo ? m.x_lo + k * m.xb_stride : nullptr,
-                      m.x_hi ? m.x_hi + k * m.xb_stride : nullptr, m.nx))
+        !bounds_valid(m.x_lo ? m.x_lo + k * m.xb_stride : nullptr, m.x_hi ? m.x_hi + k * m.xb_stride : nullptr, m.nx))
       return Status::kInvalidInput;
   }
   if (!dense::all_finite(m.R, m.ldr, m.nu, m.nu) || !dense::all_finite(m.Pf, m.ldpf, m.nx, m.nx) ||
-      (m.ny > 0 && !dense::all_finite(m.Q, m.ldq, m.ny, m.ny)) ||
-      (m.S && !dense::all_finite(m.S, m.lds, m.nu, m.nu)))
+      (m.ny > 0 && !dense::all_finite(m.Q, m.ldq, m.ny, m.ny)) || (m.S && !dense::all_finite(m.S, m.lds, m.nu, m.nu)))
     return Status::kInvalidInput;
   if (!bounds_valid(m.du_lo, m.du_hi, m.nu)) return Status::kInvalidInput;
-  if (!(opt.slack_weight >= 0) || !(opt.slack_linear_weight >= 0) ||
-      !std::isfinite(opt.slack_weight) || !std::isfinite(opt.slack_linear_weight) ||
+  if (!(opt.slack_weight >= 0) || !(opt.slack_linear_weight >= 0) || !std::isfinite(opt.slack_weight) ||
+      !std::isfinite(opt.slack_linear_weight) ||
       (opt.soft_state_constraints && opt.slack_weight == 0 && opt.slack_linear_weight == 0) ||
       !(opt.definiteness_tolerance >= 0) || !std::isfinite(opt.definiteness_tolerance))
     return Status::kInvalidInput;
@@ -246,9 +239,9 @@ bool CondensedCore<T>::input_stage(int k, const T* Pn, const T* Ah, T* Pk, T* T1
     for (int j = 0; j < nu; ++j) Bh[i * nu + j] = Bk[i * m_view_.ldb + j];
   if (augmented_)
     for (int j = 0; j < nu; ++j) Bh[(nx + j) * nu + j] = T(1);
-  dense::gemm(Pn, xi, Bh, nu, xi, xi, nu, PB, nu);     // PB = P B^
-  dense::gemm_tn(Bh, nu, PB, nu, xi, nu, nu, D, nu);   // D = B^' P B^
-  dense::gemm_tn(PB, nu, Ah, xi, xi, nu, xi, G, xi);   // G = B^' P A^
+  dense::gemm(Pn, xi, Bh, nu, xi, xi, nu, PB, nu);    // PB = P B^
+  dense::gemm_tn(Bh, nu, PB, nu, xi, nu, nu, D, nu);  // D = B^' P B^
+  dense::gemm_tn(PB, nu, Ah, xi, xi, nu, xi, G, xi);  // G = B^' P A^
   for (int i = 0; i < nu; ++i)
     for (int j = 0; j <= i; ++j) {
       T dij = sym(m_view_.R, m_view_.ldr, i, j);
@@ -298,8 +291,8 @@ Status CondensedCore<T>::riccati() {
     T* pc = w_.Pc + k * w_.xi_max;  // Pc_k = P_{k+1} c^_k
     const T* ck = c_(k);
     for (int i = 0; i < xi; ++i) pc[i] = ck ? linalg::dot(Pn + i * xi, ck, nx) : T(0);
-    dense::gemm(Pn, xi, Ah, xi, xi, xi, xi, T1, xi);      // T1 = P A^
-    dense::gemm_tn(Ah, xi, T1, xi, xi, xi, xi, Pk, xi);   // Pk = A^' P A^
+    dense::gemm(Pn, xi, Ah, xi, xi, xi, xi, T1, xi);     // T1 = P A^
+    dense::gemm_tn(Ah, xi, T1, xi, xi, xi, xi, Pk, xi);  // Pk = A^' P A^
     for (int i = 0; i < X2; ++i) Pk[i] += Qh[i];
     if (k < M_ && !input_stage(k, Pn, Ah, Pk, T1, Bh, PB, G, D)) return Status::kNotPositiveDefinite;
     for (int i = 0; i < xi; ++i)
@@ -319,8 +312,7 @@ Status CondensedCore<T>::riccati() {
 template <typename T>
 void CondensedCore<T>::feedforward() {
   const int xi = nxi_, nu = nu_, nx = nx_;
-  T* base = w_.scratch + condensed_scratch_size(w_.xi_max, w_.nu_max, w_.ny_max) - 4 * w_.xi_max -
-            2 * w_.ny_max;
+  T* base = w_.scratch + condensed_scratch_size(w_.xi_max, w_.nu_max, w_.ny_max) - 4 * w_.xi_max - 2 * w_.ny_max;
   T* p = base;
   T* h = p + w_.xi_max;
   T* g = h + w_.xi_max;
@@ -374,8 +366,7 @@ void CondensedCore<T>::feedforward() {
 // form's policy with decision vector z (null = 0) plus a unit decision variable unit_col (-1:
 // none), and with drive the affine terms c_k and the feedforward k_k.
 template <typename T>
-void CondensedCore<T>::rollout(int s, const T* x_s, const T* u_prev, const T* z, int unit_col,
-                               bool drive) {
+void CondensedCore<T>::rollout(int s, const T* x_s, const T* u_prev, const T* z, int unit_col, bool drive) {
   const int nx = nx_, nu = nu_;
   T* X = w_.traj_x;
   T* U = w_.traj_u + w_.nu_max;  // U + k * nu_max = u_k, k >= -1
@@ -384,8 +375,8 @@ void CondensedCore<T>::rollout(int s, const T* x_s, const T* u_prev, const T* z,
   for (int i = 0; i < nx; ++i) xs[i] = x_s ? x_s[i] : T(0);
   T* up = U + (s - 1) * ldu;
   for (int i = 0; i < nu; ++i) up[i] = u_prev ? u_prev[i] : T(0);
-  T* v = w_.scratch + condensed_scratch_size(w_.xi_max, w_.nu_max, w_.ny_max) - 4 * w_.xi_max -
-         2 * w_.ny_max + 3 * w_.xi_max;
+  T* v = w_.scratch + condensed_scratch_size(w_.xi_max, w_.nu_max, w_.ny_max) - 4 * w_.xi_max - 2 * w_.ny_max +
+         3 * w_.xi_max;
   const int unit_stage = unit_col >= 0 ? unit_col / nu : -1;
   for (int k = s; k < P_; ++k) {
     T* uk = U + k * ldu;
@@ -466,13 +457,12 @@ void CondensedCore<T>::gradient(int s, bool drive, T* g) {
   const int nx = nx_, nu = nu_;
   const T* X = w_.traj_x;
   const T* U = w_.traj_u + w_.nu_max;
-  T* base = w_.scratch + condensed_scratch_size(w_.xi_max, w_.nu_max, w_.ny_max) - 4 * w_.xi_max -
-            2 * w_.ny_max;
+  T* base = w_.scratch + condensed_scratch_size(w_.xi_max, w_.nu_max, w_.ny_max) - 4 * w_.xi_max - 2 * w_.ny_max;
   T* lam = w_.lambda;
   T* lam2 = base;
   T* bt = base + w_.xi_max;
-  T* e = base + 4 * w_.xi_max;   // ny_max
-  T* qe = e + w_.ny_max;         // ny_max
+  T* e = base + 4 * w_.xi_max;  // ny_max
+  T* qe = e + w_.ny_max;        // ny_max
   auto xk = [&](int k, int i) { return k >= s ? X[k * w_.nx_max + i] : T(0); };
   auto uk = [&](int k, int i) { return k >= s - 1 ? U[k * w_.nu_max + i] : T(0); };
   for (int i = 0; i < nx; ++i) lam2[i] = xk(P_, i) - (drive && ref_.x_T ? ref_.x_T[i] : T(0));
@@ -570,8 +560,7 @@ void CondensedCore<T>::fill_parameter_columns() {
 // references (the factored form's feedforward first).
 template <typename T>
 void CondensedCore<T>::fill_offsets() {
-  drive_ = m_view_.c != nullptr || ref_.y_ref != nullptr || ref_.x_T != nullptr ||
-           ref_.u_ref != nullptr;
+  drive_ = m_view_.c != nullptr || ref_.y_ref != nullptr || ref_.x_T != nullptr || ref_.u_ref != nullptr;
   if (!drive_) {
     for (int r = 0; r < m_; ++r) w_.f[r] = T(0);
     for (int j = 0; j < nU_; ++j) w_.qff[j] = T(0);
@@ -663,8 +652,10 @@ Status CondensedCore<T>::build(const ModelView<T>& m, const ReferenceView<T>& r,
   fill_offsets();
   qp_->options() = opt.qp;
   qp_fresh_ = true;
-  if (!m.time_varying && factored_ && (ns_ == 0 || opt.slack_weight > 0)) prefactor();
-  else if (have_prev_ && opt.shift_working_set && opt.qp.warm_start) shift_working_set();
+  if (!m.time_varying && factored_ && (ns_ == 0 || opt.slack_weight > 0))
+    prefactor();
+  else if (have_prev_ && opt.shift_working_set && opt.qp.warm_start)
+    shift_working_set();
   built_ = true;
   status_ = Status::kNotBuilt;  // nothing solved yet
   return Status::kOptimal;
@@ -810,8 +801,7 @@ T CondensedCore<T>::cost_of_trajectory(const T* z) const {
   }
   J += quad(m_view_.Pf, m_view_.ldpf, X + P_ * w_.nx_max, ref_.x_T, nx);
   for (int k = 0; k < M_; ++k) {
-    J += quad(m_view_.R, m_view_.ldr, U + k * w_.nu_max,
-              ref_.u_ref ? ref_.u_ref + k * ref_.u_stride : nullptr, nu);
+    J += quad(m_view_.R, m_view_.ldr, U + k * w_.nu_max, ref_.u_ref ? ref_.u_ref + k * ref_.u_stride : nullptr, nu);
     if (has_rate_weight_) J += quad(m_view_.S, m_view_.lds, U + k * w_.nu_max, U + (k - 1) * w_.nu_max, nu);
   }
   for (int a = 0; a < ns_; ++a) {

@@ -109,18 +109,18 @@ class CondensedCore {
   ReferenceView<T> ref_{};
   Options opt_{};
   int nx_ = 0, nu_ = 0, ny_ = 0, P_ = 0, M_ = 0;
-  int nxi_ = 0;      ///< Riccati state: nx, or nx + nu when augmented
-  int ntheta_ = 0;   ///< nx, or nx + nu when u_prev is used
-  int nU_ = 0;       ///< M nu decision inputs
-  int ns_ = 0;       ///< slacks
+  int nxi_ = 0;     ///< Riccati state: nx, or nx + nu when augmented
+  int ntheta_ = 0;  ///< nx, or nx + nu when u_prev is used
+  int nU_ = 0;      ///< M nu decision inputs
+  int ns_ = 0;      ///< slacks
   int n_ = 0, m_ = 0;
   bool augmented_ = false;
   bool uses_u_prev_ = false;
   bool has_rate_weight_ = false;
   bool factored_ = true;
   bool built_ = false;
-  bool drive_ = false;    ///< affine terms or references present (feedforward nonzero)
-  bool qp_fresh_ = true;  ///< next QP solve must refactor (matrices changed)
+  bool drive_ = false;      ///< affine terms or references present (feedforward nonzero)
+  bool qp_fresh_ = true;    ///< next QP solve must refactor (matrices changed)
   bool have_prev_ = false;  ///< prev_tag / prev_active hold the last QP's active set
   int prev_m_ = 0;
   int iterations_ = 0;

@@ -34,23 +34,23 @@ struct CondensedWorkspace {
   T* F = nullptr;  ///< n_max x theta_max
   T* qff = nullptr;
   // factored form, per stage k < horizon_max
-  T* K = nullptr;    ///< nu x xi per stage, leading dimension xi_max, stage stride nu_max * xi_max
-  T* L = nullptr;    ///< nu x nu per stage (Cholesky factor of D_k), ld nu_max, stride nu_max^2
-  T* Pc = nullptr;   ///< P_{k+1} c_k (xi) per stage, stride xi_max
-  T* kff = nullptr;  ///< feedforward k_k (nu) per stage, stride nu_max
+  T* K = nullptr;        ///< nu x xi per stage, leading dimension xi_max, stage stride nu_max * xi_max
+  T* L = nullptr;        ///< nu x nu per stage (Cholesky factor of D_k), ld nu_max, stride nu_max^2
+  T* Pc = nullptr;       ///< P_{k+1} c_k (xi) per stage, stride xi_max
+  T* kff = nullptr;      ///< feedforward k_k (nu) per stage, stride nu_max
   T* scratch = nullptr;  ///< temporaries: condensed_scratch_size(xi_max, nu_max, ny_max)
   // trajectory of a rollout: x_k at traj_x + k nx_max (k = 0..P), u_k at traj_u + (k+1) nu_max
   // (k = -1..P-1)
   T* traj_x = nullptr;
   T* traj_u = nullptr;
-  T* lambda = nullptr;  ///< nx_max (adjoint)
-  T* grad = nullptr;    ///< n_max
-  T* theta = nullptr;   ///< theta_max
-  T* z = nullptr;       ///< n_max: the step's QP solution (w or u, then slacks)
-  T* u0 = nullptr;      ///< nu_max
+  T* lambda = nullptr;      ///< nx_max (adjoint)
+  T* grad = nullptr;        ///< n_max
+  T* theta = nullptr;       ///< theta_max
+  T* z = nullptr;           ///< n_max: the step's QP solution (w or u, then slacks)
+  T* u0 = nullptr;          ///< nu_max
   int* slack_of = nullptr;  ///< nx_max: slack index of a state component, -1 if none
   // receding-horizon warm start of rebuilt problems (previous rows and their states)
-  std::int32_t* prev_tag = nullptr;  ///< m_max
+  std::int32_t* prev_tag = nullptr;        ///< m_max
   qp::ActiveState* prev_active = nullptr;  ///< m_max
   qp::ActiveState* ws = nullptr;           ///< m_max
 };

@@ -55,8 +55,8 @@ void Discretizer<T>::step(const NonlinearModel<T>& m, Discretization d, T dt, co
 }
 
 template <typename T>
-bool Discretizer<T>::linearize(const NonlinearModel<T>& m, Discretization d, T dt, const T* x, const T* u,
-                               T* A, int lda, T* B, int ldb, T* x_next) {
+bool Discretizer<T>::linearize(const NonlinearModel<T>& m, Discretization d, T dt, const T* x, const T* u, T* A,
+                               int lda, T* B, int ldb, T* x_next) {
   const int nx = m.num_states(), nu = m.num_inputs();
   Scratch<T> s(w_, nx_max_, nu_max_);
   bool analytic = false;
@@ -82,8 +82,7 @@ bool Discretizer<T>::linearize(const NonlinearModel<T>& m, Discretization d, T d
 //   d x_next = E + dt/6 (D_1 + 2 D_2 + 2 D_3 + D_4),  c = (1/2, 1/2, 1) for stages 2, 3, 4.
 // fx, fu of x_1 are in the scratch already (linearize() evaluated them).
 template <typename T>
-void Discretizer<T>::rk4_chain(const NonlinearModel<T>& m, T dt, const T* x, const T* u, T* A, int lda,
-                               T* B, int ldb) {
+void Discretizer<T>::rk4_chain(const NonlinearModel<T>& m, T dt, const T* x, const T* u, T* A, int lda, T* B, int ldb) {
   const int nx = m.num_states(), nu = m.num_inputs(), W = nx + nu;
   Scratch<T> s(w_, nx_max_, nu_max_);
   for (int i = 0; i < nx; ++i) {
@@ -130,8 +129,8 @@ void Discretizer<T>::rk4_chain(const NonlinearModel<T>& m, T dt, const T* x, con
 // Central differences of the discrete map, step h = eps^(1/3) max(1, |v|) (balances the O(h^2)
 // truncation against the O(eps / h) rounding).
 template <typename T>
-void Discretizer<T>::numeric(const NonlinearModel<T>& m, Discretization d, T dt, const T* x, const T* u,
-                             T* A, int lda, T* B, int ldb) {
+void Discretizer<T>::numeric(const NonlinearModel<T>& m, Discretization d, T dt, const T* x, const T* u, T* A, int lda,
+                             T* B, int ldb) {
   const int nx = m.num_states(), nu = m.num_inputs();
   Scratch<T> s(w_, nx_max_, nu_max_);
   const T base = std::cbrt(std::numeric_limits<T>::epsilon());
@@ -154,8 +153,10 @@ void Discretizer<T>::numeric(const NonlinearModel<T>& m, Discretization d, T dt,
     step(m, d, dt, s.xm, s.um, s.Fm);
     for (int i = 0; i < nx; ++i) {
       const T g = (s.Fp[i] - s.Fm[i]) / width;
-      if (is_x) A[i * lda + j] = g;
-      else B[i * ldb + (j - nx)] = g;
+      if (is_x)
+        A[i * lda + j] = g;
+      else
+        B[i * ldb + (j - nx)] = g;
     }
   }
 }

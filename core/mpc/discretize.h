@@ -17,7 +17,9 @@ enum class Discretization : std::uint8_t {
 };
 
 /// Scalars of the discretizer's scratch for nx, nu (capacities).
-constexpr int discretize_scratch_size(int nx, int nu) { return 4 * nx * (nx + nu) + nx * nx + nx * nu + 10 * nx + 2 * nu; }
+constexpr int discretize_scratch_size(int nx, int nu) {
+  return 4 * nx * (nx + nu) + nx * nx + nx * nu + 10 * nx + 2 * nu;
+}
 
 template <typename T>
 class Discretizer {
@@ -27,8 +29,7 @@ class Discretizer {
 
   /// False if the model's sizes exceed the capacities or are not positive.
   bool fits(const NonlinearModel<T>& m) const {
-    return m.num_states() >= 1 && m.num_states() <= nx_max_ && m.num_inputs() >= 1 &&
-           m.num_inputs() <= nu_max_;
+    return m.num_states() >= 1 && m.num_states() <= nx_max_ && m.num_inputs() >= 1 && m.num_inputs() <= nu_max_;
   }
 
   /// x_next = F(x, u).
@@ -36,12 +37,12 @@ class Discretizer {
 
   /// A = dF/dx (ld lda), B = dF/du (ld ldb) at (x, u); also F(x, u) in x_next (may be null).
   /// Returns true when the model's Jacobians were used (false: central differences).
-  bool linearize(const NonlinearModel<T>& m, Discretization d, T dt, const T* x, const T* u, T* A,
-                 int lda, T* B, int ldb, T* x_next);
+  bool linearize(const NonlinearModel<T>& m, Discretization d, T dt, const T* x, const T* u, T* A, int lda, T* B,
+                 int ldb, T* x_next);
 
  private:
-  void numeric(const NonlinearModel<T>& m, Discretization d, T dt, const T* x, const T* u, T* A,
-               int lda, T* B, int ldb);
+  void numeric(const NonlinearModel<T>& m, Discretization d, T dt, const T* x, const T* u, T* A, int lda, T* B,
+               int ldb);
   void rk4_chain(const NonlinearModel<T>& m, T dt, const T* x, const T* u, T* A, int lda, T* B, int ldb);
   T* w_;
   int nx_max_;

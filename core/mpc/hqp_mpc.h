@@ -34,9 +34,14 @@ namespace hqpctl::mpc {
 /// size-erased writers (the fleet's linearization).
 template <typename T>
 struct StageModels {
-  T* A = nullptr;  int lda = 0;  int A_stride = 0;
-  T* B = nullptr;  int ldb = 0;  int B_stride = 0;
-  T* c = nullptr;  int c_stride = 0;
+  T* A = nullptr;
+  int lda = 0;
+  int A_stride = 0;
+  T* B = nullptr;
+  int ldb = 0;
+  int B_stride = 0;
+  T* c = nullptr;
+  int c_stride = 0;
 };
 
 template <typename T, int NX, int NU, int NP, int NL, int ME, int MI>
@@ -117,9 +122,14 @@ class HqpMpc {
   RowSink<T>& sink() { return sink_; }
   StageModels<T> stage_models() {
     StageModels<T> m;
-    m.A = A_[0];  m.lda = NX;  m.A_stride = NX * NX;
-    m.B = B_[0];  m.ldb = NU;  m.B_stride = NX * NU;
-    m.c = c_[0];  m.c_stride = NX;
+    m.A = A_[0];
+    m.lda = NX;
+    m.A_stride = NX * NX;
+    m.B = B_[0];
+    m.ldb = NU;
+    m.B_stride = NX * NU;
+    m.c = c_[0];
+    m.c_stride = NX;
     return m;
   }
   /// The solution z (num_variables() entries; deviations).

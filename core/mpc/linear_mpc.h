@@ -31,8 +31,7 @@ namespace hqpctl::mpc {
 /// wise model (A_k, B_k, C_k, c_k, bounds per stage).
 template <int NX, int NU, int NY, int NP, int NXB = 0, int NDB = 0, bool TV = false>
 struct MpcSize {
-  static_assert(NX > 0 && NU > 0 && NY >= 0 && NP > 0 && NXB >= 0 && NXB <= NX && NDB >= 0 &&
-                    NDB <= NU,
+  static_assert(NX > 0 && NU > 0 && NY >= 0 && NP > 0 && NXB >= 0 && NXB <= NX && NDB >= 0 && NDB <= NU,
                 "bad MPC capacity");
   static constexpr int kStates = NX;
   static constexpr int kInputs = NU;
@@ -74,8 +73,8 @@ class LinearMpc {
   /// bounds, no references). M = 0 means M = P. False (nothing changed) above capacity.
   bool resize(int nx, int nu, int ny, int horizon, int control_horizon = 0) {
     if (control_horizon == 0) control_horizon = horizon;
-    if (nx < 1 || nx > NX || nu < 1 || nu > NU || ny < 0 || ny > Size::kOutputs || horizon < 1 ||
-        horizon > NP || control_horizon < 1 || control_horizon > horizon)
+    if (nx < 1 || nx > NX || nu < 1 || nu > NU || ny < 0 || ny > Size::kOutputs || horizon < 1 || horizon > NP ||
+        control_horizon < 1 || control_horizon > horizon)
       return false;
     nx_ = nx;
     nu_ = nu;
@@ -121,14 +120,20 @@ class LinearMpc {
   T& A(int i, int j) { return A_[0][i * NX + j]; }
   T& B(int i, int j) { return B_[0][i * NU + j]; }
   T& C(int i, int j) { return C_[0][i * NX + j]; }
-  T& c(int i) { has_c_ = true; return c_[0][i]; }
+  T& c(int i) {
+    has_c_ = true;
+    return c_[0][i];
+  }
   T& A(int k, int i, int j) { return A_[stage(k)][i * NX + j]; }
   T& B(int k, int i, int j) { return B_[stage(k)][i * NU + j]; }
   T& C(int k, int i, int j) { return C_[stage(k)][i * NX + j]; }
-  T& c(int k, int i) { has_c_ = true; return c_[stage(k)][i]; }
+  T& c(int k, int i) {
+    has_c_ = true;
+    return c_[stage(k)][i];
+  }
   T& Q(int i, int j) { return Q_[i * NY + j]; }
   T& R(int i, int j) { return R_[i * NU + j]; }
-  T& S(int i, int j) { return S_[i * NU + j]; }    ///< rate weight on u_k - u_{k-1}
+  T& S(int i, int j) { return S_[i * NU + j]; }  ///< rate weight on u_k - u_{k-1}
   T& Pf(int i, int j) { return Pf_[i * NX + j]; }
   // --- bounds (+-qp::kInfinity = none); x bounds of stage k = 1..P, u bounds of k = 0..P-1 ---
   T& x_lo(int i) { return x_lo_[0][i]; }
@@ -143,9 +148,18 @@ class LinearMpc {
   T& du_hi(int i) { return du_hi_[i]; }
   // --- references (writing one makes it part of the problem; update_references() applies
   //     changes after build() without rebuilding the matrices) ---
-  T& y_ref(int k, int i) { has_y_ref_ = true; return y_ref_[k - 1][i]; }  ///< k = 1 .. P-1
-  T& x_T(int i) { has_x_T_ = true; return x_T_[i]; }
-  T& u_ref(int k, int i) { has_u_ref_ = true; return u_ref_[k][i]; }     ///< k = 0 .. M-1
+  T& y_ref(int k, int i) {
+    has_y_ref_ = true;
+    return y_ref_[k - 1][i];
+  }  ///< k = 1 .. P-1
+  T& x_T(int i) {
+    has_x_T_ = true;
+    return x_T_[i];
+  }
+  T& u_ref(int k, int i) {
+    has_u_ref_ = true;
+    return u_ref_[k][i];
+  }  ///< k = 0 .. M-1
   /// Sets r_k = y for every stage and x_T = x (either pointer may be null: that part unused).
   void set_setpoint(const T* y, const T* x) {
     if (y)
@@ -193,15 +207,28 @@ class LinearMpc {
   MutableModel<T> mutable_model() {
     constexpr int st = Size::kTimeVarying ? 1 : 0;
     MutableModel<T> v;
-    v.A = A_[0];  v.lda = NX;  v.A_stride = st * NX * NX;
-    v.B = B_[0];  v.ldb = NU;  v.B_stride = st * NX * NU;
-    v.C = C_[0];  v.ldc = NX;  v.C_stride = st * NY * NX;
-    v.c = c_[0];  v.c_stride = st * NX;
-    v.x_lo = x_lo_[0];  v.x_hi = x_hi_[0];  v.xb_stride = st * NX;
-    v.u_lo = u_lo_[0];  v.u_hi = u_hi_[0];  v.ub_stride = st * NU;
-    v.y_ref = y_ref_[0];  v.y_stride = NY;
+    v.A = A_[0];
+    v.lda = NX;
+    v.A_stride = st * NX * NX;
+    v.B = B_[0];
+    v.ldb = NU;
+    v.B_stride = st * NX * NU;
+    v.C = C_[0];
+    v.ldc = NX;
+    v.C_stride = st * NY * NX;
+    v.c = c_[0];
+    v.c_stride = st * NX;
+    v.x_lo = x_lo_[0];
+    v.x_hi = x_hi_[0];
+    v.xb_stride = st * NX;
+    v.u_lo = u_lo_[0];
+    v.u_hi = u_hi_[0];
+    v.ub_stride = st * NU;
+    v.y_ref = y_ref_[0];
+    v.y_stride = NY;
     v.x_T = x_T_;
-    v.u_ref = u_ref_[0];  v.u_stride = NU;
+    v.u_ref = u_ref_[0];
+    v.u_stride = NU;
     return v;
   }
 
@@ -213,17 +240,33 @@ class LinearMpc {
     v.horizon = P_;
     v.control_horizon = M_;
     constexpr int st = Size::kTimeVarying ? 1 : 0;
-    v.A = A_[0];  v.lda = NX;  v.A_stride = st * NX * NX;
-    v.B = B_[0];  v.ldb = NU;  v.B_stride = st * NX * NU;
-    v.C = C_[0];  v.ldc = NX;  v.C_stride = st * NY * NX;
-    v.c = has_c_ ? c_[0] : nullptr;  v.c_stride = st * NX;
-    v.Q = Q_;  v.ldq = NY;
-    v.R = R_;  v.ldr = NU;
-    v.S = S_;  v.lds = NU;
-    v.Pf = Pf_;  v.ldpf = NX;
-    v.x_lo = x_lo_[0];  v.x_hi = x_hi_[0];  v.xb_stride = st * NX;
-    v.u_lo = u_lo_[0];  v.u_hi = u_hi_[0];  v.ub_stride = st * NU;
-    v.du_lo = du_lo_;  v.du_hi = du_hi_;
+    v.A = A_[0];
+    v.lda = NX;
+    v.A_stride = st * NX * NX;
+    v.B = B_[0];
+    v.ldb = NU;
+    v.B_stride = st * NX * NU;
+    v.C = C_[0];
+    v.ldc = NX;
+    v.C_stride = st * NY * NX;
+    v.c = has_c_ ? c_[0] : nullptr;
+    v.c_stride = st * NX;
+    v.Q = Q_;
+    v.ldq = NY;
+    v.R = R_;
+    v.ldr = NU;
+    v.S = S_;
+    v.lds = NU;
+    v.Pf = Pf_;
+    v.ldpf = NX;
+    v.x_lo = x_lo_[0];
+    v.x_hi = x_hi_[0];
+    v.xb_stride = st * NX;
+    v.u_lo = u_lo_[0];
+    v.u_hi = u_hi_[0];
+    v.ub_stride = st * NU;
+    v.du_lo = du_lo_;
+    v.du_hi = du_hi_;
     v.time_varying = Size::kTimeVarying;
     return v;
   }

@@ -17,31 +17,49 @@ namespace hqpctl::mpc {
 
 template <typename T>
 struct ModelView {
-  int nx = 0;                ///< states
-  int nu = 0;                ///< inputs
-  int ny = 0;                ///< outputs (rows of C)
-  int horizon = 0;           ///< P: predicted steps x_1 .. x_P, inputs u_0 .. u_{P-1}
-  int control_horizon = 0;   ///< M (1 <= M <= P): free inputs u_0 .. u_{M-1}
-  const T* A = nullptr;  int lda = 0;  int A_stride = 0;   ///< nx x nx per stage
-  const T* B = nullptr;  int ldb = 0;  int B_stride = 0;   ///< nx x nu per stage
-  const T* C = nullptr;  int ldc = 0;  int C_stride = 0;   ///< ny x nx per stage
-  const T* c = nullptr;  int c_stride = 0;                 ///< nx per stage; null = 0
-  const T* Q = nullptr;  int ldq = 0;   ///< ny x ny on the outputs, stages 1 .. P-1
-  const T* R = nullptr;  int ldr = 0;   ///< nu x nu, stages 0 .. M-1
-  const T* S = nullptr;  int lds = 0;   ///< nu x nu on u_k - u_{k-1}, stages 0 .. M-1; null = 0
-  const T* Pf = nullptr; int ldpf = 0;  ///< nx x nx terminal weight on x_P - x_T
-  const T* x_lo = nullptr; const T* x_hi = nullptr; int xb_stride = 0;  ///< nx; stage k at (k-1) * stride
-  const T* u_lo = nullptr; const T* u_hi = nullptr; int ub_stride = 0;  ///< nu; stage k at k * stride
-  const T* du_lo = nullptr; const T* du_hi = nullptr;                   ///< nu; null = none
+  int nx = 0;               ///< states
+  int nu = 0;               ///< inputs
+  int ny = 0;               ///< outputs (rows of C)
+  int horizon = 0;          ///< P: predicted steps x_1 .. x_P, inputs u_0 .. u_{P-1}
+  int control_horizon = 0;  ///< M (1 <= M <= P): free inputs u_0 .. u_{M-1}
+  const T* A = nullptr;
+  int lda = 0;
+  int A_stride = 0;  ///< nx x nx per stage
+  const T* B = nullptr;
+  int ldb = 0;
+  int B_stride = 0;  ///< nx x nu per stage
+  const T* C = nullptr;
+  int ldc = 0;
+  int C_stride = 0;  ///< ny x nx per stage
+  const T* c = nullptr;
+  int c_stride = 0;  ///< nx per stage; null = 0
+  const T* Q = nullptr;
+  int ldq = 0;  ///< ny x ny on the outputs, stages 1 .. P-1
+  const T* R = nullptr;
+  int ldr = 0;  ///< nu x nu, stages 0 .. M-1
+  const T* S = nullptr;
+  int lds = 0;  ///< nu x nu on u_k - u_{k-1}, stages 0 .. M-1; null = 0
+  const T* Pf = nullptr;
+  int ldpf = 0;  ///< nx x nx terminal weight on x_P - x_T
+  const T* x_lo = nullptr;
+  const T* x_hi = nullptr;
+  int xb_stride = 0;  ///< nx; stage k at (k-1) * stride
+  const T* u_lo = nullptr;
+  const T* u_hi = nullptr;
+  int ub_stride = 0;  ///< nu; stage k at k * stride
+  const T* du_lo = nullptr;
+  const T* du_hi = nullptr;   ///< nu; null = none
   bool time_varying = false;  ///< any stride above is nonzero (informational: LTV rebuilds)
 };
 
 /// Online data that changes the problem's linear terms but not its matrices.
 template <typename T>
 struct ReferenceView {
-  const T* y_ref = nullptr; int y_stride = 0;  ///< r_k (ny) for k = 1 .. P-1 at (k-1) * stride; null = 0
-  const T* x_T = nullptr;                      ///< nx terminal state target; null = 0
-  const T* u_ref = nullptr; int u_stride = 0;  ///< u_ref,k (nu) for k = 0 .. M-1 at k * stride; null = 0
+  const T* y_ref = nullptr;
+  int y_stride = 0;        ///< r_k (ny) for k = 1 .. P-1 at (k-1) * stride; null = 0
+  const T* x_T = nullptr;  ///< nx terminal state target; null = 0
+  const T* u_ref = nullptr;
+  int u_stride = 0;  ///< u_ref,k (nu) for k = 0 .. M-1 at k * stride; null = 0
 };
 
 }  // namespace hqpctl::mpc
@@ -53,15 +71,28 @@ namespace hqpctl::mpc {
 /// Same layout and strides as ModelView / ReferenceView.
 template <typename T>
 struct MutableModel {
-  T* A = nullptr;  int lda = 0;  int A_stride = 0;
-  T* B = nullptr;  int ldb = 0;  int B_stride = 0;
-  T* C = nullptr;  int ldc = 0;  int C_stride = 0;
-  T* c = nullptr;  int c_stride = 0;
-  T* x_lo = nullptr; T* x_hi = nullptr; int xb_stride = 0;
-  T* u_lo = nullptr; T* u_hi = nullptr; int ub_stride = 0;
-  T* y_ref = nullptr; int y_stride = 0;
+  T* A = nullptr;
+  int lda = 0;
+  int A_stride = 0;
+  T* B = nullptr;
+  int ldb = 0;
+  int B_stride = 0;
+  T* C = nullptr;
+  int ldc = 0;
+  int C_stride = 0;
+  T* c = nullptr;
+  int c_stride = 0;
+  T* x_lo = nullptr;
+  T* x_hi = nullptr;
+  int xb_stride = 0;
+  T* u_lo = nullptr;
+  T* u_hi = nullptr;
+  int ub_stride = 0;
+  T* y_ref = nullptr;
+  int y_stride = 0;
   T* x_T = nullptr;
-  T* u_ref = nullptr; int u_stride = 0;
+  T* u_ref = nullptr;
+  int u_stride = 0;
 };
 
 }  // namespace hqpctl::mpc

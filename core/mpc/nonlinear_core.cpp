@@ -21,8 +21,8 @@ T shift_bound(T b, T by) {
 }  // namespace
 
 template <typename T>
-void NonlinearCore<T>::rollout(const NonlinearModel<T>& model, const NonlinearSettings& s, const T* x0,
-                               const T* u, T* x) {
+void NonlinearCore<T>::rollout(const NonlinearModel<T>& model, const NonlinearSettings& s, const T* x0, const T* u,
+                               T* x) {
   const int ldx = w_.nx_max, ldu = w_.nu_max;
   for (int i = 0; i < nx_; ++i) x[i] = x0[i];
   for (int k = 0; k < P_; ++k)
@@ -73,15 +73,15 @@ void NonlinearCore<T>::write_stages(const NonlinearModel<T>& model, const Nonlin
   const T* ub = w_.ubar;
   T* Fk = w_.tmp;
   // One linearization serves every stage when the point does not move along the horizon.
-  const bool constant = s.point == LinearizationPoint::kMeasuredAndPreviousInput ||
-                        s.point == LinearizationPoint::kEquilibrium;
+  const bool constant =
+      s.point == LinearizationPoint::kMeasuredAndPreviousInput || s.point == LinearizationPoint::kEquilibrium;
   for (int k = 0; k < P_; ++k) {
     T* A = mm_.A + k * mm_.A_stride;
     T* B = mm_.B + k * mm_.B_stride;
     T* c = mm_.c + k * mm_.c_stride;
     if (!constant || k == 0) {
-      disc_.linearize(model, s.discretization, static_cast<T>(s.dt), xb + k * ldx, ub + k * ldu, A,
-                      mm_.lda, B, mm_.ldb, Fk);
+      disc_.linearize(model, s.discretization, static_cast<T>(s.dt), xb + k * ldx, ub + k * ldu, A, mm_.lda, B, mm_.ldb,
+                      Fk);
       for (int i = 0; i < nx_; ++i) c[i] = Fk[i] - xb[(k + 1) * ldx + i];
     } else {
       const T* A0 = mm_.A;
@@ -120,9 +120,8 @@ void NonlinearCore<T>::write_stages(const NonlinearModel<T>& model, const Nonlin
 }
 
 template <typename T>
-Status NonlinearCore<T>::step(const NonlinearModel<T>& model, const ModelView<T>& view,
-                              const NonlinearSettings& s, const Options& opt, const T* x_meas,
-                              const T* u_prev) {
+Status NonlinearCore<T>::step(const NonlinearModel<T>& model, const ModelView<T>& view, const NonlinearSettings& s,
+                              const Options& opt, const T* x_meas, const T* u_prev) {
   qp_iterations_ = 0;
   nx_ = model.num_states();
   nu_ = model.num_inputs();
@@ -191,8 +190,7 @@ Status NonlinearCore<T>::step(const NonlinearModel<T>& model, const ModelView<T>
 
 // Nonlinear rollout of usol from the measured state (into xnl) against the prediction xpred.
 template <typename T>
-T NonlinearCore<T>::max_prediction_error(const NonlinearModel<T>& model, const NonlinearSettings& s,
-                                         const T* x_meas) {
+T NonlinearCore<T>::max_prediction_error(const NonlinearModel<T>& model, const NonlinearSettings& s, const T* x_meas) {
   const int ldx = w_.nx_max;
   rollout(model, s, x_meas, w_.usol, w_.xnl);
   T err = T(0);

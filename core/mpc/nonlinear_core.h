@@ -60,11 +60,11 @@ struct NonlinearWorkspace {
   T* x_T = nullptr;    ///< nx_max
   T* u_ref = nullptr;  ///< horizon_max x nu_max
   T* x_lo = nullptr;
-  T* x_hi = nullptr;   ///< nx_max
+  T* x_hi = nullptr;  ///< nx_max
   T* u_lo = nullptr;
-  T* u_hi = nullptr;   ///< nu_max
-  T* tmp = nullptr;    ///< 2 (nx_max + nu_max)
-  T* disc = nullptr;   ///< discretize_scratch_size(nx_max, nu_max)
+  T* u_hi = nullptr;  ///< nu_max
+  T* tmp = nullptr;   ///< 2 (nx_max + nu_max)
+  T* disc = nullptr;  ///< discretize_scratch_size(nx_max, nu_max)
 };
 
 template <typename T>
@@ -75,8 +75,8 @@ class NonlinearCore {
 
   /// One MPC step. view: the LinearMpc's model view (dimensions, weights, rate bounds; its
   /// stage pointers are this core's writable storage). u_prev may be null (= 0).
-  Status step(const NonlinearModel<T>& model, const ModelView<T>& view, const NonlinearSettings& s,
-              const Options& opt, const T* x_meas, const T* u_prev);
+  Status step(const NonlinearModel<T>& model, const ModelView<T>& view, const NonlinearSettings& s, const Options& opt,
+              const T* x_meas, const T* u_prev);
 
   /// Forget the previous solution (the next kPreviousSolution step starts from u_prev).
   void reset() { have_solution_ = false; }
@@ -94,8 +94,8 @@ class NonlinearCore {
 
  private:
   T max_prediction_error(const NonlinearModel<T>& model, const NonlinearSettings& s, const T* x_meas);
-  void linearization_trajectory(const NonlinearModel<T>& model, const NonlinearSettings& s,
-                                const T* x_meas, const T* u_prev);
+  void linearization_trajectory(const NonlinearModel<T>& model, const NonlinearSettings& s, const T* x_meas,
+                                const T* u_prev);
   void rollout(const NonlinearModel<T>& model, const NonlinearSettings& s, const T* x0, const T* u, T* x);
   void write_stages(const NonlinearModel<T>& model, const NonlinearSettings& s);
 

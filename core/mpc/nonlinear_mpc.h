@@ -84,11 +84,11 @@ class NonlinearMpc {
   T& u_hi(int i) { return u_hi_[i]; }
   T& y_ref(int k, int i) { return y_ref_[(k - 1) * NY + i]; }  ///< k = 1 .. P-1
   T& x_T(int i) { return x_T_[i]; }
-  T& u_ref(int k, int i) { return u_ref_[k * NU + i]; }        ///< k = 0 .. M-1
-  T& x_eq(int i) { return x_eq_[i]; }                          ///< kEquilibrium
+  T& u_ref(int k, int i) { return u_ref_[k * NU + i]; }  ///< k = 0 .. M-1
+  T& x_eq(int i) { return x_eq_[i]; }                    ///< kEquilibrium
   T& u_eq(int i) { return u_eq_[i]; }
-  T& x_des(int k, int i) { return x_des_[k * NX + i]; }        ///< kDesiredTrajectory, k = 0 .. P
-  T& u_des(int k, int i) { return u_des_[k * NU + i]; }        ///< k = 0 .. P-1
+  T& x_des(int k, int i) { return x_des_[k * NX + i]; }  ///< kDesiredTrajectory, k = 0 .. P
+  T& u_des(int k, int i) { return u_des_[k * NU + i]; }  ///< k = 0 .. P-1
 
   NonlinearSettings& settings() { return settings_; }
   Options& options() { return lin_.options(); }

@@ -30,9 +30,7 @@ class QpEngine {
 template <typename T, int N, int M>
 class QpEngineFor final : public QpEngine<T> {
  public:
-  qp::Status solve(const qp::ProblemView<T>& p, qp::Matrices matrices) override {
-    return solver_.solve(p, matrices);
-  }
+  qp::Status solve(const qp::ProblemView<T>& p, qp::Matrices matrices) override { return solver_.solve(p, matrices); }
   qp::ResultView<T> result() const override { return solver_.result(); }
   void reset() override { solver_.reset(); }
   void set_working_set(const qp::ActiveState* a, int m) override { solver_.set_working_set(a, m); }

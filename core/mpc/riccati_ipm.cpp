@@ -34,9 +34,9 @@ T sym(const T* W, int ld, int i, int j) {
 
 template <typename T>
 Status RiccatiIpmCore<T>::validate(const ModelView<T>& m, const ReferenceView<T>& r, const T* x0) const {
-  if (m.nx < 1 || m.nx > w_.nx_max || m.nu < 1 || m.nu > w_.nu_max || m.horizon < 1 ||
-      m.horizon > w_.horizon_max || m.control_horizon != m.horizon || !m.A || !m.B || !m.R || !m.Pf ||
-      (m.ny > 0 && !m.Q) || (m.ny > 0 && !m.C && m.ny != m.nx) || m.C_stride != 0 || !x0)
+  if (m.nx < 1 || m.nx > w_.nx_max || m.nu < 1 || m.nu > w_.nu_max || m.horizon < 1 || m.horizon > w_.horizon_max ||
+      m.control_horizon != m.horizon || !m.A || !m.B || !m.R || !m.Pf || (m.ny > 0 && !m.Q) ||
+      (m.ny > 0 && !m.C && m.ny != m.nx) || m.C_stride != 0 || !x0)
     return Status::kInvalidInput;
   if (m.du_lo || m.du_hi) return Status::kInvalidInput;  // no rate terms on this path
   if (m.S)
@@ -45,8 +45,10 @@ Status RiccatiIpmCore<T>::validate(const ModelView<T>& m, const ReferenceView<T>
         if (m.S[i * m.lds + j] != T(0)) return Status::kInvalidInput;
   if (!finite_vec(x0, m.nx)) return Status::kInvalidInput;
   for (int k = 0; k < m.horizon; ++k) {
-    if ((k == 0 || m.A_stride) && !dense::all_finite(m.A + k * m.A_stride, m.lda, m.nx, m.nx)) return Status::kInvalidInput;
-    if ((k == 0 || m.B_stride) && !dense::all_finite(m.B + k * m.B_stride, m.ldb, m.nx, m.nu)) return Status::kInvalidInput;
+    if ((k == 0 || m.A_stride) && !dense::all_finite(m.A + k * m.A_stride, m.lda, m.nx, m.nx))
+      return Status::kInvalidInput;
+    if ((k == 0 || m.B_stride) && !dense::all_finite(m.B + k * m.B_stride, m.ldb, m.nx, m.nu))
+      return Status::kInvalidInput;
     if (m.c && (k == 0 || m.c_stride) && !finite_vec(m.c + k * m.c_stride, m.nx)) return Status::kInvalidInput;
     for (int i = 0; i < m.nu; ++i) {
       const T lo = m.u_lo ? m.u_lo[k * m.ub_stride + i] : T(-qp::kInfinity);
@@ -175,9 +177,9 @@ bool RiccatiIpmCore<T>::factor() {
   T* Acl = T1 + ldx * ldx;
   T* PB = Acl + ldx * ldx;
   T* G = PB + ldx * ldu;
-  T* RK = G + ldx * ldu;           // R~ K, nu x nx
-  T* Rs = RK + ldx * ldu;          // symmetric part of R, nu x nu
-  T* sig = Rs + ldu * ldu;         // Sigma_u of the stage, nu
+  T* RK = G + ldx * ldu;    // R~ K, nu x nx
+  T* Rs = RK + ldx * ldu;   // symmetric part of R, nu x nu
+  T* sig = Rs + ldu * ldu;  // Sigma_u of the stage, nu
   const T tol = static_cast<T>(sizeof(T) == sizeof(float) ? 1e-6 : 1e-13);
   for (int i = 0; i < nu; ++i)
     for (int j = 0; j < nu; ++j) Rs[i * nu + j] = sym(m_.R, m_.ldr, i, j);
@@ -203,7 +205,7 @@ bool RiccatiIpmCore<T>::factor() {
     const T* lam = w_.lam + k * nb_;
     for (int i = 0; i < nu; ++i)
       sig[i] = (t[i] > T(0) ? lam[i] / t[i] : T(0)) + (t[ldu + i] > T(0) ? lam[ldu + i] / t[ldu + i] : T(0));
-    dense::gemm(Pn, nx, B, m_.ldb, nx, nx, nu, PB, nu);    // PB = P B
+    dense::gemm(Pn, nx, B, m_.ldb, nx, nx, nu, PB, nu);     // PB = P B
     dense::gemm_tn(B, m_.ldb, PB, nu, nx, nu, nu, T1, nu);  // T1 = B'P B
     for (int i = 0; i < nu; ++i)
       for (int j = 0; j <= i; ++j)
@@ -226,7 +228,7 @@ bool RiccatiIpmCore<T>::factor() {
     }
     dense::gemm(Pn, nx, Acl, nx, nx, nx, nx, T1, nx);     // T1 = P Acl
     dense::gemm_tn(Acl, nx, T1, nx, nx, nx, nx, Pk, nx);  // Pk = Acl' P Acl
-    for (int a = 0; a < nu; ++a) {  // RK = R~ K
+    for (int a = 0; a < nu; ++a) {                        // RK = R~ K
       T* row = RK + a * nx;
       for (int j = 0; j < nx; ++j) row[j] = sig[a] * Kk[a * ldx + j];
       for (int b2 = 0; b2 < nu; ++b2) linalg::axpy(Rs[a * nu + b2], Kk + b2 * ldx, row, nx);
@@ -266,7 +268,8 @@ void RiccatiIpmCore<T>::solve_newton(T sigma_mu, bool corrector) {
       const T r = t - a * (var(k, s) - b.value);
       const T rc = t * lam + (corrector ? w_.prod[k * nb_ + s] - sigma_mu : T(0));
       const T term = -a * lam + a * (rc - lam * r) / t;
-      if (on_u) gu[s < w_.nu_max ? s : s - w_.nu_max] += term;
+      if (on_u)
+        gu[s < w_.nu_max ? s : s - w_.nu_max] += term;
       else {
         const int j = s - 2 * w_.nu_max < w_.nbx_max ? s - 2 * w_.nu_max : s - 2 * w_.nu_max - w_.nbx_max;
         gx[w_.bx[j]] += term;
@@ -292,7 +295,7 @@ void RiccatiIpmCore<T>::solve_newton(T sigma_mu, bool corrector) {
     if (k == 0) break;
     for (int i = 0; i < nx; ++i) pn[i] = grad_x(k, i);
     bound_terms(k - 1, nullptr, pn);
-    dense::gemv_t_add(A, m_.lda, nx, nx, p, pn);          // + A'p
+    dense::gemv_t_add(A, m_.lda, nx, nx, p, pn);  // + A'p
     for (int i = 0; i < nu; ++i) g[i] = -g[i];
     dense::gemv_t_add(w_.K + k * ldu * ldx, ldx, nu, nx, g, pn);  // - K'g
     for (int i = 0; i < nx; ++i) p[i] = pn[i];
@@ -517,8 +520,7 @@ bool RiccatiIpmCore<T>::iterate(T mu, int active, T frac) {
 }
 
 template <typename T>
-Status RiccatiIpmCore<T>::solve(const ModelView<T>& m, const ReferenceView<T>& r, const IpmOptions& o,
-                                const T* x0) {
+Status RiccatiIpmCore<T>::solve(const ModelView<T>& m, const ReferenceView<T>& r, const IpmOptions& o, const T* x0) {
   iterations_ = 0;
   const Status v = validate(m, r, x0);
   if (v != Status::kOptimal) {

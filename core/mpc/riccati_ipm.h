@@ -35,20 +35,20 @@ struct IpmOptions {
 template <typename T>
 struct IpmWorkspace {
   int nx_max = 0, nu_max = 0, horizon_max = 0;
-  int nbx_max = 0;      ///< bounded state components (per stage)
-  T* x = nullptr;       ///< (horizon_max + 1) x nx_max
-  T* u = nullptr;       ///< horizon_max x nu_max
-  T* dx = nullptr;      ///< (horizon_max + 1) x nx_max
-  T* du = nullptr;      ///< horizon_max x nu_max
-  T* t = nullptr;       ///< horizon_max x nb: slacks of the bounds of stage k (nb = 2 nu_max + 2 nbx_max)
-  T* lam = nullptr;     ///< multipliers, same layout
-  T* prod = nullptr;    ///< predictor's dt * dlam (Mehrotra's second-order term)
-  T* K = nullptr;       ///< horizon_max x nu_max x nx_max
-  T* L = nullptr;       ///< horizon_max x nu_max x nu_max
-  T* kff = nullptr;     ///< horizon_max x nu_max
-  T* CQC = nullptr;     ///< nx_max x nx_max
-  T* scratch = nullptr; ///< ipm_scratch_size(nx_max, nu_max)
-  int* bx = nullptr;    ///< nbx_max: the bounded state components
+  int nbx_max = 0;       ///< bounded state components (per stage)
+  T* x = nullptr;        ///< (horizon_max + 1) x nx_max
+  T* u = nullptr;        ///< horizon_max x nu_max
+  T* dx = nullptr;       ///< (horizon_max + 1) x nx_max
+  T* du = nullptr;       ///< horizon_max x nu_max
+  T* t = nullptr;        ///< horizon_max x nb: slacks of the bounds of stage k (nb = 2 nu_max + 2 nbx_max)
+  T* lam = nullptr;      ///< multipliers, same layout
+  T* prod = nullptr;     ///< predictor's dt * dlam (Mehrotra's second-order term)
+  T* K = nullptr;        ///< horizon_max x nu_max x nx_max
+  T* L = nullptr;        ///< horizon_max x nu_max x nu_max
+  T* kff = nullptr;      ///< horizon_max x nu_max
+  T* CQC = nullptr;      ///< nx_max x nx_max
+  T* scratch = nullptr;  ///< ipm_scratch_size(nx_max, nu_max)
+  int* bx = nullptr;     ///< nbx_max: the bounded state components
 };
 
 constexpr int ipm_scratch_size(int nx, int nu) { return 4 * nx * nx + 3 * nx * nu + nu * nu + 4 * nx + 5 * nu; }
@@ -77,13 +77,13 @@ class RiccatiIpmCore {
     int sign = 1;  ///< +1 lower (s = v - lo), -1 upper (s = hi - v)
   };
   Bound bound(int k, int slot) const;
-  T var(int k, int slot) const;    ///< the variable a bound slot of stage k acts on
+  T var(int k, int slot) const;  ///< the variable a bound slot of stage k acts on
   T dvar(int k, int slot) const;
   void rollout();
   int initialize(const T* x0);
   void bound_step(int k, int s, T sigma_mu, bool corrector, T* dt, T* dl) const;
   bool iterate(T mu, int active, T frac);
-  T grad_x(int k, int i) const;    ///< d cost / d x_k[i] (k = 1 .. P)
+  T grad_x(int k, int i) const;  ///< d cost / d x_k[i] (k = 1 .. P)
   T grad_u(int k, int i) const;
   bool factor();
   void solve_newton(T sigma_mu, bool corrector);

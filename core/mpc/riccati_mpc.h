@@ -60,11 +60,17 @@ class RiccatiMpc {
 
   T& A(int i, int j) { return A_[0][i * NX + j]; }
   T& B(int i, int j) { return B_[0][i * NU + j]; }
-  T& c(int i) { has_c_ = true; return c_[0][i]; }
+  T& c(int i) {
+    has_c_ = true;
+    return c_[0][i];
+  }
   T& A(int k, int i, int j) { return A_[TV ? k : 0][i * NX + j]; }
   T& B(int k, int i, int j) { return B_[TV ? k : 0][i * NU + j]; }
-  T& c(int k, int i) { has_c_ = true; return c_[TV ? k : 0][i]; }
-  T& Q(int i, int j) { return Q_[i * NX + j]; }   ///< on x_k - x_ref, k = 1 .. P-1
+  T& c(int k, int i) {
+    has_c_ = true;
+    return c_[TV ? k : 0][i];
+  }
+  T& Q(int i, int j) { return Q_[i * NX + j]; }  ///< on x_k - x_ref, k = 1 .. P-1
   T& R(int i, int j) { return R_[i * NU + j]; }
   T& Pf(int i, int j) { return Pf_[i * NX + j]; }
   T& x_lo(int i) { return x_lo_[0][i]; }
@@ -75,9 +81,18 @@ class RiccatiMpc {
   T& x_hi(int k, int i) { return x_hi_[TV ? k - 1 : 0][i]; }
   T& u_lo(int k, int i) { return u_lo_[TV ? k : 0][i]; }
   T& u_hi(int k, int i) { return u_hi_[TV ? k : 0][i]; }
-  T& x_ref(int i) { has_ref_ = true; return x_ref_[i]; }  ///< constant over the horizon
-  T& x_T(int i) { has_ref_ = true; return x_T_[i]; }
-  T& u_ref(int i) { has_ref_ = true; return u_ref_[i]; }
+  T& x_ref(int i) {
+    has_ref_ = true;
+    return x_ref_[i];
+  }  ///< constant over the horizon
+  T& x_T(int i) {
+    has_ref_ = true;
+    return x_T_[i];
+  }
+  T& u_ref(int i) {
+    has_ref_ = true;
+    return u_ref_[i];
+  }
 
   IpmOptions& options() { return opt_; }
   Status solve(const T* x0) { return core_.solve(model_view(), reference_view(), opt_, x0); }
@@ -95,15 +110,29 @@ class RiccatiMpc {
     v.horizon = P_;
     v.control_horizon = P_;
     constexpr int st = TV ? 1 : 0;
-    v.A = A_[0];  v.lda = NX;  v.A_stride = st * NX * NX;
-    v.B = B_[0];  v.ldb = NU;  v.B_stride = st * NX * NU;
-    v.C = nullptr;  v.ldc = NX;  v.C_stride = 0;  // C = I
-    v.c = has_c_ ? c_[0] : nullptr;  v.c_stride = st * NX;
-    v.Q = Q_;  v.ldq = NX;
-    v.R = R_;  v.ldr = NU;
-    v.Pf = Pf_;  v.ldpf = NX;
-    v.x_lo = x_lo_[0];  v.x_hi = x_hi_[0];  v.xb_stride = st * NX;
-    v.u_lo = u_lo_[0];  v.u_hi = u_hi_[0];  v.ub_stride = st * NU;
+    v.A = A_[0];
+    v.lda = NX;
+    v.A_stride = st * NX * NX;
+    v.B = B_[0];
+    v.ldb = NU;
+    v.B_stride = st * NX * NU;
+    v.C = nullptr;
+    v.ldc = NX;
+    v.C_stride = 0;  // C = I
+    v.c = has_c_ ? c_[0] : nullptr;
+    v.c_stride = st * NX;
+    v.Q = Q_;
+    v.ldq = NX;
+    v.R = R_;
+    v.ldr = NU;
+    v.Pf = Pf_;
+    v.ldpf = NX;
+    v.x_lo = x_lo_[0];
+    v.x_hi = x_hi_[0];
+    v.xb_stride = st * NX;
+    v.u_lo = u_lo_[0];
+    v.u_hi = u_hi_[0];
+    v.ub_stride = st * NU;
     v.time_varying = TV;
     return v;
   }

@@ -66,10 +66,10 @@ bool FleetCore<T>::linearize(const T* q, const FleetSettings& s, const StageMode
       const T* xr = w_.xbar + k * ldx + 3 * r;
       const T* ur = w_.ubar + k * ldu + 2 * r;
       T* xn = w_.xbar + (k + 1) * ldx + 3 * r;
-      disc_.linearize(model_, s.discretization, dt, xr, ur, A + 3 * r * m.lda + 3 * r, m.lda,
-                      B + 3 * r * m.ldb + 2 * r, m.ldb, F);
+      disc_.linearize(model_, s.discretization, dt, xr, ur, A + 3 * r * m.lda + 3 * r, m.lda, B + 3 * r * m.ldb + 2 * r,
+                      m.ldb, F);
       for (int i = 0; i < 3; ++i) {
-        xn[i] = F[i];       // re-simulated: the next linearization state is F itself,
+        xn[i] = F[i];         // re-simulated: the next linearization state is F itself,
         c[3 * r + i] = T(0);  // so c_k = F(x_bar_k, u_bar_k) - x_bar_{k+1} = 0
       }
     }
@@ -194,8 +194,7 @@ template <typename T>
 void FleetCore<T>::finish(const T* z, bool solved) {
   const int ldu = 2 * w_.n_max;
   for (int k = 0; k < P_; ++k)
-    for (int i = 0; i < nu_; ++i)
-      w_.usol[k * ldu + i] = w_.ubar[k * ldu + i] + (solved ? z[ui(k, i)] : T(0));
+    for (int i = 0; i < nu_; ++i) w_.usol[k * ldu + i] = w_.ubar[k * ldu + i] + (solved ? z[ui(k, i)] : T(0));
   have_solution_ = true;
 }
 

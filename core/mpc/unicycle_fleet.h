@@ -26,13 +26,13 @@
 namespace hqpctl::mpc {
 
 struct FleetSettings {
-  double dt = 0.1;              ///< control period and discretization step [s]
-  double radius = 1.0;          ///< r_des [m]
-  double v_max = 1.0;           ///< [m/s]
-  double omega_max = 2.0;       ///< [rad/s]
-  double min_distance = 0.3;    ///< d_min between unicycles [m]
-  double pair_activation = 1.0; ///< a pair gets a distance row when predicted closer than this [m]
-  double effort_weight = 1e-2;  ///< weight of the lowest level's rows
+  double dt = 0.1;               ///< control period and discretization step [s]
+  double radius = 1.0;           ///< r_des [m]
+  double v_max = 1.0;            ///< [m/s]
+  double omega_max = 2.0;        ///< [rad/s]
+  double min_distance = 0.3;     ///< d_min between unicycles [m]
+  double pair_activation = 1.0;  ///< a pair gets a distance row when predicted closer than this [m]
+  double effort_weight = 1e-2;   ///< weight of the lowest level's rows
   Discretization discretization = Discretization::kRk4;
 };
 
@@ -94,8 +94,8 @@ class FleetCore {
   void add_limits(RowSink<T>& sink, const FleetSettings& s);
   int add_distances(RowSink<T>& sink, const FleetSettings& s);
   void add_formation(RowSink<T>& sink, const FleetSettings& s);
-  int xi(int k, int i) const { return (k - 1) * (nx_ + nu_) + i; }      // x~_k[i], k >= 1
-  int ui(int k, int i) const { return k * (nx_ + nu_) + nx_ + i; }      // u~_k[i]
+  int xi(int k, int i) const { return (k - 1) * (nx_ + nu_) + i; }  // x~_k[i], k >= 1
+  int ui(int k, int i) const { return k * (nx_ + nu_) + nx_ + i; }  // u~_k[i]
   FleetWorkspace<T> w_;
   UnicycleModel<T> model_;
   Discretizer<T> disc_;
@@ -111,7 +111,7 @@ extern template class FleetCore<double>;
 
 /// The fleet controller with fixed capacities: N unicycles, horizon P, at most PairRows
 /// minimum-distance rows over the horizon.
-template <typename T, int N, int P, int PairRows = N * (N - 1) / 2 * P>
+template <typename T, int N, int P, int PairRows = N*(N - 1) / 2 * P>
 class UnicycleFleet {
  public:
   // Stack capacities, derived: equalities centroid 2P + circle N P + effort 2N P; inequalities
@@ -142,18 +142,19 @@ class UnicycleFleet {
     core_.finish(mpc_.z(), st == hqp::Status::kOptimal || st == hqp::Status::kMaxIterations);
     return st;
   }
-  void reset() { core_.reset(); mpc_.solver().forget_warm_start(); }
+  void reset() {
+    core_.reset();
+    mpc_.solver().forget_warm_start();
+  }
 
-  const T* u0() const { return core_.u0(); }            ///< (v_1, omega_1, ..., v_N, omega_N)
+  const T* u0() const { return core_.u0(); }  ///< (v_1, omega_1, ..., v_N, omega_N)
   const T* input(int k) const { return core_.input(k); }
   FleetErrors<T> errors(const T* q) const { return core_.errors(q, settings_); }
   int distance_rows() const { return core_.distance_rows(); }
   int dropped_distance_rows() const { return dropped_; }
   Hmpc& mpc() { return mpc_; }
   /// Predicted state of unicycle i at stage k (linearization + the step's deviation).
-  T predicted(int k, int i, int c) const {
-    return core_.xbar(k)[3 * i + c] + mpc_.x(k, 3 * i + c);
-  }
+  T predicted(int k, int i, int c) const { return core_.xbar(k)[3 * i + c] + mpc_.x(k, 3 * i + c); }
 
  private:
   FleetWorkspace<T> make_workspace() {

@@ -12,15 +12,15 @@ inline constexpr double kInfinity = 1e20;
 
 template <typename T>
 struct ProblemView {
-  int n = 0;              ///< variables
-  int m = 0;              ///< constraint rows (may be 0)
-  const T* P = nullptr;   ///< n x n, row-major, P[i * ldp + j]; symmetric (both halves read)
-  int ldp = 0;            ///< leading dimension of P (>= n)
-  const T* q = nullptr;   ///< n
-  const T* A = nullptr;   ///< m x n, row-major, A[i * lda + j] (may be null if m == 0)
-  int lda = 0;            ///< leading dimension of A (>= n)
-  const T* l = nullptr;   ///< m lower bounds (-kInfinity or below = none)
-  const T* u = nullptr;   ///< m upper bounds (+kInfinity or above = none)
+  int n = 0;             ///< variables
+  int m = 0;             ///< constraint rows (may be 0)
+  const T* P = nullptr;  ///< n x n, row-major, P[i * ldp + j]; symmetric (both halves read)
+  int ldp = 0;           ///< leading dimension of P (>= n)
+  const T* q = nullptr;  ///< n
+  const T* A = nullptr;  ///< m x n, row-major, A[i * lda + j] (may be null if m == 0)
+  int lda = 0;           ///< leading dimension of A (>= n)
+  const T* l = nullptr;  ///< m lower bounds (-kInfinity or below = none)
+  const T* u = nullptr;  ///< m upper bounds (+kInfinity or above = none)
 };
 
 template <typename T, int NMax, int MMax>

@@ -16,8 +16,8 @@ struct KktResiduals {
   T complementarity = T(0);  ///< max |y_i| * distance of a_i x to the bound y_i acts on
   // Relative residuals, the ones the status promises (README "Statuses"); each is an upper
   // bound of the exact ratio (the denominators are formed exactly only where it matters):
-  T rel_stationarity = T(0);  ///< max_i |(P x + q + A'y)_i| / (|q_i| + sum_j |P_ij x_j| + sum_k |A_ki y_k|)
-  T rel_primal = T(0);        ///< max_i violation_i / (|bound_i| + sum_j |a_ij x_j|)
+  T rel_stationarity = T(0);     ///< max_i |(P x + q + A'y)_i| / (|q_i| + sum_j |P_ij x_j| + sum_k |A_ki y_k|)
+  T rel_primal = T(0);           ///< max_i violation_i / (|bound_i| + sum_j |a_ij x_j|)
   T rel_complementarity = T(0);  ///< max over rows with y_i != 0 of |a_i x - bound| / (|bound| + sum_j |a_ij x_j|)
 };
 
@@ -31,9 +31,9 @@ struct ResultView {
   int prox_iterations = 0;  ///< proximal outer iterations (0 when P was factored directly)
   T objective = T(0);       ///< 1/2 x'Px + q'x (without any constant r)
   KktResiduals<T> kkt;
-  const T* x = nullptr;                ///< n
-  const T* y = nullptr;                ///< m
-  const ActiveState* active = nullptr; ///< m
+  const T* x = nullptr;                 ///< n
+  const T* y = nullptr;                 ///< m
+  const ActiveState* active = nullptr;  ///< m
   /// Certificates behind a non-optimal status (checked by the solver before it reports it;
   /// nullptr for other statuses):
   /// - kInfeasible: `farkas` (m entries), y with |A'y| ~ 0 and

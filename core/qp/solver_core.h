@@ -14,8 +14,8 @@
 // copy of the algorithm when the CPU has AVX2 (runtime check, bit-identical results; see
 // solver_core_avx2.cpp). Nothing of it exists on the Cortex-M targets, with other compilers, in
 // unoptimized builds, or with HQPCTL_QP_NO_HOST_SIMD defined.
-#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__) && \
-    defined(__OPTIMIZE__) && !defined(HQPCTL_QP_NO_HOST_SIMD)
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__) && defined(__OPTIMIZE__) && \
+    !defined(HQPCTL_QP_NO_HOST_SIMD)
 #define HQPCTL_QP_HOST_SIMD 1
 #else
 #define HQPCTL_QP_HOST_SIMD 0
@@ -62,13 +62,13 @@ class SolverCore {
   // persistent state between solves
   int n_ = 0;
   int m_ = 0;
-  int k_ = 0;                 ///< working-set size
-  bool factor_valid_ = false; ///< J, R valid for (P [+ rho I], A) of the last solve
-  bool prox_ = false;         ///< last factorization was of P + rho I
-  bool have_x_ = false;       ///< w_.x_out holds the previous solution (proximal centre start)
-  bool pending_ws_ = false;   ///< set_working_set() called: use ws_row list on next solve
-  bool s_fresh_ = false;      ///< w_.s == A x for the current x (skip recomputing it)
-  bool uniform_prox_ = false; ///< proximal weights rho * max(1, max P_ii) for every column
+  int k_ = 0;                        ///< working-set size
+  bool factor_valid_ = false;        ///< J, R valid for (P [+ rho I], A) of the last solve
+  bool prox_ = false;                ///< last factorization was of P + rho I
+  bool have_x_ = false;              ///< w_.x_out holds the previous solution (proximal centre start)
+  bool pending_ws_ = false;          ///< set_working_set() called: use ws_row list on next solve
+  bool s_fresh_ = false;             ///< w_.s == A x for the current x (skip recomputing it)
+  bool uniform_prox_ = false;        ///< proximal weights rho * max(1, max P_ii) for every column
   bool solve_jacobi_again_ = false;  ///< inside the safety net's third solve
   // last result
   Status status_ = Status::kNotSolved;
@@ -80,22 +80,22 @@ class SolverCore {
   // --- algorithm pieces (solver_core.cpp) ---
   /// Tolerances in the solver's scalar (Options are double; see solve()).
   struct Tols {
-    T primal = T(0);        ///< relative: violation <= primal (|b_i| + sum_j |a_ij x_j|)
-    T cert = T(0);          ///< Farkas certificate: |A'y| <= cert * (size of its terms)
+    T primal = T(0);  ///< relative: violation <= primal (|b_i| + sum_j |a_ij x_j|)
+    T cert = T(0);    ///< Farkas certificate: |A'y| <= cert * (size of its terms)
     T dual = T(0);
     T dep = T(0);
     T stat = T(0);
     T r_tiny = T(0);
-    T pivot_rel = T(0);     ///< Cholesky pivot test, relative to the pivot's diagonal
+    T pivot_rel = T(0);  ///< Cholesky pivot test, relative to the pivot's diagonal
   };
-  Options tols_for_{};      ///< the Options tols_ was derived from (compared bytewise)
+  Options tols_for_{};  ///< the Options tols_ was derived from (compared bytewise)
   Tols tols_{};
   bool tols_set_ = false;
   // The algorithm's members take the instruction-set copy I as a template argument: 0 the
   // baseline, 1 the AVX2 copy of x86-64 hosts (solver_core_avx2.cpp; see HQPCTL_QP_HOST_SIMD).
   template <int I>
   Status solve_impl(const ProblemView<T>& p, const Options& opt, Matrices matrices);
-  T gscale_ = T(0);          ///< finalize: max_i |P x|_i + |q_i| (certificate_tight's reference)
+  T gscale_ = T(0);  ///< finalize: max_i |P x|_i + |q_i| (certificate_tight's reference)
   bool certificate_tight(const ProblemView<T>& p, const Tols& t) const;
   /// Relative KKT residuals of the last finalize() (upper bounds, see README "Statuses").
   bool accepted(const Tols& t) const;
@@ -110,7 +110,7 @@ class SolverCore {
   static T noise_eps(int n);  ///< c n eps, the rounding allowance (solver_core_impl.h)
   T grad_floor(const ProblemView<T>& p, int i) const;
   void multiplier_noise();
-  T aug_mu_ = T(0);           ///< > 0: the factor is of P + mu A_E'A_E (equality_augmentation)
+  T aug_mu_ = T(0);  ///< > 0: the factor is of P + mu A_E'A_E (equality_augmentation)
   template <typename Cholesky>
   bool equality_augmentation(const ProblemView<T>& p, const Tols& t, Cholesky& cholesky);
   bool convexified_ = false;  ///< P not PSD: proximal weights raised until P + D is definite
@@ -122,7 +122,7 @@ class SolverCore {
   template <int I>
   Status escape_along_direction(const ProblemView<T>& p, T cap, bool need_row);
   bool face_definite_ = false;  ///< negative_curvature: every pivot of Z'PZ above its threshold
-  int flat_col_ = -1;            ///< negative_curvature: the first flat pivot of Z'PZ (-1: none)
+  int flat_col_ = -1;           ///< negative_curvature: the first flat pivot of Z'PZ (-1: none)
   template <int I>
   bool face_newton(const ProblemView<T>& p);
   template <int I>
@@ -137,7 +137,7 @@ class SolverCore {
   int budget_ = 0;            ///< the one step budget of this solve (all paths, see README)
   int budget_override_ = -1;  ///< >= 0: the remaining budget, for the safety net's re-solves
   bool implied_reset_ = false;
-  int blocking_member(const Tols& t, T norm_p, T& t1) const;  // add_row's ratio test
+  int blocking_member(const Tols& t, T norm_p, T& t1) const;       // add_row's ratio test
   T gap_scale(const ProblemView<T>& p, int pr, T b, T gsc) const;  // add_row: a dependent row's gap scale
   template <int I>
   T representation_error(const ProblemView<T>& p, int pr, int sign);
@@ -146,7 +146,7 @@ class SolverCore {
   void write_farkas(const ProblemView<T>& p);
   template <int I>
   void relative_residuals(const ProblemView<T>& p, const T* px, const T* aty);
-  Status validate(const ProblemView<T>& p);  // sizes, pointers, q, bounds; counts n_eq_rows_
+  Status validate(const ProblemView<T>& p);      // sizes, pointers, q, bounds; counts n_eq_rows_
   bool p_finite(const ProblemView<T>& p) const;  // only after a failed factorization
   template <int I>
   Status check_matrices_and_row_norms(const ProblemView<T>& p);  // finite A; |a_i|

@@ -98,9 +98,7 @@ inline double dmax(double a, double b) { return a > b ? a : b; }
 // does not form this from the scalar loop itself, and the products are most of a warm solve.
 #if defined(__AVX2__)
 // lanes 0 .. r-1 of four (1 <= r <= 3): the mask of a loop's last r elements
-inline __m256i tail_mask(int r) {
-  return _mm256_cmpgt_epi64(_mm256_set1_epi64x(r), _mm256_set_epi64x(3, 2, 1, 0));
-}
+inline __m256i tail_mask(int r) { return _mm256_cmpgt_epi64(_mm256_set1_epi64x(r), _mm256_set_epi64x(3, 2, 1, 0)); }
 inline double simd_dot(const double* a, const double* b, int n, bool absolute) {
   __m256d acc = _mm256_setzero_pd();
   const __m256d sign = _mm256_set1_pd(-0.0);
@@ -170,8 +168,9 @@ inline void simd_axpy(double alpha, const double* x, double* y, int n) {
   }
   if (i < n) {
     const __m256i mask = tail_mask(n - i);
-    _mm256_maskstore_pd(y + i, mask,
-                        _mm256_add_pd(_mm256_maskload_pd(y + i, mask), _mm256_mul_pd(va, _mm256_maskload_pd(x + i, mask))));
+    _mm256_maskstore_pd(
+        y + i, mask,
+        _mm256_add_pd(_mm256_maskload_pd(y + i, mask), _mm256_mul_pd(va, _mm256_maskload_pd(x + i, mask))));
   }
 }
 #endif
@@ -337,9 +336,7 @@ void SolverCore<T>::ensure_scales(const ProblemView<T>& p) {
   for (int j = 0; j < n; ++j) dv[j] = T(1);
   for (int i = 0; i < m; ++i) er[i] = T(1);
   // any finite magnitude is scaled (rows of 1e150 are data, not kInfinity's "no bound")
-  auto inv_sqrt = [](T c) {
-    return c > T(0) && c <= std::numeric_limits<T>::max() ? T(1) / std::sqrt(c) : T(1);
-  };
+  auto inv_sqrt = [](T c) { return c > T(0) && c <= std::numeric_limits<T>::max() ? T(1) / std::sqrt(c) : T(1); };
   // Up to 8 sweeps; stops early once a sweep moves no scale by more than 10% (the floors are
   // order-of-magnitude quantities; a well-scaled problem then costs one or two sweeps).
   for (int sweep = 0; sweep < 8; ++sweep) {
@@ -405,8 +402,7 @@ T SolverCore<T>::natural_size(const T* v, int n) const {
 // ------------------------------------------------------------------------------------------
 template <typename T>
 template <int I>
-Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, const Tols& t,
-                                int prox_level) {
+Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, const Tols& t, int prox_level) {
   const int n = p.n;
   const int ld = w_.n_max;
   T* L = w_.R;  // row-major lower triangle: L(i, j) = L[i * ld + j], j <= i
@@ -444,7 +440,8 @@ Status SolverCore<T>::factorize(const ProblemView<T>& p, const Options& opt, con
       T v = T(0.5) * (p.P[static_cast<long>(i) * p.ldp + j] + p.P[static_cast<long>(j) * p.ldp + i]);
       if (aug_mu_ != T(0)) {  // + mu A_E'A_E (equality_augmentation)
         for (int e = 0; e < p.m; ++e) {
-          if (p.l[e] == p.u[e]) v += aug_mu_ * p.A[static_cast<long>(e) * p.lda + i] * p.A[static_cast<long>(e) * p.lda + j];
+          if (p.l[e] == p.u[e])
+            v += aug_mu_ * p.A[static_cast<long>(e) * p.lda + i] * p.A[static_cast<long>(e) * p.lda + j];
         }
       }
       return v;
@@ -966,8 +963,7 @@ bool SolverCore<T>::drop_negative_multipliers(const ProblemView<T>& p, const T* 
 // ------------------------------------------------------------------------------------------
 template <typename T>
 template <int I>
-Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, const Tols& t,
-                                     int budget) {
+Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, const Tols& t, int budget) {
   (void)q_eff;
   const int n = n_;
   const int m = m_;
@@ -1084,8 +1080,7 @@ Status SolverCore<T>::run_active_set(const ProblemView<T>& p, const T* q_eff, co
 // candidates for the following selections.
 template <typename T>
 template <int I, typename Violated>
-int SolverCore<T>::full_pricing_pass(const ProblemView<T>& p, Violated& violated, int* cand,
-                                     int& ncand, int& sign) {
+int SolverCore<T>::full_pricing_pass(const ProblemView<T>& p, Violated& violated, int* cand, int& ncand, int& sign) {
   constexpr int kCand = 2;
   const int m = m_;
   const T* x = w_.x;
@@ -1175,7 +1170,7 @@ Status SolverCore<T>::add_row(const ProblemView<T>& p, const Tols& t, int pr, in
   const bool eq = p.l[pr] == p.u[pr];
   T b = bound_of(p, pr, sign);
   T sv = (sign > 0 ? w_.s[pr] : -w_.s[pr]) - b;  // <= 0 (up to rounding): violation of n'x >= b
-  T up = T(0);                                    // multiplier being built for row pr
+  T up = T(0);                                   // multiplier being built for row pr
   const T norm_p = w_.row_norm[pr];
   normal_times_J<I>(p, pr, sign);  // d = J' n_p; kept valid through drops (rotated along)
   for (;;) {
@@ -1564,11 +1559,15 @@ void SolverCore<T>::finalize(const ProblemView<T>& p, Status st) {
     const T si = w_.s[i];
     const T yi = w_.y[i];
     if (yi > T(0)) {
-      if (!upper_finite(p.u[i])) kkt.dual = tmax(kkt.dual, yi);
-      else kkt.complementarity = tmax(kkt.complementarity, yi * tabs(si - p.u[i]));
+      if (!upper_finite(p.u[i]))
+        kkt.dual = tmax(kkt.dual, yi);
+      else
+        kkt.complementarity = tmax(kkt.complementarity, yi * tabs(si - p.u[i]));
     } else if (yi < T(0)) {
-      if (!lower_finite(p.l[i])) kkt.dual = tmax(kkt.dual, -yi);
-      else kkt.complementarity = tmax(kkt.complementarity, -yi * tabs(si - p.l[i]));
+      if (!lower_finite(p.l[i]))
+        kkt.dual = tmax(kkt.dual, -yi);
+      else
+        kkt.complementarity = tmax(kkt.complementarity, -yi * tabs(si - p.l[i]));
     }
   }
   n_ = n;
@@ -1724,7 +1723,7 @@ void SolverCore<T>::multiplier_noise() {
   const int k = k_;
   const int ld = w_.n_max;
   T* R = w_.R;
-  auto Rij = [&](int i, int j) { return R[static_cast<long>(j) * ld + i]; };  // i <= j
+  auto Rij = [&](int i, int j) { return R[static_cast<long>(j) * ld + i]; };      // i <= j
   auto X = [&](int i, int j) -> T& { return R[static_cast<long>(i) * ld + j]; };  // i < j: (R^-1)_ij
   for (int c = 0; c < k; ++c) {
     for (int i = c - 1; i >= 0; --i) {
@@ -1749,8 +1748,7 @@ void SolverCore<T>::multiplier_noise() {
 // "Optimal" is a promise: the relative residuals within the documented tolerances.
 template <typename T>
 bool SolverCore<T>::accepted(const Tols& t) const {
-  return kkt_.rel_stationarity <= t.stat && kkt_.rel_primal <= t.primal &&
-         kkt_.rel_complementarity <= t.primal;
+  return kkt_.rel_stationarity <= t.stat && kkt_.rel_primal <= t.primal && kkt_.rel_complementarity <= t.primal;
 }
 
 // Re-adds the first old_k members of the ws_row / ws_sign list after a fresh factorization
@@ -2190,8 +2188,8 @@ Status SolverCore<T>::run_proximal(const ProblemView<T>& p, const Options& opt, 
   const int saved_budget = budget_;
   budget_ = budget;
   Status st = Status::kMaxIterations;
-  int stable = 0;     // outer iterations in a row without a working-set change
-  int level = 1;      // current proximal weight level (rho / 100^(level-1))
+  int stable = 0;  // outer iterations in a row without a working-set change
+  int level = 1;   // current proximal weight level (rho / 100^(level-1))
   bool can_refine = true;
   for (int outer = 0; outer < max_outer; ++outer) {
     if (iterations_ >= budget_) break;
@@ -2291,8 +2289,8 @@ Status SolverCore<T>::solve_impl(const ProblemView<T>& p, const Options& opt, Ma
   infeas_row_ = -1;
   n_implied_ = 0;
   // (an equality-augmented factor depends on which rows are equalities: refactor)
-  const bool reuse = opt.warm_start && !pending_ws_ && matrices == Matrices::kUnchanged &&
-                     factor_valid_ && p.n == n_ && p.m == m_ && aug_mu_ == T(0);
+  const bool reuse = opt.warm_start && !pending_ws_ && matrices == Matrices::kUnchanged && factor_valid_ && p.n == n_ &&
+                     p.m == m_ && aug_mu_ == T(0);
   Status valid = validate(p);
   if (valid == Status::kOptimal && !reuse) valid = check_matrices_and_row_norms<I>(p);
   if (!reuse) scales_valid_ = false;
@@ -2308,8 +2306,7 @@ Status SolverCore<T>::solve_impl(const ProblemView<T>& p, const Options& opt, Ma
   if (!reuse && opt.eager_scales) ensure_scales(p);
   const int n = p.n;
   const int m = p.m;
-  budget_ = budget_override_ >= 0 ? budget_override_
-                                  : (opt.max_iterations > 0 ? opt.max_iterations : 4 * (n + m) + 50);
+  budget_ = budget_override_ >= 0 ? budget_override_ : (opt.max_iterations > 0 ? opt.max_iterations : 4 * (n + m) + 50);
   const bool start_from_x = have_x_ && opt.warm_start && n == n_;
   if (prepare<I>(p, opt, reuse) != Status::kOptimal) return status_;
   n_ = n;
@@ -2462,8 +2459,10 @@ void SolverCore<T>::set_working_set_from_point(const ProblemView<T>& p, const T*
   for (int i = 0; i < p.m && k < w_.n_max; ++i) {
     const T si = dot(p.A + static_cast<long>(i) * p.lda, x, p.n);
     int sign = 0;
-    if (lower_finite(p.l[i]) && tabs(si - p.l[i]) <= tol * (T(1) + tabs(p.l[i]))) sign = 1;
-    else if (upper_finite(p.u[i]) && tabs(si - p.u[i]) <= tol * (T(1) + tabs(p.u[i]))) sign = -1;
+    if (lower_finite(p.l[i]) && tabs(si - p.l[i]) <= tol * (T(1) + tabs(p.l[i])))
+      sign = 1;
+    else if (upper_finite(p.u[i]) && tabs(si - p.u[i]) <= tol * (T(1) + tabs(p.u[i])))
+      sign = -1;
     if (sign == 0) continue;
     w_.ws_row[k] = i;
     w_.ws_sign[k] = static_cast<std::int8_t>(sign);
@@ -2497,4 +2496,3 @@ ResultView<T> SolverCore<T>::result() const {
 }
 
 }  // namespace hqpctl::qp
-

@@ -6,19 +6,19 @@
 namespace hqpctl::qp {
 
 enum class Status : std::int8_t {
-  kOptimal = 0,        ///< Relative KKT residuals within the documented tolerances (README).
-  kMaxIterations = 1,  ///< Step budget used up; x is the last iterate (finite, not trusted).
-  kInfeasible = 2,     ///< No x satisfies l <= Ax <= u: ResultView::farkas, a checked certificate.
-  kUnbounded = 3,      ///< Objective unbounded below: ResultView::direction (P d = 0, q'd < 0).
-  kNonconvex = 4,      ///< Negative curvature on the working set with nothing in the way:
-                       ///< ResultView::direction (d'Pd < 0, A_W d = 0).
-  kInvalidInput = 5,   ///< NaN/Inf in data, l > u, sizes <= 0 or above capacity, null pointers.
-  kNotSolved = 6,      ///< No solve has run yet.
-  kNumericalError = 7, ///< Safety net: a non-finite intermediate appeared; outputs zeroed.
-  kInaccurate = 8,     ///< The method ended, but the KKT conditions of the original problem do
-                       ///< not hold to the documented relative tolerances (x, y are the best
-                       ///< iterate found: finite; kkt says how far off). Not an error the caller
-                       ///< can ignore: treat as "not optimal".
+  kOptimal = 0,         ///< Relative KKT residuals within the documented tolerances (README).
+  kMaxIterations = 1,   ///< Step budget used up; x is the last iterate (finite, not trusted).
+  kInfeasible = 2,      ///< No x satisfies l <= Ax <= u: ResultView::farkas, a checked certificate.
+  kUnbounded = 3,       ///< Objective unbounded below: ResultView::direction (P d = 0, q'd < 0).
+  kNonconvex = 4,       ///< Negative curvature on the working set with nothing in the way:
+                        ///< ResultView::direction (d'Pd < 0, A_W d = 0).
+  kInvalidInput = 5,    ///< NaN/Inf in data, l > u, sizes <= 0 or above capacity, null pointers.
+  kNotSolved = 6,       ///< No solve has run yet.
+  kNumericalError = 7,  ///< Safety net: a non-finite intermediate appeared; outputs zeroed.
+  kInaccurate = 8,      ///< The method ended, but the KKT conditions of the original problem do
+                        ///< not hold to the documented relative tolerances (x, y are the best
+                        ///< iterate found: finite; kkt says how far off). Not an error the caller
+                        ///< can ignore: treat as "not optimal".
 };
 
 /// State of one constraint row in the result / working set.

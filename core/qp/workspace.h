@@ -21,31 +21,31 @@ struct Workspace {
   T* d = nullptr;
   T* z = nullptr;
   T* r = nullptr;
-  T* u = nullptr;       ///< multipliers of the working set, >= 0 for inequalities
+  T* u = nullptr;  ///< multipliers of the working set, >= 0 for inequalities
   T* tmp = nullptr;
-  T* prox_d = nullptr;  ///< diagonal proximal weights (proximal mode)
-  T* rinv = nullptr;    ///< 1 / R_jj of the working set (substitutions multiply, not divide)
-  T* dir = nullptr;     ///< certificate direction (kUnbounded, kNonconvex)
-  T* dv = nullptr;      ///< natural unit of variable j (Ruiz factor, natural_scales)
-  T* pmax = nullptr;    ///< max_k |P_jk| dv_k
-  T* acol = nullptr;    ///< max_i |a_ij| er_i
-  T* xi = nullptr;      ///< magnitudes summed into x_j since its last recompute (its rounding scale)
-  T* eta = nullptr;     ///< rounding scale of the multipliers u (multiplier_noise)
-  int* ws_row = nullptr;            ///< row index of working-set member
-  std::int8_t* ws_sign = nullptr;   ///< +1: a'x >= l side, -1: -a'x >= -u side
-  std::uint8_t* ws_eq = nullptr;    ///< 1 if the member is an equality row (free multiplier)
+  T* prox_d = nullptr;             ///< diagonal proximal weights (proximal mode)
+  T* rinv = nullptr;               ///< 1 / R_jj of the working set (substitutions multiply, not divide)
+  T* dir = nullptr;                ///< certificate direction (kUnbounded, kNonconvex)
+  T* dv = nullptr;                 ///< natural unit of variable j (Ruiz factor, natural_scales)
+  T* pmax = nullptr;               ///< max_k |P_jk| dv_k
+  T* acol = nullptr;               ///< max_i |a_ij| er_i
+  T* xi = nullptr;                 ///< magnitudes summed into x_j since its last recompute (its rounding scale)
+  T* eta = nullptr;                ///< rounding scale of the multipliers u (multiplier_noise)
+  int* ws_row = nullptr;           ///< row index of working-set member
+  std::int8_t* ws_sign = nullptr;  ///< +1: a'x >= l side, -1: -a'x >= -u side
+  std::uint8_t* ws_eq = nullptr;   ///< 1 if the member is an equality row (free multiplier)
   // m_max vectors
-  T* s = nullptr;        ///< A x
-  T* row_norm = nullptr; ///< |a_i|_2
-  T* er = nullptr;       ///< natural unit of row i (Ruiz factor)
-  T* amax = nullptr;     ///< max_j |a_ij| dv_j
-  int* ws_pos = nullptr; ///< position of row i in the working set, -1 if not in it
+  T* s = nullptr;         ///< A x
+  T* row_norm = nullptr;  ///< |a_i|_2
+  T* er = nullptr;        ///< natural unit of row i (Ruiz factor)
+  T* amax = nullptr;      ///< max_j |a_ij| dv_j
+  int* ws_pos = nullptr;  ///< position of row i in the working set, -1 if not in it
   /// The one nonzero column of row i (a bound row a_i = alpha e_c), -1 for any other row:
   /// a'x and J'a of such a row cost O(1) and O(n) instead of O(n) and O(n^2).
   int* unit_col = nullptr;
-  T* y = nullptr;        ///< result multipliers
+  T* y = nullptr;  ///< result multipliers
   ActiveState* active = nullptr;
-  T* x_out = nullptr;    ///< result x (n_max)
+  T* x_out = nullptr;  ///< result x (n_max)
 };
 
 }  // namespace hqpctl::qp

@@ -18,8 +18,8 @@ struct ContactSchedule {
   std::array<Scalar, kNumFeet> load_scale{Scalar(1), Scalar(1), Scalar(1), Scalar(1)};
   /// Contact normal of each foot in the world frame (flat ground: +z); need not be unit length.
   std::array<Eigen::Matrix<Scalar, 3, 1>, kNumFeet> normal{
-      Eigen::Matrix<Scalar, 3, 1>::UnitZ(), Eigen::Matrix<Scalar, 3, 1>::UnitZ(),
-      Eigen::Matrix<Scalar, 3, 1>::UnitZ(), Eigen::Matrix<Scalar, 3, 1>::UnitZ()};
+      Eigen::Matrix<Scalar, 3, 1>::UnitZ(), Eigen::Matrix<Scalar, 3, 1>::UnitZ(), Eigen::Matrix<Scalar, 3, 1>::UnitZ(),
+      Eigen::Matrix<Scalar, 3, 1>::UnitZ()};
 
   int num_stance() const {
     int n = 0;

@@ -47,8 +47,7 @@ void ReferenceGenerator<Scalar>::base_now(Scalar t, BaseReference<Scalar>& b) co
 }
 
 template <typename Scalar>
-void ReferenceGenerator<Scalar>::move_base(Scalar t, Scalar height, const Quat& orientation,
-                                           Scalar duration) {
+void ReferenceGenerator<Scalar>::move_base(Scalar t, Scalar height, const Quat& orientation, Scalar duration) {
   BaseReference<Scalar> now;
   base_now(t, now);
   z0_ = now.position.z();
@@ -90,14 +89,20 @@ bool ReferenceGenerator<Scalar>::lift_foot(Scalar t, int foot) {
 template <typename Scalar>
 bool ReferenceGenerator<Scalar>::lower_foot(Scalar t) {
   switch (phase_) {
-    case Phase::kStand: return false;
-    case Phase::kHold: enter(Phase::kLower, t); return true;
+    case Phase::kStand:
+      return false;
+    case Phase::kHold:
+      enter(Phase::kLower, t);
+      return true;
     case Phase::kShift:
     case Phase::kUnload:
-    case Phase::kLift: lower_pending_ = true; return true;  // reversed at the end of the phase
+    case Phase::kLift:
+      lower_pending_ = true;
+      return true;  // reversed at the end of the phase
     case Phase::kLower:
     case Phase::kReload:
-    case Phase::kShiftBack: return true;  // already on the way back
+    case Phase::kShiftBack:
+      return true;  // already on the way back
   }
   return false;
 }
@@ -194,8 +199,7 @@ void ReferenceGenerator<Scalar>::foot_references(Scalar tph, WbcReferences<Scala
 }
 
 template <typename Scalar>
-void ReferenceGenerator<Scalar>::update(Scalar t, WbcReferences<Scalar>& refs,
-                                        ContactSchedule<Scalar>& contacts) {
+void ReferenceGenerator<Scalar>::update(Scalar t, WbcReferences<Scalar>& refs, ContactSchedule<Scalar>& contacts) {
   advance_phase(t);  // phase transitions driven by time
   base_now(t, refs.base);
   refs.joint_position = posture_;

@@ -26,7 +26,7 @@ Eigen::Matrix<Scalar, 3, 1> quaternion_log(const Eigen::Quaternion<Scalar>& qe) 
 /// log(R^T R_des). Driving w_B with kp * this rotates the body towards the desired orientation.
 template <typename Scalar>
 Eigen::Matrix<Scalar, 3, 1> orientation_error_body(const Eigen::Quaternion<Scalar>& current,
-                                                  const Eigen::Quaternion<Scalar>& desired) {
+                                                   const Eigen::Quaternion<Scalar>& desired) {
   return quaternion_log<Scalar>(current.conjugate() * desired);
 }
 

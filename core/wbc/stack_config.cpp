@@ -6,15 +6,24 @@ namespace hqpctl::wbc {
 
 const char* to_string(TaskKind kind) {
   switch (kind) {
-    case TaskKind::kDynamics: return "dynamics";
-    case TaskKind::kTorqueLimits: return "torque_limits";
-    case TaskKind::kFriction: return "friction";
-    case TaskKind::kStanceFeet: return "stance_feet";
-    case TaskKind::kSwingFeet: return "swing_feet";
-    case TaskKind::kBasePosition: return "base_position";
-    case TaskKind::kBaseOrientation: return "base_orientation";
-    case TaskKind::kPosture: return "posture";
-    case TaskKind::kRegularization: return "regularization";
+    case TaskKind::kDynamics:
+      return "dynamics";
+    case TaskKind::kTorqueLimits:
+      return "torque_limits";
+    case TaskKind::kFriction:
+      return "friction";
+    case TaskKind::kStanceFeet:
+      return "stance_feet";
+    case TaskKind::kSwingFeet:
+      return "swing_feet";
+    case TaskKind::kBasePosition:
+      return "base_position";
+    case TaskKind::kBaseOrientation:
+      return "base_orientation";
+    case TaskKind::kPosture:
+      return "posture";
+    case TaskKind::kRegularization:
+      return "regularization";
   }
   return "unknown";
 }

@@ -62,8 +62,7 @@ class StackSolver {
       // A level QP that stops, fails or ends inaccurate leaves x at the optimum of the levels
       // above it (hqp_core checks every point it takes against them). That is still a physically
       // consistent command when the failed level is not the first one.
-      if (st != hqp::Status::kMaxIterations && st != hqp::Status::kQpFailure &&
-          st != hqp::Status::kInaccurate)
+      if (st != hqp::Status::kMaxIterations && st != hqp::Status::kQpFailure && st != hqp::Status::kInaccurate)
         return WbcStatus::kSolverFailed;
       int first_bad = 0;
       while (first_bad < rows.num_levels && hqp_.level(first_bad).status == hqp::Status::kOptimal) ++first_bad;

@@ -16,28 +16,26 @@ bool all_finite(const Eigen::MatrixBase<Derived>& m) {
 template <typename Scalar>
 bool inputs_finite(const WbcModelQuantities<Scalar>& model, const WbcState<Scalar>& state,
                    const WbcReferences<Scalar>& refs, const ContactSchedule<Scalar>& contacts) {
-  if (!all_finite(model.M) || !all_finite(model.h) || !all_finite(state.q) ||
-      !all_finite(state.u) || !std::isfinite(model.total_mass))
+  if (!all_finite(model.M) || !all_finite(model.h) || !all_finite(state.q) || !all_finite(state.u) ||
+      !std::isfinite(model.total_mass))
     return false;
   for (int k = 0; k < kNumFeet; ++k) {
-    if (!all_finite(model.J_foot[k]) || !all_finite(model.Jdot_u_foot[k]) ||
-        !all_finite(model.foot_pos[k]) || !all_finite(refs.feet[k].position) ||
-        !all_finite(refs.feet[k].velocity) || !all_finite(refs.feet[k].acceleration) ||
-        !all_finite(contacts.normal[k]) || !std::isfinite(contacts.load_scale[k]))
+    if (!all_finite(model.J_foot[k]) || !all_finite(model.Jdot_u_foot[k]) || !all_finite(model.foot_pos[k]) ||
+        !all_finite(refs.feet[k].position) || !all_finite(refs.feet[k].velocity) ||
+        !all_finite(refs.feet[k].acceleration) || !all_finite(contacts.normal[k]) ||
+        !std::isfinite(contacts.load_scale[k]))
       return false;
   }
   const auto& b = refs.base;
   return all_finite(b.position) && all_finite(b.velocity) && all_finite(b.acceleration) &&
-         all_finite(b.orientation.coeffs()) && all_finite(b.angular_velocity) &&
-         all_finite(b.angular_acceleration) && all_finite(refs.joint_position) &&
-         all_finite(refs.joint_velocity);
+         all_finite(b.orientation.coeffs()) && all_finite(b.angular_velocity) && all_finite(b.angular_acceleration) &&
+         all_finite(refs.joint_position) && all_finite(refs.joint_velocity);
 }
 
 }  // namespace
 
 template <typename Scalar>
-WbcController<Scalar>::WbcController(const WbcOptions<Scalar>& options, const StackConfig& stack)
-    : options_(options) {
+WbcController<Scalar>::WbcController(const WbcOptions<Scalar>& options, const StackConfig& stack) : options_(options) {
   set_stack(stack);
 }
 
@@ -51,8 +49,7 @@ WbcStatus WbcController<Scalar>::set_stack(const StackConfig& stack) {
 }
 
 template <typename Scalar>
-WbcStatus WbcController<Scalar>::fail(WbcStatus status, const WbcState<Scalar>& state,
-                                      JointCommands<Scalar>& out) {
+WbcStatus WbcController<Scalar>::fail(WbcStatus status, const WbcState<Scalar>& state, JointCommands<Scalar>& out) {
   const bool finite_q = all_finite(state.q);
   for (int i = 0; i < kNumJoints; ++i) {
     JointCommand<Scalar>& c = out.joint[i];
@@ -68,10 +65,8 @@ WbcStatus WbcController<Scalar>::fail(WbcStatus status, const WbcState<Scalar>& 
 }
 
 template <typename Scalar>
-WbcStatus WbcController<Scalar>::step(const WbcModelQuantities<Scalar>& model,
-                                      const WbcState<Scalar>& state,
-                                      const WbcReferences<Scalar>& refs,
-                                      const ContactSchedule<Scalar>& contacts,
+WbcStatus WbcController<Scalar>::step(const WbcModelQuantities<Scalar>& model, const WbcState<Scalar>& state,
+                                      const WbcReferences<Scalar>& refs, const ContactSchedule<Scalar>& contacts,
                                       JointCommands<Scalar>& out) {
   if (!stack_ok_) return fail(WbcStatus::kNotConfigured, state, out);
   if (!inputs_finite(model, state, refs, contacts)) return fail(WbcStatus::kInvalidInput, state, out);
@@ -109,8 +104,7 @@ WbcStatus WbcController<Scalar>::step(const WbcModelQuantities<Scalar>& model,
 
   // Map to torques: tau = M_a u_dot + h_a - sum_k J_{k,a}^T f_k.
   solution_.u_dot = x_.template head<kNv>();
-  solution_.tau = model.M.template bottomRows<kNumJoints>() * solution_.u_dot +
-                  model.h.template tail<kNumJoints>();
+  solution_.tau = model.M.template bottomRows<kNumJoints>() * solution_.u_dot + model.h.template tail<kNumJoints>();
   for (int k = 0; k < kNumFeet; ++k) {
     const int c = in.force_col[k];
     if (c < 0) {

@@ -6,10 +6,10 @@
 namespace hqpctl::wbc {
 
 inline constexpr int kNumJoints = model::robots::Quadruped::kNumJoints;  // 4 legs x 3
-inline constexpr int kNumFeet = 4;                  // point feet, 3D force each
-inline constexpr int kNv = 6 + kNumJoints;          // generalized velocities u = [v_W, w_B, qd]
-inline constexpr int kNq = 7 + kNumJoints;          // q = [p_W, quat (w,x,y,z), q_j]
-inline constexpr int kMaxVars = kNv + 3 * kNumFeet; // x = [u_dot; f of each stance foot]
+inline constexpr int kNumFeet = 4;                                       // point feet, 3D force each
+inline constexpr int kNv = 6 + kNumJoints;                               // generalized velocities u = [v_W, w_B, qd]
+inline constexpr int kNq = 7 + kNumJoints;                               // q = [p_W, quat (w,x,y,z), q_j]
+inline constexpr int kMaxVars = kNv + 3 * kNumFeet;                      // x = [u_dot; f of each stance foot]
 
 // Capacity of the level cascade. Every task appears at most once in a stack, so the rows of all
 // levels together are bounded by the sum over tasks, whatever the grouping: the rows live in one

@@ -25,8 +25,7 @@ struct WbcOptions {
 
   // --- actuators ---
   /// Symmetric joint torque limit [N m] per joint (tau_min = -tau_max).
-  Eigen::Matrix<Scalar, kNumJoints, 1> tau_max =
-      Eigen::Matrix<Scalar, kNumJoints, 1>::Constant(Scalar(18));
+  Eigen::Matrix<Scalar, kNumJoints, 1> tau_max = Eigen::Matrix<Scalar, kNumJoints, 1>::Constant(Scalar(18));
 
   // --- task gains (accelerations = PD on errors) ---
   // Base: ~ 4-5 Hz closed-loop bandwidth with critical damping (kd = 2 sqrt(kp)); fast enough

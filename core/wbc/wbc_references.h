@@ -12,12 +12,12 @@ namespace hqpctl::wbc {
 template <typename Scalar>
 struct BaseReference {
   using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
-  Vec3 position = Vec3::Zero();      // world frame
-  Vec3 velocity = Vec3::Zero();      // world frame
-  Vec3 acceleration = Vec3::Zero();  // world frame, feed-forward
+  Vec3 position = Vec3::Zero();                                                   // world frame
+  Vec3 velocity = Vec3::Zero();                                                   // world frame
+  Vec3 acceleration = Vec3::Zero();                                               // world frame, feed-forward
   Eigen::Quaternion<Scalar> orientation = Eigen::Quaternion<Scalar>::Identity();  // world<-base
-  Vec3 angular_velocity = Vec3::Zero();      // world frame
-  Vec3 angular_acceleration = Vec3::Zero();  // world frame, feed-forward
+  Vec3 angular_velocity = Vec3::Zero();                                           // world frame
+  Vec3 angular_acceleration = Vec3::Zero();                                       // world frame, feed-forward
 };
 
 template <typename Scalar>

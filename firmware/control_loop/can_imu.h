@@ -48,8 +48,8 @@ struct CanSampleLayout {
 
 inline constexpr int kBaseStateValues = 13;
 inline constexpr int kImuSensorValues = 6;
-inline constexpr int kImuFrames = CanSampleLayout<kBaseStateValues>::kFrames;          // 7
-inline constexpr int kImuSensorFrames = CanSampleLayout<kImuSensorValues>::kFrames;    // 4
+inline constexpr int kImuFrames = CanSampleLayout<kBaseStateValues>::kFrames;        // 7
+inline constexpr int kImuSensorFrames = CanSampleLayout<kImuSensorValues>::kFrames;  // 4
 inline constexpr std::uint32_t kDefaultImuBaseId = 0x090;
 inline constexpr std::uint32_t kDefaultImuSensorBaseId = 0x0A0;
 
@@ -63,9 +63,8 @@ inline float get_f32(const std::uint8_t* p) {
 
 inline std::uint16_t crc16_ccitt(const std::uint8_t* p, int n) {
   // Nibble table: 32 bytes of flash, ~12 instructions per byte (a bitwise loop costs ~40).
-  static constexpr std::uint16_t kNibble[16] = {0x0000, 0x1021, 0x2042, 0x3063, 0x4084, 0x50A5,
-                                                0x60C6, 0x70E7, 0x8108, 0x9129, 0xA14A, 0xB16B,
-                                                0xC18C, 0xD1AD, 0xE1CE, 0xF1EF};
+  static constexpr std::uint16_t kNibble[16] = {0x0000, 0x1021, 0x2042, 0x3063, 0x4084, 0x50A5, 0x60C6, 0x70E7,
+                                                0x8108, 0x9129, 0xA14A, 0xB16B, 0xC18C, 0xD1AD, 0xE1CE, 0xF1EF};
   std::uint16_t crc = 0xFFFF;
   for (int i = 0; i < n; ++i) {
     crc = static_cast<std::uint16_t>((crc << 4) ^ kNibble[((crc >> 12) ^ (p[i] >> 4)) & 0x0Fu]);
@@ -133,8 +132,8 @@ class CanSampleReceiver {
     return true;
   }
 
-  const float* values() const { return values_; }         ///< the last sample's
-  std::uint32_t counter() const { return counter_; }      ///< the last sample's (16 bits)
+  const float* values() const { return values_; }     ///< the last sample's
+  std::uint32_t counter() const { return counter_; }  ///< the last sample's (16 bits)
   std::uint32_t samples() const { return samples_; }
   std::uint32_t malformed() const { return malformed_; }  ///< short/remote frames, non-finite sets
   std::uint32_t torn() const { return torn_; }            ///< incomplete, out-of-order or CRC-failed sets
@@ -142,14 +141,14 @@ class CanSampleReceiver {
 
  private:
   void finish_set() {
-    const std::uint16_t crc = static_cast<std::uint16_t>(bytes_[Layout::kCrcOffset] |
-                                                         (bytes_[Layout::kCrcOffset + 1] << 8));
+    const std::uint16_t crc =
+        static_cast<std::uint16_t>(bytes_[Layout::kCrcOffset] | (bytes_[Layout::kCrcOffset + 1] << 8));
     if (crc != detail::crc16_ccitt(bytes_, Layout::kCrcOffset)) {
       ++torn_;
       return;
     }
-    const std::uint32_t c = static_cast<std::uint32_t>(bytes_[Layout::kCounterOffset] |
-                                                       (bytes_[Layout::kCounterOffset + 1] << 8));
+    const std::uint32_t c =
+        static_cast<std::uint32_t>(bytes_[Layout::kCounterOffset] | (bytes_[Layout::kCounterOffset + 1] << 8));
     if (samples_ > 0 && c == counter_) {
       ++repeated_;
       return;

@@ -36,11 +36,9 @@ ControlLoop<Scalar>::ControlLoop(hal::CanBus& bus, hal::JointDriver* const (&dri
 template <typename Scalar>
 void ControlLoop<Scalar>::read_bus() {
   hal::DispatchCounters c;
-  report_.frames_read = static_cast<std::uint32_t>(
-      hal::dispatch_frames(bus_, drives_, kNumJoints, opt_.max_frames_per_cycle, c,
-                           [this](const hal::CanFrame& f) {
-                             return imu_.accept(f) || (imu_sensor_ != nullptr && imu_sensor_->accept(f));
-                           }));
+  report_.frames_read = static_cast<std::uint32_t>(hal::dispatch_frames(
+      bus_, drives_, kNumJoints, opt_.max_frames_per_cycle, c,
+      [this](const hal::CanFrame& f) { return imu_.accept(f) || (imu_sensor_ != nullptr && imu_sensor_->accept(f)); }));
   report_.frames_unclaimed = c.unclaimed;
 }
 
@@ -133,8 +131,7 @@ void ControlLoop<Scalar>::supervise(bool have_command, hal::JointCommand (&cmd)[
 
 template <typename Scalar>
 void ControlLoop<Scalar>::write_drives(const hal::JointCommand (&cmd)[kNumJoints],
-                                       const hal::JointAction (&act)[kNumJoints], bool* any_damp,
-                                       bool* all_disabled) {
+                                       const hal::JointAction (&act)[kNumJoints], bool* any_damp, bool* all_disabled) {
   *any_damp = false;
   *all_disabled = true;
   for (int i = 0; i < kNumJoints; ++i) {

@@ -52,8 +52,8 @@ struct ControlLoopOptions {
   // What each joint can report (range from the robot's description, velocity and torque from
   // its drive): joint_feedback_limits.h builds them. Default-constructed = not configured.
   std::array<hal::JointFeedbackLimits, kNumJoints> joint_limits{};
-  Scalar damping_kd = Scalar(1.0);            // N m s / rad: slows the fall without fighting it
-  std::uint32_t max_frames_per_cycle = 64;    // bounded read loop
+  Scalar damping_kd = Scalar(1.0);          // N m s / rad: slows the fall without fighting it
+  std::uint32_t max_frames_per_cycle = 64;  // bounded read loop
   // Cycles without a base measurement before the loop stops the robot (an IMU stand-in that
   // went silent). 3, as for the drives. Before that a late sample holds the last command.
   std::uint32_t imu_deadline_cycles = 3;
@@ -76,11 +76,11 @@ inline constexpr std::uint32_t kLoopFaultMask = 0xFFFF0000u;
 template <typename Scalar>
 struct CycleReport {
   LoopPhase phase = LoopPhase::enabling;
-  std::uint32_t faults = 0;            // latched: hal::FaultBit | LoopFaultBits
-  std::int32_t faulted_joint = -1;     // first joint that faulted (hal's first_faulted_joint)
+  std::uint32_t faults = 0;         // latched: hal::FaultBit | LoopFaultBits
+  std::int32_t faulted_joint = -1;  // first joint that faulted (hal's first_faulted_joint)
   std::uint32_t frames_read = 0;
   std::uint32_t frames_unclaimed = 0;
-  std::int64_t controller_ns = 0;      // CPU time of the controller step (if a clock is set)
+  std::int64_t controller_ns = 0;  // CPU time of the controller step (if a clock is set)
   ControllerStatus controller_status = ControllerStatus::ok;
   std::uint16_t solver_iterations = 0;
   // True when this cycle re-sent the last command because the base sample was late (inside

@@ -10,8 +10,8 @@ namespace hqpctl::firmware {
 
 enum class ControllerStatus : std::uint8_t {
   ok = 0,
-  invalid_input = 1,   // NaN/Inf in the state: the step falls back to damping
-  solver_failed = 2,   // the controller had no valid solution: damping
+  invalid_input = 1,  // NaN/Inf in the state: the step falls back to damping
+  solver_failed = 2,  // the controller had no valid solution: damping
 };
 
 // Phase of the operator's request. The scenario (host) or the operator (target) sets it.
@@ -24,7 +24,7 @@ template <typename Scalar>
 struct ControllerOutput {
   JointSetpoints<Scalar> setpoints{};
   ControllerStatus status = ControllerStatus::ok;
-  std::uint16_t solver_iterations = 0;  // 0 for controllers without a solver
+  std::uint16_t solver_iterations = 0;                          // 0 for controllers without a solver
   std::array<std::array<Scalar, 3>, kNumLegs> contact_force{};  // planned, world frame, N
 };
 

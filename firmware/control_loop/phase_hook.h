@@ -19,12 +19,18 @@ inline constexpr int kNumStepPhases = 6;
 
 inline const char* to_string(StepPhase p) {
   switch (p) {
-    case StepPhase::kDecode: return "decode";
-    case StepPhase::kModel: return "model";
-    case StepPhase::kAssembly: return "assembly";
-    case StepPhase::kSolve: return "solve";
-    case StepPhase::kSupervision: return "supervision";
-    case StepPhase::kEncode: return "encode";
+    case StepPhase::kDecode:
+      return "decode";
+    case StepPhase::kModel:
+      return "model";
+    case StepPhase::kAssembly:
+      return "assembly";
+    case StepPhase::kSolve:
+      return "solve";
+    case StepPhase::kSupervision:
+      return "supervision";
+    case StepPhase::kEncode:
+      return "encode";
   }
   return "?";
 }

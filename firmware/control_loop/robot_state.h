@@ -17,7 +17,7 @@ inline constexpr int kNumLegs = 4;
 
 template <typename Scalar>
 struct BaseMeasurement {
-  std::array<Scalar, 3> position{};          // world, m
+  std::array<Scalar, 3> position{};  // world, m
   std::array<Scalar, 4> quat_wxyz{Scalar(1), Scalar(0), Scalar(0), Scalar(0)};
   std::array<Scalar, 3> linear_vel_world{};  // m/s
   std::array<Scalar, 3> angular_vel_body{};  // rad/s
@@ -32,9 +32,9 @@ struct ImuSample {
 
 template <typename Scalar>
 struct RobotState {
-  Scalar time = Scalar(0);  // s since start (control cycles x period, never wall clock)
-  BaseMeasurement<Scalar> base{};  // the base-state frames (or the estimate, see ControlLoopOptions)
-  ImuSample<Scalar> imu{};         // the IMU sensor's last sample (when the loop reads one)
+  Scalar time = Scalar(0);               // s since start (control cycles x period, never wall clock)
+  BaseMeasurement<Scalar> base{};        // the base-state frames (or the estimate, see ControlLoopOptions)
+  ImuSample<Scalar> imu{};               // the IMU sensor's last sample (when the loop reads one)
   std::array<Scalar, kNumJoints> q{};    // rad, from the drives' replies
   std::array<Scalar, kNumJoints> qd{};   // rad/s
   std::array<Scalar, kNumJoints> tau{};  // N m the drives report

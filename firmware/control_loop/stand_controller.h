@@ -17,8 +17,8 @@ struct StandControllerOptions {
   Scalar rise_time = Scalar(1.0);            // s, crouch -> stand
   // Gains of an AK80-6-class drive on a ~13 kg quadruped: stiff enough that the legs sag
   // < 1 cm under the robot's weight, damped near critically for the leg's inertia.
-  Scalar kp = Scalar(80);                    // N m / rad
-  Scalar kd = Scalar(2);                     // N m s / rad
+  Scalar kp = Scalar(80);  // N m / rad
+  Scalar kd = Scalar(2);   // N m s / rad
 };
 
 template <typename Scalar>

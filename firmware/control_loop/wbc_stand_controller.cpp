@@ -87,7 +87,8 @@ bool WbcStandController<Scalar>::estimate(const RobotState<Scalar>& s, bool firs
     const Vec3 axis = up.cross(Vec3::UnitZ());
     const Scalar sin_a = axis.norm(), cos_a = up.z();
     Eigen::Quaternion<Scalar> q0 = Eigen::Quaternion<Scalar>::Identity();
-    if (sin_a > Scalar(1e-9)) q0 = Eigen::Quaternion<Scalar>(Eigen::AngleAxis<Scalar>(std::atan2(sin_a, cos_a), axis / sin_a));
+    if (sin_a > Scalar(1e-9))
+      q0 = Eigen::Quaternion<Scalar>(Eigen::AngleAxis<Scalar>(std::atan2(sin_a, cos_a), axis / sin_a));
     Scalar z = Scalar(0);
     for (int k = 0; k < kNumLegs; ++k) z += opt_.estimator.ground_height - (q0 * Vec3(in.foot_rel.col(k))).z();
     for (int k = 0; k < kNumLegs; ++k) in.stance[k] = true;
@@ -149,22 +150,30 @@ void WbcStandController<Scalar>::step(const RobotState<Scalar>& measured, Mode m
   hook_(StepPhase::kModel);
   last_status_ = wbc_.step(mq_, ws_, refs_, contacts_, cmd_);
   switch (last_status_) {
-    case wbc::WbcStatus::kOk: out.status = ControllerStatus::ok; break;
+    case wbc::WbcStatus::kOk:
+      out.status = ControllerStatus::ok;
+      break;
     case wbc::WbcStatus::kLowerLevelNotOptimal:
       // Dynamics, torque limits and friction still hold (first level): keep going, count it.
       ++degraded_;
       out.status = ControllerStatus::ok;
       break;
-    case wbc::WbcStatus::kInvalidInput: out.status = ControllerStatus::invalid_input; break;
-    default: out.status = ControllerStatus::solver_failed; break;
+    case wbc::WbcStatus::kInvalidInput:
+      out.status = ControllerStatus::invalid_input;
+      break;
+    default:
+      out.status = ControllerStatus::solver_failed;
+      break;
   }
   const wbc::WbcSolution<Scalar>& sol = wbc_.solution();
   out.solver_iterations = static_cast<std::uint16_t>(sol.hqp_iterations);
   static_assert(kNumJoints == wbc::kNumJoints, "the loop and the controller drive the same robot");
-  for (int j = 0; j < kNumJoints; ++j) out.setpoints[static_cast<std::size_t>(j)] = cmd_.joint[static_cast<std::size_t>(j)];
+  for (int j = 0; j < kNumJoints; ++j)
+    out.setpoints[static_cast<std::size_t>(j)] = cmd_.joint[static_cast<std::size_t>(j)];
   for (int k = 0; k < kNumLegs; ++k) {
     for (int a = 0; a < 3; ++a) {
-      out.contact_force[static_cast<std::size_t>(k)][static_cast<std::size_t>(a)] = sol.force[static_cast<std::size_t>(k)](a);
+      out.contact_force[static_cast<std::size_t>(k)][static_cast<std::size_t>(a)] =
+          sol.force[static_cast<std::size_t>(k)](a);
     }
   }
 }

@@ -37,10 +37,10 @@ struct ControlTaskOptions {
 
 // Cost of one step in clock units (on the target: executed instructions), per phase.
 struct StepProfile {
-  std::uint64_t total = 0;                  // ControlLoop::step, whole
+  std::uint64_t total = 0;                   // ControlLoop::step, whole
   std::uint64_t phase[kNumStepPhases] = {};  // 0 for phases the step did not reach
-  bool controller_ran = false;              // the controller's phases were marked
-  bool late = false;                        // a tick came while this step was running
+  bool controller_ran = false;               // the controller's phases were marked
+  bool late = false;                         // a tick came while this step was running
 };
 
 template <typename Scalar>

@@ -42,7 +42,8 @@ inline void irq_set_priority(Irq irq, std::uint8_t priority) {
 // System handler priorities: SHPR3 holds PendSV [23:16] and SysTick [31:24].
 inline void set_system_priorities(std::uint8_t pendsv, std::uint8_t systick) {
   volatile std::uint32_t& shpr3 = reg(0xE000ED20u);
-  shpr3 = (shpr3 & 0x0000FFFFu) | (static_cast<std::uint32_t>(pendsv) << 16) | (static_cast<std::uint32_t>(systick) << 24);
+  shpr3 =
+      (shpr3 & 0x0000FFFFu) | (static_cast<std::uint32_t>(pendsv) << 16) | (static_cast<std::uint32_t>(systick) << 24);
 }
 inline void pend_pendsv() { reg(0xE000ED04u) = 1u << 28; }  // ICSR.PENDSVSET
 inline void enable_interrupts() { __asm__ volatile("cpsie i" ::: "memory"); }
@@ -84,7 +85,7 @@ class Uart {
   // TX and RX on, their interrupts on; the fastest divisor QEMU's model accepts (16: the
   // minimum of the CMSDK UART). QEMU does not pace the bytes by the baud rate.
   static void start() {
-    reg(kBase + 0x10u) = 16u;  // BAUDDIV
+    reg(kBase + 0x10u) = 16u;   // BAUDDIV
     reg(kBase + 0x0Cu) = 0xFu;  // INTCLEAR: everything
     reg(kBase + 0x08u) = kTxEnable | kRxEnable | kTxIrq | kRxIrq;
   }

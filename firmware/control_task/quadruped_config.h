@@ -56,7 +56,8 @@ ControlLoopOptions<Scalar> loop_options() {
 template <typename Scalar>
 WbcStandOptions<Scalar> wbc_options() {
   WbcStandOptions<Scalar> o;
-  for (int j = 0; j < kNumJoints; ++j) o.stand_q[static_cast<std::size_t>(j)] = static_cast<Scalar>(Robot::kKey_stand[7 + j]);
+  for (int j = 0; j < kNumJoints; ++j)
+    o.stand_q[static_cast<std::size_t>(j)] = static_cast<Scalar>(Robot::kKey_stand[7 + j]);
   o.stand_height = static_cast<Scalar>(kStandHeight);
   return o;
 }

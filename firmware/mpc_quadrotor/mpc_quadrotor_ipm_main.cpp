@@ -33,8 +33,7 @@ constexpr bool kIsDouble = sizeof(Scalar) == sizeof(double);
 constexpr double kAccuracy = kIsDouble ? 1e-9 : 5e-3;
 constexpr std::size_t kRamTarget = 48 * 1024;
 // This code's worst step plus ~15% (README.md has the measured values).
-constexpr std::uint64_t kWorstGuard =
-    q::kKnotPoints == 10 ? 12200000 : q::kKnotPoints == 20 ? 27600000 : 42300000;
+constexpr std::uint64_t kWorstGuard = q::kKnotPoints == 10 ? 12200000 : q::kKnotPoints == 20 ? 27600000 : 42300000;
 constexpr std::size_t kStackBudget = 4 * 1024;
 
 mpc::RiccatiMpc<Scalar, kNx, kNu, kHorizon> g_ipm;
@@ -60,8 +59,12 @@ std::uint64_t g_iters[q::kSteps];
 
 int main() {
   Console out;
-  out.text("fw_mpc_quadrotor_ipm: ").text(kIsDouble ? "double" : "float").text(", NH=").integer(q::kKnotPoints)
-      .text(", Riccati interior point (multiple shooting)").newline();
+  out.text("fw_mpc_quadrotor_ipm: ")
+      .text(kIsDouble ? "double" : "float")
+      .text(", NH=")
+      .integer(q::kKnotPoints)
+      .text(", Riccati interior point (multiple shooting)")
+      .newline();
   g_ipm.resize(kNx, kNu, kHorizon);
   for (int i = 0; i < kNx; ++i)
     for (int j = 0; j < kNx; ++j) {
@@ -91,25 +94,57 @@ int main() {
       if (e > err) err = e;
     }
     if (err > worst_error) worst_error = err;
-    if (st == mpc::Status::kOptimal) ++optimal;
-    else if (exit_code == 0) exit_code = 16 + static_cast<int>(st);
-    out.text("  step ").integer(s).text(": ").text(mpc::to_string(st)).text(" it=").integer(g_ipm.iterations())
-        .text(" instructions=").unsigned_integer(g_steps[s]).text(" err=").scalar(err, 2).newline();
+    if (st == mpc::Status::kOptimal)
+      ++optimal;
+    else if (exit_code == 0)
+      exit_code = 16 + static_cast<int>(st);
+    out.text("  step ")
+        .integer(s)
+        .text(": ")
+        .text(mpc::to_string(st))
+        .text(" it=")
+        .integer(g_ipm.iterations())
+        .text(" instructions=")
+        .unsigned_integer(g_steps[s])
+        .text(" err=")
+        .scalar(err, 2)
+        .newline();
   }
   sort_counts(g_steps, q::kSteps);
   sort_counts(g_iters, q::kSteps);
   const std::uint64_t median = g_steps[q::kSteps / 2], worst = g_steps[q::kSteps - 1];
   const std::size_t stack = hqpctl::firmware::stack_high_water();
-  out.text("quadrotor ipm NH=").integer(q::kKnotPoints).text(": ").integer(optimal).text(" of ")
-      .integer(q::kSteps).text(" steps optimal").newline();
-  out.text("  instructions per step: median ").unsigned_integer(median).text(", max ").unsigned_integer(worst)
-      .text("; iterations median ").unsigned_integer(g_iters[q::kSteps / 2]).text(" max ")
-      .unsigned_integer(g_iters[q::kSteps - 1]).newline();
-  out.text("  accuracy max |u0 - u0_exact| ").scalar(worst_error, 3).text(" (bound ").scalar(kAccuracy, 1)
-      .text(")").newline();
-  out.text("  RAM: solver object ").unsigned_integer(sizeof(g_ipm)).text(" bytes (target ")
-      .unsigned_integer(kRamTarget).text(" at NH=30, double); stack used ").unsigned_integer(stack)
-      .text(" bytes").newline();
+  out.text("quadrotor ipm NH=")
+      .integer(q::kKnotPoints)
+      .text(": ")
+      .integer(optimal)
+      .text(" of ")
+      .integer(q::kSteps)
+      .text(" steps optimal")
+      .newline();
+  out.text("  instructions per step: median ")
+      .unsigned_integer(median)
+      .text(", max ")
+      .unsigned_integer(worst)
+      .text("; iterations median ")
+      .unsigned_integer(g_iters[q::kSteps / 2])
+      .text(" max ")
+      .unsigned_integer(g_iters[q::kSteps - 1])
+      .newline();
+  out.text("  accuracy max |u0 - u0_exact| ")
+      .scalar(worst_error, 3)
+      .text(" (bound ")
+      .scalar(kAccuracy, 1)
+      .text(")")
+      .newline();
+  out.text("  RAM: solver object ")
+      .unsigned_integer(sizeof(g_ipm))
+      .text(" bytes (target ")
+      .unsigned_integer(kRamTarget)
+      .text(" at NH=30, double); stack used ")
+      .unsigned_integer(stack)
+      .text(" bytes")
+      .newline();
   if (exit_code == 0 && worst_error > kAccuracy) exit_code = 40;
   if (exit_code == 0 && stack > kStackBudget) exit_code = 41;
   if (exit_code == 0 && kIsDouble && q::kKnotPoints == 30 && sizeof(g_ipm) > kRamTarget) exit_code = 42;

@@ -40,19 +40,15 @@ constexpr double kAccuracy = kIsDouble ? 1e-9 : 1e-4;
 // README.md): median instructions per warm step at NH = 10 / 20 / 30 (double / float rows),
 // enforced; the cold step 0 at NH = 10 within 480,000 and the worst warm step at most half of
 // DAQP's, reported (met or not). Deterministic counts, so a fixed bound is a fair test.
-constexpr std::uint64_t kMedianBudget =
-    q::kKnotPoints == 10 ? (kIsDouble ? 22720 : 22600)
-    : q::kKnotPoints == 20 ? (kIsDouble ? 80760 : 80480)
-                           : (kIsDouble ? 174000 : 173600);
+constexpr std::uint64_t kMedianBudget = q::kKnotPoints == 10   ? (kIsDouble ? 22720 : 22600)
+                                        : q::kKnotPoints == 20 ? (kIsDouble ? 80760 : 80480)
+                                                               : (kIsDouble ? 174000 : 173600);
 constexpr std::uint64_t kIssueColdBound = 480000;  // NH = 10
-constexpr std::uint64_t kDaqpWorstWarm =
-    q::kKnotPoints == 10 ? 75600 : q::kKnotPoints == 20 ? 418000 : 1380000;
+constexpr std::uint64_t kDaqpWorstWarm = q::kKnotPoints == 10 ? 75600 : q::kKnotPoints == 20 ? 418000 : 1380000;
 // Regression guards (this code's counts plus ~15%; see README.md for the measured values):
 // the cold step 0 and the worst warm step.
-constexpr std::uint64_t kColdGuard =
-    q::kKnotPoints == 10 ? 660000 : q::kKnotPoints == 20 ? 4250000 : 12600000;
-constexpr std::uint64_t kWorstWarmGuard =
-    q::kKnotPoints == 10 ? 201000 : q::kKnotPoints == 20 ? 1325000 : 3000000;
+constexpr std::uint64_t kColdGuard = q::kKnotPoints == 10 ? 660000 : q::kKnotPoints == 20 ? 4250000 : 12600000;
+constexpr std::uint64_t kWorstWarmGuard = q::kKnotPoints == 10 ? 201000 : q::kKnotPoints == 20 ? 1325000 : 3000000;
 constexpr std::size_t kStackBudget = 4 * 1024;
 
 mpc::LinearMpc<Scalar, Size> g_mpc;  // static: ~2 n^2 + 2 m n scalars
@@ -102,9 +98,16 @@ Record g_rec;
 
 int main() {
   Console out;
-  out.text("fw_mpc_quadrotor: ").text(kIsDouble ? "double" : "float").text(", NH=")
-      .integer(q::kKnotPoints).text(" (").integer(kHorizon * kNu).text(" variables, ")
-      .integer(kHorizon * kNu).text(" rows), factored condensed form").newline();
+  out.text("fw_mpc_quadrotor: ")
+      .text(kIsDouble ? "double" : "float")
+      .text(", NH=")
+      .integer(q::kKnotPoints)
+      .text(" (")
+      .integer(kHorizon * kNu)
+      .text(" variables, ")
+      .integer(kHorizon * kNu)
+      .text(" rows), factored condensed form")
+      .newline();
   set_up_model();
   const std::uint64_t b0 = InstructionCounter::now();
   const mpc::Status built = g_mpc.build();
@@ -132,14 +135,28 @@ int main() {
       if (e > err) err = e;
     }
     if (err > worst_error) worst_error = err;
-    if (st == mpc::Status::kOptimal) ++optimal;
-    else if (exit_code == 0) exit_code = 16 + static_cast<int>(st);
-    if (g_mpc.shortcut()) ++shortcuts;
-    else if (s > 0) g_rec.qp_step[qp_steps++] = g_rec.step[s];
-    out.text("  step ").integer(s).text(": ").text(mpc::to_string(st)).text(" it=")
-        .integer(g_mpc.iterations()).text(g_mpc.shortcut() ? " shortcut" : "")
-        .text(" instructions=").unsigned_integer(g_rec.step[s]).text(" qp=")
-        .unsigned_integer(g_rec.qp[s]).text(" err=").scalar(err, 2).newline();
+    if (st == mpc::Status::kOptimal)
+      ++optimal;
+    else if (exit_code == 0)
+      exit_code = 16 + static_cast<int>(st);
+    if (g_mpc.shortcut())
+      ++shortcuts;
+    else if (s > 0)
+      g_rec.qp_step[qp_steps++] = g_rec.step[s];
+    out.text("  step ")
+        .integer(s)
+        .text(": ")
+        .text(mpc::to_string(st))
+        .text(" it=")
+        .integer(g_mpc.iterations())
+        .text(g_mpc.shortcut() ? " shortcut" : "")
+        .text(" instructions=")
+        .unsigned_integer(g_rec.step[s])
+        .text(" qp=")
+        .unsigned_integer(g_rec.qp[s])
+        .text(" err=")
+        .scalar(err, 2)
+        .newline();
   }
   // Warm steps: 1 .. 99 (step 0 is cold).
   const std::uint64_t cold = g_rec.step[0];
@@ -152,30 +169,67 @@ int main() {
   const std::uint64_t median = g_rec.step[mid];
   const std::uint64_t worst = g_rec.step[q::kSteps - 1];
   const std::size_t stack = hqpctl::firmware::stack_high_water();
-  out.text("quadrotor NH=").integer(q::kKnotPoints).text(": ").integer(optimal).text(" of ")
-      .integer(q::kSteps).text(" steps optimal, ").integer(shortcuts)
-      .text(" by the unconstrained shortcut").newline();
-  out.text("  instructions per step: cold step 0 ").unsigned_integer(cold).text(" (qp ")
-      .unsigned_integer(cold_qp).text("), warm median ").unsigned_integer(median).text(" (qp ")
-      .unsigned_integer(g_rec.qp[mid]).text("), warm max ").unsigned_integer(worst).text(" (qp ")
-      .unsigned_integer(g_rec.qp[q::kSteps - 1]).text(")").newline();
-  out.text("  warm steps that called the QP: ").integer(qp_steps).text(", their median ")
-      .unsigned_integer(qp_steps > 0 ? g_rec.qp_step[qp_steps / 2] : 0).newline();
-  out.text("  QP iterations warm median ").unsigned_integer(g_rec.iterations[mid]).text(" max ")
-      .unsigned_integer(g_rec.iterations[q::kSteps - 1]).newline();
-  out.text("  DAQP: median ").unsigned_integer(kMedianBudget)
-      .text(median <= kMedianBudget ? " (met)" : " (NOT met)").text(", worst warm ")
-      .unsigned_integer(kDaqpWorstWarm).text(" (target half, ").unsigned_integer(kDaqpWorstWarm / 2)
+  out.text("quadrotor NH=")
+      .integer(q::kKnotPoints)
+      .text(": ")
+      .integer(optimal)
+      .text(" of ")
+      .integer(q::kSteps)
+      .text(" steps optimal, ")
+      .integer(shortcuts)
+      .text(" by the unconstrained shortcut")
+      .newline();
+  out.text("  instructions per step: cold step 0 ")
+      .unsigned_integer(cold)
+      .text(" (qp ")
+      .unsigned_integer(cold_qp)
+      .text("), warm median ")
+      .unsigned_integer(median)
+      .text(" (qp ")
+      .unsigned_integer(g_rec.qp[mid])
+      .text("), warm max ")
+      .unsigned_integer(worst)
+      .text(" (qp ")
+      .unsigned_integer(g_rec.qp[q::kSteps - 1])
+      .text(")")
+      .newline();
+  out.text("  warm steps that called the QP: ")
+      .integer(qp_steps)
+      .text(", their median ")
+      .unsigned_integer(qp_steps > 0 ? g_rec.qp_step[qp_steps / 2] : 0)
+      .newline();
+  out.text("  QP iterations warm median ")
+      .unsigned_integer(g_rec.iterations[mid])
+      .text(" max ")
+      .unsigned_integer(g_rec.iterations[q::kSteps - 1])
+      .newline();
+  out.text("  DAQP: median ")
+      .unsigned_integer(kMedianBudget)
+      .text(median <= kMedianBudget ? " (met)" : " (NOT met)")
+      .text(", worst warm ")
+      .unsigned_integer(kDaqpWorstWarm)
+      .text(" (target half, ")
+      .unsigned_integer(kDaqpWorstWarm / 2)
       .text(worst <= kDaqpWorstWarm / 2 ? ": met)" : ": not met)");
   if (q::kKnotPoints == 10)
-    out.text("; cold step 0 bound ").unsigned_integer(kIssueColdBound)
+    out.text("; cold step 0 bound ")
+        .unsigned_integer(kIssueColdBound)
         .text(cold <= kIssueColdBound ? " (met)" : " (not met)");
   out.newline();
-  out.text("  accuracy max |u0 - u0_exact| ").scalar(worst_error, 3).text(" (bound ")
-      .scalar(kAccuracy, 1).text(")").newline();
-  out.text("  RAM: MPC object ").unsigned_integer(sizeof(g_mpc)).text(" bytes; stack used ")
-      .unsigned_integer(stack).text(" bytes; build ").unsigned_integer(build_instr)
-      .text(" instructions").newline();
+  out.text("  accuracy max |u0 - u0_exact| ")
+      .scalar(worst_error, 3)
+      .text(" (bound ")
+      .scalar(kAccuracy, 1)
+      .text(")")
+      .newline();
+  out.text("  RAM: MPC object ")
+      .unsigned_integer(sizeof(g_mpc))
+      .text(" bytes; stack used ")
+      .unsigned_integer(stack)
+      .text(" bytes; build ")
+      .unsigned_integer(build_instr)
+      .text(" instructions")
+      .newline();
   if (exit_code == 0 && worst_error > kAccuracy) exit_code = 40;
   if (exit_code == 0 && stack > kStackBudget) exit_code = 41;
   if (exit_code == 0 && median > kMedianBudget) exit_code = 42;

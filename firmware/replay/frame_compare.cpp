@@ -7,7 +7,9 @@ bool is_setpoint(const hal::CanFrame& f) {
   return f.len == 8 && f.flags == 0 && hal::classify_mit_frame(f) == hal::MitFrameKind::kCommand;
 }
 
-std::uint16_t abs_diff(std::uint16_t a, std::uint16_t b) { return a > b ? static_cast<std::uint16_t>(a - b) : static_cast<std::uint16_t>(b - a); }
+std::uint16_t abs_diff(std::uint16_t a, std::uint16_t b) {
+  return a > b ? static_cast<std::uint16_t>(a - b) : static_cast<std::uint16_t>(b - a);
+}
 
 std::uint16_t larger(std::uint16_t a, std::uint16_t b) { return a > b ? a : b; }
 
@@ -73,23 +75,34 @@ CycleDiff compare_sent_frames(const hal::CanFrame* got, std::size_t n_got, const
 
 const char* to_string(CompareStatus s) {
   switch (s) {
-    case CompareStatus::kEqual: return "bit-equal";
-    case CompareStatus::kWithinTolerance: return "within tolerance";
-    case CompareStatus::kCountDiffers: return "number of frames differs";
-    case CompareStatus::kFrameDiffers: return "frame differs";
-    case CompareStatus::kBeyondTolerance: return "beyond tolerance";
+    case CompareStatus::kEqual:
+      return "bit-equal";
+    case CompareStatus::kWithinTolerance:
+      return "within tolerance";
+    case CompareStatus::kCountDiffers:
+      return "number of frames differs";
+    case CompareStatus::kFrameDiffers:
+      return "frame differs";
+    case CompareStatus::kBeyondTolerance:
+      return "beyond tolerance";
   }
   return "?";
 }
 
 const char* to_string(CommandField f) {
   switch (f) {
-    case CommandField::kNone: return "-";
-    case CommandField::kP: return "q_des";
-    case CommandField::kV: return "qd_des";
-    case CommandField::kKp: return "kp";
-    case CommandField::kKd: return "kd";
-    case CommandField::kT: return "tau_ff";
+    case CommandField::kNone:
+      return "-";
+    case CommandField::kP:
+      return "q_des";
+    case CommandField::kV:
+      return "qd_des";
+    case CommandField::kKp:
+      return "kp";
+    case CommandField::kKd:
+      return "kd";
+    case CommandField::kT:
+      return "tau_ff";
   }
   return "?";
 }

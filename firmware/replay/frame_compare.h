@@ -30,12 +30,12 @@ enum class CommandField : std::uint8_t { kNone = 0, kP = 1, kV = 2, kKp = 3, kKd
 
 struct CycleDiff {
   CompareStatus status = CompareStatus::kEqual;
-  int frame = -1;              // first frame that is not bit-equal (-1: none)
-  std::uint32_t id = 0;        // its CAN id (that of the reference when the ids differ)
+  int frame = -1;                            // first frame that is not bit-equal (-1: none)
+  std::uint32_t id = 0;                      // its CAN id (that of the reference when the ids differ)
   CommandField field = CommandField::kNone;  // kBeyondTolerance: the field beyond it
-  std::int32_t code_diff = 0;  // got - reference in that field, codes
-  hal::MitCommandCodes max_abs{};  // largest |difference| per field over the cycle, codes
-  int frames_not_equal = 0;    // setpoint frames within tolerance but not bit-equal
+  std::int32_t code_diff = 0;                // got - reference in that field, codes
+  hal::MitCommandCodes max_abs{};            // largest |difference| per field over the cycle, codes
+  int frames_not_equal = 0;                  // setpoint frames within tolerance but not bit-equal
 };
 
 CycleDiff compare_sent_frames(const hal::CanFrame* got, std::size_t n_got, const hal::CanFrame* reference,

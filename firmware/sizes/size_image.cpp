@@ -27,8 +27,13 @@ int solve_hand() {
     x_ok = x_ok && absd(static_cast<double>(solver.x()[i]) - smoke::kHandX[i]) <= 1e-4;
   }
   hqpctl::firmware::Console out;
-  out.text("capacity ").integer(N).text(" x ").integer(M).text(": ")
-      .text(hqpctl::qp::to_string(status)).text(", x = (");
+  out.text("capacity ")
+      .integer(N)
+      .text(" x ")
+      .integer(M)
+      .text(": ")
+      .text(hqpctl::qp::to_string(status))
+      .text(", x = (");
   for (int i = 0; i < 3; ++i) out.text(i ? ", " : "").scalar(solver.x()[i], 8);
   out.text(x_ok ? ") = hand optimum" : ") != hand optimum (0.25, 1.25, 1.5)").newline();
   if (status != hqpctl::qp::Status::kOptimal) return 16 + static_cast<int>(status);

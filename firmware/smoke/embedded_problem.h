@@ -23,8 +23,8 @@ struct EmbeddedProblem {
   const Scalar* A;  // m x n row-major
   const Scalar* l;
   const Scalar* u;
-  double r;                   // constant term of the objective (not seen by the solver)
-  double reference_objective; // published optimum, including r
+  double r;                    // constant term of the objective (not seen by the solver)
+  double reference_objective;  // published optimum, including r
 
   qp::ProblemView<Scalar> view() const {
     qp::ProblemView<Scalar> v;

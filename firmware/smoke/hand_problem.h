@@ -22,8 +22,8 @@ inline constexpr Scalar kHand_q[] = {S(-2), S(-4), S(-6)};
 inline constexpr Scalar kHand_A[] = {S(1), S(1), S(1), S(0), S(0), S(1), S(1), S(0), S(0)};
 inline constexpr Scalar kHand_l[] = {S(3), S(-1e20), S(0)};
 inline constexpr Scalar kHand_u[] = {S(3), S(1.5), S(1e20)};
-inline constexpr EmbeddedProblem kHand = {"hand (eq + ineq)", 3, 3, kHand_P, kHand_q, kHand_A,
-                                          kHand_l, kHand_u, 14.0, 3.375};
+inline constexpr EmbeddedProblem kHand = {
+    "hand (eq + ineq)", 3, 3, kHand_P, kHand_q, kHand_A, kHand_l, kHand_u, 14.0, 3.375};
 inline constexpr double kHandX[] = {0.25, 1.25, 1.5};
 inline constexpr double kHandY[] = {1.5, 1.5, 0.0};
 

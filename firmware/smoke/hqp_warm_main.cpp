@@ -61,8 +61,16 @@ void report(Console& out, const char* name, std::uint64_t* v, int n) {
       v[j] = v[j - 1];
       v[j - 1] = t;
     }
-  out.text("hqp ").text(name).text(": instructions median=").unsigned_integer(v[n / 2])
-      .text(" max=").unsigned_integer(v[n - 1]).text(" (").integer(n).text(" solves)").newline();
+  out.text("hqp ")
+      .text(name)
+      .text(": instructions median=")
+      .unsigned_integer(v[n / 2])
+      .text(" max=")
+      .unsigned_integer(v[n - 1])
+      .text(" (")
+      .integer(n)
+      .text(" solves)")
+      .newline();
 }
 
 }  // namespace
@@ -86,8 +94,7 @@ int main() {
       gen.data(0.002 * i, g_data);
       if (pass == 1) keep_base_matrices();
       test::QuadrupedGenerator::fill(g_data, g_stack);
-      const std::uint64_t n =
-          timed_solve(pass == 1 && i > 0 ? hqp::Matrices::kUnchanged : hqp::Matrices::kChanged);
+      const std::uint64_t n = timed_solve(pass == 1 && i > 0 ? hqp::Matrices::kUnchanged : hqp::Matrices::kChanged);
       if (i > 0) t[i - 1] = n;  // the first solve of a pass is cold
     }
     report(out, pass == 0 ? "drift" : "rhs", t, kSolves);
@@ -95,8 +102,7 @@ int main() {
   for (int i = 0; i < kSolves; ++i) t[i] = timed_solve(hqp::Matrices::kUnchanged);  // same
   report(out, "same", t, kSolves);
   if (g_bad_status >= 0) {
-    out.text("hqp: status ").text(hqp::to_string(static_cast<hqp::Status>(g_bad_status)))
-        .newline();
+    out.text("hqp: status ").text(hqp::to_string(static_cast<hqp::Status>(g_bad_status))).newline();
     return 16 + g_bad_status;
   }
   out.text("hqp warm: all solves accepted").newline();

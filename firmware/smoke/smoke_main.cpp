@@ -94,8 +94,7 @@ struct Outcome {
   std::uint64_t instructions = 0;
 };
 
-Outcome solve_and_check(Console& out, const EmbeddedProblem& p, const double* x_ref,
-                        const double* y_ref) {
+Outcome solve_and_check(Console& out, const EmbeddedProblem& p, const double* x_ref, const double* y_ref) {
   Outcome o;
   const qp::ProblemView<Scalar> view = p.view();
   g_solver.reset();
@@ -115,26 +114,44 @@ Outcome solve_and_check(Console& out, const EmbeddedProblem& p, const double* x_
 
   const double objective = static_cast<double>(res.objective) + p.r;
   const double error = absd(objective - p.reference_objective);
-  const double scale = kIsDouble ? maxd(1, absd(p.reference_objective))
-                                 : maxd(1, maxd(absd(p.reference_objective), absd(p.r)));
+  const double scale =
+      kIsDouble ? maxd(1, absd(p.reference_objective)) : maxd(1, maxd(absd(p.reference_objective), absd(p.r)));
   const bool objective_ok = error <= kObjectiveTol * scale;
   const double kkt = kkt_check(p, warm.x, warm.y);
-  bool ok = status == qp::Status::kOptimal && warm_status == qp::Status::kOptimal &&
-            objective_ok && kkt <= kKktTol;
+  bool ok = status == qp::Status::kOptimal && warm_status == qp::Status::kOptimal && objective_ok && kkt <= kKktTol;
   bool hand_ok = true;
   if (x_ref != nullptr) {
     for (int i = 0; i < p.n; ++i) hand_ok = hand_ok && absd(static_cast<double>(res.x[i]) - x_ref[i]) <= kHandTol;
     for (int i = 0; i < p.m; ++i) hand_ok = hand_ok && absd(static_cast<double>(res.y[i]) - y_ref[i]) <= kHandTol;
   }
 
-  out.text(p.name).text(": n=").integer(p.n).text(" m=").integer(p.m).text(" status=")
-      .text(qp::to_string(status)).text(" iterations=").integer(cold_iterations)
-      .text(" objective=").scalar(objective, 10).text(" reference=").scalar(p.reference_objective, 10)
-      .text(" error=").scalar(error, 2).newline();
-  out.text("    instructions cold=").unsigned_integer(o.instructions)
-      .text(" warm=").unsigned_integer(warm_instructions).text(" (warm ")
-      .text(qp::to_string(warm_status)).text(", ").integer(warm.iterations).text(" iterations)")
-      .text(" kkt=").scalar(kkt, 2);
+  out.text(p.name)
+      .text(": n=")
+      .integer(p.n)
+      .text(" m=")
+      .integer(p.m)
+      .text(" status=")
+      .text(qp::to_string(status))
+      .text(" iterations=")
+      .integer(cold_iterations)
+      .text(" objective=")
+      .scalar(objective, 10)
+      .text(" reference=")
+      .scalar(p.reference_objective, 10)
+      .text(" error=")
+      .scalar(error, 2)
+      .newline();
+  out.text("    instructions cold=")
+      .unsigned_integer(o.instructions)
+      .text(" warm=")
+      .unsigned_integer(warm_instructions)
+      .text(" (warm ")
+      .text(qp::to_string(warm_status))
+      .text(", ")
+      .integer(warm.iterations)
+      .text(" iterations)")
+      .text(" kkt=")
+      .scalar(kkt, 2);
   if (x_ref != nullptr) {
     out.text(" x=(");
     for (int i = 0; i < p.n; ++i) out.text(i ? ", " : "").scalar(res.x[i], 8);
@@ -158,12 +175,17 @@ Outcome solve_and_check(Console& out, const EmbeddedProblem& p, const double* x_
 
 int main() {
   Console out;
-  out.text("hqpctl firmware smoke: ").text(kIsDouble ? "double" : "float")
-      .text(", solver capacity ").integer(kMaxVariables).text(" x ").integer(kMaxRows).newline();
+  out.text("hqpctl firmware smoke: ")
+      .text(kIsDouble ? "double" : "float")
+      .text(", solver capacity ")
+      .integer(kMaxVariables)
+      .text(" x ")
+      .integer(kMaxRows)
+      .newline();
   int exit_code = 0;
   std::uint64_t total = 0;
-  Outcome hand = solve_and_check(out, hqpctl::firmware::smoke::kHand,
-                                 hqpctl::firmware::smoke::kHandX, hqpctl::firmware::smoke::kHandY);
+  Outcome hand = solve_and_check(out, hqpctl::firmware::smoke::kHand, hqpctl::firmware::smoke::kHandX,
+                                 hqpctl::firmware::smoke::kHandY);
   exit_code = hand.exit_code;
   total += hand.instructions;
   int solved = 0;
@@ -176,11 +198,20 @@ int main() {
     total += o.instructions;
   }
   const std::size_t stack = hqpctl::firmware::stack_high_water();
-  out.text("Maros-Meszaros: ").integer(solved).text(" of ").integer(count)
-      .text(" correct; cold instructions total ").unsigned_integer(total)
-      .text("; stack used ").unsigned_integer(stack).text(" of ")
-      .unsigned_integer(hqpctl::firmware::stack_size()).text(" bytes (budget ")
-      .unsigned_integer(kStackBudget).text(")").newline();
+  out.text("Maros-Meszaros: ")
+      .integer(solved)
+      .text(" of ")
+      .integer(count)
+      .text(" correct; cold instructions total ")
+      .unsigned_integer(total)
+      .text("; stack used ")
+      .unsigned_integer(stack)
+      .text(" of ")
+      .unsigned_integer(hqpctl::firmware::stack_size())
+      .text(" bytes (budget ")
+      .unsigned_integer(kStackBudget)
+      .text(")")
+      .newline();
   if (exit_code == 0 && stack > kStackBudget) exit_code = 41;
   out.text("exit code ").integer(exit_code).newline();
   return exit_code;

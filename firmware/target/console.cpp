@@ -26,10 +26,22 @@ void format_scientific(Console& out, T v, int digits) {
   if (digits > 17) digits = 17;
   int exponent = 0;
   if (v != T(0)) {
-    while (v >= T(1e8)) { v /= T(1e8); exponent += 8; }
-    while (v >= T(10)) { v /= T(10); exponent += 1; }
-    while (v < T(1e-8)) { v *= T(1e8); exponent -= 8; }
-    while (v < T(1)) { v *= T(10); exponent -= 1; }
+    while (v >= T(1e8)) {
+      v /= T(1e8);
+      exponent += 8;
+    }
+    while (v >= T(10)) {
+      v /= T(10);
+      exponent += 1;
+    }
+    while (v < T(1e-8)) {
+      v *= T(1e8);
+      exponent -= 8;
+    }
+    while (v < T(1)) {
+      v *= T(10);
+      exponent -= 1;
+    }
   }
   // Collect digits, then round half up on the next one.
   char d[18] = {};

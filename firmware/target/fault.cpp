@@ -26,21 +26,28 @@ extern "C" __attribute__((naked, noreturn)) void Fault_Handler() {
 
 namespace {
 
-std::uint32_t read_register(std::uint32_t address) {
-  return *reinterpret_cast<volatile std::uint32_t*>(address);
-}
+std::uint32_t read_register(std::uint32_t address) { return *reinterpret_cast<volatile std::uint32_t*>(address); }
 
 const char* exception_name(std::uint32_t number) {
   switch (number) {
-    case 2: return "NMI";
-    case 3: return "HardFault";
-    case 4: return "MemManage";
-    case 5: return "BusFault";
-    case 6: return "UsageFault";
-    case 11: return "SVCall";
-    case 12: return "DebugMonitor";
-    case 14: return "PendSV";
-    default: return number >= 16 ? "IRQ" : "exception";
+    case 2:
+      return "NMI";
+    case 3:
+      return "HardFault";
+    case 4:
+      return "MemManage";
+    case 5:
+      return "BusFault";
+    case 6:
+      return "UsageFault";
+    case 11:
+      return "SVCall";
+    case 12:
+      return "DebugMonitor";
+    case 14:
+      return "PendSV";
+    default:
+      return number >= 16 ? "IRQ" : "exception";
   }
 }
 
@@ -59,18 +66,26 @@ extern "C" void hqpctl_fault_report(const std::uint32_t* frame, std::uint32_t ex
   const std::uint32_t number = ipsr & 0x1FFu;
   {
     hqpctl::firmware::Console out;
-    out.text("FAULT: ").text(exception_name(number)).text(" (exception ").unsigned_integer(number)
-        .text(")");
+    out.text("FAULT: ").text(exception_name(number)).text(" (exception ").unsigned_integer(number).text(")");
     if (frame_readable(frame)) {
       out.text(" pc=").hex(frame[6]).text(" lr=").hex(frame[5]);
     } else {
-      out.text(" sp=").hex(static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(frame)))
+      out.text(" sp=")
+          .hex(static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(frame)))
           .text(" (not in RAM: stack overflow?)");
     }
     // CFSR, HFSR, MMFAR, BFAR: System Control Block fault status (Armv7-M ARM, B3.2).
-    out.text(" cfsr=").hex(read_register(0xE000ED28u)).text(" hfsr=").hex(read_register(0xE000ED2Cu))
-        .text(" mmfar=").hex(read_register(0xE000ED34u)).text(" bfar=").hex(read_register(0xE000ED38u))
-        .text(" exc_return=").hex(exc_return).newline();
+    out.text(" cfsr=")
+        .hex(read_register(0xE000ED28u))
+        .text(" hfsr=")
+        .hex(read_register(0xE000ED2Cu))
+        .text(" mmfar=")
+        .hex(read_register(0xE000ED34u))
+        .text(" bfar=")
+        .hex(read_register(0xE000ED38u))
+        .text(" exc_return=")
+        .hex(exc_return)
+        .newline();
   }
   hqpctl::firmware::semihost_abort();
 }

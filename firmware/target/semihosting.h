@@ -14,8 +14,8 @@ namespace hqpctl::firmware {
 // for an image's verdict.
 enum class ExitCode : int {
   success = 0,
-  fault = 1,             // HardFault/MemManage/BusFault/UsageFault/NMI: see fault.cpp
-  heap_used = 3,         // malloc/calloc/realloc/_sbrk called: the target has no heap
+  fault = 1,      // HardFault/MemManage/BusFault/UsageFault/NMI: see fault.cpp
+  heap_used = 3,  // malloc/calloc/realloc/_sbrk called: the target has no heap
   first_image_code = 16,
 };
 

@@ -9,9 +9,7 @@ extern std::uint32_t __stack_bottom;
 namespace hqpctl::firmware {
 namespace {
 
-volatile std::uint32_t& reg(std::uint32_t address) {
-  return *reinterpret_cast<volatile std::uint32_t*>(address);
-}
+volatile std::uint32_t& reg(std::uint32_t address) { return *reinterpret_cast<volatile std::uint32_t*>(address); }
 
 // PMSAv7 MPU registers (Armv7-M ARM, B3.5).
 constexpr std::uint32_t kMpuType = 0xE000ED90u;

@@ -15,8 +15,7 @@ std::size_t stack_high_water() {
   // Skip the MPU guard: reading it faults, and nothing may be written there anyway.
   const volatile std::uint32_t* p = &__stack_bottom + kStackGuardBytes / sizeof(std::uint32_t);
   while (p < &__stack_top && *p == kStackPaint) ++p;
-  return static_cast<std::size_t>(reinterpret_cast<std::uintptr_t>(&__stack_top) -
-                                  reinterpret_cast<std::uintptr_t>(p));
+  return static_cast<std::size_t>(reinterpret_cast<std::uintptr_t>(&__stack_top) - reinterpret_cast<std::uintptr_t>(p));
 }
 
 std::size_t stack_size() {

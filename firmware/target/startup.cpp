@@ -68,22 +68,67 @@ HQPCTL_WEAK_FAULT(TIMER1_IRQHandler)   // IRQ 9
 extern "C" __attribute__((section(".vectors"), used)) const VectorTable hqpctl_vector_table = {
     &__stack_top,
     {
-        &Reset_Handler,  // 1 Reset
-        F,               // 2 NMI
-        F,               // 3 HardFault
-        F,               // 4 MemManage
-        F,               // 5 BusFault
-        F,               // 6 UsageFault
+        &Reset_Handler,                      // 1 Reset
+        F,                                   // 2 NMI
+        F,                                   // 3 HardFault
+        F,                                   // 4 MemManage
+        F,                                   // 5 BusFault
+        F,                                   // 6 UsageFault
         nullptr, nullptr, nullptr, nullptr,  // 7-10 reserved
-        F,               // 11 SVCall
-        F,               // 12 DebugMonitor
-        nullptr,         // 13 reserved
-        &PendSV_Handler,  // 14 PendSV
-        &SysTick_Handler,  // 15 SysTick
+        F,                                   // 11 SVCall
+        F,                                   // 12 DebugMonitor
+        nullptr,                             // 13 reserved
+        &PendSV_Handler,                     // 14 PendSV
+        &SysTick_Handler,                    // 15 SysTick
     },
-    {&UART0RX_IRQHandler, &UART0TX_IRQHandler, F, F, F, F, F, F, &TIMER0_IRQHandler, &TIMER1_IRQHandler,
-     F, F, F, F, F, F, F, F, F, F, F, F, F, F,
-     F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F, F},
+    {&UART0RX_IRQHandler,
+     &UART0TX_IRQHandler,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     &TIMER0_IRQHandler,
+     &TIMER1_IRQHandler,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F,
+     F},
 };
 
 // Steps 1 and 2 in assembly: no compiled code may run before the FPU is enabled.

@@ -64,8 +64,8 @@ bool check_mit_vectors() {
 bool check_odrive_vectors() {
   CanFrame f;
   if (!odrive::set_input_torque(3, 1.5f, f) || f.id != 0x6E || f.data[2] != 0xC0 || f.data[3] != 0x3F) return false;
-  if (!odrive::set_input_pos(1, 2.0f, 0.5f, -0.25f, f) || f.data[3] != 0x40 || f.data[4] != 0xF4 ||
-      f.data[5] != 0x01 || f.data[6] != 0x06 || f.data[7] != 0xFF) {
+  if (!odrive::set_input_pos(1, 2.0f, 0.5f, -0.25f, f) || f.data[3] != 0x40 || f.data[4] != 0xF4 || f.data[5] != 0x01 ||
+      f.data[6] != 0x06 || f.data[7] != 0xFF) {
     return false;
   }
   return !odrive::set_input_torque(3, std::nanf(""), f);
@@ -194,8 +194,10 @@ int main() {
   record(check_odrive_vectors(), 2, "ODrive little-endian float/int16 vectors, NaN");
   record(check_supervisor_cycles(), 3, "supervisor: deadline D=3 -> 5 damping -> 2 disable -> faulted");
   record(check_mcu_bus(), 4, "MCU ring-buffer bus: TX full, ISR paths, bus-off");
-  record(check_feedback_plausibility(), 5, "supervisor: implausible feedback (jump, range) -> damping in the 3rd cycle");
-  record(check_codec_domain(), 6, "codec domain: wide limits, bits, NaN, overflowing range; ODrive 3e38 turns rejected");
+  record(check_feedback_plausibility(), 5,
+         "supervisor: implausible feedback (jump, range) -> damping in the 3rd cycle");
+  record(check_codec_domain(), 6,
+         "codec domain: wide limits, bits, NaN, overflowing range; ODrive 3e38 turns rejected");
 
   const MitLimits lim = mit_limits_for(MitDriveModel::kAk80_6_V2);
   JointCommand c;
@@ -203,50 +205,61 @@ int main() {
   c.kd = 0.5f;
   CanFrame f;
   out.text("instructions per operation (average of 200):").newline();
-  out.text("  MIT command encode: ").unsigned_integer(per_op([&](std::uint32_t i) {
-    c.q_des = static_cast<float>(i) * 0.01f;
-    encode_mit_command(lim, 1, c, f);
-    g_sink = g_sink + f.data[1];
-  })).newline();
+  out.text("  MIT command encode: ")
+      .unsigned_integer(per_op([&](std::uint32_t i) {
+        c.q_des = static_cast<float>(i) * 0.01f;
+        encode_mit_command(lim, 1, c, f);
+        g_sink = g_sink + f.data[1];
+      }))
+      .newline();
   MitReply rep;
   rep.motor_id = 1;
   rep.q = 0.3f;
   CanFrame rf;
   encode_mit_reply(lim, 0, rep, true, rf);
-  out.text("  MIT reply decode: ").unsigned_integer(per_op([&](std::uint32_t i) {
-    rf.data[2] = static_cast<std::uint8_t>(i);
-    MitReply r;
-    decode_mit_reply(lim, 1, rf, r);
-    g_sink = g_sink + static_cast<std::uint32_t>(r.q * 100.0f);
-  })).newline();
-  out.text("  MIT command decode (drive side): ").unsigned_integer(per_op([&](std::uint32_t i) {
-    f.data[1] = static_cast<std::uint8_t>(i);
-    JointCommand d;
-    decode_mit_command(lim, f, d);
-    g_sink = g_sink + static_cast<std::uint32_t>(d.q_des);
-  })).newline();
-  out.text("  ODrive Set_Input_Torque encode: ").unsigned_integer(per_op([&](std::uint32_t i) {
-    odrive::set_input_torque(3, static_cast<float>(i) * 0.01f, f);
-    g_sink = g_sink + f.data[2];
-  })).newline();
+  out.text("  MIT reply decode: ")
+      .unsigned_integer(per_op([&](std::uint32_t i) {
+        rf.data[2] = static_cast<std::uint8_t>(i);
+        MitReply r;
+        decode_mit_reply(lim, 1, rf, r);
+        g_sink = g_sink + static_cast<std::uint32_t>(r.q * 100.0f);
+      }))
+      .newline();
+  out.text("  MIT command decode (drive side): ")
+      .unsigned_integer(per_op([&](std::uint32_t i) {
+        f.data[1] = static_cast<std::uint8_t>(i);
+        JointCommand d;
+        decode_mit_command(lim, f, d);
+        g_sink = g_sink + static_cast<std::uint32_t>(d.q_des);
+      }))
+      .newline();
+  out.text("  ODrive Set_Input_Torque encode: ")
+      .unsigned_integer(per_op([&](std::uint32_t i) {
+        odrive::set_input_torque(3, static_cast<float>(i) * 0.01f, f);
+        g_sink = g_sink + f.data[2];
+      }))
+      .newline();
   static LoopbackHub hub;
   static LoopbackBus<16> a(hub), b(hub);
   static MitJointDriver drv(a, MitDriverConfig{});
-  out.text("  MitJointDriver command + loopback + on_frame: ").unsigned_integer(per_op([&](std::uint32_t i) {
-    c.tau_ff = static_cast<float>(i & 63) * 0.01f;
-    drv.command(c);
-    CanFrame g;
-    b.receive(g, 0);
-    drv.on_frame(rf);
-    g_sink = g_sink + drv.state().replies;
-  })).newline();
+  out.text("  MitJointDriver command + loopback + on_frame: ")
+      .unsigned_integer(per_op([&](std::uint32_t i) {
+        c.tau_ff = static_cast<float>(i & 63) * 0.01f;
+        drv.command(c);
+        CanFrame g;
+        b.receive(g, 0);
+        drv.on_frame(rf);
+        g_sink = g_sink + drv.state().replies;
+      }))
+      .newline();
   // With feedback limits configured: every plausibility check runs on every joint.
   static Supervisor<12> sup(12);
   static JointObservation obs[12];
   static JointAction act[12];
   static JointFeedbackLimits limits[12];
   for (int j = 0; j < 12; ++j) {
-    limits[j] = j % 3 == 2 ? JointFeedbackLimits{-2.7f, -0.5f, 76.0f, 18.0f} : JointFeedbackLimits{-1.6f, 3.0f, 76.0f, 12.0f};
+    limits[j] =
+        j % 3 == 2 ? JointFeedbackLimits{-2.7f, -0.5f, 76.0f, 18.0f} : JointFeedbackLimits{-1.6f, 3.0f, 76.0f, 12.0f};
     obs[j].reply = true;
     obs[j].replies = 1;
     obs[j].q = j % 3 == 2 ? -1.6f : 0.5f;
@@ -255,10 +268,12 @@ int main() {
   }
   sup.configure_feedback(limits, 12);
   sup.request_enable();
-  out.text("  Supervisor step, 12 joints, feedback checked: ").unsigned_integer(per_op([&](std::uint32_t) {
-    sup.step(obs, act);
-    g_sink = g_sink + static_cast<std::uint32_t>(act[0]);
-  })).newline();
+  out.text("  Supervisor step, 12 joints, feedback checked: ")
+      .unsigned_integer(per_op([&](std::uint32_t) {
+        sup.step(obs, act);
+        g_sink = g_sink + static_cast<std::uint32_t>(act[0]);
+      }))
+      .newline();
   out.text(failures == 0 ? "hal target checks: all passed" : "hal target checks: FAILED").newline();
   return failures == 0 ? 0 : 15 + first;
 }

@@ -34,19 +34,23 @@ constexpr std::int64_t kTolerance = 2 * InstructionCounter::kInstructionsPerTick
 // (a handful per wrap): allow up to 8 per period elapsed.
 constexpr std::int64_t kHandlerAllowance = 8;
 
-bool check_loop(Console& out, const char* what, std::uint32_t iterations,
-                std::uint32_t period_ticks) {
+bool check_loop(Console& out, const char* what, std::uint32_t iterations, std::uint32_t period_ticks) {
   const std::uint64_t measured = count_loop(iterations);
   const std::int64_t expected = 2 * static_cast<std::int64_t>(iterations);
-  const std::int64_t period =
-      static_cast<std::int64_t>(period_ticks) * InstructionCounter::kInstructionsPerTick;
+  const std::int64_t period = static_cast<std::int64_t>(period_ticks) * InstructionCounter::kInstructionsPerTick;
   const std::int64_t wraps = expected / period + 1;
   const std::int64_t tolerance = kTolerance + kHandlerAllowance * wraps;
   const std::int64_t error = static_cast<std::int64_t>(measured) - expected;
   const bool ok = error >= -tolerance && error <= tolerance;
-  out.text(what).text(": ").unsigned_integer(iterations).text(" iterations, expected ")
-      .integer(expected).text(" instructions, measured ").unsigned_integer(measured)
-      .text(ok ? "  ok" : "  WRONG").newline();
+  out.text(what)
+      .text(": ")
+      .unsigned_integer(iterations)
+      .text(" iterations, expected ")
+      .integer(expected)
+      .text(" instructions, measured ")
+      .unsigned_integer(measured)
+      .text(ok ? "  ok" : "  WRONG")
+      .newline();
   return ok;
 }
 

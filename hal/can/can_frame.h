@@ -21,9 +21,9 @@ struct CanFrame {
   static constexpr std::uint8_t kRemote = 0x02;    // remote transmission request (no payload)
   static constexpr std::uint8_t kError = 0x04;     // error frame (only reported, never sent)
 
-  std::uint32_t id = 0;           // identifier without flag bits
-  std::uint8_t len = 0;           // payload bytes, 0..kClassicMaxLength
-  std::uint8_t flags = 0;         // kExtended | kRemote | kError
+  std::uint32_t id = 0;    // identifier without flag bits
+  std::uint8_t len = 0;    // payload bytes, 0..kClassicMaxLength
+  std::uint8_t flags = 0;  // kExtended | kRemote | kError
   std::uint8_t data[kCapacity] = {};
   std::int64_t timestamp_ns = 0;  // receive time on the bus's clock; 0 = unknown
 
@@ -40,8 +40,7 @@ constexpr bool is_valid_for_send(const CanFrame& f) {
 }
 
 /// Builds a standard-id data frame from up to 8 bytes (extra bytes are ignored).
-inline CanFrame make_frame(std::uint32_t id, const std::uint8_t* bytes, std::size_t n,
-                           bool extended = false) {
+inline CanFrame make_frame(std::uint32_t id, const std::uint8_t* bytes, std::size_t n, bool extended = false) {
   CanFrame f;
   f.id = id;
   f.flags = extended ? CanFrame::kExtended : 0;

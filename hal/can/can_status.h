@@ -35,17 +35,17 @@ constexpr bool can_transmit(BusState s) { return s != BusState::kBusOff && s != 
 
 /// Counters every bus keeps. Monotonic; wrap at 2^32.
 struct BusCounters {
-  std::uint32_t tx_frames = 0;        // frames accepted by send()
-  std::uint32_t tx_full = 0;          // send() calls that gave kTxFull
-  std::uint32_t tx_retries = 0;       // retries inside send() after a full queue
-  std::uint32_t tx_errors = 0;        // send() calls that gave kBusOff/kLinkDown/kIoError/kInvalid
-  std::uint32_t rx_frames = 0;        // data/remote frames delivered by receive()
-  std::uint32_t rx_overflow = 0;      // frames lost because a receive queue was full
-  std::uint32_t rx_filtered = 0;      // frames dropped by the acceptance filter (software filters)
-  std::uint32_t error_frames = 0;     // error frames seen (mapped to BusState)
-  std::uint32_t bus_off_events = 0;   // transitions into kBusOff
-  std::uint32_t link_down_events = 0; // transitions into kLinkDown
-  std::uint32_t link_recoveries = 0;  // transitions out of kLinkDown / kBusOff
+  std::uint32_t tx_frames = 0;         // frames accepted by send()
+  std::uint32_t tx_full = 0;           // send() calls that gave kTxFull
+  std::uint32_t tx_retries = 0;        // retries inside send() after a full queue
+  std::uint32_t tx_errors = 0;         // send() calls that gave kBusOff/kLinkDown/kIoError/kInvalid
+  std::uint32_t rx_frames = 0;         // data/remote frames delivered by receive()
+  std::uint32_t rx_overflow = 0;       // frames lost because a receive queue was full
+  std::uint32_t rx_filtered = 0;       // frames dropped by the acceptance filter (software filters)
+  std::uint32_t error_frames = 0;      // error frames seen (mapped to BusState)
+  std::uint32_t bus_off_events = 0;    // transitions into kBusOff
+  std::uint32_t link_down_events = 0;  // transitions into kLinkDown
+  std::uint32_t link_recoveries = 0;   // transitions out of kLinkDown / kBusOff
 };
 
 }  // namespace hqpctl::hal

@@ -22,7 +22,7 @@
 namespace hqpctl::hal {
 
 struct McuCanHooks {
-  void (*kick_tx)(void* ctx) = nullptr;     // start transmission if the peripheral is idle
+  void (*kick_tx)(void* ctx) = nullptr;         // start transmission if the peripheral is idle
   std::int64_t (*now_ns)(void* ctx) = nullptr;  // monotonic clock, for timeouts and timestamps
   void* ctx = nullptr;
 };

@@ -30,7 +30,8 @@ bool is_letter(char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z')
 
 SlcanEncodeStatus slcan_encode(const CanFrame& f, char* out, std::size_t capacity, std::size_t* length) {
   *length = 0;
-  if (f.error() || f.len > CanFrame::kClassicMaxLength || !is_valid_for_send(f)) return SlcanEncodeStatus::kInvalidFrame;
+  if (f.error() || f.len > CanFrame::kClassicMaxLength || !is_valid_for_send(f))
+    return SlcanEncodeStatus::kInvalidFrame;
   const std::size_t id_digits = f.extended() ? 8 : 3;
   const std::size_t data_digits = f.remote() ? 0 : 2u * f.len;
   const std::size_t n = 1 + id_digits + 1 + data_digits + 1;

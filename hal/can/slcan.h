@@ -33,7 +33,7 @@ inline constexpr std::size_t kSlcanMaxLine = 1 + 8 + 1 + 16 + 4 + 1;
 
 enum class SlcanEncodeStatus : std::uint8_t {
   kOk = 0,
-  kInvalidFrame = 1,     // error frame, len > 8, or id beyond its format
+  kInvalidFrame = 1,  // error frame, len > 8, or id beyond its format
   kBufferTooSmall = 2,
 };
 
@@ -51,11 +51,11 @@ enum class SlcanEvent : std::uint8_t {
 
 enum class SlcanError : std::uint8_t {
   kNone = 0,
-  kTooLong = 1,     // more than kSlcanMaxLine - 1 characters before the CR
-  kBadHex = 2,      // a non-hex character where a digit belongs
-  kBadLength = 3,   // length digit above 8, or the line's size does not match it
-  kBadId = 4,       // standard id above 0x7FF or extended id above 0x1FFFFFFF
-  kBadChar = 5,     // a line starting with something other than a letter
+  kTooLong = 1,    // more than kSlcanMaxLine - 1 characters before the CR
+  kBadHex = 2,     // a non-hex character where a digit belongs
+  kBadLength = 3,  // length digit above 8, or the line's size does not match it
+  kBadId = 4,      // standard id above 0x7FF or extended id above 0x1FFFFFFF
+  kBadChar = 5,    // a line starting with something other than a letter
 };
 
 class SlcanDecoder {

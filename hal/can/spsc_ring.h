@@ -42,9 +42,7 @@ class SpscRingBase {
   }
 
   /// Either side; a snapshot (the other side may change it right after).
-  std::uint32_t size() const {
-    return tail_.load(std::memory_order_acquire) - head_.load(std::memory_order_acquire);
-  }
+  std::uint32_t size() const { return tail_.load(std::memory_order_acquire) - head_.load(std::memory_order_acquire); }
   bool empty() const { return size() == 0; }
   std::uint32_t capacity() const { return capacity_; }
 

@@ -21,8 +21,8 @@ struct DispatchCounters {
 /// unclaimed only if `other` declines it too. Bounded: O(max_frames * n_drivers). Returns the
 /// frames read.
 template <class Other>
-std::size_t dispatch_frames(CanBus& bus, JointDriver* const* drivers, std::size_t n_drivers,
-                            std::size_t max_frames, DispatchCounters& counters, Other&& other) {
+std::size_t dispatch_frames(CanBus& bus, JointDriver* const* drivers, std::size_t n_drivers, std::size_t max_frames,
+                            DispatchCounters& counters, Other&& other) {
   std::size_t read = 0;
   CanFrame f;
   while (read < max_frames && bus.receive(f, 0) == RxStatus::kOk) {

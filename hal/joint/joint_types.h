@@ -46,17 +46,17 @@ constexpr std::int64_t reply_age_ns(const JointState& s, std::int64_t now_ns) {
 /// Counters of one driver's frame handling: rejected frames are counted, never used.
 struct JointDriverCounters {
   std::uint32_t commands_sent = 0;
-  std::uint32_t send_failures = 0;     // bus send() returned anything but kOk
+  std::uint32_t send_failures = 0;       // bus send() returned anything but kOk
   std::uint32_t rejected_nonfinite = 0;  // commands with NaN/Inf: not sent (see driver)
-  std::uint32_t clamped_commands = 0;  // commands with a field outside the drive's range
+  std::uint32_t clamped_commands = 0;    // commands with a field outside the drive's range
   std::uint32_t replies_ok = 0;
-  std::uint32_t rejected_short = 0;    // frame for us, payload too short
-  std::uint32_t rejected_long = 0;     // frame for us, payload too long / odd length
-  std::uint32_t rejected_wrong_id = 0; // reply-id frame whose payload names another drive
+  std::uint32_t rejected_short = 0;      // frame for us, payload too short
+  std::uint32_t rejected_long = 0;       // frame for us, payload too long / odd length
+  std::uint32_t rejected_wrong_id = 0;   // reply-id frame whose payload names another drive
   std::uint32_t rejected_malformed = 0;  // extended/remote id where a data frame was expected
-  std::uint32_t rejected_values = 0;   // well-formed reply whose values, after unit conversion,
-                                       // are non-finite or beyond the driver's sanity bounds
-  std::uint32_t rejected_config = 0;   // commands refused because the driver's configuration is invalid
+  std::uint32_t rejected_values = 0;     // well-formed reply whose values, after unit conversion,
+                                         // are non-finite or beyond the driver's sanity bounds
+  std::uint32_t rejected_config = 0;     // commands refused because the driver's configuration is invalid
 };
 
 }  // namespace hqpctl::hal

@@ -33,10 +33,10 @@ namespace hqpctl::hal {
 
 struct SocketCanOptions {
   static constexpr std::size_t kMaxFilters = 32;
-  CanFilterList filters{};            // copied by open(); empty = receive everything
-  bool error_frames = true;           // subscribe to error frames (state tracking)
-  bool receive_own = false;           // CAN_RAW_RECV_OWN_MSGS: see our own frames
-  std::uint32_t tx_retries = 2;       // retries after ENOBUFS/EAGAIN before kTxFull
+  CanFilterList filters{};              // copied by open(); empty = receive everything
+  bool error_frames = true;             // subscribe to error frames (state tracking)
+  bool receive_own = false;             // CAN_RAW_RECV_OWN_MSGS: see our own frames
+  std::uint32_t tx_retries = 2;         // retries after ENOBUFS/EAGAIN before kTxFull
   std::uint32_t tx_retry_wait_us = 50;  // wait before each retry
 };
 

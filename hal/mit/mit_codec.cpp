@@ -117,10 +117,18 @@ CanFrame make_mit_special(std::uint32_t motor_can_id, MitFrameKind kind) {
   f.len = 8;
   for (int i = 0; i < 7; ++i) f.data[i] = 0xFF;
   switch (kind) {
-    case MitFrameKind::kEnterMotorMode: f.data[7] = kSpecialLast[0]; break;
-    case MitFrameKind::kExitMotorMode: f.data[7] = kSpecialLast[1]; break;
-    case MitFrameKind::kSetZero: f.data[7] = kSpecialLast[2]; break;
-    case MitFrameKind::kCommand: f.data[7] = kSpecialLast[1]; break;  // no "special command": exit is the safe choice
+    case MitFrameKind::kEnterMotorMode:
+      f.data[7] = kSpecialLast[0];
+      break;
+    case MitFrameKind::kExitMotorMode:
+      f.data[7] = kSpecialLast[1];
+      break;
+    case MitFrameKind::kSetZero:
+      f.data[7] = kSpecialLast[2];
+      break;
+    case MitFrameKind::kCommand:
+      f.data[7] = kSpecialLast[1];
+      break;  // no "special command": exit is the safe choice
   }
   return f;
 }
@@ -131,22 +139,26 @@ MitFrameKind classify_mit_frame(const CanFrame& f) {
     if (f.data[i] != 0xFF) return MitFrameKind::kCommand;
   }
   switch (f.data[7]) {
-    case 0xFC: return MitFrameKind::kEnterMotorMode;
-    case 0xFD: return MitFrameKind::kExitMotorMode;
-    case 0xFE: return MitFrameKind::kSetZero;
-    default: return MitFrameKind::kCommand;
+    case 0xFC:
+      return MitFrameKind::kEnterMotorMode;
+    case 0xFD:
+      return MitFrameKind::kExitMotorMode;
+    case 0xFE:
+      return MitFrameKind::kSetZero;
+    default:
+      return MitFrameKind::kCommand;
   }
 }
 
-MitEncodeStatus encode_mit_reply(const MitLimits& l, std::uint32_t reply_can_id, const MitReply& r,
-                                 bool with_extras, CanFrame& out) {
+MitEncodeStatus encode_mit_reply(const MitLimits& l, std::uint32_t reply_can_id, const MitReply& r, bool with_extras,
+                                 CanFrame& out) {
   if (!mit_limits_valid(l)) return MitEncodeStatus::kBadLimits;
   if (!std::isfinite(r.q) || !std::isfinite(r.qd) || !std::isfinite(r.tau) ||
       (with_extras && !std::isfinite(r.temperature_c))) {
     return MitEncodeStatus::kNonFinite;
   }
-  const bool clamped = outside(r.q, l.p_min, l.p_max) || outside(r.qd, l.v_min, l.v_max) ||
-                       outside(r.tau, l.t_min, l.t_max);
+  const bool clamped =
+      outside(r.q, l.p_min, l.p_max) || outside(r.qd, l.v_min, l.v_max) || outside(r.tau, l.t_min, l.t_max);
   const std::uint32_t p = to_code(r.q, l.p_min, l.p_max, 0xFFFFu);
   const std::uint32_t v = to_code(r.qd, l.v_min, l.v_max, 0xFFFu);
   const std::uint32_t t = to_code(r.tau, l.t_min, l.t_max, 0xFFFu);
@@ -169,8 +181,7 @@ MitEncodeStatus encode_mit_reply(const MitLimits& l, std::uint32_t reply_can_id,
   return clamped ? MitEncodeStatus::kClamped : MitEncodeStatus::kOk;
 }
 
-MitDecodeStatus decode_mit_reply(const MitLimits& l, std::uint8_t expected_motor_id, const CanFrame& f,
-                                 MitReply& out) {
+MitDecodeStatus decode_mit_reply(const MitLimits& l, std::uint8_t expected_motor_id, const CanFrame& f, MitReply& out) {
   if (!mit_limits_valid(l)) return MitDecodeStatus::kBadLimits;
   if (f.extended() || f.remote() || f.error()) return MitDecodeStatus::kMalformed;
   if (f.len < 6) return MitDecodeStatus::kShort;

@@ -76,8 +76,8 @@ std::uint32_t mit_float_to_uint(float x, float min, float max, unsigned bits);
 /// code -> x in [min, max] (codes above 2^bits - 1 are masked). Outside the domain above: 0.
 float mit_uint_to_float(std::uint32_t u, float min, float max, unsigned bits);
 
-MitEncodeStatus encode_mit_command(const MitLimits& limits, std::uint32_t motor_can_id,
-                                   const JointCommand& cmd, CanFrame& out);
+MitEncodeStatus encode_mit_command(const MitLimits& limits, std::uint32_t motor_can_id, const JointCommand& cmd,
+                                   CanFrame& out);
 /// Unpacks the codes of an 8-byte command frame (no limits needed).
 MitCommandCodes unpack_mit_command_codes(const CanFrame& frame);
 /// For the drive side (simulated drive): exactly 8 bytes, standard id.
@@ -88,10 +88,10 @@ CanFrame make_mit_special(std::uint32_t motor_can_id, MitFrameKind kind);
 MitFrameKind classify_mit_frame(const CanFrame& frame);
 
 /// Drive side: reply frame on reply_can_id; with_extras selects the 8-byte form.
-MitEncodeStatus encode_mit_reply(const MitLimits& limits, std::uint32_t reply_can_id,
-                                 const MitReply& reply, bool with_extras, CanFrame& out);
+MitEncodeStatus encode_mit_reply(const MitLimits& limits, std::uint32_t reply_can_id, const MitReply& reply,
+                                 bool with_extras, CanFrame& out);
 /// Controller side. Accepts 6 or 8 bytes; checks byte 0 against expected_motor_id.
-MitDecodeStatus decode_mit_reply(const MitLimits& limits, std::uint8_t expected_motor_id,
-                                 const CanFrame& frame, MitReply& out);
+MitDecodeStatus decode_mit_reply(const MitLimits& limits, std::uint8_t expected_motor_id, const CanFrame& frame,
+                                 MitReply& out);
 
 }  // namespace hqpctl::hal

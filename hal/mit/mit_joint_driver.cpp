@@ -46,11 +46,20 @@ FrameMatch MitJointDriver::on_frame(const CanFrame& f) {
   if (f.len >= 1 && f.data[0] != config_.motor_id) return FrameMatch::kNotMine;
   MitReply r;
   switch (decode_mit_reply(config_.limits, config_.motor_id, f, r)) {
-    case MitDecodeStatus::kOk: break;
-    case MitDecodeStatus::kShort: ++counters_.rejected_short; return FrameMatch::kRejected;
-    case MitDecodeStatus::kLong: ++counters_.rejected_long; return FrameMatch::kRejected;
-    case MitDecodeStatus::kWrongId: ++counters_.rejected_wrong_id; return FrameMatch::kRejected;
-    default: ++counters_.rejected_malformed; return FrameMatch::kRejected;
+    case MitDecodeStatus::kOk:
+      break;
+    case MitDecodeStatus::kShort:
+      ++counters_.rejected_short;
+      return FrameMatch::kRejected;
+    case MitDecodeStatus::kLong:
+      ++counters_.rejected_long;
+      return FrameMatch::kRejected;
+    case MitDecodeStatus::kWrongId:
+      ++counters_.rejected_wrong_id;
+      return FrameMatch::kRejected;
+    default:
+      ++counters_.rejected_malformed;
+      return FrameMatch::kRejected;
   }
   state_.q = r.q;
   state_.qd = r.qd;

@@ -17,8 +17,8 @@
 namespace hqpctl::hal {
 
 struct MitDriverConfig {
-  std::uint8_t motor_id = 1;         // drive's CAN id (commands), also byte 0 of its replies
-  std::uint32_t reply_can_id = 0;    // master id the drive replies on
+  std::uint8_t motor_id = 1;       // drive's CAN id (commands), also byte 0 of its replies
+  std::uint32_t reply_can_id = 0;  // master id the drive replies on
   MitLimits limits{};
 };
 

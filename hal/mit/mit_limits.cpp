@@ -36,12 +36,18 @@ MitLimitsStatus check_mit_limits(const MitLimits& l) {
 
 MitLimits mit_limits_for(MitDriveModel model) {
   switch (model) {
-    case MitDriveModel::kAk80_6_V2: return make(76.0f, 12.0f);
-    case MitDriveModel::kAk10_9_V2: return make(50.0f, 65.0f);
-    case MitDriveModel::kAk60_6_V2: return make(45.0f, 15.0f);
-    case MitDriveModel::kAk70_10: return make(50.0f, 25.0f);
-    case MitDriveModel::kMiniCheetah: return make(65.0f, 18.0f);
-    case MitDriveModel::kAk80_6_V2_Belt1_5: return make(76.0f, 18.0f);
+    case MitDriveModel::kAk80_6_V2:
+      return make(76.0f, 12.0f);
+    case MitDriveModel::kAk10_9_V2:
+      return make(50.0f, 65.0f);
+    case MitDriveModel::kAk60_6_V2:
+      return make(45.0f, 15.0f);
+    case MitDriveModel::kAk70_10:
+      return make(50.0f, 25.0f);
+    case MitDriveModel::kMiniCheetah:
+      return make(65.0f, 18.0f);
+    case MitDriveModel::kAk80_6_V2_Belt1_5:
+      return make(76.0f, 18.0f);
   }
   return MitLimits{};
 }

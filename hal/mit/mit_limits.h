@@ -36,10 +36,10 @@ inline bool mit_limits_valid(const MitLimits& l) { return check_mit_limits(l) ==
 
 /// Ranges of known drives (check against your drive's firmware before use).
 enum class MitDriveModel : std::uint8_t {
-  kAk80_6_V2 = 0,  // CubeMars AK80-6 V2: +-12.5 rad, +-76 rad/s, +-12 N*m, kp 0..500, kd 0..5
-  kAk10_9_V2 = 1,  // CubeMars AK10-9 V2: +-12.5 rad, +-50 rad/s, +-65 N*m
-  kAk60_6_V2 = 2,  // CubeMars AK60-6 V2: +-12.5 rad, +-45 rad/s, +-15 N*m
-  kAk70_10 = 3,    // CubeMars AK70-10: +-12.5 rad, +-50 rad/s, +-25 N*m
+  kAk80_6_V2 = 0,    // CubeMars AK80-6 V2: +-12.5 rad, +-76 rad/s, +-12 N*m, kp 0..500, kd 0..5
+  kAk10_9_V2 = 1,    // CubeMars AK10-9 V2: +-12.5 rad, +-50 rad/s, +-65 N*m
+  kAk60_6_V2 = 2,    // CubeMars AK60-6 V2: +-12.5 rad, +-45 rad/s, +-15 N*m
+  kAk70_10 = 3,      // CubeMars AK70-10: +-12.5 rad, +-50 rad/s, +-25 N*m
   kMiniCheetah = 4,  // Mini Cheetah actuator (open-source firmware): +-12.5 rad, +-65 rad/s, +-18 N*m
   // AK80-6 V2 behind a 1.5:1 belt with its firmware's torque range set to the joint side's
   // +-18 N*m (position and velocity ranges as the AK80-6 V2): the bundled quadruped's knees.

@@ -27,8 +27,8 @@ TxStatus OdriveJointDriver::send(const CanFrame& f) {
 }
 
 TxStatus OdriveJointDriver::enable() {
-  const TxStatus s = send(odrive::set_controller_mode(config_.node_id, odrive::ControlMode::kTorque,
-                                                      odrive::InputMode::kPassthrough));
+  const TxStatus s =
+      send(odrive::set_controller_mode(config_.node_id, odrive::ControlMode::kTorque, odrive::InputMode::kPassthrough));
   if (s != TxStatus::kOk) return s;
   return send(odrive::set_axis_state(config_.node_id, odrive::AxisState::kClosedLoopControl));
 }

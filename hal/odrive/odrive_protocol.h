@@ -9,18 +9,18 @@
 namespace hqpctl::hal::odrive {
 
 enum class Cmd : std::uint8_t {
-  kHeartbeat = 0x001,          // drive -> host, cyclic: axis_error u32, axis_state u8, procedure_result u8, trajectory_done u8
-  kGetError = 0x003,           // drive -> host: active_errors u32, disarm_reason u32
-  kSetAxisState = 0x007,       // host -> drive: requested_state u32
-  kEncoderEstimates = 0x009,   // drive -> host (cyclic or on RTR): pos f32 [turns], vel f32 [turns/s]
-  kSetControllerMode = 0x00B,  // host -> drive: control_mode u32, input_mode u32
-  kSetInputPos = 0x00C,        // host -> drive: pos f32, vel_ff i16 [0.001 turns/s], torque_ff i16 [0.001 N*m]
-  kSetInputVel = 0x00D,        // host -> drive: vel f32, torque_ff f32
-  kSetInputTorque = 0x00E,     // host -> drive: torque f32 [N*m]
-  kGetTemperature = 0x015,     // drive -> host: fet f32, motor f32 [deg C]
-  kClearErrors = 0x018,        // host -> drive: identify u8 (0.6; 0.5 ignores the payload)
+  kHeartbeat = 0x001,  // drive -> host, cyclic: axis_error u32, axis_state u8, procedure_result u8, trajectory_done u8
+  kGetError = 0x003,   // drive -> host: active_errors u32, disarm_reason u32
+  kSetAxisState = 0x007,         // host -> drive: requested_state u32
+  kEncoderEstimates = 0x009,     // drive -> host (cyclic or on RTR): pos f32 [turns], vel f32 [turns/s]
+  kSetControllerMode = 0x00B,    // host -> drive: control_mode u32, input_mode u32
+  kSetInputPos = 0x00C,          // host -> drive: pos f32, vel_ff i16 [0.001 turns/s], torque_ff i16 [0.001 N*m]
+  kSetInputVel = 0x00D,          // host -> drive: vel f32, torque_ff f32
+  kSetInputTorque = 0x00E,       // host -> drive: torque f32 [N*m]
+  kGetTemperature = 0x015,       // drive -> host: fet f32, motor f32 [deg C]
+  kClearErrors = 0x018,          // host -> drive: identify u8 (0.6; 0.5 ignores the payload)
   kSetAbsolutePosition = 0x019,  // host -> drive (0.6): pos f32 [turns]
-  kGetTorques = 0x01C,         // drive -> host (0.6): torque_target f32, torque_estimate f32
+  kGetTorques = 0x01C,           // drive -> host (0.6): torque_target f32, torque_estimate f32
 };
 
 enum class AxisState : std::uint32_t { kUndefined = 0, kIdle = 1, kClosedLoopControl = 8 };

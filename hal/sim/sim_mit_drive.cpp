@@ -26,8 +26,7 @@ void SimMitDrive::reply(CanBus& bus) {
   r.temperature_c = temperature_c_;
   r.error_code = static_cast<std::uint8_t>(fault_);
   CanFrame f;
-  if (encode_mit_reply(config_.limits, config_.reply_can_id, r, config_.long_reply, f) ==
-      MitEncodeStatus::kNonFinite) {
+  if (encode_mit_reply(config_.limits, config_.reply_can_id, r, config_.long_reply, f) == MitEncodeStatus::kNonFinite) {
     return;  // a NaN plant: no reply at all is what a broken drive looks like
   }
   if (bus.send(f) == TxStatus::kOk) {

@@ -36,11 +36,11 @@ struct SimMitDriveConfig {
 };
 
 struct SimMitDriveCounters {
-  std::uint32_t frames = 0;      // frames addressed to this drive
-  std::uint32_t commands = 0;    // setpoints accepted
-  std::uint32_t specials = 0;    // enter/exit/zero frames
-  std::uint32_t malformed = 0;   // wrong length / extended / remote on our id
-  std::uint32_t replies = 0;     // replies sent
+  std::uint32_t frames = 0;          // frames addressed to this drive
+  std::uint32_t commands = 0;        // setpoints accepted
+  std::uint32_t specials = 0;        // enter/exit/zero frames
+  std::uint32_t malformed = 0;       // wrong length / extended / remote on our id
+  std::uint32_t replies = 0;         // replies sent
   std::uint32_t reply_failures = 0;  // reply bus send() != kOk
 };
 
@@ -83,8 +83,8 @@ class SimMitDrive {
   SimMitDriveConfig config_;
   JointCommand setpoint_{};
   bool motor_mode_ = false;
-  float q_ = 0.0f, qd_ = 0.0f;   // plant (output shaft) state
-  float zero_offset_ = 0.0f;     // drive q = plant q - zero_offset
+  float q_ = 0.0f, qd_ = 0.0f;  // plant (output shaft) state
+  float zero_offset_ = 0.0f;    // drive q = plant q - zero_offset
   float temperature_c_;
   DriveFault fault_ = DriveFault::kNone;
   bool silent_ = false;

@@ -52,8 +52,7 @@ bool stale_check(const FeedbackSample& s, const JointFeedbackLimits& l, const Fe
     st.command_min = c;
     st.command_max = c;
   }
-  return st.repeats + 1 >= o.stale_cycles &&
-         st.command_max - st.command_min > o.stale_command_fraction * l.tau_max;
+  return st.repeats + 1 >= o.stale_cycles && st.command_max - st.command_min > o.stale_command_fraction * l.tau_max;
 }
 
 }  // namespace

@@ -86,9 +86,9 @@ struct FeedbackCheckOptions {
 
 enum class FeedbackOptionsStatus : std::uint8_t {
   kOk = 0,
-  kBadPeriod = 1,   // period_s not finite or <= 0
-  kBadMargin = 2,   // a margin not finite or < 0
-  kBadCount = 3,    // max_replies_per_cycle or implausible_cycles is 0
+  kBadPeriod = 1,  // period_s not finite or <= 0
+  kBadMargin = 2,  // a margin not finite or < 0
+  kBadCount = 3,   // max_replies_per_cycle or implausible_cycles is 0
 };
 FeedbackOptionsStatus check_feedback_options(const FeedbackCheckOptions& o);
 
@@ -109,8 +109,8 @@ constexpr std::uint16_t feedback_fault_bit(FeedbackCheck c) {
 
 /// What one cycle brought from one drive.
 struct FeedbackSample {
-  std::uint32_t replies = 0;          // replies the driver accepted since the last cycle
-  std::uint32_t rejected_values = 0;  // replies it refused for their decoded values
+  std::uint32_t replies = 0;              // replies the driver accepted since the last cycle
+  std::uint32_t rejected_values = 0;      // replies it refused for their decoded values
   float q = 0.0f, qd = 0.0f, tau = 0.0f;  // driver state after them (the last reply wins)
   // Torque the command in force asks for at that state, tau_ff + kp (q_des - q) + kd (qd_des - qd)
   // (observe() in supervised_action.h); NaN when unknown (the stale check then restarts).
@@ -120,19 +120,19 @@ struct FeedbackSample {
 /// The stale check's run: how long the reply has been repeating and what the command did.
 struct FeedbackStaleState {
   bool has_last = false;
-  float q = 0.0f, qd = 0.0f, tau = 0.0f;  // the reply being repeated
-  std::uint32_t repeats = 0;              // cycles with feedback identical to it, after the first
+  float q = 0.0f, qd = 0.0f, tau = 0.0f;         // the reply being repeated
+  std::uint32_t repeats = 0;                     // cycles with feedback identical to it, after the first
   float command_min = 0.0f, command_max = 0.0f;  // clamped tau_command over the run
 };
 
 /// Per-joint state of the checks.
 struct FeedbackCheckState {
   bool has_reference = false;
-  float q_reference = 0.0f;                // last plausible q
+  float q_reference = 0.0f;  // last plausible q
   std::uint32_t cycles_since_reference = 0;
-  std::uint32_t run = 0;                   // consecutive implausible cycles with feedback
-  std::uint16_t run_bits = kFaultNone;     // every check that failed during that run
-  std::uint16_t last_bits = kFaultNone;    // checks failed in the last cycle with feedback
+  std::uint32_t run = 0;                          // consecutive implausible cycles with feedback
+  std::uint16_t run_bits = kFaultNone;            // every check that failed during that run
+  std::uint16_t last_bits = kFaultNone;           // checks failed in the last cycle with feedback
   std::uint32_t counts[kNumFeedbackChecks] = {};  // implausible cycles per check (saturating)
   FeedbackStaleState stale{};
 };

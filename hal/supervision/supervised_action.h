@@ -22,16 +22,21 @@ inline bool command_finite(const JointCommand& c) {
 /// Sends what `action` asks for. Returns the bus status of the frame sent (kOk for kNone).
 inline TxStatus apply_action(JointDriver& d, JointAction action, const JointCommand& cmd, float damping_kd) {
   switch (action) {
-    case JointAction::kNone: return TxStatus::kOk;
-    case JointAction::kEnable: return d.enable();
+    case JointAction::kNone:
+      return TxStatus::kOk;
+    case JointAction::kEnable:
+      return d.enable();
     case JointAction::kCommand:
       // A non-finite command was already turned into a fault by the supervisor; if one still
       // arrives here, the driver refuses it and the drive gets damping instead.
       if (d.command(cmd) == CommandStatus::kNonFinite) d.command(damping_command(damping_kd));
       return d.last_tx_status();
-    case JointAction::kDamp: d.command(damping_command(damping_kd)); return d.last_tx_status();
+    case JointAction::kDamp:
+      d.command(damping_command(damping_kd));
+      return d.last_tx_status();
     case JointAction::kDisable:
-    case JointAction::kProbe: return d.disable();
+    case JointAction::kProbe:
+      return d.disable();
   }
   return TxStatus::kOk;
 }

@@ -12,7 +12,8 @@ bool running(JointMode m) { return m == JointMode::kEnabling || m == JointMode::
 SupervisorConfigStatus SupervisorBase::configure_feedback(const JointFeedbackLimits* limits, std::size_t n) {
   config_error_joint_ = -1;
   if (limits == nullptr || n != count_) return SupervisorConfigStatus::kWrongCount;
-  if (check_feedback_options(options_.feedback) != FeedbackOptionsStatus::kOk) return SupervisorConfigStatus::kBadOptions;
+  if (check_feedback_options(options_.feedback) != FeedbackOptionsStatus::kOk)
+    return SupervisorConfigStatus::kBadOptions;
   for (std::size_t i = 0; i < count_; ++i) {
     if (joints_[i].mode != JointMode::kDisabled) return SupervisorConfigStatus::kBusy;
   }

@@ -66,8 +66,8 @@ enum class RobotMode : std::uint8_t {
   kDisabled = 0,
   kEnabling = 1,
   kRunning = 2,
-  kStopping = 3,    // some joint damping/disabling
-  kFaulted = 4,     // latched fault; needs request_recovery()
+  kStopping = 3,  // some joint damping/disabling
+  kFaulted = 4,   // latched fault; needs request_recovery()
   kRecovering = 5,
 };
 
@@ -78,23 +78,23 @@ enum class RequestStatus : std::uint8_t {
 };
 
 struct JointObservation {
-  bool reply = false;                    // a valid reply arrived since the last step
-  DriveFault fault = DriveFault::kNone;  // drive's latest error code
-  BusState bus = BusState::kErrorActive; // state of the joint's bus
-  bool command_finite = true;            // this cycle's command has no NaN/Inf
+  bool reply = false;                     // a valid reply arrived since the last step
+  DriveFault fault = DriveFault::kNone;   // drive's latest error code
+  BusState bus = BusState::kErrorActive;  // state of the joint's bus
+  bool command_finite = true;             // this cycle's command has no NaN/Inf
   // Feedback for the plausibility checks (observe() fills them from the driver).
-  std::uint32_t replies = 0;             // valid replies since the last step; 0 with reply = true counts as 1
-  std::uint32_t rejected_values = 0;     // replies the driver refused for their decoded values
-  float q = 0.0f, qd = 0.0f, tau = 0.0f; // driver state after this cycle's replies
-  float tau_command = 0.0f;              // torque the command asks at that state (stale check)
+  std::uint32_t replies = 0;              // valid replies since the last step; 0 with reply = true counts as 1
+  std::uint32_t rejected_values = 0;      // replies the driver refused for their decoded values
+  float q = 0.0f, qd = 0.0f, tau = 0.0f;  // driver state after this cycle's replies
+  float tau_command = 0.0f;               // torque the command asks at that state (stale check)
 };
 
 struct JointSupervision {
   JointMode mode = JointMode::kDisabled;
   std::uint16_t faults = kFaultNone;
-  std::uint32_t cycles_in_mode = 0;     // steps already spent in `mode`
-  std::uint32_t cycles_since_reply = 0; // saturating
-  FeedbackCheckState feedback{};        // plausibility state and per-check counters
+  std::uint32_t cycles_in_mode = 0;      // steps already spent in `mode`
+  std::uint32_t cycles_since_reply = 0;  // saturating
+  FeedbackCheckState feedback{};         // plausibility state and per-check counters
 };
 
 struct RobotStatus {
@@ -102,8 +102,8 @@ struct RobotStatus {
   std::uint16_t faults = kFaultNone;  // union of all joints' latched faults
   std::int32_t first_faulted_joint = -1;
   std::uint16_t first_fault = kFaultNone;
-  std::uint64_t fault_step = 0;       // step in which first_fault was detected
-  std::uint64_t step = 0;             // steps so far
+  std::uint64_t fault_step = 0;  // step in which first_fault was detected
+  std::uint64_t step = 0;        // steps so far
 };
 
 struct SupervisorOptions {
@@ -116,10 +116,10 @@ struct SupervisorOptions {
 
 enum class SupervisorConfigStatus : std::uint8_t {
   kOk = 0,
-  kWrongCount = 1,   // not one JointFeedbackLimits per joint
-  kBadLimits = 2,    // a joint's limits fail check_feedback_limits (config_error_joint() says which)
-  kBadOptions = 3,   // options().feedback fails check_feedback_options
-  kBusy = 4,         // some joint is not disabled: limits change only while nothing runs
+  kWrongCount = 1,  // not one JointFeedbackLimits per joint
+  kBadLimits = 2,   // a joint's limits fail check_feedback_limits (config_error_joint() says which)
+  kBadOptions = 3,  // options().feedback fails check_feedback_options
+  kBusy = 4,        // some joint is not disabled: limits change only while nothing runs
 };
 
 /// Size-erased supervisor; use Supervisor<N>.

@@ -194,7 +194,7 @@ void MujocoPlant::compute_leg_forces() {
     double sign = 1.0;
     if (b1 == 0 && body_leg_[static_cast<size_t>(b2)] >= 0) {
       leg = body_leg_[static_cast<size_t>(b2)];
-      sign = 1.0;   // the contact frame's normal points from geom1 (ground) to geom2 (foot)
+      sign = 1.0;  // the contact frame's normal points from geom1 (ground) to geom2 (foot)
     } else if (b2 == 0 && body_leg_[static_cast<size_t>(b1)] >= 0) {
       leg = body_leg_[static_cast<size_t>(b1)];
       sign = -1.0;

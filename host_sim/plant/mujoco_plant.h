@@ -26,7 +26,7 @@ enum class PlantStatus : int {
 // Base state as an IMU + state estimator would deliver it. Here it is read straight from the
 // simulator: there is no estimator yet, and README says so.
 struct BaseState {
-  std::array<double, 3> position{};         // world frame, m
+  std::array<double, 3> position{};  // world frame, m
   std::array<double, 4> quat_wxyz{1, 0, 0, 0};
   std::array<double, 3> linear_vel_world{};  // MuJoCo's free joint convention: world frame
   std::array<double, 3> angular_vel_body{};  // MuJoCo's free joint convention: body frame
@@ -96,8 +96,8 @@ class MujocoPlant {
   std::vector<int> joint_qpos_;
   std::vector<int> joint_dof_;
   std::vector<std::string> joint_names_;
-  std::vector<int> legs_;          // body id of each leg's first body
-  std::vector<int> body_leg_;      // leg index of every body (-1: not a leg)
+  std::vector<int> legs_;      // body id of each leg's first body
+  std::vector<int> body_leg_;  // leg index of every body (-1: not a leg)
   std::vector<std::array<double, 3>> leg_force_;
   double total_mass_ = 0.0;
   bool base_contact_ = false;

@@ -52,10 +52,9 @@ bool OffscreenRenderer::init(const MujocoPlant& plant, int width, int height, st
     return false;
   }
   // EGL_SURFACE_TYPE defaults to windows, which the surfaceless platform has none of.
-  const EGLint config_attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RED_SIZE,        8,
-                                   EGL_GREEN_SIZE,   8,               EGL_BLUE_SIZE,       8,
-                                   EGL_DEPTH_SIZE,   24,              EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
-                                   EGL_NONE};
+  const EGLint config_attribs[] = {
+      EGL_SURFACE_TYPE,    EGL_PBUFFER_BIT, EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_DEPTH_SIZE, 24,
+      EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,  EGL_NONE};
   EGLConfig config;
   EGLint n = 0;
   if (!eglChooseConfig(impl_->display, config_attribs, &config, 1, &n) || n < 1) {
@@ -89,7 +88,7 @@ bool OffscreenRenderer::init(const MujocoPlant& plant, int width, int height, st
   height_ = height < m->vis.global.offheight ? height : m->vis.global.offheight;
   impl_->camera.type = mjCAMERA_FREE;
   impl_->camera.distance = 1.3;
-  impl_->camera.azimuth = 135.0;   // from the front-left
+  impl_->camera.azimuth = 135.0;  // from the front-left
   impl_->camera.elevation = -20.0;
   return true;
 }
@@ -99,8 +98,7 @@ bool OffscreenRenderer::render(const MujocoPlant& plant, std::vector<unsigned ch
   const BaseState b = plant.base();
   for (int k = 0; k < 3; ++k) impl_->camera.lookat[k] = b.position[static_cast<std::size_t>(k)];
   impl_->camera.lookat[2] = 0.15;  // between floor and trunk: the feet stay in the picture
-  mjv_updateScene(plant.mj_model(), plant.mj_data(), &impl_->option, nullptr, &impl_->camera, mjCAT_ALL,
-                  &impl_->scene);
+  mjv_updateScene(plant.mj_model(), plant.mj_data(), &impl_->option, nullptr, &impl_->camera, mjCAT_ALL, &impl_->scene);
   const mjrRect viewport = {0, 0, width_, height_};
   mjr_render(viewport, &impl_->scene, &impl_->con);
   std::vector<unsigned char> flipped(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_) * 3);
@@ -144,13 +142,11 @@ bool write_png(const std::string& path, int width, int height, const std::vector
     const unsigned char* in = rgb.data() + static_cast<std::size_t>(y) * row;
     unsigned char* out = raw.data() + static_cast<std::size_t>(y) * (row + 1);
     out[0] = 1;
-    for (std::size_t i = 0; i < row; ++i)
-      out[1 + i] = static_cast<unsigned char>(in[i] - (i >= 3 ? in[i - 3] : 0));
+    for (std::size_t i = 0; i < row; ++i) out[1 + i] = static_cast<unsigned char>(in[i] - (i >= 3 ? in[i - 3] : 0));
   }
   uLongf zlen = compressBound(static_cast<uLong>(raw.size()));
   std::vector<unsigned char> z(zlen);
-  if (compress2(z.data(), &zlen, raw.data(), static_cast<uLong>(raw.size()), Z_BEST_COMPRESSION) != Z_OK)
-    return false;
+  if (compress2(z.data(), &zlen, raw.data(), static_cast<uLong>(raw.size()), Z_BEST_COMPRESSION) != Z_OK) return false;
   z.resize(zlen);
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) return false;

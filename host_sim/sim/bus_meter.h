@@ -15,11 +15,11 @@ namespace hqpctl::sim {
 
 struct BusLoadStats {
   std::int64_t bitrate = 1000000;
-  long long cycles = 0;             // cycles measured
-  double load_median = 0.0;         // busy time / period
+  long long cycles = 0;      // cycles measured
+  double load_median = 0.0;  // busy time / period
   double load_max = 0.0;
-  long long cycles_with_late = 0;   // cycles in which a frame would complete after the period
-  long long late_frames = 0;        // such frames, in all
+  long long cycles_with_late = 0;  // cycles in which a frame would complete after the period
+  long long late_frames = 0;       // such frames, in all
   int frames_per_cycle_max = 0;
 };
 
@@ -28,7 +28,9 @@ class BusMeter final : public TapBus {
   // Drive replies go to `reply_id` with the drive's motor id in data[0] (MIT mode); a command
   // to motor m has id m.
   BusMeter(hal::CanBus& inner, std::int64_t bitrate, double period_s, std::uint32_t reply_id = 0)
-      : TapBus(inner), bitrate_(bitrate), period_ns_(static_cast<std::int64_t>(period_s * 1e9 + 0.5)),
+      : TapBus(inner),
+        bitrate_(bitrate),
+        period_ns_(static_cast<std::int64_t>(period_s * 1e9 + 0.5)),
         reply_id_(reply_id) {}
 
   // Ends a controller cycle. The frames sent in the previous cycle and the ones received in
@@ -37,7 +39,6 @@ class BusMeter final : public TapBus {
   double end_cycle();
   BusLoadStats stats() const;
   int last_late_frames() const { return last_late_; }
-
 
  private:
   std::int64_t bitrate_;

@@ -17,7 +17,7 @@ std::uint32_t get(const std::uint8_t (&in)[kMaxCanBits], int at, int width) {
 bool structural(const hal::CanFrame& f, int bit, const CanBitLayout& l) {
   if (bit == 0) return true;
   if (bit >= l.data_begin - 4 && bit < l.data_begin) return true;  // DLC
-  if (!f.extended()) return bit >= 12 && bit <= 14;               // RTR, IDE, r0
+  if (!f.extended()) return bit >= 12 && bit <= 14;                // RTR, IDE, r0
   return bit == 12 || bit == 13 || (bit >= 32 && bit <= 34);       // SRR, IDE; RTR, r1, r0
 }
 

@@ -26,9 +26,14 @@ void CommandMonitor::check(const hal::CanFrame& f, long long cycle) {
   const JointCommandLimits& lim = limits_[static_cast<std::size_t>(j)];
   hal::JointCommand c;
   switch (hal::decode_mit_command(lim.drive, f, c)) {
-    case hal::MitDecodeStatus::kOk: break;
-    case hal::MitDecodeStatus::kSpecial: ++stats_.specials; return;
-    default: ++stats_.malformed; return;
+    case hal::MitDecodeStatus::kOk:
+      break;
+    case hal::MitDecodeStatus::kSpecial:
+      ++stats_.specials;
+      return;
+    default:
+      ++stats_.malformed;
+      return;
   }
   ++stats_.commands;
   const float fields[5] = {c.q_des, c.qd_des, c.kp, c.kd, c.tau_ff};

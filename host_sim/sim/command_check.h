@@ -21,14 +21,14 @@ struct JointCommandLimits {
 };
 
 struct CommandCheckStats {
-  long long commands = 0;        // setpoint frames checked
-  long long specials = 0;        // enter / exit / set-zero frames
-  long long malformed = 0;       // frames on a motor id that are not 8-byte data frames
-  long long non_finite = 0;      // commands with a NaN/Inf field after decoding
-  long long over_limit = 0;      // commands over a limit (see the file comment)
-  long long saturated = 0;       // commands with a field at the end of the drive's range (not a violation)
+  long long commands = 0;    // setpoint frames checked
+  long long specials = 0;    // enter / exit / set-zero frames
+  long long malformed = 0;   // frames on a motor id that are not 8-byte data frames
+  long long non_finite = 0;  // commands with a NaN/Inf field after decoding
+  long long over_limit = 0;  // commands over a limit (see the file comment)
+  long long saturated = 0;   // commands with a field at the end of the drive's range (not a violation)
   long long first_bad_cycle = -1;
-  std::string first_bad;         // what the first non-finite / over-limit command was
+  std::string first_bad;  // what the first non-finite / over-limit command was
 };
 
 class CommandMonitor {

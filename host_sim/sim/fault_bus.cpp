@@ -235,13 +235,16 @@ void FaultBus::apply_frame_faults(const FrameInfo& c) {
 // Applies fault a to frame f; true when it acted (its output, if any, is in *out).
 bool FaultBus::apply_one(ActiveFault& a, const FrameInfo& c, const hal::CanFrame& f, std::vector<hal::CanFrame>* out) {
   if (!live(a) || !matches(a, c)) return false;
-  if (a.spec.kind == FaultKind::frozen && !a.have_last[static_cast<std::size_t>(c.joint)]) return false;  // nothing to repeat yet
+  if (a.spec.kind == FaultKind::frozen && !a.have_last[static_cast<std::size_t>(c.joint)])
+    return false;  // nothing to repeat yet
   if (!draw(a)) return false;
   note(a);
   if (trace_on_) trace_.push_back({cycle_, static_cast<int>(&a - active_.data()), c.joint, c.imu, c.dir, f.id});
   hal::CanFrame g = f;
   switch (a.spec.kind) {
-    case FaultKind::drop: ++stats_.dropped; return true;
+    case FaultKind::drop:
+      ++stats_.dropped;
+      return true;
     case FaultKind::delay:
       held_.push_back({cycle_ + static_cast<long long>(a.spec.cycles), f, c});
       ++stats_.delayed;
@@ -274,7 +277,8 @@ bool FaultBus::apply_one(ActiveFault& a, const FrameInfo& c, const hal::CanFrame
       }
       return true;
     }
-    default: return false;
+    default:
+      return false;
   }
   ++stats_.altered;
   out->push_back(g);

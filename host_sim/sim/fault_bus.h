@@ -34,32 +34,32 @@
 namespace hqpctl::sim {
 
 struct FaultBusOptions {
-  double dt = 1e-3;                // s per cycle (fault times -> cycles)
+  double dt = 1e-3;  // s per cycle (fault times -> cycles)
   std::uint64_t seed = 1;
   std::uint32_t first_motor_id = 1;
   std::uint32_t reply_can_id = 0;  // MIT master id
   std::uint32_t imu_base_id = 0x090;
   int imu_frames = 7;
-  std::vector<hal::MitLimits> joint_limits;         // per joint (spoof re-encodes with them)
-  std::vector<JointCommandLimits> command_limits;   // per joint, for the command check
+  std::vector<hal::MitLimits> joint_limits;        // per joint (spoof re-encodes with them)
+  std::vector<JointCommandLimits> command_limits;  // per joint, for the command check
 };
 
 struct FaultActivity {
-  long long acted = 0;        // frames acted on (flood: frames sent; busoff: cycles)
-  long long first_cycle = -1; // first cycle the fault acted
+  long long acted = 0;         // frames acted on (flood: frames sent; busoff: cycles)
+  long long first_cycle = -1;  // first cycle the fault acted
 };
 
 struct BusFaultStats {
-  long long dropped = 0;             // drop
-  long long delayed = 0;             // delay (held, released later)
-  long long duplicated = 0;          // duplicate (extra copies)
-  long long altered = 0;             // wrongid, frozen, garbage
-  long long spoofed = 0;             // spoof (extra replies)
-  long long flood_frames = 0;        // flood
-  long long crc_errors = 0;          // corrupt attempts the CRC caught (each one retransmitted)
-  long long corrupted_delivered = 0; // corrupt attempts the CRC let through
-  long long lost_bus_off = 0;        // frames not sent or not received because a node was bus-off
-  long long bus_off_events = 0;      // nodes that went bus-off through their TEC
+  long long dropped = 0;              // drop
+  long long delayed = 0;              // delay (held, released later)
+  long long duplicated = 0;           // duplicate (extra copies)
+  long long altered = 0;              // wrongid, frozen, garbage
+  long long spoofed = 0;              // spoof (extra replies)
+  long long flood_frames = 0;         // flood
+  long long crc_errors = 0;           // corrupt attempts the CRC caught (each one retransmitted)
+  long long corrupted_delivered = 0;  // corrupt attempts the CRC let through
+  long long lost_bus_off = 0;         // frames not sent or not received because a node was bus-off
+  long long bus_off_events = 0;       // nodes that went bus-off through their TEC
   int max_controller_tec = 0;
   int max_controller_rec = 0;
 };
@@ -67,8 +67,8 @@ struct BusFaultStats {
 // One frame a frame-level fault acted on (kept only with set_trace(true)).
 struct FaultEvent {
   long long cycle = 0;
-  int fault = 0;      // index into faults()
-  int joint = -1;     // -1: not a drive's frame
+  int fault = 0;   // index into faults()
+  int joint = -1;  // -1: not a drive's frame
   bool imu = false;
   FaultDirection dir = FaultDirection::reply;
   std::uint32_t id = 0;  // the frame's identifier
@@ -90,7 +90,7 @@ class FaultBus {
 
   const std::vector<FaultSpec>& faults() const { return faults_; }
   const FaultActivity& activity(std::size_t i) const { return active_[i].activity; }
-  long long first_fault_cycle() const;        // -1: no fault acted yet
+  long long first_fault_cycle() const;                          // -1: no fault acted yet
   long long acted_in_cycle() const { return acted_in_cycle_; }  // frames altered, lost or added this cycle
   const BusFaultStats& stats() const { return stats_; }
   const CommandCheckStats& commands() const { return monitor_.stats(); }
@@ -104,7 +104,7 @@ class FaultBus {
 
   struct FrameInfo {
     FaultDirection dir = FaultDirection::reply;
-    int joint = -1;     // drive the frame is from / to, -1 none
+    int joint = -1;  // drive the frame is from / to, -1 none
     bool imu = false;
     int sender = -1;    // node
     int receiver = -1;  // node that samples it for us (the controller, or the addressed drive)

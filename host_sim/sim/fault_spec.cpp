@@ -60,12 +60,17 @@ bool kind_has_direction(FaultKind k) {
 
 void set_kind_defaults(FaultSpec* f) {
   switch (f->kind) {
-    case FaultKind::corrupt: f->direction = FaultDirection::both; break;
+    case FaultKind::corrupt:
+      f->direction = FaultDirection::both;
+      break;
     case FaultKind::wrong_id:
     case FaultKind::frozen:
     case FaultKind::garbage:
-    case FaultKind::spoof: f->joint = 5; break;  // the FR knee, as in the drive-fault scenario
-    default: break;
+    case FaultKind::spoof:
+      f->joint = 5;
+      break;  // the FR knee, as in the drive-fault scenario
+    default:
+      break;
   }
 }
 
@@ -114,7 +119,9 @@ bool apply_key(const std::string& key, const std::string& val, int nj, FaultSpec
     ok = val == "controller" || to_joint(val, nj, false, false, &f->node);
   } else if (key == "dir") {
     ok = val == "reply" || val == "cmd" || val == "both";
-    f->direction = val == "cmd" ? FaultDirection::command : val == "both" ? FaultDirection::both : FaultDirection::reply;
+    f->direction = val == "cmd"    ? FaultDirection::command
+                   : val == "both" ? FaultDirection::both
+                                   : FaultDirection::reply;
   }
   if (!ok) *error = "bad value '" + val + "' for " + key;
   return ok;

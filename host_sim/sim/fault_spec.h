@@ -49,21 +49,21 @@ inline constexpr unsigned kMaxFloodPerCycle = 200;
 
 struct FaultSpec {
   FaultKind kind = FaultKind::drop;
-  double rate = 1.0;        // probability per matching frame (corrupt: per transmission attempt)
-  double at = 1.0;          // s: first cycle of the fault
-  double duration = -1.0;   // s; < 0: until the end of the run
-  int joint = kAllJoints;   // 0..11, kAllJoints or kImuTarget (drive-level kinds: a joint)
+  double rate = 1.0;       // probability per matching frame (corrupt: per transmission attempt)
+  double at = 1.0;         // s: first cycle of the fault
+  double duration = -1.0;  // s; < 0: until the end of the run
+  int joint = kAllJoints;  // 0..11, kAllJoints or kImuTarget (drive-level kinds: a joint)
   FaultDirection direction = FaultDirection::reply;
-  long long count = -1;     // at most this many frames acted on (corrupt: attempts); < 0: no limit
-  unsigned cycles = 1;      // delay
-  unsigned bits = 1;        // corrupt: bit flips per corrupted attempt
-  double recover = -1.0;    // corrupt: s a node stays bus-off after its TEC passed 255; < 0: never
-  unsigned per_cycle = 50;  // flood: frames per cycle
-  std::uint32_t id = 0x000; // flood: identifier
-  int as_joint = -1;        // wrongid: the joint the reply claims to be from; -1: joint + 1 (mod 12)
-  double offset = 0.2;      // spoof: rad added to the position
+  long long count = -1;        // at most this many frames acted on (corrupt: attempts); < 0: no limit
+  unsigned cycles = 1;         // delay
+  unsigned bits = 1;           // corrupt: bit flips per corrupted attempt
+  double recover = -1.0;       // corrupt: s a node stays bus-off after its TEC passed 255; < 0: never
+  unsigned per_cycle = 50;     // flood: frames per cycle
+  std::uint32_t id = 0x000;    // flood: identifier
+  int as_joint = -1;           // wrongid: the joint the reply claims to be from; -1: joint + 1 (mod 12)
+  double offset = 0.2;         // spoof: rad added to the position
   int node = kControllerNode;  // busoff: kControllerNode or a joint 0..11
-  std::string text;         // the spec as given
+  std::string text;            // the spec as given
 };
 
 const char* to_string(FaultKind k);

@@ -42,11 +42,16 @@ std::string cycles_text(long long n) { return n < 0 ? "—" : std::to_string(n);
 
 const char* to_string(FaultOutcome o) {
   switch (o) {
-    case FaultOutcome::stands: return "stands";
-    case FaultOutcome::falls: return "falls";
-    case FaultOutcome::damps: return "damps, sits down";
-    case FaultOutcome::damps_partly: return "damps, one drive keeps its last setpoint";
-    case FaultOutcome::stop_unsent: return "stop never reaches the drives: falls";
+    case FaultOutcome::stands:
+      return "stands";
+    case FaultOutcome::falls:
+      return "falls";
+    case FaultOutcome::damps:
+      return "damps, sits down";
+    case FaultOutcome::damps_partly:
+      return "damps, one drive keeps its last setpoint";
+    case FaultOutcome::stop_unsent:
+      return "stop never reaches the drives: falls";
   }
   return "?";
 }
@@ -63,32 +68,32 @@ const std::vector<FaultCase>& fault_cases() {
       row("drop:at=0.5,joint=5,count=2", "two consecutive replies lost (the deadline tolerates D − 1 = 2)", -1, -1, 0,
           0, FaultOutcome::stands),
       row("drop:at=0.5,joint=5", "every FR knee reply lost", 3, 3, 12, kDeadline, FaultOutcome::damps),
-      row("drop:at=0.5,dir=cmd,joint=5,count=2", "two commands lost (the drive answers only what it hears)", -1, -1,
-          0, 0, FaultOutcome::stands),
-      row("drop:at=0.5,rate=0.1", "10 % of all frames to the controller lost (replies and IMU)", 13, 13, 12,
-          kDeadline, FaultOutcome::damps),
+      row("drop:at=0.5,dir=cmd,joint=5,count=2", "two commands lost (the drive answers only what it hears)", -1, -1, 0,
+          0, FaultOutcome::stands),
+      row("drop:at=0.5,rate=0.1", "10 % of all frames to the controller lost (replies and IMU)", 13, 13, 12, kDeadline,
+          FaultOutcome::damps),
       row("drop:at=0.5,joint=imu", "the IMU stand-in's frames lost", 3, 3, 12, kImu, FaultOutcome::damps),
       row("delay:at=0.5,cycles=2", "every reply and IMU frame 2 cycles late", -1, -1, 0, 0, FaultOutcome::stands),
-      row("delay:at=0.5,cycles=3", "every reply and IMU frame 3 cycles late (the IMU check runs first)", 3, 3, 12,
-          kImu, FaultOutcome::damps),
-      row("duplicate:at=0.5,joint=5,count=2", "the FR knee replies of two consecutive cycles arrive twice (N = 3 tolerates 2)", -1, -1, 0,
-          0, FaultOutcome::stands),
-      row("duplicate:at=0.5", "every reply and IMU frame twice: two replies per drive and cycle", 3, 3, 12,
-          kDuplicate, FaultOutcome::damps),
+      row("delay:at=0.5,cycles=3", "every reply and IMU frame 3 cycles late (the IMU check runs first)", 3, 3, 12, kImu,
+          FaultOutcome::damps),
+      row("duplicate:at=0.5,joint=5,count=2",
+          "the FR knee replies of two consecutive cycles arrive twice (N = 3 tolerates 2)", -1, -1, 0, 0,
+          FaultOutcome::stands),
+      row("duplicate:at=0.5", "every reply and IMU frame twice: two replies per drive and cycle", 3, 3, 12, kDuplicate,
+          FaultOutcome::damps),
       row("duplicate:at=0.5,dir=cmd", "every command twice (each drive answers twice)", 3, 3, 12, kDuplicate,
           FaultOutcome::damps),
-      row("corrupt:at=0.5,rate=0.01", "1 % of transmissions get a bit flip: CRC catches all, retransmitted", -1, -1,
-          0, 0, FaultOutcome::stands),
+      row("corrupt:at=0.5,rate=0.01", "1 % of transmissions get a bit flip: CRC catches all, retransmitted", -1, -1, 0,
+          0, FaultOutcome::stands),
       row("corrupt:at=0.5,rate=0.3,recover=0.02",
           "30 % of transmissions flipped: the controller's TEC passes 255 (bus-off); it rejoins 20 cycles later", 12,
-          31, 12, kBusOff,
-          FaultOutcome::damps),
+          31, 12, kBusOff, FaultOutcome::damps),
       row("corrupt:at=0.5,rate=0.3", "as above without bus-off recovery", 12, -1, 0, kBusOff,
           FaultOutcome::stop_unsent),
       row("wrongid:at=0.5,joint=5,as=4", "FR knee replies name the FR hip flexion drive", 3, 3, 12,
           kDeadline | kJump | kDuplicate, FaultOutcome::damps),
-      row("flood:at=0.5,id=0x000,n=60", "60 foreign frames per cycle on the reply id: the IMU frames are not read",
-          3, 3, 12, kImu, FaultOutcome::damps),
+      row("flood:at=0.5,id=0x000,n=60", "60 foreign frames per cycle on the reply id: the IMU frames are not read", 3,
+          3, 12, kImu, FaultOutcome::damps),
       row("flood:at=0.5,id=0x097,n=100", "100 per cycle on 0x097 (after the IMU frames in priority)", -1, -1, 0, 0,
           FaultOutcome::stands),
       row("flood:at=0.5,id=0x050,n=200", "200 per cycle on 0x050: the acceptance filter drops them", -1, -1, 0, 0,
@@ -117,14 +122,21 @@ std::string fault_bit_names(std::uint32_t bits) {
     const char* name;
   };
   static const Name names[] = {
-      {hal::kFaultDeadline, "deadline"},          {hal::kFaultDriveError, "drive error"},
-      {hal::kFaultBusOff, "bus-off"},             {hal::kFaultLinkDown, "link down"},
-      {hal::kFaultNonFiniteCommand, "non-finite command"}, {hal::kFaultRobotStop, "robot stop"},
-      {hal::kFaultFeedbackRange, "feedback range"}, {hal::kFaultFeedbackJump, "feedback jump"},
-      {hal::kFaultFeedbackVelocity, "feedback velocity"}, {hal::kFaultFeedbackTorque, "feedback torque"},
-      {hal::kFaultFeedbackDuplicate, "duplicate reply"}, {hal::kFaultFeedbackNonFinite, "non-finite feedback"},
+      {hal::kFaultDeadline, "deadline"},
+      {hal::kFaultDriveError, "drive error"},
+      {hal::kFaultBusOff, "bus-off"},
+      {hal::kFaultLinkDown, "link down"},
+      {hal::kFaultNonFiniteCommand, "non-finite command"},
+      {hal::kFaultRobotStop, "robot stop"},
+      {hal::kFaultFeedbackRange, "feedback range"},
+      {hal::kFaultFeedbackJump, "feedback jump"},
+      {hal::kFaultFeedbackVelocity, "feedback velocity"},
+      {hal::kFaultFeedbackTorque, "feedback torque"},
+      {hal::kFaultFeedbackDuplicate, "duplicate reply"},
+      {hal::kFaultFeedbackNonFinite, "non-finite feedback"},
       {hal::kFaultFeedbackStale, "stale feedback"},
-      {firmware::kLoopFaultController, "controller"}, {firmware::kLoopFaultImu, "IMU deadline"},
+      {firmware::kLoopFaultController, "controller"},
+      {firmware::kLoopFaultImu, "IMU deadline"},
       {firmware::kLoopFaultConfig, "configuration"},
   };
   std::string s;
@@ -200,13 +212,15 @@ std::string compare_results(const FaultResult& e, const FaultResult& m) {
 
 std::string fault_table_markdown(const std::vector<FaultCase>& rows, const std::vector<FaultResult>& results) {
   std::string t =
-      "| `--fault` | what happens | detected by | damping after (cycles) | every drive damped after (cycles) | outcome |\n"
+      "| `--fault` | what happens | detected by | damping after (cycles) | every drive damped after (cycles) | outcome "
+      "|\n"
       "|---|---|---|---:|---:|---|\n";
   for (std::size_t i = 0; i < rows.size() && i < results.size(); ++i) {
     const FaultCase& c = rows[i];
     const FaultResult& r = results[i];
     std::string damped = cycles_text(r.drives_damped_after);
-    if (r.drives_damped_after < 0 && r.damping_after >= 0) damped = "never (" + std::to_string(r.drives_damped) + " of 12)";
+    if (r.drives_damped_after < 0 && r.damping_after >= 0)
+      damped = "never (" + std::to_string(r.drives_damped) + " of 12)";
     t += "| `" + c.faults + "`" + (c.scenario == "hold" ? "" : " (" + c.scenario + ")") + " | " + c.what + " | " +
          fault_bit_names(r.detected_by) + " | " + cycles_text(r.damping_after) + " | " + damped + " | " +
          to_string(r.outcome) + " |\n";

@@ -13,11 +13,11 @@
 namespace hqpctl::sim {
 
 enum class FaultOutcome : int {
-  stands = 0,          // no stop; the robot stands at the end (height within 2 cm, tilt < 5 deg)
-  falls = 1,           // no stop; the robot fell or sagged
-  damps = 2,           // stop; every drive got the damping setpoint (the robot sits down)
-  damps_partly = 3,    // stop; some drive never got it (it keeps its last setpoint)
-  stop_unsent = 4,     // stop decided, but no damping frame reached any drive
+  stands = 0,        // no stop; the robot stands at the end (height within 2 cm, tilt < 5 deg)
+  falls = 1,         // no stop; the robot fell or sagged
+  damps = 2,         // stop; every drive got the damping setpoint (the robot sits down)
+  damps_partly = 3,  // stop; some drive never got it (it keeps its last setpoint)
+  stop_unsent = 4,   // stop decided, but no damping frame reached any drive
 };
 
 const char* to_string(FaultOutcome o);

@@ -18,20 +18,25 @@
 
 namespace hqpctl::sim {
 
+using firmware::is_lockstep_frame;
 using firmware::kStepDoneId;
 using firmware::kSyncId;
-using firmware::is_lockstep_frame;
 using firmware::make_lockstep_frame;
 
 enum class LockstepStatus : int { ok = 0, timeout = 1, out_of_step = 2, bus_error = 3, plant_failed = 4 };
 
 inline const char* to_string(LockstepStatus s) {
   switch (s) {
-    case LockstepStatus::ok: return "ok";
-    case LockstepStatus::timeout: return "timeout (the other side is silent)";
-    case LockstepStatus::out_of_step: return "out of step (wrong cycle number)";
-    case LockstepStatus::bus_error: return "bus error";
-    case LockstepStatus::plant_failed: return "plant failed (simulation unstable)";
+    case LockstepStatus::ok:
+      return "ok";
+    case LockstepStatus::timeout:
+      return "timeout (the other side is silent)";
+    case LockstepStatus::out_of_step:
+      return "out of step (wrong cycle number)";
+    case LockstepStatus::bus_error:
+      return "bus error";
+    case LockstepStatus::plant_failed:
+      return "plant failed (simulation unstable)";
   }
   return "unknown";
 }

@@ -121,9 +121,14 @@ int main(int argc, char** argv) {
       scenario = next("--scenario");
     } else if (a == "--controller") {
       const std::string k = next("--controller");
-      if (k == "wbc") o.controller = ControllerKind::wbc;
-      else if (k == "pd") o.controller = ControllerKind::joint_pd;
-      else { std::fprintf(stderr, "hqp_sim: unknown controller '%s'\n", k.c_str()); return 2; }
+      if (k == "wbc")
+        o.controller = ControllerKind::wbc;
+      else if (k == "pd")
+        o.controller = ControllerKind::joint_pd;
+      else {
+        std::fprintf(stderr, "hqp_sim: unknown controller '%s'\n", k.c_str());
+        return 2;
+      }
     } else if (a == "--controller-on") {
       o.controller_on = next("--controller-on");
     } else if (a == "--image") {
@@ -139,20 +144,35 @@ int main(int argc, char** argv) {
     } else if (a == "--external-drives") {
       o.external_drives = true;
     } else if (a == "--duration") {
-      if (!parse_double(next("--duration"), &o.duration) || o.duration <= 0) { std::fprintf(stderr, "hqp_sim: bad --duration\n"); return 2; }
+      if (!parse_double(next("--duration"), &o.duration) || o.duration <= 0) {
+        std::fprintf(stderr, "hqp_sim: bad --duration\n");
+        return 2;
+      }
     } else if (a == "--seed") {
       o.seed = std::strtoull(next("--seed"), nullptr, 10);
     } else if (a == "--noise-q") {
-      if (!parse_double(next("--noise-q"), &o.noise_q) || o.noise_q < 0) { std::fprintf(stderr, "hqp_sim: bad --noise-q\n"); return 2; }
+      if (!parse_double(next("--noise-q"), &o.noise_q) || o.noise_q < 0) {
+        std::fprintf(stderr, "hqp_sim: bad --noise-q\n");
+        return 2;
+      }
     } else if (a == "--noise-qd") {
-      if (!parse_double(next("--noise-qd"), &o.noise_qd) || o.noise_qd < 0) { std::fprintf(stderr, "hqp_sim: bad --noise-qd\n"); return 2; }
+      if (!parse_double(next("--noise-qd"), &o.noise_qd) || o.noise_qd < 0) {
+        std::fprintf(stderr, "hqp_sim: bad --noise-qd\n");
+        return 2;
+      }
     } else if (a == "--estimate-base") {
       o.estimate_base = true;
     } else if (a == "--can-bitrate") {
-      if (!parse_double(next("--can-bitrate"), &v) || v < 10000 || v > 8e6) { std::fprintf(stderr, "hqp_sim: bad --can-bitrate\n"); return 2; }
+      if (!parse_double(next("--can-bitrate"), &v) || v < 10000 || v > 8e6) {
+        std::fprintf(stderr, "hqp_sim: bad --can-bitrate\n");
+        return 2;
+      }
       o.can_bitrate = static_cast<std::int64_t>(v);
     } else if (a == "--reply-delay") {
-      if (!parse_double(next("--reply-delay"), &v) || v < 0 || v > 1000) { std::fprintf(stderr, "hqp_sim: bad --reply-delay\n"); return 2; }
+      if (!parse_double(next("--reply-delay"), &v) || v < 0 || v > 1000) {
+        std::fprintf(stderr, "hqp_sim: bad --reply-delay\n");
+        return 2;
+      }
       o.reply_delay_cycles = static_cast<unsigned>(v);
     } else if (a == "--realtime") {
       o.realtime = true;
@@ -177,7 +197,10 @@ int main(int argc, char** argv) {
     } else if (a == "--model") {
       o.model_path = next("--model");
     } else if (a == "--timeout-ms") {
-      if (!parse_double(next("--timeout-ms"), &v) || v < 1) { std::fprintf(stderr, "hqp_sim: bad --timeout-ms\n"); return 2; }
+      if (!parse_double(next("--timeout-ms"), &v) || v < 1) {
+        std::fprintf(stderr, "hqp_sim: bad --timeout-ms\n");
+        return 2;
+      }
       o.wall_timeout_ms = static_cast<std::uint32_t>(v);
     } else {
       std::fprintf(stderr, "hqp_sim: unknown option '%s'\n", a.c_str());

@@ -58,7 +58,8 @@ std::vector<std::string> pil_target_names() { return {"qemu-m7", "qemu-m4f"}; }
 hal::TxStatus SlcanStreamBus::send(const hal::CanFrame& frame) {
   char line[hal::kSlcanMaxLine];
   std::size_t n = 0;
-  if (hal::slcan_encode(frame, line, sizeof(line), &n) != hal::SlcanEncodeStatus::kOk) return hal::TxStatus::kInvalidFrame;
+  if (hal::slcan_encode(frame, line, sizeof(line), &n) != hal::SlcanEncodeStatus::kOk)
+    return hal::TxStatus::kInvalidFrame;
   if (!write_all(fd_, line, n)) return hal::TxStatus::kLinkDown;
   ++counters_.tx_frames;
   return hal::TxStatus::kOk;
@@ -154,9 +155,23 @@ bool QemuController::start(const PilOptions& o, std::string* error) {
       std::string("mode=pil") + (icount ? " wfi=0" : "") + (o.extra_image_args.empty() ? "" : " " + o.extra_image_args);
   // QEMU connects to our socket (client chardev). The step never waits for the UART, so under
   // -icount its instruction count is the same as in the timed replay.
-  std::vector<std::string> args = {o.qemu, "-M", o.target.machine, "-display", "none", "-monitor", "none",
-                                   "-chardev", "socket,id=uart0,path=" + socket_path_, "-serial", "chardev:uart0",
-                                   "-semihosting-config", "enable=on,target=native", "-kernel", image, "-append", append};
+  std::vector<std::string> args = {o.qemu,
+                                   "-M",
+                                   o.target.machine,
+                                   "-display",
+                                   "none",
+                                   "-monitor",
+                                   "none",
+                                   "-chardev",
+                                   "socket,id=uart0,path=" + socket_path_,
+                                   "-serial",
+                                   "chardev:uart0",
+                                   "-semihosting-config",
+                                   "enable=on,target=native",
+                                   "-kernel",
+                                   image,
+                                   "-append",
+                                   append};
   if (icount) args.insert(args.end() - 4, {"-icount", o.icount});
   for (const std::string& a : args) command_ += (command_.empty() ? "" : " ") + a;
   std::vector<char*> argv;

@@ -25,22 +25,22 @@ namespace hqpctl::sim {
 // A named emulated target: "qemu-m7" (mps2-an500, double) or "qemu-m4f" (mps2-an386, float).
 struct PilTarget {
   std::string name;
-  std::string machine;        // QEMU -M
-  std::string image;          // fw_control.elf of that cross build (compiled-in default)
-  std::string description;    // for the summary
+  std::string machine;      // QEMU -M
+  std::string image;        // fw_control.elf of that cross build (compiled-in default)
+  std::string description;  // for the summary
 };
 bool find_pil_target(const std::string& name, PilTarget* out);
 std::vector<std::string> pil_target_names();
 
 struct PilOptions {
   PilTarget target;
-  std::string image;               // empty: target.image
+  std::string image;  // empty: target.image
   std::string qemu = "qemu-system-arm";
   // QEMU -icount, "off" for none. Without it the image's instruction counts are host time, but
   // QEMU runs it faster (-icount re-translates the code around each UART register access); with
   // it the image polls the UART (wfi=0) and QEMU should run with sleep=off (measured fastest).
   std::string icount = "off";
-  std::string extra_image_args;    // appended to the image's -append options ("key=value ...")
+  std::string extra_image_args;            // appended to the image's -append options ("key=value ...")
   std::uint32_t start_timeout_ms = 10000;  // QEMU to connect the UART
 };
 

@@ -27,7 +27,6 @@ class RecordingBus final : public TapBus {
   bool close();
   bool ok() const { return ok_; }
 
-
  private:
   std::FILE* file_ = nullptr;
   firmware::replay::Header header_{};

@@ -73,8 +73,8 @@ bool make_dirs(const std::string& path) {
 }
 
 std::vector<std::string> log_columns(int nj, int nl) {
-  std::vector<std::string> c = {"t", "phase", "faults", "base_x", "base_y", "base_z", "quat_w", "quat_x",
-                                "quat_y", "quat_z", "tilt_deg"};
+  std::vector<std::string> c = {"t",      "phase",  "faults", "base_x", "base_y",  "base_z",
+                                "quat_w", "quat_x", "quat_y", "quat_z", "tilt_deg"};
   for (int j = 0; j < nj; ++j) {
     const std::string s = std::to_string(j);
     for (const char* n : {"q", "qd", "q_des", "qd_des", "kp", "kd", "tau_ff", "tau_meas", "tau"}) c.push_back(n + s);
@@ -317,9 +317,10 @@ int setup_pil(Run& r) {
   }
   if (!r.o.faults.empty() || r.o.external_drives || !r.o.record_path.empty() || !r.o.can_interface.empty() ||
       r.o.controller != ControllerKind::wbc || r.o.scenario.three_legs_at >= 0.0) {
-    s.error = "--controller-on runs the whole-body controller with the robot side in this process: no --fault, "
-              "--external-drives, --record, --can, --controller pd, and no scenario that changes the operator mode "
-              "(the link carries no mode)";
+    s.error =
+        "--controller-on runs the whole-body controller with the robot side in this process: no --fault, "
+        "--external-drives, --record, --can, --controller pd, and no scenario that changes the operator mode "
+        "(the link carries no mode)";
     return 2;
   }
   po.image = r.o.pil_image;
@@ -631,29 +632,29 @@ std::string format_summary(const RunSummary& s) {
   const std::string step_text = s.target_exit >= 0 || !s.target_output.empty()
                                     ? std::string("in the target: instructions per step below")
                                     : std::string(buf);
-  std::snprintf(
-      buf, sizeof(buf),
-      "scenario        %s\n"
-      "controller      %s\n"
-      "bus             %s\n"
-      "simulated       %.3f s in %.3f s wall (%.3gx real time), %lld cycles\n"
-      "                %.3f s CPU (%.3gx real time per CPU second)\n"
-      "max tilt        %.3f deg (after settling)\n"
-      "height error    %.2f mm max (stand height %.4f m, final %.4f m)\n"
-      "contact forces  sum f_z / (m g) = %.3f (mean after settling), max single foot %.1f N\n"
-      "controller step %s\n"
-      "faults seen     %lld%s\n"
-      "fell            %s\n",
-      s.scenario.c_str(), s.controller.c_str(), s.bus.c_str(), s.sim_seconds, s.wall_seconds,
-      s.wall_seconds > 0 ? s.sim_seconds / s.wall_seconds : 0.0, s.cycles, s.cpu_seconds,
-      s.cpu_seconds > 0 ? s.sim_seconds / s.cpu_seconds : 0.0, s.max_tilt_deg, 1e3 * s.max_height_error_m,
-      s.stand_height_m, s.final_height_m, s.mean_vertical_force_ratio, s.max_foot_force_n, step_text.c_str(), s.faults_seen,
-      s.fault_cycle >= 0 ? (std::string(" (drive fault injected at cycle ") + std::to_string(s.fault_cycle) +
-                            ", all drives damping from cycle " + std::to_string(s.damping_cycle) + ": " +
-                            std::to_string(s.damping_cycle - s.fault_cycle) + " cycles)")
-                               .c_str()
-                         : "",
-      s.fell ? "yes" : "no");
+  std::snprintf(buf, sizeof(buf),
+                "scenario        %s\n"
+                "controller      %s\n"
+                "bus             %s\n"
+                "simulated       %.3f s in %.3f s wall (%.3gx real time), %lld cycles\n"
+                "                %.3f s CPU (%.3gx real time per CPU second)\n"
+                "max tilt        %.3f deg (after settling)\n"
+                "height error    %.2f mm max (stand height %.4f m, final %.4f m)\n"
+                "contact forces  sum f_z / (m g) = %.3f (mean after settling), max single foot %.1f N\n"
+                "controller step %s\n"
+                "faults seen     %lld%s\n"
+                "fell            %s\n",
+                s.scenario.c_str(), s.controller.c_str(), s.bus.c_str(), s.sim_seconds, s.wall_seconds,
+                s.wall_seconds > 0 ? s.sim_seconds / s.wall_seconds : 0.0, s.cycles, s.cpu_seconds,
+                s.cpu_seconds > 0 ? s.sim_seconds / s.cpu_seconds : 0.0, s.max_tilt_deg, 1e3 * s.max_height_error_m,
+                s.stand_height_m, s.final_height_m, s.mean_vertical_force_ratio, s.max_foot_force_n, step_text.c_str(),
+                s.faults_seen,
+                s.fault_cycle >= 0 ? (std::string(" (drive fault injected at cycle ") + std::to_string(s.fault_cycle) +
+                                      ", all drives damping from cycle " + std::to_string(s.damping_cycle) + ": " +
+                                      std::to_string(s.damping_cycle - s.fault_cycle) + " cycles)")
+                                         .c_str()
+                                   : "",
+                s.fell ? "yes" : "no");
   std::string r = buf;
   if (s.bus_load.cycles > 0) {
     const BusLoadStats& b = s.bus_load;
@@ -678,24 +679,25 @@ std::string format_summary(const RunSummary& s) {
     r += buf;
   }
   if (s.bus_fault_cycle >= 0 || !s.commands.first_bad.empty() || s.commands.commands > 0) {
-    std::snprintf(buf, sizeof(buf),
-                  "bus faults      first acted in cycle %lld; damping from cycle %lld (%s); every drive damped %s\n"
-                  "                dropped %lld, delayed %lld, duplicated %lld, altered %lld, spoofed %lld, flood %lld,\n"
-                  "                CRC errors %lld (retransmitted), corrupted frames delivered %lld, lost to bus-off %lld,\n"
-                  "                bus-off events %lld, controller TEC/REC max %d/%d, frames left unread %lld\n"
-                  "commands        %lld checked on the robot side: %lld non-finite, %lld over a limit%s%s; %lld saturated;\n"
-                  "                %lld NaN/Inf commands refused by the drivers\n",
-                  s.bus_fault_cycle, s.damping_cycle,
-                  s.damping_cycle >= 0 && s.bus_fault_cycle >= 0
-                      ? ("+" + std::to_string(s.damping_cycle - s.bus_fault_cycle) + " cycles").c_str()
-                      : "-",
-                  s.drives_damped_cycle >= 0 ? ("from cycle " + std::to_string(s.drives_damped_cycle)).c_str()
-                                             : ("never (at most " + std::to_string(s.max_drives_damped) + " of 12)").c_str(),
-                  s.wire.dropped, s.wire.delayed, s.wire.duplicated, s.wire.altered, s.wire.spoofed, s.wire.flood_frames,
-                  s.wire.crc_errors, s.wire.corrupted_delivered, s.wire.lost_bus_off, s.wire.bus_off_events,
-                  s.wire.max_controller_tec, s.wire.max_controller_rec, s.unread_frames, s.commands.commands,
-                  s.commands.non_finite, s.commands.over_limit, s.commands.first_bad.empty() ? "" : ": first ",
-                  s.commands.first_bad.c_str(), s.commands.saturated, s.nonfinite_commands);
+    std::snprintf(
+        buf, sizeof(buf),
+        "bus faults      first acted in cycle %lld; damping from cycle %lld (%s); every drive damped %s\n"
+        "                dropped %lld, delayed %lld, duplicated %lld, altered %lld, spoofed %lld, flood %lld,\n"
+        "                CRC errors %lld (retransmitted), corrupted frames delivered %lld, lost to bus-off %lld,\n"
+        "                bus-off events %lld, controller TEC/REC max %d/%d, frames left unread %lld\n"
+        "commands        %lld checked on the robot side: %lld non-finite, %lld over a limit%s%s; %lld saturated;\n"
+        "                %lld NaN/Inf commands refused by the drivers\n",
+        s.bus_fault_cycle, s.damping_cycle,
+        s.damping_cycle >= 0 && s.bus_fault_cycle >= 0
+            ? ("+" + std::to_string(s.damping_cycle - s.bus_fault_cycle) + " cycles").c_str()
+            : "-",
+        s.drives_damped_cycle >= 0 ? ("from cycle " + std::to_string(s.drives_damped_cycle)).c_str()
+                                   : ("never (at most " + std::to_string(s.max_drives_damped) + " of 12)").c_str(),
+        s.wire.dropped, s.wire.delayed, s.wire.duplicated, s.wire.altered, s.wire.spoofed, s.wire.flood_frames,
+        s.wire.crc_errors, s.wire.corrupted_delivered, s.wire.lost_bus_off, s.wire.bus_off_events,
+        s.wire.max_controller_tec, s.wire.max_controller_rec, s.unread_frames, s.commands.commands,
+        s.commands.non_finite, s.commands.over_limit, s.commands.first_bad.empty() ? "" : ": first ",
+        s.commands.first_bad.c_str(), s.commands.saturated, s.nonfinite_commands);
     r += buf;
   }
   if (!s.target_output.empty()) {
@@ -712,7 +714,8 @@ std::string format_summary(const RunSummary& s) {
   r += std::string("result          ") + (s.completed ? "completed" : "FAILED: ") + s.error + "\n";
   if (!s.csv_path.empty()) r += "log             " + s.csv_path + "\n";
   if (!s.png_path.empty()) r += "plot            " + s.png_path + "\n";
-  if (!s.frames_path.empty()) r += "frames          " + s.frames_path + " (6 snapshots, left to right, top to bottom)\n";
+  if (!s.frames_path.empty())
+    r += "frames          " + s.frames_path + " (6 snapshots, left to right, top to bottom)\n";
   return r;
 }
 

@@ -24,7 +24,8 @@ std::vector<Scenario> all_scenarios() {
   {
     Scenario s;
     s.name = "push";
-    s.description = "standing; lateral pushes of 80 N for 0.1 s (8 N s, 0.58 m/s on 13.7 kg) at 1.0 s (+y) and 2.0 s (-y)";
+    s.description =
+        "standing; lateral pushes of 80 N for 0.1 s (8 N s, 0.58 m/s on 13.7 kg) at 1.0 s (+y) and 2.0 s (-y)";
     s.duration = 3.0;
     s.settle_time = 0.5;
     s.pushes.push_back({1.0, 0.1, {0.0, 80.0, 0.0}});
@@ -45,7 +46,9 @@ std::vector<Scenario> all_scenarios() {
   {
     Scenario s;
     s.name = "drive-fault";
-    s.description = "standing; at 1.0 s the FR knee drive stops answering: all drives damp for 0.2 s, then disable (the robot sits down)";
+    s.description =
+        "standing; at 1.0 s the FR knee drive stops answering: all drives damp for 0.2 s, then disable (the robot sits "
+        "down)";
     s.duration = 2.0;
     s.settle_time = 0.5;
     s.fault_at = 1.0;

@@ -38,11 +38,16 @@ struct SocketPair {
 
 const char* open_error(hal::SocketCanOpenStatus s) {
   switch (s) {
-    case hal::SocketCanOpenStatus::kOk: return "ok";
-    case hal::SocketCanOpenStatus::kNoCanSupport: return "this kernel has no CAN (see README: the UML route)";
-    case hal::SocketCanOpenStatus::kNoSuchInterface: return "no such interface";
-    case hal::SocketCanOpenStatus::kBadArgument: return "bad interface name";
-    case hal::SocketCanOpenStatus::kSocketError: return "socket error";
+    case hal::SocketCanOpenStatus::kOk:
+      return "ok";
+    case hal::SocketCanOpenStatus::kNoCanSupport:
+      return "this kernel has no CAN (see README: the UML route)";
+    case hal::SocketCanOpenStatus::kNoSuchInterface:
+      return "no such interface";
+    case hal::SocketCanOpenStatus::kBadArgument:
+      return "bad interface name";
+    case hal::SocketCanOpenStatus::kSocketError:
+      return "socket error";
   }
   return "unknown";
 }
@@ -79,7 +84,9 @@ bool open_sim_buses(const std::string& interface, bool with_robot, SimBuses* out
     return true;
   }
   auto p = std::make_shared<SocketPair>();
-  if (!open_socket(p->controller, interface, kControllerFilters, sizeof(kControllerFilters) / sizeof(kControllerFilters[0]), error)) return false;
+  if (!open_socket(p->controller, interface, kControllerFilters,
+                   sizeof(kControllerFilters) / sizeof(kControllerFilters[0]), error))
+    return false;
   if (with_robot && !open_socket(p->robot, interface, kRobotFilters, 2, error)) return false;
   out->controller = &p->controller;
   out->robot = with_robot ? &p->robot : nullptr;

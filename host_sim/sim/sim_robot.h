@@ -22,10 +22,10 @@ namespace hqpctl::sim {
 
 struct SimRobotOptions {
   std::uint64_t seed = 1;
-  double noise_q = 0.0;   // rad, std of the reported position (encoder noise)
-  double noise_qd = 0.0;  // rad/s, std of the reported velocity
-  std::uint32_t reply_can_id = 0;   // MIT master id
-  std::uint32_t first_motor_id = 1; // joint i has motor id first_motor_id + i
+  double noise_q = 0.0;              // rad, std of the reported position (encoder noise)
+  double noise_qd = 0.0;             // rad/s, std of the reported velocity
+  std::uint32_t reply_can_id = 0;    // MIT master id
+  std::uint32_t first_motor_id = 1;  // joint i has motor id first_motor_id + i
   std::uint32_t imu_base_id = 0x090;
   // Extra latency of the drives' replies, in control cycles: a reply to the command of cycle k
   // reaches the bus in cycle k + reply_delay_cycles (a slow or congested bus). 0 = at once.
@@ -37,8 +37,8 @@ struct SimRobotOptions {
   bool imu_sensor = false;
   std::uint32_t imu_sensor_base_id = 0x0A0;
   std::array<double, 3> gyro_bias{0.004, -0.003, 0.002};  // rad/s
-  double gyro_noise = 2e-3;                                // rad/s, per sample
-  double accel_noise = 0.05;                               // m/s^2, per sample
+  double gyro_noise = 2e-3;                               // rad/s, per sample
+  double accel_noise = 0.05;                              // m/s^2, per sample
 };
 
 // Drives of the bundled quadruped: AK80-6 V2 on the hips; on the knees the AK80-6 V2 behind a

@@ -90,8 +90,7 @@ TEST(Assert, HqpLevelIndexOutOfRangeIsCaught) {
 TEST(Assert, ModelNodeIndexOutOfRangeIsCaught) {
   (void)g_model.node(model::robots::Quadruped::kNumNodes - 1);
   LONGS_EQUAL(0, g_calls);
-  CHECK_CAUGHT((void)g_model.node(model::robots::Quadruped::kNumNodes), "core/model/model.h",
-               "i < kNumNodes");
+  CHECK_CAUGHT((void)g_model.node(model::robots::Quadruped::kNumNodes), "core/model/model.h", "i < kNumNodes");
   CHECK_CAUGHT((void)g_model.frame(-1), "core/model/model.h", "i >= 0");
 }
 

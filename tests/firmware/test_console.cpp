@@ -40,7 +40,13 @@ std::string printf_e(double v, int digits) {
 TEST_GROUP(FirmwareConsole){};
 
 TEST(FirmwareConsole, IntegersMatchPrintf) {
-  const std::int64_t values[] = {0, 1, -1, 9, 10, 42, -1234567890123LL,
+  const std::int64_t values[] = {0,
+                                 1,
+                                 -1,
+                                 9,
+                                 10,
+                                 42,
+                                 -1234567890123LL,
                                  std::numeric_limits<std::int64_t>::max(),
                                  std::numeric_limits<std::int64_t>::min()};
   for (std::int64_t v : values) {
@@ -50,9 +56,8 @@ TEST(FirmwareConsole, IntegersMatchPrintf) {
   }
   char expected[32];
   std::snprintf(expected, sizeof expected, "%" PRIu64, std::numeric_limits<std::uint64_t>::max());
-  STRCMP_EQUAL(expected, format([](Console& c) {
-                 c.unsigned_integer(std::numeric_limits<std::uint64_t>::max());
-               }).c_str());
+  STRCMP_EQUAL(expected,
+               format([](Console& c) { c.unsigned_integer(std::numeric_limits<std::uint64_t>::max()); }).c_str());
 }
 
 TEST(FirmwareConsole, HexMatchesPrintf) {
@@ -65,12 +70,11 @@ TEST(FirmwareConsole, HexMatchesPrintf) {
 }
 
 TEST(FirmwareConsole, ShortDecimalsMatchPrintfExactly) {
-  const double values[] = {0.0, 1.0, -1.0, 0.25, 1.5, -10.625, 3.375, 100.0, 1e20, -1e-20,
-                           2398.4159, 749250.0, 0.5, 12345.0};
+  const double values[] = {0.0,   1.0,  -1.0,   0.25,      1.5,      -10.625, 3.375,
+                           100.0, 1e20, -1e-20, 2398.4159, 749250.0, 0.5,     12345.0};
   for (double v : values) {
     for (int digits : {8, 12}) {  // more digits than any of the values has: no rounding ties
-      STRCMP_EQUAL(printf_e(v, digits).c_str(),
-                   format([&](Console& c) { c.scalar(v, digits); }).c_str());
+      STRCMP_EQUAL(printf_e(v, digits).c_str(), format([&](Console& c) { c.scalar(v, digits); }).c_str());
     }
   }
   STRCMP_EQUAL(printf_e(0.25, 8).c_str(), format([](Console& c) { c.scalar(0.25f, 8); }).c_str());

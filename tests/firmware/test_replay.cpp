@@ -43,7 +43,7 @@ CanFrame enter_motor_mode(std::uint32_t id) {
 
 }  // namespace
 
-TEST_GROUP(ReplayFormat) {};
+TEST_GROUP(ReplayFormat){};
 
 TEST(ReplayFormat, HeaderBytesAreTheDocumentedLayout) {
   replay::Header h;

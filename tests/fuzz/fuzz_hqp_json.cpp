@@ -22,7 +22,6 @@ using nlohmann::json;
 
 namespace tools = hqpctl::tools;
 
-
 namespace {
 
 tools::HostHqpStack g_stack;  // large: static storage

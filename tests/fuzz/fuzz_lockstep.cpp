@@ -140,7 +140,8 @@ struct Reference {
     int expect_reads = 0;
     for (int i = 0; !done; ++i) {
       ++expect_reads;
-      const ScriptBus::Item next = i < inner.size() ? inner.at(i) : ScriptBus::Item{hal::CanFrame{}, hal::RxStatus::kTimeout};
+      const ScriptBus::Item next =
+          i < inner.size() ? inner.at(i) : ScriptBus::Item{hal::CanFrame{}, hal::RxStatus::kTimeout};
       std::uint32_t k = 0;
       if (next.s != hal::RxStatus::kOk) {
         status = next.s == hal::RxStatus::kTimeout ? sim::LockstepStatus::timeout : sim::LockstepStatus::bus_error;
@@ -184,8 +185,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       case 2:
         inner.push(hal::CanFrame{}, (in.u8() & 1u) ? hal::RxStatus::kIoError : hal::RxStatus::kLinkDown);
         break;
-      case 3: ref.receive(inner, bus); break;
-      case 4: ref.end_cycle(inner, bus); break;
+      case 3:
+        ref.receive(inner, bus);
+        break;
+      case 4:
+        ref.end_cycle(inner, bus);
+        break;
       case 5:
         ref.now = static_cast<std::int64_t>(in.u32()) * 1000;
         bus.set_time_ns(ref.now);

@@ -41,11 +41,16 @@ MitLimits read_limits(Reader& in, bool& configured) {
     return model < 5 ? mit_limits_for(static_cast<MitDriveModel>(model)) : MitLimits{};
   }
   MitLimits l;
-  l.p_min = in.f32(); l.p_max = in.f32();
-  l.v_min = in.f32(); l.v_max = in.f32();
-  l.kp_min = in.f32(); l.kp_max = in.f32();
-  l.kd_min = in.f32(); l.kd_max = in.f32();
-  l.t_min = in.f32(); l.t_max = in.f32();
+  l.p_min = in.f32();
+  l.p_max = in.f32();
+  l.v_min = in.f32();
+  l.v_max = in.f32();
+  l.kp_min = in.f32();
+  l.kp_max = in.f32();
+  l.kd_min = in.f32();
+  l.kd_max = in.f32();
+  l.t_min = in.f32();
+  l.t_max = in.f32();
   l.temperature_offset_c = in.f32();
   return l;
 }
@@ -84,7 +89,8 @@ void check_code(float x, std::uint32_t u, const Field& f) {
                  static_cast<double>(x), static_cast<double>(f.lo), static_cast<double>(f.hi));
   FUZZ_CHECK(in_range(x, f));
   const double ref = static_cast<double>(f.lo) + static_cast<double>(u) *
-                     (static_cast<double>(f.hi) - static_cast<double>(f.lo)) / static_cast<double>((1u << f.bits) - 1u);
+                                                     (static_cast<double>(f.hi) - static_cast<double>(f.lo)) /
+                                                     static_cast<double>((1u << f.bits) - 1u);
   // float rounding: relative to the range's magnitude, and a few subnormal steps
   const double tol = 1e-6 * (std::fabs(static_cast<double>(f.lo)) + std::fabs(static_cast<double>(f.hi))) + 1e-43;
   if (!(std::fabs(static_cast<double>(x) - ref) <= tol))
@@ -100,7 +106,9 @@ bool is_special(const CanFrame& f) {
   return f.data[7] >= 0xFC && f.data[7] <= 0xFE;
 }
 
-bool bad_flags(const CanFrame& f) { return (f.flags & (CanFrame::kExtended | CanFrame::kRemote | CanFrame::kError)) != 0; }
+bool bad_flags(const CanFrame& f) {
+  return (f.flags & (CanFrame::kExtended | CanFrame::kRemote | CanFrame::kError)) != 0;
+}
 
 void command_fields(const MitLimits& l, Field out[5]) {
   out[0] = {l.p_min, l.p_max, 16};
@@ -116,20 +124,25 @@ void decode_command(Reader& in, const MitLimits& l, bool configured) {
   c.q_des = 1234.5f;  // sentinel: a rejection must not write
   const MitDecodeStatus s = decode_mit_command(l, f, c);
   MitDecodeStatus want = MitDecodeStatus::kOk;
-  if (!mit_limits_valid(l)) want = MitDecodeStatus::kBadLimits;
-  else if (bad_flags(f)) want = MitDecodeStatus::kMalformed;
-  else if (f.len < 8) want = MitDecodeStatus::kShort;
-  else if (f.len > 8) want = MitDecodeStatus::kLong;
-  else if (is_special(f)) want = MitDecodeStatus::kSpecial;
+  if (!mit_limits_valid(l))
+    want = MitDecodeStatus::kBadLimits;
+  else if (bad_flags(f))
+    want = MitDecodeStatus::kMalformed;
+  else if (f.len < 8)
+    want = MitDecodeStatus::kShort;
+  else if (f.len > 8)
+    want = MitDecodeStatus::kLong;
+  else if (is_special(f))
+    want = MitDecodeStatus::kSpecial;
   FUZZ_CHECK(s == want);
   if (s != MitDecodeStatus::kOk) {
     FUZZ_CHECK(c.q_des == 1234.5f);
     return;
   }
   const std::uint8_t* d = f.data;
-  const std::uint32_t codes[5] = {
-      (static_cast<std::uint32_t>(d[0]) << 8) | d[1], (static_cast<std::uint32_t>(d[2]) << 4) | (d[3] >> 4),
-      ((d[3] & 0xFu) << 8) | d[4], (static_cast<std::uint32_t>(d[5]) << 4) | (d[6] >> 4), ((d[6] & 0xFu) << 8) | d[7]};
+  const std::uint32_t codes[5] = {(static_cast<std::uint32_t>(d[0]) << 8) | d[1],
+                                  (static_cast<std::uint32_t>(d[2]) << 4) | (d[3] >> 4), ((d[3] & 0xFu) << 8) | d[4],
+                                  (static_cast<std::uint32_t>(d[5]) << 4) | (d[6] >> 4), ((d[6] & 0xFu) << 8) | d[7]};
   Field fields[5];
   command_fields(l, fields);
   const float vals[5] = {c.q_des, c.qd_des, c.kp, c.kd, c.tau_ff};
@@ -147,11 +160,16 @@ void decode_reply(Reader& in, const MitLimits& l, bool configured) {
   r.q = 1234.5f;
   const MitDecodeStatus s = decode_mit_reply(l, expected_id, f, r);
   MitDecodeStatus want = MitDecodeStatus::kOk;
-  if (!mit_limits_valid(l)) want = MitDecodeStatus::kBadLimits;
-  else if (bad_flags(f)) want = MitDecodeStatus::kMalformed;
-  else if (f.len < 6) want = MitDecodeStatus::kShort;
-  else if (f.len != 6 && f.len != 8) want = MitDecodeStatus::kLong;
-  else if (f.data[0] != expected_id) want = MitDecodeStatus::kWrongId;
+  if (!mit_limits_valid(l))
+    want = MitDecodeStatus::kBadLimits;
+  else if (bad_flags(f))
+    want = MitDecodeStatus::kMalformed;
+  else if (f.len < 6)
+    want = MitDecodeStatus::kShort;
+  else if (f.len != 6 && f.len != 8)
+    want = MitDecodeStatus::kLong;
+  else if (f.data[0] != expected_id)
+    want = MitDecodeStatus::kWrongId;
   FUZZ_CHECK(s == want);
   if (s != MitDecodeStatus::kOk) {
     FUZZ_CHECK(r.q == 1234.5f);
@@ -195,7 +213,11 @@ bool outside(float x, const Field& f) { return x < f.lo || x > f.hi; }
 void encode_command(Reader& in, const MitLimits& l) {
   const std::uint32_t id = in.u32() & CanFrame::kStandardIdMask;
   JointCommand c;
-  c.q_des = in.f32(); c.qd_des = in.f32(); c.kp = in.f32(); c.kd = in.f32(); c.tau_ff = in.f32();
+  c.q_des = in.f32();
+  c.qd_des = in.f32();
+  c.kp = in.f32();
+  c.kd = in.f32();
+  c.tau_ff = in.f32();
   CanFrame f;
   f.len = 3;  // sentinel
   const MitEncodeStatus s = encode_mit_command(l, id, c, f);
@@ -218,26 +240,31 @@ void encode_command(Reader& in, const MitLimits& l) {
   bool out_of_range = false;
   for (int i = 0; i < 5; ++i) out_of_range = out_of_range || outside(x[i], fields[i]);
   const MitCommandCodes codes = unpack_mit_command_codes(f);
-  const bool special_avoided = codes.p == 0xFFFFu && codes.v == 0xFFFu && codes.kp == 0xFFFu &&
-                               codes.kd == 0xFFFu && codes.t == 0xFFBu;
+  const bool special_avoided =
+      codes.p == 0xFFFFu && codes.v == 0xFFFu && codes.kp == 0xFFFu && codes.kd == 0xFFFu && codes.t == 0xFFBu;
   for (int i = 0; i < 4; ++i) check_quantized(got[i], x[i], fields[i]);
   if (!special_avoided) check_quantized(got[4], x[4], fields[4]);
-  if (!special_avoided) FUZZ_CHECK((s == MitEncodeStatus::kClamped) == out_of_range);
-  else FUZZ_CHECK(s == MitEncodeStatus::kClamped);
+  if (!special_avoided)
+    FUZZ_CHECK((s == MitEncodeStatus::kClamped) == out_of_range);
+  else
+    FUZZ_CHECK(s == MitEncodeStatus::kClamped);
 }
 
 void encode_reply(Reader& in, const MitLimits& l) {
   const std::uint32_t id = in.u32() & CanFrame::kStandardIdMask;
   MitReply r;
   r.motor_id = in.u8();
-  r.q = in.f32(); r.qd = in.f32(); r.tau = in.f32(); r.temperature_c = in.f32();
+  r.q = in.f32();
+  r.qd = in.f32();
+  r.tau = in.f32();
+  r.temperature_c = in.f32();
   r.error_code = in.u8();
   const bool extras = (in.u8() & 1u) != 0;
   CanFrame f;
   f.len = 3;
   const MitEncodeStatus s = encode_mit_reply(l, id, r, extras, f);
-  const bool finite = std::isfinite(r.q) && std::isfinite(r.qd) && std::isfinite(r.tau) &&
-                      (!extras || std::isfinite(r.temperature_c));
+  const bool finite =
+      std::isfinite(r.q) && std::isfinite(r.qd) && std::isfinite(r.tau) && (!extras || std::isfinite(r.temperature_c));
   if (!mit_limits_valid(l) || !finite) {
     FUZZ_CHECK(s == (!mit_limits_valid(l) ? MitEncodeStatus::kBadLimits : MitEncodeStatus::kNonFinite));
     FUZZ_CHECK(f.len == 3);
@@ -287,8 +314,7 @@ void driver(Reader& in, const MitLimits& l) {
       FUZZ_CHECK(drv.state().replies == before);
     }
     const JointState& st = drv.state();
-    FUZZ_CHECK(std::isfinite(st.q) && std::isfinite(st.qd) && std::isfinite(st.tau) &&
-               std::isfinite(st.temperature_c));
+    FUZZ_CHECK(std::isfinite(st.q) && std::isfinite(st.qd) && std::isfinite(st.tau) && std::isfinite(st.temperature_c));
   }
 }
 
@@ -318,12 +344,23 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!configured && known_finding_mit1(l)) return 0;
 #endif
   switch (mode) {
-    case Mode::kDecodeCommand: decode_command(in, l, configured); break;
-    case Mode::kDecodeReply: decode_reply(in, l, configured); break;
-    case Mode::kEncodeCommand: encode_command(in, l); break;
-    case Mode::kEncodeReply: encode_reply(in, l); break;
-    case Mode::kDriver: driver(in, l); break;
-    case Mode::kCount: break;
+    case Mode::kDecodeCommand:
+      decode_command(in, l, configured);
+      break;
+    case Mode::kDecodeReply:
+      decode_reply(in, l, configured);
+      break;
+    case Mode::kEncodeCommand:
+      encode_command(in, l);
+      break;
+    case Mode::kEncodeReply:
+      encode_reply(in, l);
+      break;
+    case Mode::kDriver:
+      driver(in, l);
+      break;
+    case Mode::kCount:
+      break;
   }
   return 0;
 }

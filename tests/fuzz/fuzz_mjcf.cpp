@@ -70,11 +70,20 @@ void check_tree(const mjModel* m, const tools::MjcfDescription& d) {
     const tools::MjcfNode& n = d.nodes[i];
     FUZZ_CHECK(n.parent >= -1 && n.parent < static_cast<int>(i));
     int nq = 0, nv = 0;
-    if (n.joint == "kFree") { nq = 7; nv = 6; FUZZ_CHECK(n.parent == -1); }
-    else if (n.joint == "kRevolute" || n.joint == "kPrismatic") { nq = 1; nv = 1; FUZZ_CHECK(std::fabs(norm(n.axis, 3) - 1.0) < 1e-9); }
-    else FUZZ_CHECK(n.joint == "kFixed");
-    if (nq == 0) FUZZ_CHECK(n.iq == -1 && n.iv == -1);
-    else FUZZ_CHECK(n.iq >= 0 && n.iq + nq <= d.nq && n.iv >= 0 && n.iv + nv <= d.nv);
+    if (n.joint == "kFree") {
+      nq = 7;
+      nv = 6;
+      FUZZ_CHECK(n.parent == -1);
+    } else if (n.joint == "kRevolute" || n.joint == "kPrismatic") {
+      nq = 1;
+      nv = 1;
+      FUZZ_CHECK(std::fabs(norm(n.axis, 3) - 1.0) < 1e-9);
+    } else
+      FUZZ_CHECK(n.joint == "kFixed");
+    if (nq == 0)
+      FUZZ_CHECK(n.iq == -1 && n.iv == -1);
+    else
+      FUZZ_CHECK(n.iq >= 0 && n.iq + nq <= d.nq && n.iv >= 0 && n.iv + nv <= d.nv);
     FUZZ_CHECK(finite3(n.axis, 3) && finite3(n.pos, 3) && finite3(n.quat, 4) && finite3(n.com, 3) &&
                finite3(n.inertia, 6) && std::isfinite(n.mass));
     FUZZ_CHECK(std::fabs(norm(n.quat, 4) - 1.0) < 1e-9);
@@ -131,7 +140,10 @@ void literals(const std::string& t, std::vector<std::string>& out, std::string& 
       const char ch = t[i];
       FUZZ_CHECK(ch != '\n' && static_cast<unsigned char>(ch) >= 0x20 && ch != 0x7F);  // raw control chars
       if (ch == '"') break;
-      if (ch != '\\') { s += ch; continue; }
+      if (ch != '\\') {
+        s += ch;
+        continue;
+      }
       ++i;
       FUZZ_CHECK(i < t.size());
       if (t[i] >= '0' && t[i] <= '7') {
@@ -162,7 +174,10 @@ void check_header(const tools::MjcfDescription& d) {
   // printf's spellings of non-finite values, as whole tokens (identifiers may contain them)
   auto ident = [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'; };
   for (size_t p = 0; p < code.size();) {
-    if (!ident(code[p])) { ++p; continue; }
+    if (!ident(code[p])) {
+      ++p;
+      continue;
+    }
     size_t e = p;
     while (e < code.size() && ident(code[e])) ++e;
     const std::string tok = code.substr(p, e - p);

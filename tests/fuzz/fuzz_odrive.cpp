@@ -76,22 +76,28 @@ void decode(Reader& in) {
     od::EncoderEstimates e{7.0f, 7.0f};
     const bool ok = od::decode_encoder_estimates(f, e);
     FUZZ_CHECK(ok == (form_ok(f, od::Cmd::kEncoderEstimates, 8) && finite));
-    if (ok) FUZZ_CHECK(same_bits(e.pos_turns, a) && same_bits(e.vel_turns_s, b));
-    else FUZZ_CHECK(e.pos_turns == 7.0f && e.vel_turns_s == 7.0f);
+    if (ok)
+      FUZZ_CHECK(same_bits(e.pos_turns, a) && same_bits(e.vel_turns_s, b));
+    else
+      FUZZ_CHECK(e.pos_turns == 7.0f && e.vel_turns_s == 7.0f);
   }
   {
     od::Torques t{7.0f, 7.0f};
     const bool ok = od::decode_torques(f, t);
     FUZZ_CHECK(ok == (form_ok(f, od::Cmd::kGetTorques, 8) && finite));
-    if (ok) FUZZ_CHECK(same_bits(t.target, a) && same_bits(t.estimate, b));
-    else FUZZ_CHECK(t.target == 7.0f && t.estimate == 7.0f);
+    if (ok)
+      FUZZ_CHECK(same_bits(t.target, a) && same_bits(t.estimate, b));
+    else
+      FUZZ_CHECK(t.target == 7.0f && t.estimate == 7.0f);
   }
   {
     od::Temperatures t{7.0f, 7.0f};
     const bool ok = od::decode_temperatures(f, t);
     FUZZ_CHECK(ok == (form_ok(f, od::Cmd::kGetTemperature, 8) && finite));
-    if (ok) FUZZ_CHECK(same_bits(t.fet_c, a) && same_bits(t.motor_c, b));
-    else FUZZ_CHECK(t.fet_c == 7.0f && t.motor_c == 7.0f);
+    if (ok)
+      FUZZ_CHECK(same_bits(t.fet_c, a) && same_bits(t.motor_c, b));
+    else
+      FUZZ_CHECK(t.fet_c == 7.0f && t.motor_c == 7.0f);
   }
 }
 
@@ -119,14 +125,18 @@ void encode(Reader& in) {
   f.len = 3;  // sentinel
   bool ok = od::set_input_torque(node, x, f);
   FUZZ_CHECK(ok == std::isfinite(x));
-  if (ok) FUZZ_CHECK(f.id == (id_base | 0x0Eu) && f.len == 4 && f.flags == 0 && same_bits(ref_f32(f.data), x));
-  else FUZZ_CHECK(f.len == 3);
+  if (ok)
+    FUZZ_CHECK(f.id == (id_base | 0x0Eu) && f.len == 4 && f.flags == 0 && same_bits(ref_f32(f.data), x));
+  else
+    FUZZ_CHECK(f.len == 3);
   f = CanFrame{};
   f.len = 3;
   ok = od::set_absolute_position(node, x, f);
   FUZZ_CHECK(ok == std::isfinite(x));
-  if (ok) FUZZ_CHECK(f.id == (id_base | 0x19u) && f.len == 4 && same_bits(ref_f32(f.data), x));
-  else FUZZ_CHECK(f.len == 3);
+  if (ok)
+    FUZZ_CHECK(f.id == (id_base | 0x19u) && f.len == 4 && same_bits(ref_f32(f.data), x));
+  else
+    FUZZ_CHECK(f.len == 3);
   f = CanFrame{};
   f.len = 3;
   ok = od::set_input_pos(node, x, y, z, f);
@@ -197,10 +207,17 @@ void driver(Reader& in) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   Reader in(data, size);
   switch (static_cast<Mode>(in.u8() % static_cast<std::uint8_t>(Mode::kCount))) {
-    case Mode::kDecode: decode(in); break;
-    case Mode::kEncode: encode(in); break;
-    case Mode::kDriver: driver(in); break;
-    case Mode::kCount: break;
+    case Mode::kDecode:
+      decode(in);
+      break;
+    case Mode::kEncode:
+      encode(in);
+      break;
+    case Mode::kDriver:
+      driver(in);
+      break;
+    case Mode::kCount:
+      break;
   }
   return 0;
 }

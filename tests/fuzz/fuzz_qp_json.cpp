@@ -22,7 +22,9 @@ namespace {
 
 tools::HostQpProblem g_problem;  // large: static storage
 
-double at(const json& doc, const char* key, int i, int j) { return doc.at(key).at(static_cast<size_t>(i)).at(static_cast<size_t>(j)).get<double>(); }
+double at(const json& doc, const char* key, int i, int j) {
+  return doc.at(key).at(static_cast<size_t>(i)).at(static_cast<size_t>(j)).get<double>();
+}
 double at(const json& doc, const char* key, int i) { return doc.at(key).at(static_cast<size_t>(i)).get<double>(); }
 
 void check(const json& doc, const tools::QpLoaded& L) {

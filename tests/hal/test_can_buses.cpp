@@ -91,16 +91,16 @@ TEST(LoopbackBus, FiltersUseSocketCanSemantics) {
   LoopbackBus<8> tx(hub), rx(hub);
   const CanFilter filters[] = {{0x140, 0x7F0, false}, {0x1ABCDE00, 0x1FFFFF00, true}};
   rx.set_filters(CanFilterList{filters, 2});
-  tx.send(numbered(0x141, 1));    // passes 0x14x
-  tx.send(numbered(0x151, 2));    // rejected
+  tx.send(numbered(0x141, 1));  // passes 0x14x
+  tx.send(numbered(0x151, 2));  // rejected
   CanFrame ext = numbered(0x1ABCDE42, 3);
   ext.flags = CanFrame::kExtended;
-  tx.send(ext);                   // passes extended filter
+  tx.send(ext);  // passes extended filter
   CanFrame std_same = numbered(0x142, 4);
-  tx.send(std_same);              // passes
+  tx.send(std_same);  // passes
   CanFrame ext_low = numbered(0x141, 5);
   ext_low.flags = CanFrame::kExtended;
-  tx.send(ext_low);               // extended 0x141: the standard filter must not match it
+  tx.send(ext_low);  // extended 0x141: the standard filter must not match it
   LONGS_EQUAL(3, rx.pending());
   LONGS_EQUAL(2, rx.counters().rx_filtered);
 }

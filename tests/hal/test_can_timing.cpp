@@ -22,14 +22,14 @@ int exact_bits_standard(std::uint32_t id, const std::uint8_t* data, int n) {
   auto put = [&b](std::uint32_t v, int bits) {
     for (int i = bits - 1; i >= 0; --i) b.push_back(static_cast<int>((v >> i) & 1u));
   };
-  put(0, 1);                                        // SOF
+  put(0, 1);  // SOF
   put(id, 11);
-  put(0, 1);                                        // RTR (data frame)
-  put(0, 1);                                        // IDE
-  put(0, 1);                                        // r0
-  put(static_cast<std::uint32_t>(n), 4);            // DLC
+  put(0, 1);                              // RTR (data frame)
+  put(0, 1);                              // IDE
+  put(0, 1);                              // r0
+  put(static_cast<std::uint32_t>(n), 4);  // DLC
   for (int i = 0; i < n; ++i) put(data[i], 8);
-  std::uint32_t crc = 0;                            // CRC-15/CAN over SOF .. data
+  std::uint32_t crc = 0;  // CRC-15/CAN over SOF .. data
   for (int bit : b) {
     const std::uint32_t next = static_cast<std::uint32_t>(bit) ^ ((crc >> 14) & 1u);
     crc = (crc << 1) & 0x7FFFu;
@@ -69,8 +69,8 @@ TEST(CanTiming, FrameLengthsAreTheStandardsCounts) {
   LONGS_EQUAL(111, can_frame_bits_best(false, false, 8));
   LONGS_EQUAL(115, can_frame_bits_worst(false, false, 6));  // an MIT reply: 47 + 48 + 20
   LONGS_EQUAL(55, can_frame_bits_worst(false, false, 0));
-  LONGS_EQUAL(55, can_frame_bits_worst(false, true, 8));    // a remote frame carries no data
-  LONGS_EQUAL(160, can_frame_bits_worst(true, false, 8));   // 67 + 64 + floor(117 / 4)
+  LONGS_EQUAL(55, can_frame_bits_worst(false, true, 8));   // a remote frame carries no data
+  LONGS_EQUAL(160, can_frame_bits_worst(true, false, 8));  // 67 + 64 + floor(117 / 4)
   LONGS_EQUAL(131, can_frame_bits_best(true, false, 8));
 }
 

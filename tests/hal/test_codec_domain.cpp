@@ -29,14 +29,8 @@ struct Range {
 // Valid ranges from ordinary to extreme: the widest with a finite width, one float step, a
 // subnormal width, a huge offset.
 const Range kRanges[] = {
-    {-12.5f, 12.5f},
-    {0.0f, 500.0f},
-    {-1.5e38f, 1.5e38f},
-    {-FLT_MAX / 2.0f, FLT_MAX / 2.0f},
-    {1.0f, 1.00000012f},
-    {0.0f, 1e-40f},
-    {1e30f, 1.000001e30f},
-    {-FLT_MAX, -FLT_MAX / 2.0f},
+    {-12.5f, 12.5f},     {0.0f, 500.0f}, {-1.5e38f, 1.5e38f},   {-FLT_MAX / 2.0f, FLT_MAX / 2.0f},
+    {1.0f, 1.00000012f}, {0.0f, 1e-40f}, {1e30f, 1.000001e30f}, {-FLT_MAX, -FLT_MAX / 2.0f},
 };
 const unsigned kBits[] = {1u, 12u, 16u};
 
@@ -53,9 +47,21 @@ double reference_code(double x, double min, double max, unsigned bits) {
 }
 
 std::vector<float> probe_inputs(const Range& r) {
-  std::vector<float> v = {kNan, -kInf, kInf, -FLT_MAX, FLT_MAX, -1e38f, 1e38f, 0.0f, -0.0f,
-                          std::numeric_limits<float>::denorm_min(), r.min, r.max,
-                          std::nextafter(r.min, kInf), std::nextafter(r.max, -kInf), std::nextafter(r.min, -kInf),
+  std::vector<float> v = {kNan,
+                          -kInf,
+                          kInf,
+                          -FLT_MAX,
+                          FLT_MAX,
+                          -1e38f,
+                          1e38f,
+                          0.0f,
+                          -0.0f,
+                          std::numeric_limits<float>::denorm_min(),
+                          r.min,
+                          r.max,
+                          std::nextafter(r.min, kInf),
+                          std::nextafter(r.max, -kInf),
+                          std::nextafter(r.min, -kInf),
                           std::nextafter(r.max, kInf)};
   for (int i = 0; i <= 1000; ++i) v.push_back(sweep(r, i));
   return v;
@@ -125,10 +131,11 @@ TEST(CodecDomain, ScalingHelpersOutsideTheirDomainReturnZero) {
     LONGS_EQUAL(0, mit_float_to_uint(kInf, -2.0f, 2.0f, bits));
     DOUBLES_EQUAL(0.0, mit_uint_to_float(5, -2.0f, 2.0f, bits), 0.0);
   }
-  const Range bad[] = {{kNan, 1.0f}, {0.0f, kNan}, {-kInf, 1.0f}, {0.0f, kInf}, {1.0f, 1.0f},
-                       {2.0f, 1.0f}, {-FLT_MAX, FLT_MAX}, {-3e38f, 3e38f}};
+  const Range bad[] = {{kNan, 1.0f}, {0.0f, kNan}, {-kInf, 1.0f},       {0.0f, kInf},
+                       {1.0f, 1.0f}, {2.0f, 1.0f}, {-FLT_MAX, FLT_MAX}, {-3e38f, 3e38f}};
   for (const Range& r : bad) {
-    for (float x : {kNan, -kInf, kInf, 0.0f, 0.5f, 1e38f, -1e38f}) LONGS_EQUAL(0, mit_float_to_uint(x, r.min, r.max, 12));
+    for (float x : {kNan, -kInf, kInf, 0.0f, 0.5f, 1e38f, -1e38f})
+      LONGS_EQUAL(0, mit_float_to_uint(x, r.min, r.max, 12));
     for (std::uint32_t u : {0u, 1u, 2048u, 4095u}) DOUBLES_EQUAL(0.0, mit_uint_to_float(u, r.min, r.max, 12), 0.0);
   }
 }
@@ -146,9 +153,9 @@ TEST(CodecDomain, InvalidLimitSetsAreRejectedWithTheirReason) {
       {&MitLimits::v_max, kInf, MitLimitsStatus::kNonFinite},
       {&MitLimits::t_min, -kInf, MitLimitsStatus::kNonFinite},
       {&MitLimits::temperature_offset_c, kNan, MitLimitsStatus::kNonFinite},
-      {&MitLimits::kd_max, 0.0f, MitLimitsStatus::kEmptyRange},     // == kd_min: degenerate
-      {&MitLimits::p_max, -12.5f, MitLimitsStatus::kEmptyRange},    // == p_min
-      {&MitLimits::t_max, -13.0f, MitLimitsStatus::kEmptyRange},    // reversed
+      {&MitLimits::kd_max, 0.0f, MitLimitsStatus::kEmptyRange},        // == kd_min: degenerate
+      {&MitLimits::p_max, -12.5f, MitLimitsStatus::kEmptyRange},       // == p_min
+      {&MitLimits::t_max, -13.0f, MitLimitsStatus::kEmptyRange},       // reversed
       {&MitLimits::p_min, -FLT_MAX, MitLimitsStatus::kRangeOverflow},  // with p_max = FLT_MAX below
       {&MitLimits::kp_min, -1.0f, MitLimitsStatus::kNegativeGain},
       {&MitLimits::kd_min, -0.5f, MitLimitsStatus::kNegativeGain},
@@ -265,7 +272,7 @@ TEST(CodecDomain, OdriveFeedbackIsCheckedAfterTheGearRatio) {
   DOUBLES_EQUAL(143.0 * two_pi / 9.0, d.state().q, 1e-3);
   CHECK(d.on_frame(encoder_frame(4, 144.0f, 0.0f)) == FrameMatch::kRejected);
   LONGS_EQUAL(4, d.counters().rejected_values);
-  LONGS_EQUAL(2, d.state().replies);  // rejected frames are no replies
+  LONGS_EQUAL(2, d.state().replies);                       // rejected frames are no replies
   DOUBLES_EQUAL(143.0 * two_pi / 9.0, d.state().q, 1e-3);  // state keeps the last good value
   DOUBLES_EQUAL(4.5, d.state().tau, 1e-6);
   CHECK(std::isfinite(d.state().qd));
@@ -289,8 +296,10 @@ TEST(CodecDomain, InvalidOdriveConfigRefusesCommandsAndFeedback) {
   LoopbackBus<8> bus(hub), wire(hub);
   OdriveDriverConfig good;
   CHECK(odrive_config_valid(good));
-  float OdriveDriverConfig::*fields[] = {&OdriveDriverConfig::gear_ratio, &OdriveDriverConfig::direction,
-                                         &OdriveDriverConfig::torque_limit, &OdriveDriverConfig::max_abs_position_rad,
+  float OdriveDriverConfig::*fields[] = {&OdriveDriverConfig::gear_ratio,
+                                         &OdriveDriverConfig::direction,
+                                         &OdriveDriverConfig::torque_limit,
+                                         &OdriveDriverConfig::max_abs_position_rad,
                                          &OdriveDriverConfig::max_abs_velocity_rad_s,
                                          &OdriveDriverConfig::max_abs_torque_nm};
   for (auto field : fields) {

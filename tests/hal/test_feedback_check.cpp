@@ -92,7 +92,8 @@ struct Case {
 const Case kCases[] = {
     {"range", kFaultFeedbackRange, FeedbackCheck::kRange, fb(-0.41f), fb(-0.39f)},  // q_max + 0.1 = -0.4, a 0.02 step
     {"jump", kFaultFeedbackJump, FeedbackCheck::kJump, fb(-1.6f), fb(-1.1f)},       // 0.5 rad in a period
-    {"velocity", kFaultFeedbackVelocity, FeedbackCheck::kVelocity, fb(-1.6f, 83.0f), fb(-1.6f, 84.6f)},  // 76 * 1.1 = 83.6
+    {"velocity", kFaultFeedbackVelocity, FeedbackCheck::kVelocity, fb(-1.6f, 83.0f),
+     fb(-1.6f, 84.6f)},  // 76 * 1.1 = 83.6
     {"torque", kFaultFeedbackTorque, FeedbackCheck::kTorque, fb(-1.6f, 0.0f, -19.6f), fb(-1.6f, 0.0f, -20.0f)},  // 19.8
     {"duplicate", kFaultFeedbackDuplicate, FeedbackCheck::kDuplicate, fb(-1.6f), fb(-1.6f, 0.0f, 3.0f, 2)},
     {"q inf", kFaultFeedbackNonFinite, FeedbackCheck::kNonFinite, fb(-1.6f), fb(kInf)},
@@ -112,7 +113,7 @@ TEST(FeedbackCheck, EachCheckDampsTheRobotInTheNthImplausibleCycle) {
     LONGS_EQUAL(static_cast<long>(n), static_cast<long>(r.sup.options().feedback.implausible_cycles));
     const int at = first_damping(r, 200, [&](int k) { return k < kM ? c.good : c.bad; });
     LONGS_EQUAL_TEXT(kM + n - 1, at, c.name);
-    CHECK_TEXT(r.act[1] == JointAction::kDamp, c.name);  // the whole robot, in the same step
+    CHECK_TEXT(r.act[1] == JointAction::kDamp, c.name);      // the whole robot, in the same step
     LONGS_EQUAL_TEXT(c.bit, r.sup.joint(0).faults, c.name);  // exactly this check
     LONGS_EQUAL_TEXT(kFaultRobotStop, r.sup.joint(1).faults, c.name);
     LONGS_EQUAL_TEXT(0, r.sup.status().first_faulted_joint, c.name);
@@ -210,8 +211,8 @@ TEST(FeedbackCheck, PlausibleFeedbackAtTheJointsLimitsNeverTrips) {
   CHECK(r.sup.status().mode == RobotMode::kRunning);
   CHECK(late == 20);
   LONGS_EQUAL(static_cast<long>(late), static_cast<long>(r.count(FeedbackCheck::kDuplicate)));
-  for (FeedbackCheck c : {FeedbackCheck::kRange, FeedbackCheck::kJump, FeedbackCheck::kVelocity,
-                          FeedbackCheck::kTorque, FeedbackCheck::kNonFinite}) {
+  for (FeedbackCheck c : {FeedbackCheck::kRange, FeedbackCheck::kJump, FeedbackCheck::kVelocity, FeedbackCheck::kTorque,
+                          FeedbackCheck::kNonFinite}) {
     LONGS_EQUAL(0, r.count(c));
   }
 }
@@ -241,11 +242,8 @@ TEST(FeedbackCheck, ConfigurationIsValidated) {
   CHECK(sup.configure_feedback(good, 1) == SupervisorConfigStatus::kWrongCount);
   CHECK(sup.configure_feedback(nullptr, 2) == SupervisorConfigStatus::kWrongCount);
   const JointFeedbackLimits bad_sets[][2] = {
-      {kKnee, {0.0f, std::nanf(""), 1.0f, 1.0f}},
-      {kKnee, {1.0f, 1.0f, 1.0f, 1.0f}},
-      {kKnee, {0.0f, 1.0f, 0.0f, 1.0f}},
-      {kKnee, {0.0f, 1.0f, 1.0f, -kInf}},
-      {kKnee, JointFeedbackLimits{}},  // default: not configured
+      {kKnee, {0.0f, std::nanf(""), 1.0f, 1.0f}}, {kKnee, {1.0f, 1.0f, 1.0f, 1.0f}}, {kKnee, {0.0f, 1.0f, 0.0f, 1.0f}},
+      {kKnee, {0.0f, 1.0f, 1.0f, -kInf}},         {kKnee, JointFeedbackLimits{}},  // default: not configured
   };
   const FeedbackLimitsStatus why[] = {FeedbackLimitsStatus::kNonFinite, FeedbackLimitsStatus::kEmptyRange,
                                       FeedbackLimitsStatus::kNonPositive, FeedbackLimitsStatus::kNonFinite,
@@ -506,7 +504,7 @@ TEST(FeedbackCheck, AWorkingDriveUnderTheSameRampIsNeverStale) {
   Rig r;
   const int at = first_damping(r, 400, [](int k) {
     const float command = 3.0f + 0.1f * static_cast<float>(k % 100);  // 0..9.9 N*m saw tooth
-    return fb(-1.6f, 0.0f, command, 1, 0, command);  // q and qd still, the torque reading follows
+    return fb(-1.6f, 0.0f, command, 1, 0, command);                   // q and qd still, the torque reading follows
   });
   LONGS_EQUAL(-1, at);
   LONGS_EQUAL(0, static_cast<long>(r.count(FeedbackCheck::kStale)));

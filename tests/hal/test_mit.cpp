@@ -71,7 +71,8 @@ TEST(MitCodec, RoundTripErrorAtMostHalfAStep) {
   const double step_p = 25.0 / 65535.0, step_v = 152.0 / 4095.0, step_t = 24.0 / 4095.0;
   for (int i = 0; i <= 1000; ++i) {
     const float s = static_cast<float>(i) / 1000.0f;
-    const JointCommand c = cmd(-12.5f + 25.0f * s, -76.0f + 152.0f * s, 500.0f * s, 5.0f * (1.0f - s), -12.0f + 24.0f * s);
+    const JointCommand c =
+        cmd(-12.5f + 25.0f * s, -76.0f + 152.0f * s, 500.0f * s, 5.0f * (1.0f - s), -12.0f + 24.0f * s);
     CanFrame f;
     CHECK(encode_mit_command(kAk80, 1, c, f) != MitEncodeStatus::kNonFinite);
     JointCommand b;
@@ -241,10 +242,10 @@ TEST(MitJointDriver, AcceptsItsRepliesAndCountsRejects) {
   const std::uint8_t good[8] = {0x04, 0x8A, 0x3D, 0x90, 0xD6, 0x00, 70, 1};
   const std::uint8_t other[8] = {0x05, 0x00, 0x00, 0x00, 0x00, 0x00, 70, 0};
   wire.send(make_frame(0, good, 8));
-  wire.send(make_frame(0, other, 8));   // another motor's reply
-  wire.send(make_frame(0, good, 4));    // short
-  wire.send(make_frame(0, good, 7));    // odd length
-  wire.send(make_frame(0, good, 0));    // no motor id at all
+  wire.send(make_frame(0, other, 8));     // another motor's reply
+  wire.send(make_frame(0, good, 4));      // short
+  wire.send(make_frame(0, good, 7));      // odd length
+  wire.send(make_frame(0, good, 0));      // no motor id at all
   wire.send(make_frame(0x123, good, 8));  // another CAN id
   FrameMatch m[6];
   CanFrame f;

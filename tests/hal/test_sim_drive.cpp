@@ -123,7 +123,7 @@ TEST(SimMitDrive, ClosedLoopTracksThenSilentDriveIsDampedAndDisabled) {
   LONGS_EQUAL(0, counter.allocations());
   CHECK(l.sup.status().mode == RobotMode::kRunning);
   CHECK(l.drive.motor_mode());
-  DOUBLES_EQUAL(0.8, l.drive.plant_q(), 0.01);      // the plant really moved there
+  DOUBLES_EQUAL(0.8, l.drive.plant_q(), 0.01);                           // the plant really moved there
   DOUBLES_EQUAL(l.drive.plant_q(), l.driver.state().q, 25.0 / 65535.0);  // and the driver sees it
   LONGS_EQUAL(0, l.dispatch.unclaimed);
   LONGS_EQUAL(0, l.dispatch.rejected);

@@ -42,7 +42,7 @@ SlcanEvent feed(SlcanDecoder& d, const char* s, CanFrame& out) {
 
 }  // namespace
 
-TEST_GROUP(Slcan) {};
+TEST_GROUP(Slcan){};
 
 TEST(Slcan, EncodesTheLawicelLines) {
   STRCMP_EQUAL("t1233112233\r", encode(frame(0x123, 0, 3, "\x11\x22\x33")).c_str());
@@ -102,9 +102,12 @@ TEST(Slcan, BadLinesAreErrorsAndTheNextLineDecodes) {
     SlcanError error;
   };
   const Case cases[] = {
-      {"t12G1AA\r", SlcanError::kBadHex},     {"t1239\r", SlcanError::kBadLength},
-      {"t123311\r", SlcanError::kBadLength}, {"t8000\r", SlcanError::kBadId},
-      {"T200000000\r", SlcanError::kBadId},   {"1231\r", SlcanError::kBadChar},
+      {"t12G1AA\r", SlcanError::kBadHex},
+      {"t1239\r", SlcanError::kBadLength},
+      {"t123311\r", SlcanError::kBadLength},
+      {"t8000\r", SlcanError::kBadId},
+      {"T200000000\r", SlcanError::kBadId},
+      {"1231\r", SlcanError::kBadChar},
       {"T1234567881122334455667788AAAAAAAA\r", SlcanError::kTooLong},
   };
   SlcanDecoder d;

@@ -48,9 +48,18 @@ void report(const char* verdict, const std::string& name, const std::string& det
   std::printf("%s %s [%.2f s]: %s\n", verdict, name.c_str(), s, detail.c_str());
   std::fflush(stdout);
 }
-void pass(const std::string& n, const std::string& d) { ++g_passed; report("PASS", n, d); }
-void fail(const std::string& n, const std::string& d) { ++g_failed; report("FAIL", n, d); }
-void skip(const std::string& n, const std::string& d) { ++g_skipped; report("SKIP", n, d); }
+void pass(const std::string& n, const std::string& d) {
+  ++g_passed;
+  report("PASS", n, d);
+}
+void fail(const std::string& n, const std::string& d) {
+  ++g_failed;
+  report("FAIL", n, d);
+}
+void skip(const std::string& n, const std::string& d) {
+  ++g_skipped;
+  report("SKIP", n, d);
+}
 // Changing the interface (txqueuelen, qdisc, down/up) needs CAP_NET_ADMIN: root here, always
 // inside UML; a native run as a normal user skips those two checks instead of failing them.
 bool can_admin_link() { return geteuid() == 0; }
@@ -221,8 +230,8 @@ void check_cansend_reaches_us() {
   const std::int64_t t0 = SocketCanBus::clock_ns();
   // One shell for all four: every fork+exec costs ~0.3 s inside UML.
   const std::string cs = std::string("cansend ") + kIf + " ";
-  if (sh("sh -c '" + cs + "222#00 && " + cs + "321#0102030405060708 && " + cs + "18FF0001#AA && " + cs +
-         "321#R'") != 0) {  // 222#00 must be filtered out
+  if (sh("sh -c '" + cs + "222#00 && " + cs + "321#0102030405060708 && " + cs + "18FF0001#AA && " + cs + "321#R'") !=
+      0) {  // 222#00 must be filtered out
     return fail(name, "cansend failed");
   }
   const std::int64_t t1 = SocketCanBus::clock_ns();
@@ -234,8 +243,8 @@ void check_cansend_reaches_us() {
   const bool leaked = bus.receive(extra, 50000) == RxStatus::kOk;
   const bool ok = f[0].id == 0x321 && !f[0].extended() && f[0].len == 8 && f[0].data[0] == 1 && f[0].data[7] == 8 &&
                   f[1].id == 0x18FF0001 && f[1].extended() && f[1].len == 1 && f[1].data[0] == 0xAA &&
-                  f[2].id == 0x321 && f[2].remote() && !leaked && f[0].timestamp_ns >= t0 &&
-                  f[0].timestamp_ns <= t1 && f[1].timestamp_ns >= f[0].timestamp_ns;
+                  f[2].id == 0x321 && f[2].remote() && !leaked && f[0].timestamp_ns >= t0 && f[0].timestamp_ns <= t1 &&
+                  f[1].timestamp_ns >= f[0].timestamp_ns;
   const std::string detail = candump_text(f[0]) + " " + candump_text(f[1]) + " " + candump_text(f[2]) +
                              (leaked ? " (filtered frame leaked: " + candump_text(extra) + ")" : ", 222#00 filtered") +
                              ", SO_TIMESTAMPNS within the send window";
@@ -316,13 +325,14 @@ void check_raw_round_trip_latency() {
     }
     us.push_back(static_cast<double>(mono_ns() - t) / 1000.0);
   }
-  pass(name, stats(us) + " (2 frames, 2 sockets, route " + (std::getenv("HQPCTL_VCAN_ROUTE") ? std::getenv("HQPCTL_VCAN_ROUTE") : "?") + ")");
+  pass(name, stats(us) + " (2 frames, 2 sockets, route " +
+                 (std::getenv("HQPCTL_VCAN_ROUTE") ? std::getenv("HQPCTL_VCAN_ROUTE") : "?") + ")");
 }
 
 void check_sim_drive_and_joint_driver() {
   const std::string name = "mit_driver_and_sim_drive_enable_command_reply_disable";
   const MitLimits lim = mit_limits_for(MitDriveModel::kAk80_6_V2);
-  const CanFilter host_f[] = {{0x000, 0x7FF, false}};  // replies on the master id
+  const CanFilter host_f[] = {{0x000, 0x7FF, false}};   // replies on the master id
   const CanFilter drive_f[] = {{0x009, 0x7FF, false}};  // commands to motor 9
   SocketCanOptions ho, dopt;
   ho.filters = CanFilterList{host_f, 1};
@@ -388,9 +398,9 @@ void check_sim_drive_and_joint_driver() {
     exchange();
   }
   if (!ok) return fail(name, "failed at " + step);
-  pass(name, "drive applies " + fmt(static_cast<double>(tau_at_drive), 3, "N*m") + " (law: " +
-                  fmt(static_cast<double>(tau_expected), 3, "N*m") + "), driver reads it back; command->reply " +
-                  stats(us));
+  pass(name, "drive applies " + fmt(static_cast<double>(tau_at_drive), 3, "N*m") +
+                 " (law: " + fmt(static_cast<double>(tau_expected), 3, "N*m") +
+                 "), driver reads it back; command->reply " + stats(us));
 }
 
 void check_full_tx_queue_never_blocks() {
@@ -417,9 +427,12 @@ void check_full_tx_queue_never_blocks() {
     const TxStatus s = bus.send(make_frame(0x100, p, 8));
     const double ms = static_cast<double>(mono_ns() - t) / 1e6;
     worst_ms = std::max(worst_ms, ms);
-    if (s == TxStatus::kOk) ++ok_count;
-    else if (s == TxStatus::kTxFull) ++full;
-    else ++other;
+    if (s == TxStatus::kOk)
+      ++ok_count;
+    else if (s == TxStatus::kTxFull)
+      ++full;
+    else
+      ++other;
   }
   const BusCounters c = bus.counters();
   sh("sh -c 'tc qdisc del dev " + ifs + " root; ip link set " + ifs + " txqueuelen 1000'");
@@ -462,9 +475,9 @@ void check_link_down_detected_and_recovered() {
                   r_down == RxStatus::kLinkDown && s_up == TxStatus::kOk && peer_gets &&
                   bus.state() == BusState::kErrorActive && c.link_down_events == 1 && c.link_recoveries == 1;
   const std::string d = std::string("down: send ") + std::to_string(int(s_down)) + " (kLinkDown=3), peer receive " +
-                        std::to_string(int(r_down)) + " (kLinkDown=2), in " + fmt(send_ms, 2, "ms") +
-                        "; up: send " + std::to_string(int(s_up)) + ", peer got it " + (peer_gets ? "yes" : "no") +
-                        ", recoveries " + std::to_string(c.link_recoveries);
+                        std::to_string(int(r_down)) + " (kLinkDown=2), in " + fmt(send_ms, 2, "ms") + "; up: send " +
+                        std::to_string(int(s_up)) + ", peer got it " + (peer_gets ? "yes" : "no") + ", recoveries " +
+                        std::to_string(c.link_recoveries);
   ok ? pass(name, d) : fail(name, d);
 }
 
@@ -477,7 +490,8 @@ void check_interface_recreated_rebinds() {
   }
   const unsigned old_index = if_nametoindex(kIf);
   const std::string ifs = kIf;
-  if (sh("sh -c 'ip link del " + ifs + " && ip link add dev " + ifs + " type vcan && ip link set up " + ifs + "'") != 0) {
+  if (sh("sh -c 'ip link del " + ifs + " && ip link add dev " + ifs + " type vcan && ip link set up " + ifs + "'") !=
+      0) {
     return fail(name, "ip link del/add failed");
   }
   const unsigned new_index = if_nametoindex(kIf);

@@ -93,7 +93,9 @@ class FaultyDriveBus final : public hal::CanBus {
     }
     return s;
   }
-  hal::RxStatus receive(hal::CanFrame& out, std::uint32_t timeout_us) override { return inner_.receive(out, timeout_us); }
+  hal::RxStatus receive(hal::CanFrame& out, std::uint32_t timeout_us) override {
+    return inner_.receive(out, timeout_us);
+  }
   hal::BusState state() const override { return inner_.state(); }
   hal::BusCounters counters() const override { return inner_.counters(); }
   int random_joint = -1;
@@ -153,10 +155,11 @@ struct Rig {
 // detector replaces, and frees some of it in ways the detector does not see, so it reports
 // "leaks" valgrind does not find (README: valgrind shows all heap blocks freed). The
 // detector is off around these tests; zero-allocation claims use the malloc counter instead.
-TEST_GROUP(ControlLoop) {
-  void setup() override { MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads(); }
-  void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
-};
+TEST_GROUP(ControlLoop){void setup() override{MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads();
+}
+void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
+}
+;
 
 TEST(ControlLoop, EnablesEveryDriveThenRunsTheController) {
   Rig rig;
@@ -206,7 +209,7 @@ TEST(ControlLoop, ALateImuSampleHoldsTheLastCommandUntilTheDeadline) {
   rig.robot_side.drop_imu = true;  // robot cycle 100 sends no IMU set
   rig.cycle();                     // loop cycle 100 reads cycle 99's set: fresh
   rig.robot_side.drop_imu = false;
-  const auto& r = rig.cycle();     // loop cycle 101: no new sample
+  const auto& r = rig.cycle();  // loop cycle 101: no new sample
   CHECK_TRUE(r.command_held);
   LONGS_EQUAL(steps + 1, rig.ctrl.steps);  // the controller did not run on the stale sample
   LONGS_EQUAL(0u, r.faults);
@@ -323,7 +326,8 @@ TEST(ControlLoop, StepWithTheWholeBodyControllerAllocatesNothing) {
   p.keyframe_joints("stand", &stand);
   firmware::WbcStandOptions<double> o;
   for (std::size_t j = 0; j < 12; ++j) o.stand_q[j] = stand[j];
-  auto wbc = std::make_unique<firmware::WbcStandController<double>>(o);  // large (core/wbc/README.md, Memory): not on the stack
+  auto wbc = std::make_unique<firmware::WbcStandController<double>>(
+      o);  // large (core/wbc/README.md, Memory): not on the stack
   Rig rig(wbc.get());
   for (int k = 0; k < 20; ++k) rig.cycle();
   hqpctl::test::AllocationCounter counter;

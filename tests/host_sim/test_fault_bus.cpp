@@ -191,9 +191,9 @@ TEST(FaultSpec, ParsesEveryKindWithItsParameters) {
 
 TEST(FaultSpec, RejectsUnknownKindsKeysAndValues) {
   for (const char* bad : {"explode", "drop:rate=0", "drop:rate=1.5", "drop:joint=12", "drop:joint=x", "drop:cycles=2",
-                          "delay:cycles=0", "flood:n=201", "flood:id=0x800", "wrongid:joint=all", "wrongid:joint=4,as=4",
-                          "frozen:joint=imu", "busoff:node=all", "drop:at=-1", "drop:rate", "drop:=1", "spoof:offset=nan",
-                          "garbage:dir=cmd", "corrupt:bits=0"}) {
+                          "delay:cycles=0", "flood:n=201", "flood:id=0x800", "wrongid:joint=all",
+                          "wrongid:joint=4,as=4", "frozen:joint=imu", "busoff:node=all", "drop:at=-1", "drop:rate",
+                          "drop:=1", "spoof:offset=nan", "garbage:dir=cmd", "corrupt:bits=0"}) {
     sim::FaultSpec f;
     std::string err;
     CHECK_FALSE_TEXT(sim::parse_fault_spec(bad, 12, &f, &err), bad);
@@ -266,7 +266,8 @@ TEST(FaultBus, LockstepFramesAreNeverTouched) {
 TEST(FaultBus, ThirtyTwoTransmitErrorsTakeTheSenderBusOff) {
   Wire w({"corrupt:at=0,dir=cmd"});
   w.bus->begin_cycle(0);
-  LONGS_EQUAL(static_cast<int>(hal::TxStatus::kBusOff), static_cast<int>(w.bus->controller_end().send(w.command(2, 0.1f))));
+  LONGS_EQUAL(static_cast<int>(hal::TxStatus::kBusOff),
+              static_cast<int>(w.bus->controller_end().send(w.command(2, 0.1f))));
   LONGS_EQUAL(32, w.bus->stats().crc_errors);
   LONGS_EQUAL(1, w.bus->stats().bus_off_events);
   LONGS_EQUAL(static_cast<int>(hal::BusState::kBusOff), static_cast<int>(w.bus->controller_end().state()));
@@ -424,15 +425,15 @@ TEST(CommandMonitor, FlagsWhatExceedsTheDriveOrJointLimits) {
     hal::encode_mit_command(l.drive, 1, c, f);
     m.check(f, cycle);
   };
-  send(0.5f, 40.0f, 2.0f, 0);   // fine
-  send(1.2f, 0.0f, 0.0f, 1);    // beyond the range but kp = 0: no stiffness towards it
+  send(0.5f, 40.0f, 2.0f, 0);  // fine
+  send(1.2f, 0.0f, 0.0f, 1);   // beyond the range but kp = 0: no stiffness towards it
   LONGS_EQUAL(0, m.stats().over_limit);
-  send(1.2f, 40.0f, 0.0f, 2);   // a stiff setpoint beyond the stop
-  send(0.0f, 0.0f, 8.0f, 3);    // more torque than the joint may take
+  send(1.2f, 40.0f, 0.0f, 2);  // a stiff setpoint beyond the stop
+  send(0.0f, 0.0f, 8.0f, 3);   // more torque than the joint may take
   LONGS_EQUAL(2, m.stats().over_limit);
   LONGS_EQUAL(2, m.stats().first_bad_cycle);
   m.check(hal::make_mit_special(1, hal::MitFrameKind::kEnterMotorMode), 4);
-  m.check(frame(0x001, {1, 2, 3}), 5);  // short: not a command the drive would act on
+  m.check(frame(0x001, {1, 2, 3}), 5);                 // short: not a command the drive would act on
   m.check(frame(0x02A, {1, 2, 3, 4, 5, 6, 7, 8}), 6);  // no such motor: ignored
   LONGS_EQUAL(4, m.stats().commands);
   LONGS_EQUAL(1, m.stats().specials);

@@ -60,7 +60,7 @@ TEST(CanImu, NonFiniteOrShortFramesAreCountedNotUsed) {
   b.position[1] = std::nan("");
   firmware::encode_imu(b, 2u, 0x090, f);
   for (auto& fr : f) rx.accept(fr);
-  LONGS_EQUAL(1, rx.samples());     // the NaN set is dropped
+  LONGS_EQUAL(1, rx.samples());  // the NaN set is dropped
   LONGS_EQUAL(1, rx.malformed());
   DOUBLES_EQUAL(2.0, rx.last().position[1], 0.0);  // the last good sample stays
   f[3].len = 4;
@@ -83,7 +83,7 @@ TEST(CanImu, RemoteAndErrorFramesAreNotData) {
   last.flags = hal::CanFrame::kError;
   CHECK_FALSE(rx.accept(last));  // the bus's error report, not the IMU's frame
   last.flags = hal::CanFrame::kRemote;
-  CHECK_TRUE(rx.accept(last));   // on an IMU id: consumed, but no data
+  CHECK_TRUE(rx.accept(last));  // on an IMU id: consumed, but no data
   LONGS_EQUAL(0, rx.samples());
   LONGS_EQUAL(1, rx.malformed());
   CHECK_TRUE(rx.accept(f[firmware::kImuFrames - 1]));
@@ -98,8 +98,7 @@ std::uint16_t crc16_bitwise(const std::uint8_t* p, int n) {
   std::uint16_t crc = 0xFFFF;
   for (int i = 0; i < n; ++i) {
     crc = static_cast<std::uint16_t>(crc ^ (p[i] << 8));
-    for (int b = 0; b < 8; ++b)
-      crc = static_cast<std::uint16_t>((crc & 0x8000u) ? (crc << 1) ^ 0x1021u : crc << 1);
+    for (int b = 0; b < 8; ++b) crc = static_cast<std::uint16_t>((crc & 0x8000u) ? (crc << 1) ^ 0x1021u : crc << 1);
   }
   return crc;
 }
@@ -208,8 +207,9 @@ TEST(Lockstep, ControllerReadsOneCycleUpToStepDone) {
   sim::LockstepControllerBus bus(ctrl_port, 1000);
   bus.start();
   hal::CanFrame f;
-  LONGS_EQUAL(static_cast<int>(hal::RxStatus::kTimeout), static_cast<int>(bus.receive(f, 0)));  // nothing to wait for yet
-  LONGS_EQUAL(static_cast<int>(hal::TxStatus::kOk), static_cast<int>(bus.end_cycle()));           // SYNC(0)
+  LONGS_EQUAL(static_cast<int>(hal::RxStatus::kTimeout),
+              static_cast<int>(bus.receive(f, 0)));                                      // nothing to wait for yet
+  LONGS_EQUAL(static_cast<int>(hal::TxStatus::kOk), static_cast<int>(bus.end_cycle()));  // SYNC(0)
   hal::CanFrame got;
   CHECK_TRUE(robot.receive(got, 0) == hal::RxStatus::kOk);
   std::uint32_t k = 99;
@@ -252,11 +252,12 @@ TEST(Lockstep, WrongCycleNumberAndSilenceAreDetected) {
   LONGS_EQUAL(static_cast<int>(sim::LockstepStatus::timeout), static_cast<int>(silent.status()));
 }
 
-TEST_GROUP(SimRobot) {
-  // See test_plant.cpp: libmujoco's parser and CppUTest's new/delete overloads disagree.
-  void setup() override { MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads(); }
-  void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
-};
+TEST_GROUP(SimRobot){// See test_plant.cpp: libmujoco's parser and CppUTest's new/delete overloads disagree.
+                     void setup() override{MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads();
+}
+void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
+}
+;
 
 // One lockstep cycle by hand: the plant's joints get the MIT law of the command as sent,
 // evaluated at the joint state before the step; every command is answered with the state the
@@ -277,9 +278,12 @@ TEST(SimRobot, AppliesTheMitLawOfEachCommandAndAnswersIt) {
   hal::CanFrame f;
   while (ctrl.receive(f, 0) == hal::RxStatus::kOk) {
     std::uint32_t k;
-    if (f.id == 0x000) ++replies;
-    else if (f.id >= 0x090 && f.id <= 0x096) ++imu;
-    else if (sim::is_lockstep_frame(f, sim::kStepDoneId, &k)) ++done;
+    if (f.id == 0x000)
+      ++replies;
+    else if (f.id >= 0x090 && f.id <= 0x096)
+      ++imu;
+    else if (sim::is_lockstep_frame(f, sim::kStepDoneId, &k))
+      ++done;
   }
   LONGS_EQUAL(12, replies);
   LONGS_EQUAL(7, imu);
@@ -331,5 +335,6 @@ TEST(SimRobot, AppliesTheMitLawOfEachCommandAndAnswersIt) {
   DOUBLES_EQUAL(18.0, robot.applied_torque(2), 1e-4);
   // A SYNC with the wrong cycle number is refused.
   ctrl.send(sim::make_lockstep_frame(sim::kSyncId, 9));
-  LONGS_EQUAL(static_cast<int>(sim::LockstepStatus::out_of_step), static_cast<int>(robot.serve_cycle(robot_port, 1000)));
+  LONGS_EQUAL(static_cast<int>(sim::LockstepStatus::out_of_step),
+              static_cast<int>(robot.serve_cycle(robot_port, 1000)));
 }

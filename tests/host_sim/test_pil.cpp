@@ -80,25 +80,25 @@ TEST(PilLink, SilenceIsATimeoutAndAClosedPeerIsLinkDown) {
   LONGS_EQUAL(1, bus.decode_errors());
 }
 
-TEST_GROUP(PilQemu) {
-  std::string script(const char* name, const char* body) {
+TEST_GROUP(PilQemu){std::string script(const char* name, const char* body){
     const std::string path = std::string(HQPCTL_TEST_TMP) + "/" + name;
-    std::FILE* f = std::fopen(path.c_str(), "w");
-    CHECK(f != nullptr);
-    std::fputs(body, f);
-    std::fclose(f);
-    chmod(path.c_str(), 0755);
-    return path;
-  }
-  PilOptions options(const std::string& qemu) {
-    PilOptions o;
-    CHECK(find_pil_target("qemu-m7", &o.target));
-    o.image = script("fake_image.elf", "not an image\n");
-    o.qemu = qemu;
-    o.start_timeout_ms = 300;
-    return o;
-  }
-};
+std::FILE* f = std::fopen(path.c_str(), "w");
+CHECK(f != nullptr);
+std::fputs(body, f);
+std::fclose(f);
+chmod(path.c_str(), 0755);
+return path;
+}
+PilOptions options(const std::string& qemu) {
+  PilOptions o;
+  CHECK(find_pil_target("qemu-m7", &o.target));
+  o.image = script("fake_image.elf", "not an image\n");
+  o.qemu = qemu;
+  o.start_timeout_ms = 300;
+  return o;
+}
+}
+;
 
 TEST(PilQemu, TargetsAreTheTwoCores) {
   PilTarget t;

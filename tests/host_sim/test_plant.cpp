@@ -18,10 +18,11 @@ using hqpctl::sim::PlantStatus;
 // detector replaces, and frees some of it in ways the detector does not see, so it reports
 // "leaks" valgrind does not find (README: valgrind shows all heap blocks freed). The
 // detector is off around these tests; zero-allocation claims use the malloc counter instead.
-TEST_GROUP(Plant) {
-  void setup() override { MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads(); }
-  void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
-};
+TEST_GROUP(Plant){void setup() override{MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads();
+}
+void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
+}
+;
 
 TEST(Plant, LoadsTheBundledQuadruped) {
   MujocoPlant p;
@@ -33,8 +34,8 @@ TEST(Plant, LoadsTheBundledQuadruped) {
   CHECK_TRUE(p.keyframe_joints("stand", &stand));
   CHECK_TRUE(p.keyframe_joints("crouch", &crouch));
   DOUBLES_EQUAL(0.7953988, stand[1], 1e-7);
-  DOUBLES_EQUAL(12.0, p.joint_torque_limit(0), 1e-12);   // hip: AK80-6 class
-  DOUBLES_EQUAL(18.0, p.joint_torque_limit(2), 1e-12);   // knee: 1.5:1 belt
+  DOUBLES_EQUAL(12.0, p.joint_torque_limit(0), 1e-12);  // hip: AK80-6 class
+  DOUBLES_EQUAL(18.0, p.joint_torque_limit(2), 1e-12);  // knee: 1.5:1 belt
   CHECK_FALSE(p.keyframe_joints("no-such-key", &stand));
 }
 

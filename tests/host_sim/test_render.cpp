@@ -64,12 +64,23 @@ bool unfilter(const std::vector<unsigned char>& z, int w, int h, std::vector<uns
       const int c = (up && i >= 3) ? up[i - 3] : 0;
       int pred = 0;
       switch (in[0]) {
-        case 0: pred = 0; break;
-        case 1: pred = a; break;
-        case 2: pred = b; break;
-        case 3: pred = (a + b) / 2; break;
-        case 4: pred = paeth(a, b, c); break;
-        default: return false;
+        case 0:
+          pred = 0;
+          break;
+        case 1:
+          pred = a;
+          break;
+        case 2:
+          pred = b;
+          break;
+        case 3:
+          pred = (a + b) / 2;
+          break;
+        case 4:
+          pred = paeth(a, b, c);
+          break;
+        default:
+          return false;
       }
       out[i] = static_cast<unsigned char>(in[1 + i] + pred);
     }
@@ -78,11 +89,12 @@ bool unfilter(const std::vector<unsigned char>& z, int w, int h, std::vector<uns
 }
 }  // namespace
 
-TEST_GROUP(Render) {
-  // See test_plant.cpp: libmujoco and Mesa allocate through the replaced operator new.
-  void setup() override { MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads(); }
-  void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
-};
+TEST_GROUP(Render){// See test_plant.cpp: libmujoco and Mesa allocate through the replaced operator new.
+                   void setup() override{MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads();
+}
+void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
+}
+;
 
 TEST(Render, TheStandingRobotIsInThePicture) {
   MujocoPlant p;

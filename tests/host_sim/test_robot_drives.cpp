@@ -17,11 +17,13 @@
 using namespace hqpctl;
 using Robot = model::robots::Quadruped;
 
-TEST_GROUP(RobotDrives) {
-  // libmujoco's parser allocates in ways CppUTest's leak detector misreads (see test_control_loop).
-  void setup() override { MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads(); }
-  void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
-};
+TEST_GROUP(RobotDrives){
+    // libmujoco's parser allocates in ways CppUTest's leak detector misreads (see test_control_loop).
+    void setup() override{MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads();
+}
+void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
+}
+;
 
 TEST(RobotDrives, DbcDeclaresEachMotorsTypeAsConfigured) {
   const test::Dbc db = test::load_dbc(HQPCTL_MIT_DBC);

@@ -62,10 +62,11 @@ std::vector<double> column(const std::string& csv, const std::string& name) {
 // detector replaces, and frees some of it in ways the detector does not see, so it reports
 // "leaks" valgrind does not find (README: valgrind shows all heap blocks freed). The
 // detector is off around these tests; zero-allocation claims use the malloc counter instead.
-TEST_GROUP(Scenarios) {
-  void setup() override { MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads(); }
-  void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
-};
+TEST_GROUP(Scenarios){void setup() override{MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads();
+}
+void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
+}
+;
 
 // The bus a real robot would need: in every running cycle the controller sends 12 MIT commands
 // and reads 12 replies and the 7 IMU frames, all 8 bytes (these drives send the long reply):
@@ -155,7 +156,7 @@ TEST(Scenarios, WbcSurvivesTheStatedPush) {
   const std::vector<double> y = column(slurp(s.csv_path), "base_y");
   double ymax = 0;
   for (double v : y) ymax = std::fmax(ymax, std::fabs(v));
-  CHECK_TRUE(ymax > 0.002);  // it was pushed
+  CHECK_TRUE(ymax > 0.002);            // it was pushed
   DOUBLES_EQUAL(0.0, y.back(), 0.01);  // and came back
 }
 
@@ -200,10 +201,11 @@ TEST(Scenarios, WbcOnTheEstimatedBaseStandsIsPushedAndLiftsAFoot) {
     CHECK_TRUE(s.max_height_error_m < c.height_m);
     LONGS_EQUAL(0, s.faults_seen);
     CHECK_TRUE(s.estimate_samples > s.cycles - 10);  // the controller ran on the estimate throughout
-    std::printf("\n  %s on the estimate: robot tilt %.3f deg, height %.2f mm; estimate tilt %.3f deg, height %.2f mm,"
-                " velocity RMS %.4f (max %.4f) m/s",
-                c.scenario, s.max_tilt_deg, 1e3 * s.max_height_error_m, s.estimate_tilt_max_deg,
-                1e3 * s.estimate_height_max_m, s.estimate_vel_rms, s.estimate_vel_max);
+    std::printf(
+        "\n  %s on the estimate: robot tilt %.3f deg, height %.2f mm; estimate tilt %.3f deg, height %.2f mm,"
+        " velocity RMS %.4f (max %.4f) m/s",
+        c.scenario, s.max_tilt_deg, 1e3 * s.max_height_error_m, s.estimate_tilt_max_deg, 1e3 * s.estimate_height_max_m,
+        s.estimate_vel_rms, s.estimate_vel_max);
     CHECK_TRUE(s.estimate_tilt_max_deg < 0.35);
     CHECK_TRUE(s.estimate_height_max_m < 0.005);
     CHECK_TRUE(s.estimate_vel_rms < 0.03);
@@ -299,7 +301,8 @@ TEST(Scenarios, DriveFaultReachesDampingWithinTheDeadline) {
     const std::vector<double> tau = column(csv, "tau" + n), qd = column(csv, "qd" + n);
     // tau at cycle k+1 is applied with the setpoint sent at k; qd logged at k+1 is from k.
     for (long long k = d + 5; k < d + 150; ++k) {
-      DOUBLES_EQUAL(-qd[static_cast<size_t>(k + 1)], tau[static_cast<size_t>(k)], 0.05 + 0.05 * std::fabs(qd[static_cast<size_t>(k + 1)]));
+      DOUBLES_EQUAL(-qd[static_cast<size_t>(k + 1)], tau[static_cast<size_t>(k)],
+                    0.05 + 0.05 * std::fabs(qd[static_cast<size_t>(k + 1)]));
     }
   }
   CHECK_TRUE(phase.back() == 3.0);  // disabled at the end

@@ -33,7 +33,7 @@ class Gen {
 struct Builder {
   Gen& r;
   int n;
-  Eigen::VectorXd x0;                  // a point the "consistent" rows go through
+  Eigen::VectorXd x0;  // a point the "consistent" rows go through
   std::vector<Eigen::RowVectorXd> earlier;
   bool allow_near_dependent = false;  // per case: near-dependent rows may be drawn
   bool allow_wild_rows = false;       // per case: row scales beyond 10^±2 may be drawn
@@ -106,7 +106,7 @@ struct Builder {
     const Eigen::RowVectorXd a = row();
     const double g = a.dot(x0);
     const double k = r.u();
-    double b = g;  // consistent
+    double b = g;                                                                             // consistent
     if (!consistent && k > 0.4) b = g + (1.0 + a.norm()) * r.g() * (r.p(0.2) ? 100.0 : 1.0);  // conflicting
     add_eq(L, a, b, eq_weight());
   }
@@ -208,11 +208,26 @@ bool plant_invalid(DenseStack& d, Gen& r, std::string& what) {
     DenseLevel& L = d.levels[static_cast<size_t>(p)];
     const int j = r.i(0, d.n - 1);
     switch (kind) {
-      case 0: L.A(i, j) = nan; what = "nan_in_A"; break;
-      case 1: L.A(i, j) = r.p(0.5) ? inf : -inf; what = "inf_in_A"; break;
-      case 2: L.b(i) = r.p(0.5) ? nan : inf; what = "nan_or_inf_in_b"; break;
-      case 3: L.A(i, j) = 1e151; what = "huge_in_A"; break;
-      default: L.we(i) = r.p(0.5) ? -1.0 : nan; what = "bad_eq_weight"; break;
+      case 0:
+        L.A(i, j) = nan;
+        what = "nan_in_A";
+        break;
+      case 1:
+        L.A(i, j) = r.p(0.5) ? inf : -inf;
+        what = "inf_in_A";
+        break;
+      case 2:
+        L.b(i) = r.p(0.5) ? nan : inf;
+        what = "nan_or_inf_in_b";
+        break;
+      case 3:
+        L.A(i, j) = 1e151;
+        what = "huge_in_A";
+        break;
+      default:
+        L.we(i) = r.p(0.5) ? -1.0 : nan;
+        what = "bad_eq_weight";
+        break;
     }
     return true;
   }
@@ -221,21 +236,42 @@ bool plant_invalid(DenseStack& d, Gen& r, std::string& what) {
   DenseLevel& L = d.levels[static_cast<size_t>(p)];
   const int j = r.i(0, d.n - 1);
   switch (kind) {
-    case 5: L.C(i, j) = nan; what = "nan_in_C"; break;
-    case 6: L.C(i, j) = -inf; what = "inf_in_C"; break;
-    case 7: L.lo(i) = nan; what = "nan_lo"; break;
-    case 8: L.hi(i) = nan; what = "nan_hi"; break;
+    case 5:
+      L.C(i, j) = nan;
+      what = "nan_in_C";
+      break;
+    case 6:
+      L.C(i, j) = -inf;
+      what = "inf_in_C";
+      break;
+    case 7:
+      L.lo(i) = nan;
+      what = "nan_lo";
+      break;
+    case 8:
+      L.hi(i) = nan;
+      what = "nan_hi";
+      break;
     case 9:
       L.lo(i) = 1.0;
       L.hi(i) = 1.0 - 1e-3 - r.u();
       what = "lo_gt_hi";
       break;
     case 10:
-      if (r.p(0.5)) L.lo(i) = 1e20; else L.hi(i) = -1e20;
+      if (r.p(0.5))
+        L.lo(i) = 1e20;
+      else
+        L.hi(i) = -1e20;
       what = "lo_plus_inf_or_hi_minus_inf";
       break;
-    case 11: L.wi(i) = r.p(0.5) ? 0.0 : -2.0; what = "bad_slack_weight"; break;
-    default: L.C(i, j) = -2e151; what = "huge_in_C"; break;  // (a bound >= 1e20 is just absent)
+    case 11:
+      L.wi(i) = r.p(0.5) ? 0.0 : -2.0;
+      what = "bad_slack_weight";
+      break;
+    default:
+      L.C(i, j) = -2e151;
+      what = "huge_in_C";
+      break;  // (a bound >= 1e20 is just absent)
   }
   return true;
 }
@@ -388,8 +424,8 @@ AdversarialCase make_case(std::uint64_t seed) {
   }
   c.scaled = wild;
   c.near_dependent = b.near_dependent;
-  c.well_posed = !c.expect_invalid && !b.near_dependent && !wild && !b.tiny_box && n <= 5 &&
-                 c.stack.total_in() <= 6 && c.stack.levels.size() >= 1;
+  c.well_posed = !c.expect_invalid && !b.near_dependent && !wild && !b.tiny_box && n <= 5 && c.stack.total_in() <= 6 &&
+                 c.stack.levels.size() >= 1;
   c.features = b.features;
   return c;
 }

@@ -35,10 +35,10 @@ struct AdversarialCase {
   bool well_posed = false;          ///< no near-dependent rows, moderate scales, tiny sizes:
                                     ///< comparable with the brute force
   bool quadruped = false;
-  int max_qp_iterations = 0;        ///< hqp::Options::max_qp_iterations
+  int max_qp_iterations = 0;  ///< hqp::Options::max_qp_iterations
   bool warm_start = true;
   double slack_regularization = 1e-9;
-  std::string features;             ///< what was planted, for failure messages
+  std::string features;  ///< what was planted, for failure messages
 };
 
 /// The case of this seed (deterministic).

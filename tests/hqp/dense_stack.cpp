@@ -46,8 +46,7 @@ void add_in(DenseLevel& L, const Eigen::RowVectorXd& c, double lo, double hi, do
   append(L.wi, w);
 }
 
-void dense_residuals(const DenseStack& d, const Eigen::VectorXd& x, std::vector<double>& v2,
-                     std::vector<double>& w2) {
+void dense_residuals(const DenseStack& d, const Eigen::VectorXd& x, std::vector<double>& v2, std::vector<double>& w2) {
   v2.assign(d.levels.size(), 0.0);
   w2.assign(d.levels.size(), 0.0);
   for (size_t p = 0; p < d.levels.size(); ++p) {
@@ -95,8 +94,7 @@ DenseStack random_stack(std::mt19937& rng, const RandomStackSpec& spec) {
       } else if (spec.rank_deficient && earlier.size() >= 2 && kind < 0.45) {
         a.setZero();
         const int cnt = rint(2, std::min<int>(3, static_cast<int>(earlier.size())));
-        for (int c = 0; c < cnt; ++c)
-          a += N(rng) * earlier[rint(0, static_cast<int>(earlier.size()) - 1)];
+        for (int c = 0; c < cnt; ++c) a += N(rng) * earlier[rint(0, static_cast<int>(earlier.size()) - 1)];
         if (a.norm() < 1e-3) a = randrow(n);
         if (U(rng) < 0.5) b = a.dot(x0);  // consistent combination
       }

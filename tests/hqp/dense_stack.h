@@ -10,7 +10,7 @@
 namespace hqpctl::test {
 
 struct DenseLevel {
-  Eigen::MatrixXd A;   // equality rows
+  Eigen::MatrixXd A;  // equality rows
   Eigen::VectorXd b;
   Eigen::VectorXd we;  // equality row weights
   Eigen::MatrixXd C;   // inequality rows lo <= C x <= hi
@@ -72,14 +72,13 @@ DenseStack from_stack(const hqp::Stack<T, NX, NL, ME, MI>& s) {
 }
 
 /// Per-level |v|^2 and |w|^2 of x (weighted, as the solver reports them).
-void dense_residuals(const DenseStack& d, const Eigen::VectorXd& x, std::vector<double>& v2,
-                     std::vector<double>& w2);
+void dense_residuals(const DenseStack& d, const Eigen::VectorXd& x, std::vector<double>& v2, std::vector<double>& w2);
 
 struct RandomStackSpec {
   int n = 6;
   int levels = 3;
-  int max_eq = 4;        // per level
-  int max_in = 3;        // per level
+  int max_eq = 4;              // per level
+  int max_in = 3;              // per level
   bool rank_deficient = true;  // duplicate rows and combinations of earlier rows
   bool infeasible = true;      // contradictory inequality pairs at some level
   bool two_sided = true;

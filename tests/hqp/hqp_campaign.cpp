@@ -16,15 +16,24 @@ namespace hqpctl::test {
 
 const char* property_name(Property p) {
   switch (p) {
-    case Property::kNan: return "nan";
-    case Property::kHeap: return "heap";
-    case Property::kInvalid: return "invalid";
-    case Property::kStatus: return "status";
-    case Property::kReport: return "report";
-    case Property::kCertificate: return "certificate";
-    case Property::kHardRows: return "hard_rows";
-    case Property::kBruteForce: return "brute_force";
-    case Property::kPriority: return "priority";
+    case Property::kNan:
+      return "nan";
+    case Property::kHeap:
+      return "heap";
+    case Property::kInvalid:
+      return "invalid";
+    case Property::kStatus:
+      return "status";
+    case Property::kReport:
+      return "report";
+    case Property::kCertificate:
+      return "certificate";
+    case Property::kHardRows:
+      return "hard_rows";
+    case Property::kBruteForce:
+      return "brute_force";
+    case Property::kPriority:
+      return "priority";
   }
   return "?";
 }
@@ -59,8 +68,7 @@ int first_not_optimal(const BigSolver& s) {
   return f;
 }
 
-void check_level0_hard_rows(const DenseStack& d, const Eigen::VectorXd& x, const BigSolver& s,
-                            CaseCheck& cc) {
+void check_level0_hard_rows(const DenseStack& d, const Eigen::VectorXd& x, const BigSolver& s, CaseCheck& cc) {
   const DenseLevel& L = d.levels[0];
   for (int i = 0; i < L.C.rows(); ++i) {
     const double g = L.C.row(i).dot(x);
@@ -115,9 +123,8 @@ double level_term_size(const DenseStack& d, const Eigen::VectorXd& x, int p) {
 
 // Solves d cut to its first `keep` levels with the campaign's solver and compares the levels of
 // both optimal prefixes with the full solve's (v2, w2 given, x_full its point).
-void check_priority(const DenseStack& d, int keep, const std::vector<double>& v2,
-                    const std::vector<double>& w2, const std::vector<hqp::Status>& status,
-                    const Eigen::VectorXd& x_full, CaseCheck& cc) {
+void check_priority(const DenseStack& d, int keep, const std::vector<double>& v2, const std::vector<double>& w2,
+                    const std::vector<hqp::Status>& status, const Eigen::VectorXd& x_full, CaseCheck& cc) {
   DenseStack cut = d;
   cut.levels.resize(static_cast<size_t>(keep));
   BigSolver& s = big_solver();
@@ -130,15 +137,16 @@ void check_priority(const DenseStack& d, int keep, const std::vector<double>& v2
     const double a = s.level(p).eq_residual_sq, b = s.level(p).ineq_violation_sq;
     const double dv = std::fabs(v2[static_cast<size_t>(p)] - a), dw = std::fabs(w2[static_cast<size_t>(p)] - b);
     if (dv > 1e-6 * (1.0 + a + b) + 1e-9 * size || dw > 1e-6 * (1.0 + a + b) + 1e-9 * size) {
-      cc.fail(Property::kPriority, fmt("level %d: with the lower levels v2 %.10g w2 %.10g, cut to %d levels v2 %.10g w2 %.10g",
-                                       p + 1, v2[static_cast<size_t>(p)], w2[static_cast<size_t>(p)], keep, a, b));
+      cc.fail(Property::kPriority,
+              fmt("level %d: with the lower levels v2 %.10g w2 %.10g, cut to %d levels v2 %.10g w2 %.10g", p + 1,
+                  v2[static_cast<size_t>(p)], w2[static_cast<size_t>(p)], keep, a, b));
       return;
     }
   }
 }
 
-void check_case(const AdversarialCase& c, const CampaignOptions& opt, CampaignStats& st,
-                CaseCheck& cc, long index, bool with_priority = true) {
+void check_case(const AdversarialCase& c, const CampaignOptions& opt, CampaignStats& st, CaseCheck& cc, long index,
+                bool with_priority = true) {
   BigSolver& s = big_solver();
   QpOracle& orc = oracle();
   s.set_qp_backend(&orc);
@@ -213,7 +221,8 @@ void check_case(const AdversarialCase& c, const CampaignOptions& opt, CampaignSt
     cc.fail(Property::kStatus, fmt("stack optimal, level %d is not", f + 1));
   if (status != hqp::Status::kOptimal) {
     ++st.not_optimal_cases;
-    if (f == nl) cc.fail(Property::kStatus, std::string("stack ") + hqp::to_string(status) + ", every level optimal");
+    if (f == nl)
+      cc.fail(Property::kStatus, std::string("stack ") + hqp::to_string(status) + ", every level optimal");
     else if (s.level(f).status != status)
       cc.fail(Property::kStatus, std::string("stack ") + hqp::to_string(status) + ", first bad level " +
                                      hqp::to_string(s.level(f).status));
@@ -226,8 +235,7 @@ void check_case(const AdversarialCase& c, const CampaignOptions& opt, CampaignSt
     const double dv = std::fabs(s.level(p).eq_residual_sq - v2[p]);
     const double dw = std::fabs(s.level(p).ineq_violation_sq - w2[p]);
     if (dv > err[p] + 1e-300 || dw > err[p] + 1e-300)
-      cc.fail(Property::kReport, fmt("level %d: |dv2| %.3g |dw2| %.3g", p + 1, dv, dw) +
-                                     fmt(" (bound %.3g)", err[p]));
+      cc.fail(Property::kReport, fmt("level %d: |dv2| %.3g |dw2| %.3g", p + 1, dv, dw) + fmt(" (bound %.3g)", err[p]));
   }
 
   // certificates of every level reported optimal
@@ -243,9 +251,9 @@ void check_case(const AdversarialCase& c, const CampaignOptions& opt, CampaignSt
       st.worst_stationarity_seed = c.seed;
     }
     if (!(cert.stationarity <= opt.stationarity_tol))
-      cc.fail(Property::kCertificate, fmt("level %d: stationarity %.3g (%d active)", p + 1,
-                                          cert.stationarity, cert.active) +
-                                          std::string(" path ") + hqp::to_string(s.level(p).path));
+      cc.fail(Property::kCertificate,
+              fmt("level %d: stationarity %.3g (%d active)", p + 1, cert.stationarity, cert.active) +
+                  std::string(" path ") + hqp::to_string(s.level(p).path));
   }
 
   if (c.level0_feasible && nl > 0 && s.level(0).status == hqp::Status::kOptimal) {
@@ -271,8 +279,9 @@ void check_case(const AdversarialCase& c, const CampaignOptions& opt, CampaignSt
         // levels fix through rows 1e3 larger inherits their rounding
         const double allow = 1e-6 + 1e-9 * level_term_size(d, x, p) / tot;
         if (dv > allow || dw > allow)
-          cc.fail(Property::kBruteForce, fmt("level %d: v2 %.10g (ref %.10g)", p + 1, s.level(p).eq_residual_sq, ref.v2[p]) +
-                                             fmt(" w2 %.10g (ref %.10g)", s.level(p).ineq_violation_sq, ref.w2[p]));
+          cc.fail(Property::kBruteForce,
+                  fmt("level %d: v2 %.10g (ref %.10g)", p + 1, s.level(p).eq_residual_sq, ref.v2[p]) +
+                      fmt(" w2 %.10g (ref %.10g)", s.level(p).ineq_violation_sq, ref.w2[p]));
       }
     }
   }
@@ -322,8 +331,8 @@ CampaignStats run_campaign(const CampaignOptions& opt) {
       if (printed < opt.print_failures) {
         ++printed;
         std::printf("FAIL (outside the domain) seed %llu [%s] n %d levels %zu cap %d: %s\n",
-                    static_cast<unsigned long long>(seed), c.features.c_str(), c.stack.n,
-                    c.stack.levels.size(), c.max_qp_iterations, cc.detail.c_str());
+                    static_cast<unsigned long long>(seed), c.features.c_str(), c.stack.n, c.stack.levels.size(),
+                    c.max_qp_iterations, cc.detail.c_str());
       }
     }
     if (any && !outside) {
@@ -331,14 +340,13 @@ CampaignStats run_campaign(const CampaignOptions& opt) {
       if (st.failing_seeds.size() < 50) st.failing_seeds.push_back(seed);
       if (printed < opt.print_failures) {
         ++printed;
-        std::printf("FAIL seed %llu [%s] n %d levels %zu cap %d: %s\n",
-                    static_cast<unsigned long long>(seed), c.features.c_str(), c.stack.n,
-                    c.stack.levels.size(), c.max_qp_iterations, cc.detail.c_str());
+        std::printf("FAIL seed %llu [%s] n %d levels %zu cap %d: %s\n", static_cast<unsigned long long>(seed),
+                    c.features.c_str(), c.stack.n, c.stack.levels.size(), c.max_qp_iterations, cc.detail.c_str());
       }
     }
     if (opt.progress && (i + 1) % 100000 == 0) {
-      std::printf("... %ld cases, %ld failed, %ld failed outside the domain\n", i + 1,
-                  st.failed_cases, st.failed_cases_outside);
+      std::printf("... %ld cases, %ld failed, %ld failed outside the domain\n", i + 1, st.failed_cases,
+                  st.failed_cases_outside);
       std::fflush(stdout);
     }
   }
@@ -350,9 +358,12 @@ bool write_hqp_file(const DenseStack& d, const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) return false;
   auto num = [&](double v) {
-    if (std::isnan(v)) std::fprintf(f, "NaN");  // not JSON: hqp_solve rejects it (exit 2)
-    else if (std::isinf(v)) std::fprintf(f, "%s1e300", v < 0 ? "-" : "");
-    else std::fprintf(f, "%.17g", v);
+    if (std::isnan(v))
+      std::fprintf(f, "NaN");  // not JSON: hqp_solve rejects it (exit 2)
+    else if (std::isinf(v))
+      std::fprintf(f, "%s1e300", v < 0 ? "-" : "");
+    else
+      std::fprintf(f, "%.17g", v);
   };
   auto vec = [&](const Eigen::VectorXd& v) {
     std::fprintf(f, "[");
@@ -395,11 +406,11 @@ bool write_hqp_file(const DenseStack& d, const std::string& path) {
 
 void explain_case(std::uint64_t seed, std::FILE* out) {
   const AdversarialCase c = make_case(seed);
-  std::fprintf(out, "case %llu [%s]: n %d, %zu levels, cap %d, warm %d, reg %g, prelude %zu, "
-                    "invalid %d, level0_feasible %d, well_posed %d\n",
-               static_cast<unsigned long long>(seed), c.features.c_str(), c.stack.n,
-               c.stack.levels.size(), c.max_qp_iterations, int(c.warm_start),
-               c.slack_regularization, c.prelude.size(), int(c.expect_invalid),
+  std::fprintf(out,
+               "case %llu [%s]: n %d, %zu levels, cap %d, warm %d, reg %g, prelude %zu, "
+               "invalid %d, level0_feasible %d, well_posed %d\n",
+               static_cast<unsigned long long>(seed), c.features.c_str(), c.stack.n, c.stack.levels.size(),
+               c.max_qp_iterations, int(c.warm_start), c.slack_regularization, c.prelude.size(), int(c.expect_invalid),
                int(c.level0_feasible), int(c.well_posed));
   const DenseStack& d = c.stack;
   std::fprintf(out, "fault-injected: %d\n", int(fault_case(seed, CampaignOptions{}.fault_case_share)));
@@ -430,13 +441,12 @@ void explain_case(std::uint64_t seed, std::FILE* out) {
   for (int p = 0; p < s.num_levels(); ++p) {
     const hqp::LevelResult<double>& L = s.level(p);
     const LevelCertificate cert = certify_level(d, x, p);
-    std::fprintf(out, "  level %d: %s path %s qp %s iters %d rank %d%s fixed %d polished %d null %d | "
-                      "v2 %.10g w2 %.10g | certificate %.3g (%d eq, %d active)\n",
-                 p + 1, hqp::to_string(L.status), hqp::to_string(L.path),
-                 qp::to_string(L.qp_status), L.iterations, L.rank,
-                 L.rank_deficient ? " (deficient)" : "", L.fixed_rows, int(L.polished),
-                 L.nullspace_dim, L.eq_residual_sq, L.ineq_violation_sq, cert.stationarity,
-                 cert.equalities, cert.active);
+    std::fprintf(out,
+                 "  level %d: %s path %s qp %s iters %d rank %d%s fixed %d polished %d null %d | "
+                 "v2 %.10g w2 %.10g | certificate %.3g (%d eq, %d active)\n",
+                 p + 1, hqp::to_string(L.status), hqp::to_string(L.path), qp::to_string(L.qp_status), L.iterations,
+                 L.rank, L.rank_deficient ? " (deficient)" : "", L.fixed_rows, int(L.polished), L.nullspace_dim,
+                 L.eq_residual_sq, L.ineq_violation_sq, cert.stationarity, cert.equalities, cert.active);
   }
   if (d.n <= 12) {
     std::fprintf(out, "  x:");
@@ -453,29 +463,28 @@ void explain_case(std::uint64_t seed, std::FILE* out) {
 }
 
 void print_campaign(const CampaignStats& s, std::FILE* out) {
-  std::fprintf(out, "hqp campaign: %ld cases (%ld solves) in %.1f s: %ld failed in the documented "
-                    "domain; %ld of %ld cases outside it (scaled, near-dependent) failed\n",
+  std::fprintf(out,
+               "hqp campaign: %ld cases (%ld solves) in %.1f s: %ld failed in the documented "
+               "domain; %ld of %ld cases outside it (scaled, near-dependent) failed\n",
                s.cases, s.solves, s.seconds, s.failed_cases, s.failed_cases_outside, s.outside_cases);
   std::fprintf(out, "  failures by property (domain / outside):");
   for (int k = 0; k < kNumProperties; ++k)
-    std::fprintf(out, " %s %ld/%ld", property_name(static_cast<Property>(k)), s.failures[k],
-                 s.failures_outside[k]);
-  std::fprintf(out, "\n  cases: invalid %ld, quadruped %ld, iteration cap %ld, warm-start garbage %ld, "
-                    "not optimal %ld\n",
-               s.invalid_cases, s.quadruped_cases, s.capped_cases, s.warm_garbage_cases,
-               s.not_optimal_cases);
+    std::fprintf(out, " %s %ld/%ld", property_name(static_cast<Property>(k)), s.failures[k], s.failures_outside[k]);
+  std::fprintf(out,
+               "\n  cases: invalid %ld, quadruped %ld, iteration cap %ld, warm-start garbage %ld, "
+               "not optimal %ld\n",
+               s.invalid_cases, s.quadruped_cases, s.capped_cases, s.warm_garbage_cases, s.not_optimal_cases);
   std::fprintf(out, "  QP calls %ld, falsified answers %ld in %ld fault-injected cases, core/qp findings %ld\n",
                s.qp_solves, s.faults, s.fault_cases, s.qp_findings);
   std::fprintf(out, "  stack status:");
   for (int k = 0; k < 8; ++k)
     if (s.stack_status[k] > 0)
       std::fprintf(out, " %s %ld", hqp::to_string(static_cast<hqp::Status>(k)), s.stack_status[k]);
-  std::fprintf(out, "\n  certified levels %ld (worst stationarity %.3g, seed %llu; outside the domain "
-                    "%.3g), level-1 hard rows checked %ld, brute-force cases %ld (worst %.3g)\n",
-               s.certified_levels, s.worst_stationarity,
-               static_cast<unsigned long long>(s.worst_stationarity_seed),
-               s.worst_outside_stationarity, s.level0_hard_checked, s.brute_force_cases,
-               s.worst_brute_force);
+  std::fprintf(out,
+               "\n  certified levels %ld (worst stationarity %.3g, seed %llu; outside the domain "
+               "%.3g), level-1 hard rows checked %ld, brute-force cases %ld (worst %.3g)\n",
+               s.certified_levels, s.worst_stationarity, static_cast<unsigned long long>(s.worst_stationarity_seed),
+               s.worst_outside_stationarity, s.level0_hard_checked, s.brute_force_cases, s.worst_brute_force);
   std::fprintf(out, "  priority (cut stack) cases %ld\n", s.priority_cases);
   if (!s.finding_seeds.empty()) {
     std::fprintf(out, "  seeds with core/qp findings:");
@@ -484,7 +493,8 @@ void print_campaign(const CampaignStats& s, std::FILE* out) {
   }
   if (!s.failing_seeds_outside.empty()) {
     std::fprintf(out, "  failing seeds outside the domain:");
-    for (std::uint64_t seed : s.failing_seeds_outside) std::fprintf(out, " %llu", static_cast<unsigned long long>(seed));
+    for (std::uint64_t seed : s.failing_seeds_outside)
+      std::fprintf(out, " %llu", static_cast<unsigned long long>(seed));
     std::fprintf(out, "\n");
   }
   if (!s.failing_seeds.empty()) {

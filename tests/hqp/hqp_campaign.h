@@ -46,12 +46,12 @@
 namespace hqpctl::test {
 
 struct CampaignOptions {
-  std::uint64_t seed = 1;    ///< first case seed; case i uses seed + i
+  std::uint64_t seed = 1;  ///< first case seed; case i uses seed + i
   long cases = 10000;
-  int brute_force_every = 2; ///< compare every k-th well-posed case with the brute force
+  int brute_force_every = 2;  ///< compare every k-th well-posed case with the brute force
   double stationarity_tol = 1e-7;
-  int print_failures = 10;   ///< failures described on stdout
-  bool progress = false;     ///< a line every 100,000 cases
+  int print_failures = 10;  ///< failures described on stdout
+  bool progress = false;    ///< a line every 100,000 cases
   /// Fault injection (qp_oracle.h): this share of the cases runs with falsified QP answers
   /// (any non-optimal status, any x) at fault_rate per QP call.
   double fault_case_share = 0.1;
@@ -76,28 +76,28 @@ const char* property_name(Property p);
 
 struct CampaignStats {
   long cases = 0;
-  long solves = 0;               ///< including the warm-start preludes
+  long solves = 0;                             ///< including the warm-start preludes
   long failures[kNumProperties] = {};          ///< in the documented domain
   long failures_outside[kNumProperties] = {};  ///< scaled or near-dependent cases
   long failed_cases = 0;                       ///< in the domain
   long failed_cases_outside = 0;
   long outside_cases = 0;
-  double worst_outside_stationarity = 0.0;     ///< certified levels of cases outside
+  double worst_outside_stationarity = 0.0;  ///< certified levels of cases outside
   long invalid_cases = 0;
-  long not_optimal_cases = 0;    ///< valid cases whose stack status is not kOptimal
+  long not_optimal_cases = 0;  ///< valid cases whose stack status is not kOptimal
   long quadruped_cases = 0;
-  long capped_cases = 0;         ///< max_qp_iterations set
+  long capped_cases = 0;  ///< max_qp_iterations set
   long warm_garbage_cases = 0;
   long certified_levels = 0;
   long brute_force_cases = 0;
   long priority_cases = 0;
   long level0_hard_checked = 0;
   long fault_cases = 0;
-  long faults = 0;               ///< falsified QP answers
+  long faults = 0;  ///< falsified QP answers
   long qp_solves = 0;
-  long qp_findings = 0;          ///< QP answers that break core/qp's contract (qp_oracle.h)
+  long qp_findings = 0;  ///< QP answers that break core/qp's contract (qp_oracle.h)
   std::vector<std::uint64_t> finding_seeds;
-  long stack_status[8] = {};     ///< by hqp::Status value
+  long stack_status[8] = {};        ///< by hqp::Status value
   double worst_stationarity = 0.0;  ///< over certified levels
   std::uint64_t worst_stationarity_seed = 0;
   double worst_brute_force = 0.0;

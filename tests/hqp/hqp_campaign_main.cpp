@@ -44,12 +44,14 @@ int check_qp_files(int argc, char** argv, int first) {
     if (!prob->resize(n, m)) return 2;
     for (int i = 0; i < n; ++i) {
       prob->q(i) = doc["q"][static_cast<size_t>(i)].get<double>();
-      for (int j = 0; j < n; ++j) prob->P(i, j) = doc["P"][static_cast<size_t>(i)][static_cast<size_t>(j)].get<double>();
+      for (int j = 0; j < n; ++j)
+        prob->P(i, j) = doc["P"][static_cast<size_t>(i)][static_cast<size_t>(j)].get<double>();
     }
     for (int k = 0; k < m; ++k) {
       prob->l(k) = doc["l"][static_cast<size_t>(k)].get<double>();
       prob->u(k) = doc["u"][static_cast<size_t>(k)].get<double>();
-      for (int j = 0; j < n; ++j) prob->A(k, j) = doc["A"][static_cast<size_t>(k)][static_cast<size_t>(j)].get<double>();
+      for (int j = 0; j < n; ++j)
+        prob->A(k, j) = doc["A"][static_cast<size_t>(k)][static_cast<size_t>(j)].get<double>();
     }
     solver->reset();
     const qp::Status st = solver->solve(*prob);
@@ -68,10 +70,11 @@ int check_qp_files(int argc, char** argv, int first) {
       const long double lim = 1e3L * solver->options().primal_tol * (1.0L + std::fabs(b)) + 16.0L * 2.220446e-16L * mag;
       if (v > lim) worst = std::max(worst, v / lim);
     }
-    std::printf("%s: n %d m %d %s, steps %d prox %d | scaled stationarity %.2Le complementarity %.2Le "
-                "dual %.2Le | primal / tolerance %.3Lg\n",
-                argv[a], n, m, qp::to_string(st), solver->iterations(), solver->result().prox_iterations,
-                rep.stationarity, rep.complementarity, rep.dual, worst);
+    std::printf(
+        "%s: n %d m %d %s, steps %d prox %d | scaled stationarity %.2Le complementarity %.2Le "
+        "dual %.2Le | primal / tolerance %.3Lg\n",
+        argv[a], n, m, qp::to_string(st), solver->iterations(), solver->result().prox_iterations, rep.stationarity,
+        rep.complementarity, rep.dual, worst);
   }
   return 0;
 }
@@ -84,13 +87,20 @@ int main(int argc, char** argv) {
   opt.cases = 1000000;
   for (int i = 1; i < argc; ++i) {
     const bool more = i + 1 < argc;
-    if (!std::strcmp(argv[i], "--cases") && more) opt.cases = std::atol(argv[++i]);
-    else if (!std::strcmp(argv[i], "--seed") && more) opt.seed = std::strtoull(argv[++i], nullptr, 10);
-    else if (!std::strcmp(argv[i], "--brute-every") && more) opt.brute_force_every = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--print") && more) opt.print_failures = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--progress")) opt.progress = true;
-    else if (!std::strcmp(argv[i], "--faults") && more) opt.fault_case_share = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--findings") && more) opt.findings_dir = argv[++i];
+    if (!std::strcmp(argv[i], "--cases") && more)
+      opt.cases = std::atol(argv[++i]);
+    else if (!std::strcmp(argv[i], "--seed") && more)
+      opt.seed = std::strtoull(argv[++i], nullptr, 10);
+    else if (!std::strcmp(argv[i], "--brute-every") && more)
+      opt.brute_force_every = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--print") && more)
+      opt.print_failures = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--progress"))
+      opt.progress = true;
+    else if (!std::strcmp(argv[i], "--faults") && more)
+      opt.fault_case_share = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--findings") && more)
+      opt.findings_dir = argv[++i];
     else if (!std::strcmp(argv[i], "--explain") && more) {
       hqpctl::test::explain_case(std::strtoull(argv[++i], nullptr, 10), stdout);
       return 0;
@@ -98,9 +108,10 @@ int main(int argc, char** argv) {
       const std::uint64_t seed = std::strtoull(argv[i + 1], nullptr, 10);
       const bool ok = hqpctl::test::write_hqp_file(hqpctl::test::make_case(seed).stack, argv[i + 2]);
       return ok ? 0 : 1;
-    }
-    else {
-      std::fprintf(stderr, "usage: hqp_campaign [--cases N] [--seed S] [--brute-every K] [--print N] [--progress] [--faults SHARE] [--findings DIR] | --explain SEED | --write SEED FILE | --check-qp FILE...\n");
+    } else {
+      std::fprintf(stderr,
+                   "usage: hqp_campaign [--cases N] [--seed S] [--brute-every K] [--print N] [--progress] [--faults "
+                   "SHARE] [--findings DIR] | --explain SEED | --write SEED FILE | --check-qp FILE...\n");
       return 2;
     }
   }

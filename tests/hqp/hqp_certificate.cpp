@@ -36,8 +36,7 @@ LD violation(LD g, double lo, double hi) {
 // variables always passive; least squares on the passive columns by a complete orthogonal
 // decomposition, minimum norm when they are dependent). Returns the iterate with the smallest
 // residual seen (dependent columns can make the textbook loop cycle; it is capped).
-Eigen::VectorXd nnls(const Eigen::MatrixXd& G, const Eigen::VectorXd& g,
-                     const std::vector<bool>& constrained) {
+Eigen::VectorXd nnls(const Eigen::MatrixXd& G, const Eigen::VectorXd& g, const std::vector<bool>& constrained) {
   const int nc = static_cast<int>(G.cols());
   Eigen::VectorXd z = Eigen::VectorXd::Zero(nc);
   if (nc == 0) return z;
@@ -166,8 +165,8 @@ namespace {
 //   kBoundedBand: their bound moved by at most the band either way, so their term
 //   wi v' c_i has v' between 0 and |v| + band: a column with a bounded multiplier.
 enum class BandMode { kExact, kDropBand, kBoundedBand };
-LevelCertificate certify(const DenseStack& d, const Eigen::VectorXd& x, int p,
-                         const CertificateOptions& opt, BandMode mode) {
+LevelCertificate certify(const DenseStack& d, const Eigen::VectorXd& x, int p, const CertificateOptions& opt,
+                         BandMode mode) {
   LevelCertificate out;
   const int n = d.n;
   std::vector<LD> grad(static_cast<size_t>(n), 0.0L), scale(static_cast<size_t>(n), 0.0L);
@@ -328,8 +327,7 @@ LevelCertificate certify(const DenseStack& d, const Eigen::VectorXd& x, int p,
 
 }  // namespace
 
-LevelCertificate certify_level(const DenseStack& d, const Eigen::VectorXd& x, int p,
-                               const CertificateOptions& opt) {
+LevelCertificate certify_level(const DenseStack& d, const Eigen::VectorXd& x, int p, const CertificateOptions& opt) {
   LevelCertificate best = certify(d, x, p, opt, BandMode::kExact);
   for (BandMode m : {BandMode::kDropBand, BandMode::kBoundedBand}) {
     if (best.stationarity <= 1e-12) break;

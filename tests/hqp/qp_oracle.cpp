@@ -8,8 +8,7 @@
 
 namespace hqpctl::test {
 
-QpOracle::QpOracle(hqp::QpBackend<double>& inner, int max_n, int max_m)
-    : inner_(inner), max_n_(max_n), max_m_(max_m) {
+QpOracle::QpOracle(hqp::QpBackend<double>& inner, int max_n, int max_m) : inner_(inner), max_n_(max_n), max_m_(max_m) {
   fP_.resize(static_cast<size_t>(max_n) * static_cast<size_t>(max_n));
   fq_.resize(static_cast<size_t>(max_n));
   fA_.resize(static_cast<size_t>(max_m) * static_cast<size_t>(max_n));
@@ -39,11 +38,11 @@ void QpOracle::keep(const qp::ProblemView<double>& p, const char* what, double v
 void QpOracle::check(const qp::ProblemView<double>& p, const qp::ResultView<double>& r) {
   if (trace != nullptr) {
     const KktReport t = r.x && r.y ? kkt_check(p, r.x, r.y) : KktReport{};
-    std::fprintf(trace, "    QP n %d m %d: %s steps %d prox %d | own kkt st %.2g pr %.2g co %.2g | "
-                        "check st %.2Lg pr %.2Lg du %.2Lg co %.2Lg\n",
-                 p.n, p.m, qp::to_string(r.status), r.iterations, r.prox_iterations,
-                 r.kkt.stationarity, r.kkt.primal, r.kkt.complementarity, t.stationarity, t.primal,
-                 t.dual, t.complementarity);
+    std::fprintf(trace,
+                 "    QP n %d m %d: %s steps %d prox %d | own kkt st %.2g pr %.2g co %.2g | "
+                 "check st %.2Lg pr %.2Lg du %.2Lg co %.2Lg\n",
+                 p.n, p.m, qp::to_string(r.status), r.iterations, r.prox_iterations, r.kkt.stationarity, r.kkt.primal,
+                 r.kkt.complementarity, t.stationarity, t.primal, t.dual, t.complementarity);
   }
   if (r.status != qp::Status::kOptimal || r.x == nullptr || r.y == nullptr) return;
   ++optimal;
@@ -96,7 +95,8 @@ void QpOracle::check(const qp::ProblemView<double>& p, const qp::ResultView<doub
       return;
     }
   }
-  if (rep.dual > 1e-8L) keep(p, "optimal, dual sign (scaled)", static_cast<double>(rep.dual));
+  if (rep.dual > 1e-8L)
+    keep(p, "optimal, dual sign (scaled)", static_cast<double>(rep.dual));
   else if (rep.complementarity > 1e-8L)
     keep(p, "optimal, complementarity (scaled)", static_cast<double>(rep.complementarity));
 }
@@ -115,14 +115,12 @@ qp::Status QpOracle::solve_new_q(const qp::ProblemView<double>& p) {
 
 qp::Status QpOracle::answer(const qp::ProblemView<double>& p, qp::Status st) {
   check(p, inner_.result());
-  if (fault_rate_ <= 0.0 || std::uniform_real_distribution<double>(0.0, 1.0)(rng_) >= fault_rate_)
-    return st;
+  if (fault_rate_ <= 0.0 || std::uniform_real_distribution<double>(0.0, 1.0)(rng_) >= fault_rate_) return st;
   // Falsify the answer: any status but "optimal" (an optimal with a wrong x cannot be detected
   // by its caller without a certificate of its own), and any x.
-  static constexpr qp::Status kLies[] = {
-      qp::Status::kMaxIterations, qp::Status::kInfeasible,  qp::Status::kUnbounded,
-      qp::Status::kNonconvex,     qp::Status::kInvalidInput, qp::Status::kNotSolved,
-      qp::Status::kNumericalError, qp::Status::kInaccurate};
+  static constexpr qp::Status kLies[] = {qp::Status::kMaxIterations,  qp::Status::kInfeasible,   qp::Status::kUnbounded,
+                                         qp::Status::kNonconvex,      qp::Status::kInvalidInput, qp::Status::kNotSolved,
+                                         qp::Status::kNumericalError, qp::Status::kInaccurate};
   fake_ = inner_.result();
   fake_.status = kLies[std::uniform_int_distribution<int>(0, 7)(rng_)];
   const int xmode = std::uniform_int_distribution<int>(0, 4)(rng_);
@@ -138,8 +136,7 @@ qp::Status QpOracle::answer(const qp::ProblemView<double>& p, qp::Status st) {
   }
   fake_.x = fake_x_.data();
   faulted_ = true;
-  if (trace != nullptr)
-    std::fprintf(trace, "    -> falsified: %s, x mode %d\n", qp::to_string(fake_.status), xmode);
+  if (trace != nullptr) std::fprintf(trace, "    -> falsified: %s, x mode %d\n", qp::to_string(fake_.status), xmode);
   ++faults;
   return fake_.status;
 }

@@ -21,7 +21,6 @@
 #include <string>
 #include <vector>
 
-
 #include "core/hqp/qp_backend.h"
 
 namespace hqpctl::test {

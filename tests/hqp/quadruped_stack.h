@@ -20,8 +20,8 @@ namespace hqpctl::test {
 struct QuadrupedData {
   double M[18][18];
   double h[18];
-  double J[12][18];   // contact Jacobians of the 4 feet (3 rows each)
-  double Jdu[12];     // Jdot u
+  double J[12][18];  // contact Jacobians of the 4 feet (3 rows each)
+  double Jdu[12];    // Jdot u
   double tau_max[12];
   double base_ref[6];
   double posture_ref[18];

@@ -8,8 +8,8 @@ namespace hqpctl::test {
 namespace {
 
 // Orthonormal basis of null(E) and a particular solution of E x = f from a full SVD.
-bool solve_constraints(const Eigen::MatrixXd& E, const Eigen::VectorXd& f, int n,
-                       Eigen::VectorXd& x0, Eigen::MatrixXd& N, double tol) {
+bool solve_constraints(const Eigen::MatrixXd& E, const Eigen::VectorXd& f, int n, Eigen::VectorXd& x0,
+                       Eigen::MatrixXd& N, double tol) {
   if (E.rows() == 0) {
     x0 = Eigen::VectorXd::Zero(n);
     N = Eigen::MatrixXd::Identity(n, n);
@@ -32,9 +32,8 @@ bool solve_constraints(const Eigen::MatrixXd& E, const Eigen::VectorXd& f, int n
 
 }  // namespace
 
-bool equality_constrained_ls(const Eigen::MatrixXd& G, const Eigen::VectorXd& h,
-                             const Eigen::MatrixXd& E, const Eigen::VectorXd& f,
-                             Eigen::VectorXd& x, double tol) {
+bool equality_constrained_ls(const Eigen::MatrixXd& G, const Eigen::VectorXd& h, const Eigen::MatrixXd& E,
+                             const Eigen::VectorXd& f, Eigen::VectorXd& x, double tol) {
   const int n = static_cast<int>(G.cols());
   Eigen::VectorXd x0;
   Eigen::MatrixXd N;
@@ -48,8 +47,7 @@ bool equality_constrained_ls(const Eigen::MatrixXd& G, const Eigen::VectorXd& h,
   // truncated pseudo-inverse by hand (relative threshold 1e-9, as the solver's rank test)
   const Eigen::VectorXd& sv = svd.singularValues();
   Eigen::VectorXd c = svd.matrixU().transpose() * (h - G * x0);
-  for (int i = 0; i < sv.size(); ++i)
-    c(i) = sv(i) > 1e-9 * std::max(1e-300, G.norm()) ? c(i) / sv(i) : 0.0;
+  for (int i = 0; i < sv.size(); ++i) c(i) = sv(i) > 1e-9 * std::max(1e-300, G.norm()) ? c(i) / sv(i) : 0.0;
   const Eigen::VectorXd u = svd.matrixV() * c;
   x = x0 + N * u;
   return true;
@@ -62,9 +60,9 @@ ReferenceResult brute_force_hqp(const DenseStack& d) {
   out.v2.assign(L, 0.0);
   out.w2.assign(L, 0.0);
   // Constraints accumulated from solved levels.
-  Eigen::MatrixXd Eh(0, n);   // A_j x = t_j
+  Eigen::MatrixXd Eh(0, n);  // A_j x = t_j
   Eigen::VectorXd fh(0);
-  Eigen::MatrixXd Ch(0, n);   // lo' <= C_j x <= hi'
+  Eigen::MatrixXd Ch(0, n);  // lo' <= C_j x <= hi'
   Eigen::VectorXd loh(0), hih(0);
   Eigen::VectorXd xlast = Eigen::VectorXd::Zero(n);
   for (int p = 0; p < L; ++p) {

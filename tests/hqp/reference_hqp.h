@@ -16,16 +16,15 @@ namespace hqpctl::test {
 
 struct ReferenceResult {
   bool ok = false;
-  Eigen::VectorXd x;         // final point
-  std::vector<double> v2;    // per level optimal |v|^2
-  std::vector<double> w2;    // per level optimal |w|^2
+  Eigen::VectorXd x;       // final point
+  std::vector<double> v2;  // per level optimal |v|^2
+  std::vector<double> w2;  // per level optimal |w|^2
 };
 
 /// x minimizing |G x - h|^2 subject to E x = f (minimum norm among minimizers). Returns false
 /// if E x = f is inconsistent beyond tol (relative).
-bool equality_constrained_ls(const Eigen::MatrixXd& G, const Eigen::VectorXd& h,
-                             const Eigen::MatrixXd& E, const Eigen::VectorXd& f,
-                             Eigen::VectorXd& x, double tol = 1e-10);
+bool equality_constrained_ls(const Eigen::MatrixXd& G, const Eigen::VectorXd& h, const Eigen::MatrixXd& E,
+                             const Eigen::VectorXd& f, Eigen::VectorXd& x, double tol = 1e-10);
 
 ReferenceResult brute_force_hqp(const DenseStack& d);
 

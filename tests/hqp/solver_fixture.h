@@ -26,7 +26,6 @@ struct SolvedStack {
   std::vector<double> v2, w2;  // as reported by the solver
 };
 
-SolvedStack solve_dense(const DenseStack& d, hqp::Mode mode = hqp::Mode::kHierarchical,
-                        bool fresh = true);
+SolvedStack solve_dense(const DenseStack& d, hqp::Mode mode = hqp::Mode::kHierarchical, bool fresh = true);
 
 }  // namespace hqpctl::test

@@ -32,8 +32,7 @@ TEST(HqpAdversarial, TenThousandCasesEveryPropertyHolds) {
   for (int k = 0; k < kNumProperties; ++k) LONGS_EQUAL(0, s.failures[k]);
   // outside the documented domain (scaled, near-dependent stacks) only the accuracy properties
   // may fail (counted and printed); the others hold everywhere
-  for (Property p : {Property::kNan, Property::kHeap, Property::kInvalid, Property::kStatus,
-                     Property::kReport})
+  for (Property p : {Property::kNan, Property::kHeap, Property::kInvalid, Property::kStatus, Property::kReport})
     LONGS_EQUAL(0, s.failures_outside[static_cast<int>(p)]);
   // the families really reach what they are meant to reach
   CHECK(s.invalid_cases > kCases / 100);

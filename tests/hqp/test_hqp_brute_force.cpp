@@ -46,9 +46,9 @@ TEST(HqpBruteForce, RandomTinyStacks) {
     if (dv > 1e-7 || dw > 1e-7) {
       std::printf("trial %d n %d levels %d dv %g dw %g\n", trial, spec.n, spec.levels, dv, dw);
       for (size_t p = 0; p < got.v2.size(); ++p)
-        std::printf("  level %zu: v2 %.12g (ref %.12g) w2 %.12g (ref %.12g) path %s polished %d\n", p,
-                    got.v2[p], ref.v2[p], got.w2[p], ref.w2[p],
-                    hqp::to_string(big_solver().level(static_cast<int>(p)).path), (int)big_solver().level(static_cast<int>(p)).polished);
+        std::printf("  level %zu: v2 %.12g (ref %.12g) w2 %.12g (ref %.12g) path %s polished %d\n", p, got.v2[p],
+                    ref.v2[p], got.w2[p], ref.w2[p], hqp::to_string(big_solver().level(static_cast<int>(p)).path),
+                    (int)big_solver().level(static_cast<int>(p)).polished);
     }
     CHECK(dv <= 1e-7);
     CHECK(dw <= 1e-7);
@@ -131,10 +131,14 @@ TEST(HqpBruteForce, EdgeCaseStacks) {
         if (U(rng) < 0.1) c.setZero();
         const double t = N(rng);
         const double kind = U(rng);
-        if (kind < 0.2) add_in(L, c, t, t);             // soft equality as an inequality
-        else if (kind < 0.5) add_in(L, c, t - 0.5, t + 0.5);
-        else if (kind < 0.75) add_in(L, c, -1e20, t);
-        else add_in(L, c, t, 1e20);
+        if (kind < 0.2)
+          add_in(L, c, t, t);  // soft equality as an inequality
+        else if (kind < 0.5)
+          add_in(L, c, t - 0.5, t + 0.5);
+        else if (kind < 0.75)
+          add_in(L, c, -1e20, t);
+        else
+          add_in(L, c, t, 1e20);
       }
       d.levels.push_back(L);
     }
@@ -165,9 +169,8 @@ TEST(HqpBruteForce, EdgeCaseStacks) {
       for (int j = 0; j < n; ++j) std::printf(" %.6g", ref.x(j));
       std::printf("\n");
       for (size_t p = 0; p < got.v2.size(); ++p)
-        std::printf("  level %zu: v2 %.12g (ref %.12g) w2 %.12g (ref %.12g) path %s\n", p,
-                    got.v2[p], ref.v2[p], got.w2[p], ref.w2[p],
-                    hqp::to_string(big_solver().level(static_cast<int>(p)).path));
+        std::printf("  level %zu: v2 %.12g (ref %.12g) w2 %.12g (ref %.12g) path %s\n", p, got.v2[p], ref.v2[p],
+                    got.w2[p], ref.w2[p], hqp::to_string(big_solver().level(static_cast<int>(p)).path));
     }
     CHECK(dv <= 1e-7);
     CHECK(dw <= 1e-7);

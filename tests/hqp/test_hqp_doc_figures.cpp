@@ -16,10 +16,8 @@ static double kib(double bytes) { return std::round(bytes / 1024.0); }
 
 TEST(HqpDocFigures, SolverSizesInReadmeMatchSizeof) {
   using Solver = hqpctl::hqp::HqpSolver<double, 30, 4, 48, 44>;
-  const double solver =
-      doc_figure("core/hqp/README.md", "`sizeof(HqpSolver<double, 30, 4, 48, 44>)` =");
-  const double qp = doc_figure("core/hqp/README.md",
-                               "`sizeof(HqpSolver<double, 30, 4, 48, 44>::QpSolverType)` =");
+  const double solver = doc_figure("core/hqp/README.md", "`sizeof(HqpSolver<double, 30, 4, 48, 44>)` =");
+  const double qp = doc_figure("core/hqp/README.md", "`sizeof(HqpSolver<double, 30, 4, 48, 44>::QpSolverType)` =");
   CHECK(solver > 0.0);
   CHECK(qp > 0.0);
   DOUBLES_EQUAL(kib(sizeof(Solver)), solver, 0.0);

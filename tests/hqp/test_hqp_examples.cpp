@@ -55,8 +55,7 @@ TEST(HqpExamples, InfeasibleInequalitiesAtTheTopLevel) {
   DOUBLES_EQUAL(3.0, got.x(1), 1e-9);
   DOUBLES_EQUAL(0.5, got.w2[0], 1e-9);
   DOUBLES_EQUAL(12.25, got.v2[1], 1e-8);
-  LONGS_EQUAL(static_cast<int>(hqp::LevelPath::kSlackQp),
-              static_cast<int>(big_solver().level(0).path));
+  LONGS_EQUAL(static_cast<int>(hqp::LevelPath::kSlackQp), static_cast<int>(big_solver().level(0).path));
   LONGS_EQUAL(2, big_solver().level(0).fixed_rows);
 }
 
@@ -109,9 +108,8 @@ TEST(HqpExamples, InvalidInputGivesStatusAndFiniteX) {
     d.levels = {l};
     return d;
   };
-  const DenseStack bad[] = {one_level(nan, 1, -1, 1), one_level(1, inf, -1, 1),
-                            one_level(1, 1, 2, 1), one_level(1, 1, nan, 1),
-                            one_level(1, 1, 1e20, 1e20), one_level(1e300, 1, -1, 1),
+  const DenseStack bad[] = {one_level(nan, 1, -1, 1),  one_level(1, inf, -1, 1),    one_level(1, 1, 2, 1),
+                            one_level(1, 1, nan, 1),   one_level(1, 1, 1e20, 1e20), one_level(1e300, 1, -1, 1),
                             one_level(1, 1e160, -1, 1)};
   for (const DenseStack& d : bad) {
     const SolvedStack got = solve_dense(d);
@@ -121,8 +119,7 @@ TEST(HqpExamples, InvalidInputGivesStatusAndFiniteX) {
   // negative weight
   DenseStack d = one_level(1, 1, -1, 1);
   d.levels[0].we(0) = -1.0;
-  LONGS_EQUAL(static_cast<int>(hqp::Status::kInvalidInput),
-              static_cast<int>(solve_dense(d).status));
+  LONGS_EQUAL(static_cast<int>(hqp::Status::kInvalidInput), static_cast<int>(solve_dense(d).status));
   // too many variables for the capacity
   hqp::Stack<double, 4, 2, 4, 4> small;
   CHECK_FALSE(small.reset(5));

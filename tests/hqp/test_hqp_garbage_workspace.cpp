@@ -81,8 +81,8 @@ TEST(HqpGarbageWorkspace, ThreeLegsColdSameResultAsZeroedWorkspace) {
 #pragma pop_macro("new")
   const hqp::Status s0 = zeroed->solve(g_stack);
   const hqp::Status s1 = garbage->solve(g_stack);
-  std::printf("\n[hqp garbage workspace] status %s / %s, iterations %d / %d\n", hqp::to_string(s0),
-              hqp::to_string(s1), zeroed->total_iterations(), garbage->total_iterations());
+  std::printf("\n[hqp garbage workspace] status %s / %s, iterations %d / %d\n", hqp::to_string(s0), hqp::to_string(s1),
+              zeroed->total_iterations(), garbage->total_iterations());
   STRCMP_EQUAL(hqp::to_string(hqp::Status::kOptimal), hqp::to_string(s0));
   STRCMP_EQUAL(hqp::to_string(s0), hqp::to_string(s1));
   for (int j = 0; j < g_stack.nx(); ++j) DOUBLES_EQUAL(zeroed->x()[j], garbage->x()[j], 0.0);

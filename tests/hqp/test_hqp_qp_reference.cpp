@@ -83,9 +83,10 @@ QpReference qp_cascade(const DenseStack& d, RefQp& solver, RefProblem& prob) {
       const auto r = solver.result();
       const double scale = 1.0 + g.cwiseAbs().maxCoeff() + H.cwiseAbs().maxCoeff();
       if (!(r.kkt.stationarity <= 1e-8 * scale && r.kkt.complementarity <= 1e-8 * scale)) {
-        std::printf("reference QP says optimal but KKT stationarity %g complementarity %g "
-                    "(n %d, m %d): core/qp bug, see test_hqp_qp_repro\n",
-                    r.kkt.stationarity, r.kkt.complementarity, nv, m);
+        std::printf(
+            "reference QP says optimal but KKT stationarity %g complementarity %g "
+            "(n %d, m %d): core/qp bug, see test_hqp_qp_repro\n",
+            r.kkt.stationarity, r.kkt.complementarity, nv, m);
         if (const char* path = std::getenv("HQP_REF_DUMP")) {
           if (FILE* f = std::fopen(path, "w")) {
             std::fprintf(f, "{\"P\": [");
@@ -116,9 +117,9 @@ QpReference qp_cascade(const DenseStack& d, RefQp& solver, RefProblem& prob) {
     const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(solver.x(), n);
     if (std::getenv("HQP_REF_DEBUG")) {
       const auto r = solver.result();
-      std::printf("  ref level: n %d m %d iters %d prox %d obj %.12g kkt stat %g prim %g dual %g comp %g\n",
-                  nv, m, r.iterations, r.prox_iterations, r.objective, r.kkt.stationarity,
-                  r.kkt.primal, r.kkt.dual, r.kkt.complementarity);
+      std::printf("  ref level: n %d m %d iters %d prox %d obj %.12g kkt stat %g prim %g dual %g comp %g\n", nv, m,
+                  r.iterations, r.prox_iterations, r.objective, r.kkt.stationarity, r.kkt.primal, r.kkt.dual,
+                  r.kkt.complementarity);
     }
     double v2 = 0.0, w2 = 0.0;
     for (int i = 0; i < L.A.rows(); ++i) {
@@ -189,9 +190,9 @@ TEST(HqpQpReference, RandomStacksSixToFortyVariables) {
     if (dv > 1e-7 || dw > 1e-7) {
       std::printf("trial %d n %d levels %d dv %g dw %g\n", trial, spec.n, spec.levels, dv, dw);
       for (size_t p = 0; p < got.v2.size(); ++p)
-        std::printf("  level %zu: v2 %.12g (ref %.12g) w2 %.12g (ref %.12g) path %s polished %d\n", p,
-                    got.v2[p], ref.v2[p], got.w2[p], ref.w2[p],
-                    hqp::to_string(big_solver().level(static_cast<int>(p)).path), (int)big_solver().level(static_cast<int>(p)).polished);
+        std::printf("  level %zu: v2 %.12g (ref %.12g) w2 %.12g (ref %.12g) path %s polished %d\n", p, got.v2[p],
+                    ref.v2[p], got.w2[p], ref.w2[p], hqp::to_string(big_solver().level(static_cast<int>(p)).path),
+                    (int)big_solver().level(static_cast<int>(p)).polished);
     }
     CHECK(dv <= 1e-7);
     CHECK(dw <= 1e-7);
@@ -233,9 +234,8 @@ TEST(HqpQpReference, QuadrupedShapedStacks) {
     if (dv > 1e-7 || dw > 1e-7) {
       std::printf("quadruped %d: dv %g dw %g\n", i, dv, dw);
       for (size_t p = 0; p < got.v2.size(); ++p)
-        std::printf("  level %zu: v2 %.12g (ref %.12g) w2 %.12g (ref %.12g) path %s polished %d\n", p,
-                    got.v2[p], ref.v2[p], got.w2[p], ref.w2[p],
-                    hqp::to_string(big_solver().level(static_cast<int>(p)).path),
+        std::printf("  level %zu: v2 %.12g (ref %.12g) w2 %.12g (ref %.12g) path %s polished %d\n", p, got.v2[p],
+                    ref.v2[p], got.w2[p], ref.w2[p], hqp::to_string(big_solver().level(static_cast<int>(p)).path),
                     (int)big_solver().level(static_cast<int>(p)).polished);
     }
     CHECK(dv <= 1e-7);

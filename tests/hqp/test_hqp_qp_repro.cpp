@@ -48,8 +48,8 @@ TEST(QpReproForHqp, OptimalComesWithKktCertificate) {
   }
   const qp::Status st = solver->solve(*prob);
   const auto r = solver->result();
-  std::printf("\n[qp repro] status %s, stationarity %g, complementarity %g, iterations %d\n",
-              qp::to_string(st), r.kkt.stationarity, r.kkt.complementarity, r.iterations);
+  std::printf("\n[qp repro] status %s, stationarity %g, complementarity %g, iterations %d\n", qp::to_string(st),
+              r.kkt.stationarity, r.kkt.complementarity, r.iterations);
   if (st == qp::Status::kOptimal) {
     CHECK(r.kkt.stationarity <= 1e-6 * scale);
     CHECK(r.kkt.complementarity <= 1e-6 * scale);

@@ -30,8 +30,7 @@ TEST_GROUP(HqpRealtime){};
 TEST(HqpRealtime, ZeroHeapAllocationsInEveryMode) {
   CHECK_TRUE(heap_counting_active());
   QuadrupedData data;
-  for (hqp::Mode mode : {hqp::Mode::kHierarchical, hqp::Mode::kWeighted,
-                         hqp::Mode::kNullspaceProjection}) {
+  for (hqp::Mode mode : {hqp::Mode::kHierarchical, hqp::Mode::kWeighted, hqp::Mode::kNullspaceProjection}) {
     g_solver.options().mode = mode;
     g_solver_f.options().mode = mode;
     for (int i = 0; i < 20; ++i) {
@@ -54,13 +53,12 @@ TEST(HqpRealtime, ZeroHeapAllocationsInEveryMode) {
 }
 
 TEST(HqpRealtime, WorstCaseSolveTimeOfTheQuadrupedStack) {
-  // Budget: 300 us of the 1 ms control period in the worst case (the rest: model, tasks, CAN). Worst case over data: 200 warm transitions of a drifting
-  // stack and 100 cold configurations. Each case is replayed 3 times and its minimum kept:
-  // the work is deterministic, so the minimum is its cost and the other two absorb
-  // interference of other processes on this shared 2-core machine (thread CPU time still
-  // counts cache pollution and HT contention; single samples spiked to ~1.2 ms under load).
-  // Measured here with builds running: replayed worst cases 55-75 us warm, 82-95 us cold, so
-  // the budget has a margin of >= 3x (for slower machines and sanitizer-free CI noise).
+  // Budget: 300 us of the 1 ms control period in the worst case (the rest: model, tasks, CAN). Worst case over data:
+  // 200 warm transitions of a drifting stack and 100 cold configurations. Each case is replayed 3 times and its minimum
+  // kept: the work is deterministic, so the minimum is its cost and the other two absorb interference of other
+  // processes on this shared 2-core machine (thread CPU time still counts cache pollution and HT contention; single
+  // samples spiked to ~1.2 ms under load). Measured here with builds running: replayed worst cases 55-75 us warm, 82-95
+  // us cold, so the budget has a margin of >= 3x (for slower machines and sanitizer-free CI noise).
   QuadrupedData prev, data;
   g_solver.options() = hqp::Options{};
   std::int64_t worst_warm = 0, worst_cold = 0;
@@ -95,8 +93,8 @@ TEST(HqpRealtime, WorstCaseSolveTimeOfTheQuadrupedStack) {
     }
     worst_cold = std::max(worst_cold, best);
   }
-  std::printf("\n[hqp realtime] worst warm %.1f us, worst cold %.1f us (budget 300 us)\n",
-              worst_warm * 1e-3, worst_cold * 1e-3);
+  std::printf("\n[hqp realtime] worst warm %.1f us, worst cold %.1f us (budget 300 us)\n", worst_warm * 1e-3,
+              worst_cold * 1e-3);
 #if defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)
   CHECK(worst_warm < 300000);
   CHECK(worst_cold < 300000);

@@ -73,11 +73,12 @@ TEST(HqpStoppedLevel, IterationCapOnALowLevelKeepsTheFirstLevel) {
     const hqp::Status st = solver.solve(big_stack());
     const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(solver.x(), d.n);
     const double viol = level0_violation(d, x);
-    std::printf("\n[stopped level] cap %d: status %s, level 1 %s (w2 %.3g, max rel. violation "
-                "%.3g), level 2 %s path %s qp %s\n",
-                cap, hqp::to_string(st), hqp::to_string(solver.level(0).status),
-                solver.level(0).ineq_violation_sq, viol, hqp::to_string(solver.level(1).status),
-                hqp::to_string(solver.level(1).path), qp::to_string(solver.level(1).qp_status));
+    std::printf(
+        "\n[stopped level] cap %d: status %s, level 1 %s (w2 %.3g, max rel. violation "
+        "%.3g), level 2 %s path %s qp %s\n",
+        cap, hqp::to_string(st), hqp::to_string(solver.level(0).status), solver.level(0).ineq_violation_sq, viol,
+        hqp::to_string(solver.level(1).status), hqp::to_string(solver.level(1).path),
+        qp::to_string(solver.level(1).qp_status));
     // The first level reports optimal, so its rows must hold (its optimum violates nothing).
     LONGS_EQUAL(static_cast<int>(hqp::Status::kOptimal), static_cast<int>(solver.level(0).status));
     CHECK(viol <= 1e-8);

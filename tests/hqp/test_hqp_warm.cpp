@@ -48,8 +48,7 @@ struct Outcome {
 
 // allocations (optional): heap allocations of the solve call itself
 template <typename Solver, typename Stack>
-Outcome solve(Solver& solver, const Stack& stack, hqp::Matrices m, bool cold,
-              std::int64_t* allocations = nullptr) {
+Outcome solve(Solver& solver, const Stack& stack, hqp::Matrices m, bool cold, std::int64_t* allocations = nullptr) {
   if (cold) solver.forget_warm_start();
   Outcome o;
   AllocationCounter c;
@@ -182,8 +181,7 @@ TEST(HqpWarm, QuadrupedWarmPathsEqualColdSolvesWithoutHeap) {
         std::copy(&base.J[0][0], &base.J[0][0] + 12 * 18, &data.J[0][0]);
       }
       CHECK_TRUE(QuadrupedGenerator::fill(data, g_qstack));
-      const hqp::Matrices m =
-          step > 0 && step < 40 ? hqp::Matrices::kUnchanged : hqp::Matrices::kChanged;
+      const hqp::Matrices m = step > 0 && step < 40 ? hqp::Matrices::kUnchanged : hqp::Matrices::kChanged;
       std::int64_t allocations = -1;
       const Outcome warm = solve(g_qwarm, g_qstack, m, false, &allocations);
       LONGS_EQUAL(0, allocations);
@@ -233,8 +231,7 @@ TEST(HqpWarm, MisuseAndBadInputGiveAStatusNeverNaN) {
   CHECK(static_cast<int>(lied) <= static_cast<int>(hqp::Status::kInaccurate));
   CHECK_TRUE(finite_x());
   const Outcome cold = solve(g_qcold, g_qstack, hqp::Matrices::kChanged, true);
-  check_same(from_stack(g_qstack), solve(g_qwarm, g_qstack, hqp::Matrices::kChanged, false), cold,
-             1e-8);
+  check_same(from_stack(g_qstack), solve(g_qwarm, g_qstack, hqp::Matrices::kChanged, false), cold, 1e-8);
   // a NaN right-hand side or bound is still invalid input
   const double b0 = g_qstack.eq_rhs(0, 0);
   g_qstack.eq_rhs(0, 0) = std::nan("");

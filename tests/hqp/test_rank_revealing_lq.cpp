@@ -10,10 +10,10 @@
 // CppUTest last: its leak-detector macros redefine new/malloc.
 #include <CppUTest/TestHarness.h>
 
-using hqpctl::hqp::LqFactor;
 using hqpctl::hqp::lq_apply_q_right;
 using hqpctl::hqp::lq_factorize;
 using hqpctl::hqp::lq_least_squares;
+using hqpctl::hqp::LqFactor;
 
 namespace {
 
@@ -45,8 +45,7 @@ Check run_lq(const Eigen::MatrixXd& Md, const Eigen::VectorXd& rhs) {
     for (int j = 0; j < k; ++j) M[i * ld + j] = Md(i, j);
     scale[i] = Md.row(i).norm();
   }
-  const LqFactor<double> f =
-      lq_factorize(M.data(), m, k, ld, scale.data(), 1e-9, tau.data(), perm.data(), work.data());
+  const LqFactor<double> f = lq_factorize(M.data(), m, k, ld, scale.data(), 1e-9, tau.data(), perm.data(), work.data());
   // Q explicitly: I * Q
   std::vector<double> Q(k * k, 0.0);
   for (int i = 0; i < k; ++i) Q[i * k + i] = 1.0;
@@ -110,7 +109,8 @@ TEST(RankRevealingLq, DuplicateAndZeroRows) {
   CHECK(c.ls_error < 1e-12);
   // worked out: a z = s with a = (1,2,3); rows give s = 1, 3, 2s = 2 -> min (s-1)^2 + (s-3)^2
   // + (2s-2)^2 -> s = 8/6; residual = (1/3)^2 + (5/3)^2 + (2/3)^2 + 25 (zero row, rhs 5)
-  DOUBLES_EQUAL(1.0 / 9 + 25.0 / 9 + 4.0 / 9 + 25.0, (M * Eigen::VectorXd(M.row(0).transpose() * (4.0 / 3.0) / 14.0) - rhs).squaredNorm(), 1e-12);
+  DOUBLES_EQUAL(1.0 / 9 + 25.0 / 9 + 4.0 / 9 + 25.0,
+                (M * Eigen::VectorXd(M.row(0).transpose() * (4.0 / 3.0) / 14.0) - rhs).squaredNorm(), 1e-12);
   CHECK(c.res_error < 1e-12);
 }
 

@@ -23,7 +23,10 @@ namespace hqpctl::test {
 constexpr int kStates = 200;
 
 /// Tolerance per scalar: 1e-9 relative in double, 1e-4 in float (core/model/README.md).
-template <class T> constexpr double tolerance() { return sizeof(T) == sizeof(double) ? 1e-9 : 1e-4; }
+template <class T>
+constexpr double tolerance() {
+  return sizeof(T) == sizeof(double) ? 1e-9 : 1e-4;
+}
 
 template <class T, class Robot>
 struct ModelFixture {
@@ -37,8 +40,14 @@ struct ModelFixture {
   /// Next random state, rounded to T so both sides see the same numbers.
   void next(double vmax = 2.0) {
     mj.random_state(rng, vmax, qd, vd);
-    for (int i = 0; i < nq; ++i) { q[i] = static_cast<T>(qd[i]); qd[i] = static_cast<double>(q[i]); }
-    for (int i = 0; i < nv; ++i) { v[i] = static_cast<T>(vd[i]); vd[i] = static_cast<double>(v[i]); }
+    for (int i = 0; i < nq; ++i) {
+      q[i] = static_cast<T>(qd[i]);
+      qd[i] = static_cast<double>(q[i]);
+    }
+    for (int i = 0; i < nv; ++i) {
+      v[i] = static_cast<T>(vd[i]);
+      vd[i] = static_cast<double>(v[i]);
+    }
   }
 
   template <class Mat>
@@ -121,8 +130,14 @@ void check_frame_jacobians(const char* xml, const char* label) {
       model::Transform<T> X;
       LONGS_EQUAL(0, (int)model::frame_placement(f->model, f->data, fr, X));
       double pm[12], pr[12];
-      for (int k = 0; k < 3; ++k) { pm[k] = (double)X.p[k]; pr[k] = f->mj.d()->site_xpos[3 * fr + k]; }
-      for (int k = 0; k < 9; ++k) { pm[3 + k] = (double)X.R(k / 3, k % 3); pr[3 + k] = f->mj.d()->site_xmat[9 * fr + k]; }
+      for (int k = 0; k < 3; ++k) {
+        pm[k] = (double)X.p[k];
+        pr[k] = f->mj.d()->site_xpos[3 * fr + k];
+      }
+      for (int k = 0; k < 9; ++k) {
+        pm[3 + k] = (double)X.R(k / 3, k % 3);
+        pr[3 + k] = f->mj.d()->site_xmat[9 * fr + k];
+      }
       worst_p = std::fmax(worst_p, rel_error(pm, pr, 12));
       const auto Jmj = f->mj.site_jacobian(fr);
       LONGS_EQUAL(0, (int)model::frame_jacobian(f->model, f->data, fr, model::Ref::kWorldAligned, J));
@@ -147,7 +162,10 @@ void check_frame_jacobians(const char* xml, const char* label) {
       double vm[6] = {0, 0, 0, 0, 0, 0}, vme[6];
       for (int r = 0; r < 6; ++r)
         for (int c = 0; c < Robot::kNv; ++c) vm[r] += Jmj[r * Robot::kNv + c] * f->vd[c];
-      for (int r = 0; r < 3; ++r) { vme[r] = (double)vel.lin[r]; vme[3 + r] = (double)vel.ang[r]; }
+      for (int r = 0; r < 3; ++r) {
+        vme[r] = (double)vel.lin[r];
+        vme[3 + r] = (double)vel.ang[r];
+      }
       worst_v = std::fmax(worst_v, rel_error(vme, vm, 6));
     }
   }
@@ -181,7 +199,10 @@ void check_frame_bias_acceleration(const char* xml, const char* label, bool with
       model::Motion<T> a, vl;
       LONGS_EQUAL(0, (int)model::frame_bias_acceleration(f->model, f->data, fr, model::Ref::kWorldAligned, a));
       double am[6];
-      for (int r = 0; r < 3; ++r) { am[r] = (double)a.lin[r]; am[3 + r] = (double)a.ang[r]; }
+      for (int r = 0; r < 3; ++r) {
+        am[r] = (double)a.lin[r];
+        am[3 + r] = (double)a.ang[r];
+      }
       worst_w = std::fmax(worst_w, rel_error(am, amj.data(), 6, floor));
       // Local: lin = R^T p'' - w_l x v_l, ang = R^T w' (d/dt of the local twist).
       LONGS_EQUAL(0, (int)model::frame_bias_acceleration(f->model, f->data, fr, model::Ref::kLocal, a));
@@ -196,7 +217,10 @@ void check_frame_bias_acceleration(const char* xml, const char* label, bool with
       }
       const Eigen::Vector3d ll = pl - wang.cross(vlin);
       const double ref[6] = {ll[0], ll[1], ll[2], wl[0], wl[1], wl[2]};
-      for (int r = 0; r < 3; ++r) { am[r] = (double)a.lin[r]; am[3 + r] = (double)a.ang[r]; }
+      for (int r = 0; r < 3; ++r) {
+        am[r] = (double)a.lin[r];
+        am[3 + r] = (double)a.ang[r];
+      }
       worst_l = std::fmax(worst_l, rel_error(am, ref, 6, floor));
     }
     if (!with_fd) continue;
@@ -216,7 +240,10 @@ void check_frame_bias_acceleration(const char* xml, const char* label, bool with
       model::Motion<T> a;
       LONGS_EQUAL(0, (int)model::frame_bias_acceleration(f->model, f->data, fr, model::Ref::kWorldAligned, a));
       double am[6];
-      for (int r = 0; r < 3; ++r) { am[r] = (double)a.lin[r]; am[3 + r] = (double)a.ang[r]; }
+      for (int r = 0; r < 3; ++r) {
+        am[r] = (double)a.lin[r];
+        am[3 + r] = (double)a.ang[r];
+      }
       worst_fd = std::fmax(worst_fd, rel_error(am, fd, 6, floor));
     }
   }
@@ -283,7 +310,10 @@ void check_aba(const char* xml, const char* label) {
   std::vector<double> taud(nv);
   for (int s = 0; s < kStates; ++s) {
     f->next();
-    for (int i = 0; i < nv; ++i) { tau[i] = static_cast<T>(u(f->rng)); taud[i] = (double)tau[i]; }
+    for (int i = 0; i < nv; ++i) {
+      tau[i] = static_cast<T>(u(f->rng));
+      taud[i] = (double)tau[i];
+    }
     const auto qacc = f->mj.forward_dynamics(f->qd, f->vd, taud);
     LONGS_EQUAL(0, (int)model::forward_kinematics(f->model, f->data, f->q, f->v));
     LONGS_EQUAL(0, (int)model::aba(f->model, f->data, tau));

@@ -30,8 +30,7 @@ MjOracle::MjOracle(const char* xml_path) {
     std::fprintf(stderr, "cannot load %s: %s\n", xml_path, err);
     return;
   }
-  m_->opt.disableflags |= mjDSBL_CONTACT | mjDSBL_LIMIT | mjDSBL_PASSIVE | mjDSBL_EQUALITY |
-                          mjDSBL_FRICTIONLOSS;
+  m_->opt.disableflags |= mjDSBL_CONTACT | mjDSBL_LIMIT | mjDSBL_PASSIVE | mjDSBL_EQUALITY | mjDSBL_FRICTIONLOSS;
   d_ = mj_makeData(m_);
 }
 
@@ -40,8 +39,7 @@ MjOracle::~MjOracle() {
   if (m_) mj_deleteModel(m_);
 }
 
-void MjOracle::random_state(std::mt19937& rng, double vmax, std::vector<double>& q,
-                            std::vector<double>& v) const {
+void MjOracle::random_state(std::mt19937& rng, double vmax, std::vector<double>& q, std::vector<double>& v) const {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::normal_distribution<double> n01(0.0, 1.0);
   q.assign(m_->nq, 0.0);
@@ -52,18 +50,25 @@ void MjOracle::random_state(std::mt19937& rng, double vmax, std::vector<double>&
       case mjJNT_FREE: {
         for (int i = 0; i < 3; ++i) qq[i] = u(rng);
         double s = 0;
-        for (int i = 3; i < 7; ++i) { qq[i] = n01(rng); s += qq[i] * qq[i]; }
+        for (int i = 3; i < 7; ++i) {
+          qq[i] = n01(rng);
+          s += qq[i] * qq[i];
+        }
         for (int i = 3; i < 7; ++i) qq[i] /= std::sqrt(s);
         break;
       }
       case mjJNT_HINGE:
       case mjJNT_SLIDE: {
         double lo = -M_PI, hi = M_PI;
-        if (m_->jnt_limited[j]) { lo = m_->jnt_range[2 * j]; hi = m_->jnt_range[2 * j + 1]; }
+        if (m_->jnt_limited[j]) {
+          lo = m_->jnt_range[2 * j];
+          hi = m_->jnt_range[2 * j + 1];
+        }
         qq[0] = lo + (hi - lo) * 0.5 * (u(rng) + 1.0);
         break;
       }
-      default: break;
+      default:
+        break;
     }
   }
   for (int i = 0; i < m_->nv; ++i) v[i] = vmax * u(rng);

@@ -28,8 +28,8 @@ class MjOracle {
   /// mj_forward at (q, v), contacts and constraints disabled (pure rigid-body quantities).
   void forward(const std::vector<double>& q, const std::vector<double>& v);
 
-  std::vector<double> full_mass_matrix() const;   ///< nv x nv, row-major (mj_fullM)
-  std::vector<double> bias() const;               ///< qfrc_bias
+  std::vector<double> full_mass_matrix() const;  ///< nv x nv, row-major (mj_fullM)
+  std::vector<double> bias() const;              ///< qfrc_bias
   /// Site Jacobian at the current state: 6 x nv row-major, rows [jacp; jacr] (world axes).
   std::vector<double> site_jacobian(int site) const;
   /// Site acceleration at qacc = 0 with gravity switched off: [linear; angular] world axes

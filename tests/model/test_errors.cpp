@@ -26,8 +26,14 @@ Q stand() {
 TEST_GROUP(ModelErrors) {
   Model<double, Quadruped>* model = nullptr;
   Data<double, Quadruped>* data = nullptr;
-  void setup() override { model = new Model<double, Quadruped>(); data = new Data<double, Quadruped>(); }
-  void teardown() override { delete data; delete model; }
+  void setup() override {
+    model = new Model<double, Quadruped>();
+    data = new Data<double, Quadruped>();
+  }
+  void teardown() override {
+    delete data;
+    delete model;
+  }
 };
 
 TEST(ModelErrors, NanInQGivesNonFiniteAndInvalidatesData) {

@@ -83,10 +83,10 @@ inline void make_time_varying(std::mt19937& g, LtiData& d, double spread) {
 
 struct RandomLtiOptions {
   int nx = 3, nu = 2, ny = 3, P = 6, M = 0;  // M = 0: M = P
-  bool outputs = false;      // random C (ny x nx) instead of C = I
-  bool rate_weight = false;  // S
-  bool affine = false;       // c
-  bool references = false;   // y_ref, x_T, u_ref
+  bool outputs = false;                      // random C (ny x nx) instead of C = I
+  bool rate_weight = false;                  // S
+  bool affine = false;                       // c
+  bool references = false;                   // y_ref, x_T, u_ref
   bool input_bounds = false;
   bool state_bounds = false;
   bool rate_bounds = false;
@@ -276,15 +276,15 @@ inline MatD riccati_reference(const LtiData& d, const VecD& x0, double* cost) {
 /// Index helpers of the multiple-shooting variables (x_1..x_P, u_0..u_{M-1}, slacks).
 struct MsLayout {
   int nx, nu, P, M, ns;
-  int x(int k, int i) const { return (k - 1) * nx + i; }       // k = 1..P
-  int u(int k, int i) const { return P * nx + k * nu + i; }    // k = 0..M-1
+  int x(int k, int i) const { return (k - 1) * nx + i; }     // k = 1..P
+  int u(int k, int i) const { return P * nx + k * nu + i; }  // k = 0..M-1
   int s(int j) const { return P * nx + M * nu + j; }
   int n() const { return P * nx + M * nu + ns; }
 };
 
 /// The MPC cost of a multiple-shooting point (same definition as core/mpc's, for checks).
-inline double ms_cost(const LtiData& d, const MsLayout& L, const VecD& z, const VecD& x0,
-                      const VecD& u_prev, double slack_w, double slack_lin) {
+inline double ms_cost(const LtiData& d, const MsLayout& L, const VecD& z, const VecD& x0, const VecD& u_prev,
+                      double slack_w, double slack_lin) {
   double J = 0;
   auto xk = [&](int k) { return k == 0 ? x0 : VecD(z.segment(L.x(k, 0), d.nx)); };
   auto uk = [&](int k) { return VecD(z.segment(L.u(std::min(k, d.M - 1), 0), d.nu)); };
@@ -317,8 +317,7 @@ class MsReference {
     MsLayout layout{};
   };
 
-  Result solve(const LtiData& d, const VecD& x0, const VecD& u_prev, bool soft, double slack_w,
-               double slack_lin) {
+  Result solve(const LtiData& d, const VecD& x0, const VecD& u_prev, bool soft, double slack_w, double slack_lin) {
     Result res;
     // slacks: one per state component with a finite bound
     std::vector<int> slack_of(static_cast<size_t>(d.nx), -1);
@@ -340,8 +339,10 @@ class MsReference {
         r.a.push_back({L.x(k + 1, i), 1.0});
         double rhs = d.has_c ? d.ck(k)(i) : 0.0;
         for (int j = 0; j < d.nx; ++j) {
-          if (k == 0) rhs += d.Ak(k)(i, j) * x0(j);
-          else r.a.push_back({L.x(k, j), -d.Ak(k)(i, j)});
+          if (k == 0)
+            rhs += d.Ak(k)(i, j) * x0(j);
+          else
+            r.a.push_back({L.x(k, j), -d.Ak(k)(i, j)});
         }
         for (int j = 0; j < d.nu; ++j) r.a.push_back({L.u(std::min(k, d.M - 1), j), -d.Bk(k)(i, j)});
         r.lo = r.hi = rhs;
@@ -357,8 +358,10 @@ class MsReference {
           Row r;
           r.a.push_back({L.u(k, i), 1.0});
           double off = 0;
-          if (k > 0) r.a.push_back({L.u(k - 1, i), -1.0});
-          else off = u_prev(i);
+          if (k > 0)
+            r.a.push_back({L.u(k - 1, i), -1.0});
+          else
+            off = u_prev(i);
           r.lo = d.du_lo(i) > -kInf ? d.du_lo(i) + off : -kInf;
           r.hi = d.du_hi(i) < kInf ? d.du_hi(i) + off : kInf;
           rows.push_back(r);
@@ -467,8 +470,10 @@ inline MatD kkt_unconstrained(const LtiData& d, const VecD& x0, const VecD& u_pr
       K(r, L.x(k + 1, i)) = 1;
       long double b = d.has_c ? d.ck(k)(i) : 0.0;
       for (int j = 0; j < d.nx; ++j) {
-        if (k == 0) b += d.Ak(k)(i, j) * x0(j);
-        else K(r, L.x(k, j)) = -d.Ak(k)(i, j);
+        if (k == 0)
+          b += d.Ak(k)(i, j) * x0(j);
+        else
+          K(r, L.x(k, j)) = -d.Ak(k)(i, j);
       }
       for (int j = 0; j < d.nu; ++j) K(r, L.u(std::min(k, d.M - 1), j)) += -d.Bk(k)(i, j);
       rhs(r) = b;

@@ -35,7 +35,8 @@ inline QuadrotorBenchmark load_quadrotor(const char* dir, int nh) {
   if (m.is_discarded() || c.is_discarded()) return b;
   auto mat = [&](const char* key, double* out, int r, int cols) {
     for (int i = 0; i < r; ++i)
-      for (int j = 0; j < cols; ++j) out[i * cols + j] = m[key][static_cast<size_t>(i)][static_cast<size_t>(j)].get<double>();
+      for (int j = 0; j < cols; ++j)
+        out[i * cols + j] = m[key][static_cast<size_t>(i)][static_cast<size_t>(j)].get<double>();
   };
   mat("A", &b.A[0][0], 12, 12);
   mat("B", &b.B[0][0], 12, 4);

@@ -14,7 +14,7 @@
 namespace {
 using namespace hqpctl;
 using Size = mpc::MpcSize<3, 2, 3, 10, 3, 2>;
-mpc::LinearMpc<double, Size> g_mpc;   // static storage: no allocation to set up
+mpc::LinearMpc<double, Size> g_mpc;  // static storage: no allocation to set up
 mpc::LinearMpc<float, Size> g_mpcf;
 test::Unicycle<double> g_unicycle;
 using NlSize = mpc::MpcSize<3, 2, 2, 15, 0, 0, true>;

@@ -79,9 +79,10 @@ TEST(MpcClosedLoop, ConstraintsHold) {
       ++steps;
     }
   }
-  std::printf("\n  %d steps (%d with active bounds, %d hard-feasible): worst input violation %.1e, "
-              "rate %.1e, state (hard-feasible steps) %.1e\n",
-              steps, active_steps, feasible_steps, worst_u, worst_rate, worst_state);
+  std::printf(
+      "\n  %d steps (%d with active bounds, %d hard-feasible): worst input violation %.1e, "
+      "rate %.1e, state (hard-feasible steps) %.1e\n",
+      steps, active_steps, feasible_steps, worst_u, worst_rate, worst_state);
   CHECK_TRUE(worst_u <= 1e-9 && worst_rate <= 1e-9 && worst_state <= 1e-7);
   CHECK_TRUE(active_steps > 300 && feasible_steps > 1000 && feasible_steps < steps);
 }

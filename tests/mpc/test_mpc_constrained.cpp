@@ -90,8 +90,8 @@ TEST(MpcConstrained, CondensedFormsEqualMultipleShooting) {
     compare(d, true, g, soft);
     compare(d, false, g, hard);
   }
-  std::printf("\n  soft: %d optimal (%d with active bounds), worst input error %.2e, cost %.2e\n",
-              soft.optimal, soft.active, soft.worst_u, soft.worst_cost);
+  std::printf("\n  soft: %d optimal (%d with active bounds), worst input error %.2e, cost %.2e\n", soft.optimal,
+              soft.active, soft.worst_u, soft.worst_cost);
   std::printf("  hard: %d optimal (%d with active bounds), %d infeasible, worst input error %.2e, cost %.2e\n",
               hard.optimal, hard.active, hard.infeasible, hard.worst_u, hard.worst_cost);
   CHECK_TRUE(soft.worst_u <= 1e-7 && hard.worst_u <= 1e-7);

@@ -59,14 +59,30 @@ TEST(MpcErrors, NonFiniteModelAndWeights) {
     for (double bad : {kNaN, kInf, -kInf}) {
       good(*g);
       switch (which) {
-        case 0: g->A(1, 2) = bad; break;
-        case 1: g->B(2, 1) = bad; break;
-        case 2: g->Q(0, 1) = bad; break;
-        case 3: g->R(1, 0) = bad; break;
-        case 4: g->Pf(2, 2) = bad; break;
-        case 5: g->S(0, 0) = bad; break;
-        case 6: g->c(1) = bad; break;
-        case 7: g->C(2, 0) = bad; break;
+        case 0:
+          g->A(1, 2) = bad;
+          break;
+        case 1:
+          g->B(2, 1) = bad;
+          break;
+        case 2:
+          g->Q(0, 1) = bad;
+          break;
+        case 3:
+          g->R(1, 0) = bad;
+          break;
+        case 4:
+          g->Pf(2, 2) = bad;
+          break;
+        case 5:
+          g->S(0, 0) = bad;
+          break;
+        case 6:
+          g->c(1) = bad;
+          break;
+        case 7:
+          g->C(2, 0) = bad;
+          break;
       }
       LONGS_EQUAL(kInvalid, build_status(*g));
       CHECK_TRUE(u0_finite(*g));
@@ -77,13 +93,30 @@ TEST(MpcErrors, BoundsInTheWrongOrderOrNaN) {
   for (int which = 0; which < 7; ++which) {
     good(*g);
     switch (which) {
-      case 0: g->u_lo(0) = 2; break;                        // l > u
-      case 1: g->x_lo(1) = 1; g->x_hi(1) = -1; break;
-      case 2: g->du_lo(0) = kNaN; break;
-      case 3: g->u_hi(1) = kNaN; break;
-      case 4: g->u_lo(0) = 1e20; g->u_hi(0) = 1e20; break;  // lower bound +inf
-      case 5: g->x_hi(0) = -1e20; break;                    // upper bound -inf
-      case 6: g->du_lo(1) = 0.5; g->du_hi(1) = 0.4; break;
+      case 0:
+        g->u_lo(0) = 2;
+        break;  // l > u
+      case 1:
+        g->x_lo(1) = 1;
+        g->x_hi(1) = -1;
+        break;
+      case 2:
+        g->du_lo(0) = kNaN;
+        break;
+      case 3:
+        g->u_hi(1) = kNaN;
+        break;
+      case 4:
+        g->u_lo(0) = 1e20;
+        g->u_hi(0) = 1e20;
+        break;  // lower bound +inf
+      case 5:
+        g->x_hi(0) = -1e20;
+        break;  // upper bound -inf
+      case 6:
+        g->du_lo(1) = 0.5;
+        g->du_hi(1) = 0.4;
+        break;
     }
     LONGS_EQUAL(kInvalid, build_status(*g));
   }
@@ -91,10 +124,10 @@ TEST(MpcErrors, BoundsInTheWrongOrderOrNaN) {
 
 TEST(MpcErrors, OverCapacity) {
   good(*g);
-  CHECK_FALSE(g->resize(4, 2, 3, 6));  // nx
-  CHECK_FALSE(g->resize(3, 3, 3, 6));  // nu
-  CHECK_FALSE(g->resize(3, 2, 4, 6));  // ny
-  CHECK_FALSE(g->resize(3, 2, 3, 7));  // horizon
+  CHECK_FALSE(g->resize(4, 2, 3, 6));     // nx
+  CHECK_FALSE(g->resize(3, 3, 3, 6));     // nu
+  CHECK_FALSE(g->resize(3, 2, 4, 6));     // ny
+  CHECK_FALSE(g->resize(3, 2, 3, 7));     // horizon
   CHECK_FALSE(g->resize(3, 2, 3, 6, 7));  // M > P
   CHECK_FALSE(g->resize(3, 2, 3, 0));
   // The capacity has room for one slack (one bounded state component) and 31 rows.

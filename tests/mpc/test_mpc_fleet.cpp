@@ -37,9 +37,9 @@ void rk4(double* x, double v, double w, double h) {
 
 struct Outcome {
   int optimal = 0;
-  int solved = 0;  // optimal, or kInaccurate: a lower level core/hqp cannot certify (its x checked)
+  int solved = 0;          // optimal, or kInaccurate: a lower level core/hqp cannot certify (its x checked)
   int higher_optimal = 0;  // steps whose levels 0..2 (dynamics, limits, distance, centroid) are optimal
-  double reached = -1;       // first time from which the formation is kept
+  double reached = -1;     // first time from which the formation is kept
   double min_distance = 1e9;
   double final_radius_err = 0;
   double worst_dynamics = 0;
@@ -76,15 +76,16 @@ Outcome run_fleet(unsigned seed, double radius, int steps) {
     if (st == hqp::Status::kOptimal) ++o.optimal;
     if (st == hqp::Status::kOptimal || st == hqp::Status::kInaccurate) ++o.solved;
     bool higher = true;
-    for (int p = 0; p <= 2; ++p)
-      higher = higher && g_fleet->mpc().solver().level(p).status == hqp::Status::kOptimal;
+    for (int p = 0; p <= 2; ++p) higher = higher && g_fleet->mpc().solver().level(p).status == hqp::Status::kOptimal;
     if (higher) ++o.higher_optimal;
     o.worst_dynamics = std::max(o.worst_dynamics, g_fleet->mpc().dynamics_residual());
     const mpc::FleetErrors<double> e = g_fleet->errors(q);
     o.min_distance = std::min(o.min_distance, e.min_distance);
     const bool kept = e.radius <= 0.02 && e.centroid <= 0.02;
-    if (!kept) o.reached = -1;
-    else if (o.reached < 0) o.reached = step * s.dt;
+    if (!kept)
+      o.reached = -1;
+    else if (o.reached < 0)
+      o.reached = step * s.dt;
     o.final_radius_err = e.radius;
     for (int i = 0; i < 4; ++i) {
       const double v = g_fleet->u0()[2 * i], w = g_fleet->u0()[2 * i + 1];
@@ -102,9 +103,11 @@ TEST_GROUP(MpcFleet){};
 TEST(MpcFleet, FormationIsReachedAndKept) {
   for (unsigned seed : {1u, 2u, 3u}) {
     const Outcome o = run_fleet(seed, 1.0, 150);
-    std::printf("\n  seed %u: %d/150 optimal, %d/150 optimal or inaccurate, formation from t = %.1f s, min distance %.3f (d_min 0.3), "
-                "dynamics residual %.1e, limit violation %.1e",
-                seed, o.optimal, o.solved, o.reached, o.min_distance, o.worst_dynamics, o.worst_limit);
+    std::printf(
+        "\n  seed %u: %d/150 optimal, %d/150 optimal or inaccurate, formation from t = %.1f s, min distance %.3f "
+        "(d_min 0.3), "
+        "dynamics residual %.1e, limit violation %.1e",
+        seed, o.optimal, o.solved, o.reached, o.min_distance, o.worst_dynamics, o.worst_limit);
     // Every step solved, and levels 0..2 certified optimal. The circle level (3) is often
     // kInaccurate: its least-squares rows have near-flat directions (an input early in the
     // horizon barely moves the radius), the slack QP's Tikhonov term leaves a stationarity bias

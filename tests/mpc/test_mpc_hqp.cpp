@@ -42,10 +42,12 @@ void mpc_stack(const test::LtiData& d, const VecD& x0, const VecD& up) {
   auto& s = g_h->stack();
   for (int k = 0; k < d.P; ++k)
     for (int i = 0; i < d.nu; ++i)
-      if (d.u_lo(i) > -test::kInf || d.u_hi(i) < test::kInf) s.add_inequality(d.u_lo(i), d.u_hi(i))[g_h->u_index(k, i)] = 1;
+      if (d.u_lo(i) > -test::kInf || d.u_hi(i) < test::kInf)
+        s.add_inequality(d.u_lo(i), d.u_hi(i))[g_h->u_index(k, i)] = 1;
   for (int k = 1; k <= d.P; ++k)
     for (int i = 0; i < d.nx; ++i)
-      if (d.x_lo(i) > -test::kInf || d.x_hi(i) < test::kInf) s.add_inequality(d.x_lo(i), d.x_hi(i))[g_h->x_index(k, i)] = 1;
+      if (d.x_lo(i) > -test::kInf || d.x_hi(i) < test::kInf)
+        s.add_inequality(d.x_lo(i), d.x_hi(i))[g_h->x_index(k, i)] = 1;
   s.add_level();
   const MatD LQ = root(d.Q), LR = root(d.R), LP = root(d.Pf);
   for (int k = 1; k < d.P; ++k) {
@@ -126,8 +128,10 @@ TEST(MpcHqp, DynamicsOnTopAndTheCostBelowIsTheMpcQp) {
     worst = std::max(worst, e);
     worst_dyn = std::max(worst_dyn, g_h->dynamics_residual());
   }
-  std::printf("\n  HQP-MPC vs condensed: %d problems (%d with active limits), worst input error %.1e, "
-              "dynamics residual %.1e\n", compared, active, worst, worst_dyn);
+  std::printf(
+      "\n  HQP-MPC vs condensed: %d problems (%d with active limits), worst input error %.1e, "
+      "dynamics residual %.1e\n",
+      compared, active, worst, worst_dyn);
   CHECK_TRUE(compared > 150 && active > 80);
   CHECK_TRUE(worst <= 1e-7);
   CHECK_TRUE(worst_dyn <= 1e-10);
@@ -153,8 +157,10 @@ TEST(MpcHqp, LowerTasksNeverBendTheDynamics) {
       s.add_level();
       for (int r = 0; r < 10; ++r) {
         const int k = 1 + pick(g) % 6, i = pick(g) % 4;
-        if (r % 2) s.add_equality(100 * N(g), 1e6)[g_h->x_index(k, i)] = 1;  // huge state demands
-        else s.add_inequality(50.0, 1e20)[g_h->u_index(k - 1, i % 2)] = 1;   // inputs beyond limits
+        if (r % 2)
+          s.add_equality(100 * N(g), 1e6)[g_h->x_index(k, i)] = 1;  // huge state demands
+        else
+          s.add_inequality(50.0, 1e20)[g_h->u_index(k - 1, i % 2)] = 1;  // inputs beyond limits
       }
     }
     LONGS_EQUAL(0, static_cast<int>(g_h->solve()));
@@ -166,8 +172,10 @@ TEST(MpcHqp, LowerTasksNeverBendTheDynamics) {
       }
     nontrivial += g_h->solver().level(3).ineq_violation_sq > 1.0;  // the tasks could not be met
   }
-  std::printf("\n  conflicting tasks: dynamics residual %.1e (relative), input limit violation %.1e, "
-              "%d/150 stacks with unmet lower tasks\n", worst_dyn, worst_limit, nontrivial);
+  std::printf(
+      "\n  conflicting tasks: dynamics residual %.1e (relative), input limit violation %.1e, "
+      "%d/150 stacks with unmet lower tasks\n",
+      worst_dyn, worst_limit, nontrivial);
   CHECK_TRUE(worst_dyn <= 1e-10);
   CHECK_TRUE(worst_limit <= 1e-9);
   CHECK_TRUE(nontrivial > 100);
@@ -202,8 +210,8 @@ TEST(MpcHqp, WarmStartAcrossPeriodsGivesTheColdAnswer) {
     u << g_h->u(0, 0), g_h->u(0, 1);
     x = d.A * x + d.B * u + 0.05 * VecD::Random(4);
   }
-  std::printf("\n  HQP-MPC warm start: %ld QP steps warm, %ld cold, max |z warm - z cold| %.1e\n", warm_it,
-              cold_it, worst);
+  std::printf("\n  HQP-MPC warm start: %ld QP steps warm, %ld cold, max |z warm - z cold| %.1e\n", warm_it, cold_it,
+              worst);
   CHECK_TRUE(worst <= 1e-8);
   CHECK_TRUE(warm_it < cold_it);
 }

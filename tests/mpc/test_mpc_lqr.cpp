@@ -70,8 +70,7 @@ TEST(MpcLqr, UnconstrainedEqualsFiniteHorizonRiccati) {
       ++cases;
     }
   }
-  std::printf("\n  LQR: worst input error %.2e, cost error %.2e (relative) over %d solves\n", worst,
-              worst_cost, cases);
+  std::printf("\n  LQR: worst input error %.2e, cost error %.2e (relative) over %d solves\n", worst, worst_cost, cases);
   CHECK_TRUE(worst <= 1e-9);
   CHECK_TRUE(worst_cost <= 1e-9);
   LONGS_EQUAL(600, cases);

@@ -79,8 +79,8 @@ TEST(MpcLtv, CondensedFormsEqualMultipleShooting) {
       DOUBLES_EQUAL(ref.cost, cost, 1e-8 * (1 + std::fabs(ref.cost)));
     }
   }
-  std::printf("\n  LTV: %d optimal (%d with active bounds), %d infeasible, worst input error %.2e\n",
-              optimal, active, infeasible, worst);
+  std::printf("\n  LTV: %d optimal (%d with active bounds), %d infeasible, worst input error %.2e\n", optimal, active,
+              infeasible, worst);
   CHECK_TRUE(worst <= 1e-7);
   CHECK_TRUE(active > 150 && infeasible > 5);
 }
@@ -134,8 +134,10 @@ TEST(MpcLtv, ShiftedWorkingSetGivesTheSameAnswers) {
       x = d.As[0] * x + d.Bs[0] * u + d.cs[0];
     }
   }
-  std::printf("\n  receding LTV: active-set steps %ld with the shifted working set, %ld without; "
-              "max |du0| %.1e\n", steps_shift, steps_plain, worst);
+  std::printf(
+      "\n  receding LTV: active-set steps %ld with the shifted working set, %ld without; "
+      "max |du0| %.1e\n",
+      steps_shift, steps_plain, worst);
   CHECK_TRUE(worst <= 1e-9);
   CHECK_TRUE(steps_shift < steps_plain);
 }

@@ -48,8 +48,8 @@ void circle(double t, double* p) {
 }
 
 struct Run {
-  double final_error = 0;      ///< mean position error over the last 40 steps
-  double mean_lin_error = 0;   ///< mean linearization error per step
+  double final_error = 0;     ///< mean position error over the last 40 steps
+  double mean_lin_error = 0;  ///< mean linearization error per step
   int optimal = 0;
 };
 
@@ -147,8 +147,8 @@ TEST(MpcNonlinear, Rk4JacobianMatchesDifferencesOfTheStep) {
       }
     }
   }
-  std::printf("\n  RK4 chain-rule Jacobian vs long-double differences %.1e; numeric vs analytic %.1e\n",
-              worst_chain, worst_numeric);
+  std::printf("\n  RK4 chain-rule Jacobian vs long-double differences %.1e; numeric vs analytic %.1e\n", worst_chain,
+              worst_numeric);
   CHECK_TRUE(worst_chain <= 1e-9);
   CHECK_TRUE(worst_numeric <= 1e-8);
 }
@@ -158,8 +158,8 @@ TEST(MpcNonlinear, UnicycleTracksACircleWithEveryLinearizationPoint) {
   Run runs[4];
   for (int p = 0; p < 4; ++p) {
     runs[p] = track(static_cast<mpc::LinearizationPoint>(p), 150, 1);
-    std::printf("\n  %-26s: %d/150 optimal, tracking error (last 4 s) %.2e, mean linearization error %.2e",
-                names[p], runs[p].optimal, runs[p].final_error, runs[p].mean_lin_error);
+    std::printf("\n  %-26s: %d/150 optimal, tracking error (last 4 s) %.2e, mean linearization error %.2e", names[p],
+                runs[p].optimal, runs[p].final_error, runs[p].mean_lin_error);
   }
   std::printf("\n");
   for (int p = 0; p < 4; ++p) LONGS_EQUAL(150, runs[p].optimal);
@@ -194,7 +194,7 @@ TEST(MpcNonlinear, LinearizingAroundThePreviousTrajectoryConverges) {
   for (int p = 0; p < 12; ++p) std::printf(" %.1e", g_mpc->pass_step(p));
   std::printf("\n");
   for (int p = 1; p < 5; ++p) CHECK_TRUE(g_mpc->pass_error(p) < g_mpc->pass_error(p - 1));
-  CHECK_TRUE(g_mpc->pass_error(0) > 1e-6);  // the single-pass prediction is not exact ...
+  CHECK_TRUE(g_mpc->pass_error(0) > 1e-6);     // the single-pass prediction is not exact ...
   CHECK_TRUE(g_mpc->pass_error(11) <= 1e-12);  // ... the converged one is
   CHECK_TRUE(g_mpc->pass_step(11) <= 1e-6);
 }

@@ -15,8 +15,8 @@ namespace {
 using namespace hqpctl;
 
 struct LoopResult {
-  double u0_error = 0;     ///< max |u_0 - u0_exact|
-  double seq_error = 0;    ///< max |u_k - U_exact| over the whole sequence
+  double u0_error = 0;   ///< max |u_0 - u0_exact|
+  double seq_error = 0;  ///< max |u_k - U_exact| over the whole sequence
   int optimal = 0;
   int shortcuts = 0;
   int max_iterations = 0;
@@ -50,10 +50,11 @@ LoopResult closed_loop(mpc::Form form) {
       r.max_violation = std::max(r.max_violation, std::max(v - b.umax, b.umin - v));
     }
   }
-  std::printf("\n  NH=%d %s %s: u0 error %.2e, sequence error %.2e, %d optimal, %d shortcuts, max %d QP "
-              "steps, box violation %.1e",
-              NH, sizeof(T) == 8 ? "double" : "float", form == mpc::Form::kFactored ? "factored" : "inputs",
-              r.u0_error, r.seq_error, r.optimal, r.shortcuts, r.max_iterations, r.max_violation);
+  std::printf(
+      "\n  NH=%d %s %s: u0 error %.2e, sequence error %.2e, %d optimal, %d shortcuts, max %d QP "
+      "steps, box violation %.1e",
+      NH, sizeof(T) == 8 ? "double" : "float", form == mpc::Form::kFactored ? "factored" : "inputs", r.u0_error,
+      r.seq_error, r.optimal, r.shortcuts, r.max_iterations, r.max_violation);
   return r;
 }
 
@@ -64,7 +65,7 @@ void check_horizon() {
   CHECK_TRUE(d.u0_error <= 1e-9);
   CHECK_TRUE(d.seq_error <= 1e-8);
   CHECK_TRUE(d.max_violation <= 1e-12);
-  CHECK_TRUE(d.shortcuts > 30 && d.shortcuts < 100);  // bounds active in 35-38 steps
+  CHECK_TRUE(d.shortcuts > 30 && d.shortcuts < 100);                  // bounds active in 35-38 steps
   const LoopResult di = closed_loop<double, NH>(mpc::Form::kInputs);  // the slides' form
   LONGS_EQUAL(100, di.optimal);
   CHECK_TRUE(di.u0_error <= 1e-9);
@@ -142,8 +143,10 @@ TEST(MpcQuadrotor, HoverThenSetpointChange) {
   int sat = 0, satf = 0;
   setpoint_change<double>(&err, &box, &sat);
   setpoint_change<float>(&errf, &boxf, &satf);
-  std::printf("\n  setpoint change: final position error %.1e (float %.1e), box violation %.1e (float %.1e), "
-              "%d steps saturated\n", err, errf, box, boxf, sat);
+  std::printf(
+      "\n  setpoint change: final position error %.1e (float %.1e), box violation %.1e (float %.1e), "
+      "%d steps saturated\n",
+      err, errf, box, boxf, sat);
   CHECK_TRUE(err < 1e-3 && errf < 1e-3);
   CHECK_TRUE(box <= 1e-12 && boxf <= 2e-5);
   CHECK_TRUE(sat >= 5);  // the step saturates the motors: the bounds are part of the answer

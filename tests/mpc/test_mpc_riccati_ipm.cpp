@@ -102,8 +102,10 @@ TEST(MpcRiccatiIpm, EqualsTheCondensedQp) {
       for (int i = 0; i < d.nu; ++i) worst = std::max(worst, std::fabs(g_ipm->input(k)[i] - uc[k * 2 + i]) / scale);
     worst_cost = std::max(worst_cost, std::fabs(g_ipm->objective() - cost) / (1 + std::fabs(cost)));
   }
-  std::printf("\n  Riccati IPM vs condensed QP: %d problems (%d with active bounds), input error %.1e, "
-              "cost %.1e, at most %d iterations\n", compared, active, worst, worst_cost, max_it);
+  std::printf(
+      "\n  Riccati IPM vs condensed QP: %d problems (%d with active bounds), input error %.1e, "
+      "cost %.1e, at most %d iterations\n",
+      compared, active, worst, worst_cost, max_it);
   CHECK_TRUE(compared > 200 && active > 100);
   CHECK_TRUE(worst <= 1e-8);
   CHECK_TRUE(worst_cost <= 1e-10);
@@ -142,8 +144,10 @@ double quadrotor_loop(int* max_iterations) {
 TEST(MpcRiccatiIpm, QuadrotorBenchmarkAccuracy) {
   int it10 = 0, it20 = 0, it30 = 0;
   const double e10 = quadrotor_loop<10>(&it10), e20 = quadrotor_loop<20>(&it20), e30 = quadrotor_loop<30>(&it30);
-  std::printf("\n  quadrotor by the Riccati IPM: u0 error %.1e / %.1e / %.1e at NH = 10 / 20 / 30, at most "
-              "%d / %d / %d iterations\n", e10, e20, e30, it10, it20, it30);
+  std::printf(
+      "\n  quadrotor by the Riccati IPM: u0 error %.1e / %.1e / %.1e at NH = 10 / 20 / 30, at most "
+      "%d / %d / %d iterations\n",
+      e10, e20, e30, it10, it20, it30);
   CHECK_TRUE(e10 <= 1e-9 && e20 <= 1e-9 && e30 <= 1e-9);
 }
 
@@ -151,8 +155,8 @@ TEST(MpcRiccatiIpm, MemoryIsLinearInTheHorizon) {
   const long s9 = sizeof(mpc::RiccatiMpc<double, 12, 4, 9>);
   const long s19 = sizeof(mpc::RiccatiMpc<double, 12, 4, 19>);
   const long s29 = sizeof(mpc::RiccatiMpc<double, 12, 4, 29>);
-  std::printf("\n  RiccatiMpc<double, 12, 4, P>: %ld / %ld / %ld bytes at P = 9 / 19 / 29 (%ld per stage)\n",
-              s9, s19, s29, (s29 - s19) / 10);
+  std::printf("\n  RiccatiMpc<double, 12, 4, P>: %ld / %ld / %ld bytes at P = 9 / 19 / 29 (%ld per stage)\n", s9, s19,
+              s29, (s29 - s19) / 10);
   LONGS_EQUAL(s19 - s9, s29 - s19);  // the same bytes per stage: linear
   CHECK_TRUE(s29 <= 48 * 1024);
 }

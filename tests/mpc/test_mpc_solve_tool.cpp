@@ -34,8 +34,8 @@ std::string slurp(const std::string& path) {
 
 Run run_tool(const std::string& file, const std::string& extra = "") {
   const std::string base = std::string(HQPCTL_TOOL_TMP) + "/mpc_solve_test." + std::to_string(::getpid());
-  const std::string cmd = std::string(HQPCTL_MPC_SOLVE) + " " + HQPCTL_MPC_TOOL_DATA + "/" + file + " " + extra +
-                          " >" + base + ".out 2>" + base + ".err";
+  const std::string cmd = std::string(HQPCTL_MPC_SOLVE) + " " + HQPCTL_MPC_TOOL_DATA + "/" + file + " " + extra + " >" +
+                          base + ".out 2>" + base + ".err";
   const int rc = std::system(cmd.c_str());
   Run r;
   r.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
@@ -107,7 +107,8 @@ TEST(MpcSolveTool, InfeasibleHardBoundsAreAStatus) {
 }
 
 TEST(MpcSolveTool, MalformedInputExitsTwo) {
-  for (const char* f : {"malformed_size.json", "malformed_missing.json", "malformed_syntax.json", "no_such_file.json"}) {
+  for (const char* f :
+       {"malformed_size.json", "malformed_missing.json", "malformed_syntax.json", "no_such_file.json"}) {
     const Run r = run_tool(f);
     LONGS_EQUAL(2, r.code);
     CHECK_TRUE(r.out.empty());

@@ -14,7 +14,7 @@
 namespace {
 using namespace hqpctl;
 using Size = mpc::MpcSize<12, 4, 12, 19>;
-}
+}  // namespace
 
 TEST_GROUP(MpcWarmStart){};
 
@@ -40,8 +40,7 @@ TEST(MpcWarmStart, WarmGivesTheColdAnswerInFewerSteps) {
     cold_steps += cold->iterations();
     for (int i = 0; i < 4; ++i) worst = std::max(worst, std::fabs(warm->u0()[i] - cold->u0()[i]));
   }
-  std::printf("\n  warm %ld active-set steps, cold %ld, max |u0 warm - u0 cold| %.2e\n", warm_steps,
-              cold_steps, worst);
+  std::printf("\n  warm %ld active-set steps, cold %ld, max |u0 warm - u0 cold| %.2e\n", warm_steps, cold_steps, worst);
   CHECK_TRUE(worst <= 1e-11);
   CHECK_TRUE(warm_steps * 5 <= cold_steps);
 }

@@ -58,11 +58,17 @@ KktReport kkt_check(const qp::ProblemView<T>& p, const T* x, const T* y) {
     if (lf) r.primal = std::fmax(r.primal, (l - s) / (1 + std::fabs(l)));
     if (uf) r.primal = std::fmax(r.primal, (s - u) / (1 + std::fabs(u)));
     if (yk > 0) {
-      if (!uf) r.dual = std::fmax(r.dual, yk / (1 + yn));
-      else r.complementarity = std::fmax(r.complementarity, yk * std::fabs(s - u) / ((1 + yn) * (1 + std::fabs(s) + std::fabs(u))));
+      if (!uf)
+        r.dual = std::fmax(r.dual, yk / (1 + yn));
+      else
+        r.complementarity =
+            std::fmax(r.complementarity, yk * std::fabs(s - u) / ((1 + yn) * (1 + std::fabs(s) + std::fabs(u))));
     } else if (yk < 0) {
-      if (!lf) r.dual = std::fmax(r.dual, -yk / (1 + yn));
-      else r.complementarity = std::fmax(r.complementarity, -yk * std::fabs(s - l) / ((1 + yn) * (1 + std::fabs(s) + std::fabs(l))));
+      if (!lf)
+        r.dual = std::fmax(r.dual, -yk / (1 + yn));
+      else
+        r.complementarity =
+            std::fmax(r.complementarity, -yk * std::fabs(s - l) / ((1 + yn) * (1 + std::fabs(s) + std::fabs(l))));
     }
   }
   return r;

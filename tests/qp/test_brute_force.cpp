@@ -141,7 +141,8 @@ TEST(QpBruteForce, TinyProblemsMatchEnumeration) {
     const Status st = g_s.solve(g_p);
     for (int i = 0; i < n; ++i) CHECK_TRUE(std::isfinite(g_s.x()[i]));
     if (!ref.feasible) {
-      if (st != Status::kInfeasible) std::printf("seed %d: expected infeasible, got %s\n", seed, hqpctl::qp::to_string(st));
+      if (st != Status::kInfeasible)
+        std::printf("seed %d: expected infeasible, got %s\n", seed, hqpctl::qp::to_string(st));
       LONGS_EQUAL(static_cast<int>(Status::kInfeasible), static_cast<int>(st));
       ++infeasible;
       continue;

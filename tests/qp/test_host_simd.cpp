@@ -45,9 +45,9 @@ struct Snapshot {
   }
   bool same_bits(const Snapshot& o) const {
     return status == o.status && iterations == o.iterations && prox == o.prox &&
-           std::memcmp(&objective, &o.objective, sizeof objective) == 0 &&
-           std::memcmp(&kkt, &o.kkt, sizeof kkt) == 0 && std::memcmp(x, o.x, sizeof x) == 0 &&
-           std::memcmp(y, o.y, sizeof y) == 0 && std::memcmp(active, o.active, sizeof active) == 0;
+           std::memcmp(&objective, &o.objective, sizeof objective) == 0 && std::memcmp(&kkt, &o.kkt, sizeof kkt) == 0 &&
+           std::memcmp(x, o.x, sizeof x) == 0 && std::memcmp(y, o.y, sizeof y) == 0 &&
+           std::memcmp(active, o.active, sizeof active) == 0;
   }
 };
 
@@ -144,10 +144,10 @@ void compare_mm(const char* name) {
 }  // namespace
 
 TEST(HostSimd, MarosMeszaros) {
-  const char* names[] = {"CVXQP1_S", "DUAL1",  "DUAL2",    "DUAL3",    "DUAL4",  "DUALC1", "DUALC2", "DUALC5",
-                         "DUALC8",   "GENHS28", "HS118",   "HS21",     "HS268",  "HS35",   "HS35MOD", "HS51",
-                         "HS52",     "HS53",   "HS76",     "KSIP",     "LOTSCHD", "QADLITTL", "QAFIRO", "QPCBLEND",
-                         "QPTEST",   "QSHARE2B", "S268",   "TAME",     "ZECEVIC2"};
+  const char* names[] = {"CVXQP1_S", "DUAL1",    "DUAL2", "DUAL3", "DUAL4",   "DUALC1",   "DUALC2",  "DUALC5",
+                         "DUALC8",   "GENHS28",  "HS118", "HS21",  "HS268",   "HS35",     "HS35MOD", "HS51",
+                         "HS52",     "HS53",     "HS76",  "KSIP",  "LOTSCHD", "QADLITTL", "QAFIRO",  "QPCBLEND",
+                         "QPTEST",   "QSHARE2B", "S268",  "TAME",  "ZECEVIC2"};
   int done = 0;
   for (const char* nm : names) {
     compare_mm(nm);

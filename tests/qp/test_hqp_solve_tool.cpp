@@ -31,8 +31,7 @@ std::string slurp(const std::string& path) {
 
 Run run_tool(const std::string& args) {
   // Per-process names: ctest runs each TEST as its own process, often two at a time.
-  const std::string base =
-      std::string(HQPCTL_TOOL_TMP) + "/hqp_solve_test." + std::to_string(::getpid());
+  const std::string base = std::string(HQPCTL_TOOL_TMP) + "/hqp_solve_test." + std::to_string(::getpid());
   const std::string cmd = std::string(HQPCTL_HQP_SOLVE) + " " + args + " >" + base + ".out 2>" + base + ".err";
   const int rc = std::system(cmd.c_str());
   Run r;
@@ -43,8 +42,7 @@ Run run_tool(const std::string& args) {
 }
 
 std::string write_tmp(const char* name, const std::string& text) {
-  const std::string path =
-      std::string(HQPCTL_TOOL_TMP) + "/" + std::to_string(::getpid()) + "." + name;
+  const std::string path = std::string(HQPCTL_TOOL_TMP) + "/" + std::to_string(::getpid()) + "." + name;
   std::ofstream f(path);
   f << text;
   return path;
@@ -113,13 +111,13 @@ TEST(HqpSolveTool, SequenceOneLinePerProblem) {
 }
 
 TEST(HqpSolveTool, MalformedInputExitsWithTwo) {
-  expect_error(write_tmp("bad1.json", "{\"P\": [[1]], \"q\": [1"));                         // truncated
-  expect_error(write_tmp("bad2.json", "{\"P\": [[1, 2]], \"q\": [1]}"));                     // P not n x n
-  expect_error(write_tmp("bad3.json", "{\"q\": [1, \"a\"]}"));                               // non-number
+  expect_error(write_tmp("bad1.json", "{\"P\": [[1]], \"q\": [1"));                               // truncated
+  expect_error(write_tmp("bad2.json", "{\"P\": [[1, 2]], \"q\": [1]}"));                          // P not n x n
+  expect_error(write_tmp("bad3.json", "{\"q\": [1, \"a\"]}"));                                    // non-number
   expect_error(write_tmp("bad4.json", "{\"q\": [1], \"A\": [[1]], \"l\": [0, 1], \"u\": [1]}"));  // l size
-  expect_error(write_tmp("bad5.json", "[1, 2, 3]"));                                          // not an object
+  expect_error(write_tmp("bad5.json", "[1, 2, 3]"));                                              // not an object
   expect_error(write_tmp("bad6.json", "{\"q\": [1], \"A\": [[1, 1]], \"l\": [0], \"u\": [1]}"));  // A width
-  expect_error(write_tmp("bad7.json", "{\"q\": [null]}"));                                    // null
+  expect_error(write_tmp("bad7.json", "{\"q\": [null]}"));                                        // null
   expect_error(std::string(HQPCTL_TOOL_TMP) + "/does_not_exist.json");
   expect_error(std::string(HQPCTL_MM_DIR) + "/HS21.json --repeat x");
   // Over capacity (301 variables).
@@ -128,11 +126,13 @@ TEST(HqpSolveTool, MalformedInputExitsWithTwo) {
   big += "]}";
   expect_error(write_tmp("bad8.json", big));
   // A sequence whose second line changes size.
-  expect_error("--sequence " + write_tmp("bad9.jsonl", "{\"P\": [[1]], \"q\": [1]}\n{\"P\": [[1,0],[0,1]], \"q\": [1,1]}\n"), 1);
+  expect_error(
+      "--sequence " + write_tmp("bad9.jsonl", "{\"P\": [[1]], \"q\": [1]}\n{\"P\": [[1,0],[0,1]], \"q\": [1,1]}\n"), 1);
 }
 
 TEST(HqpSolveTool, InfeasibleIsAStatusNotAnError) {
-  const Run r = run_tool(write_tmp("inf.json", "{\"P\": [[1]], \"q\": [0], \"A\": [[1],[1]], \"l\": [1, -1e20], \"u\": [1e20, 0]}"));
+  const Run r = run_tool(
+      write_tmp("inf.json", "{\"P\": [[1]], \"q\": [0], \"A\": [[1],[1]], \"l\": [1, -1e20], \"u\": [1e20, 0]}"));
   LONGS_EQUAL(0, r.code);
   const auto j = nlohmann::json::parse(r.out, nullptr, false);
   STRCMP_EQUAL("infeasible", j["status"].get<std::string>().c_str());

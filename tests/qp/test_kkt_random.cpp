@@ -54,8 +54,8 @@ TEST(QpKktRandom, Double1500Problems) {
     CHECK_TRUE(rep.finite);
     if (rep.worst() > worst) worst = rep.worst();
     if (rep.worst() > 1e-9L) {
-      std::printf("seed %d: st %.3Le pr %.3Le du %.3Le co %.3Le\n", seed, rep.stationarity, rep.primal,
-                  rep.dual, rep.complementarity);
+      std::printf("seed %d: st %.3Le pr %.3Le du %.3Le co %.3Le\n", seed, rep.stationarity, rep.primal, rep.dual,
+                  rep.complementarity);
     }
     CHECK_TRUE(rep.worst() <= 1e-9L);
     for (int i = 0; i < g_pd.m(); ++i) active_total += g_sd.active_set()[i] != hqpctl::qp::ActiveState::kInactive;

@@ -78,8 +78,8 @@ TEST_GROUP(MarosMeszaros){};
 
 TEST_GROUP(MarosMeszarosScaled){};
 
-#define MM_TEST(NAME)                                      \
-  TEST(MarosMeszaros, NAME) { run_problem(#NAME); }        \
+#define MM_TEST(NAME)                               \
+  TEST(MarosMeszaros, NAME) { run_problem(#NAME); } \
   TEST(MarosMeszarosScaled, NAME) { run_problem(#NAME, true); }
 
 MM_TEST(CVXQP1_S)

@@ -81,9 +81,9 @@ TEST(QpSemidefiniteRandom, RankDeficientAndBadlyScaled600) {
     const Status st = g_s.solve(g_p);
     const auto rep = hqpctl::test::kkt_check(g_p.view(), g_s.x(), g_s.y());
     if (st != Status::kOptimal || rep.worst() > 1e-7L) {
-      std::printf("problem %d (n=%d m=%d): %s, iters %d prox %d, st %.2Le pr %.2Le du %.2Le co %.2Le\n", k,
-                  g_p.n(), g_p.m(), hqpctl::qp::to_string(st), g_s.iterations(), g_s.result().prox_iterations,
-                  rep.stationarity, rep.primal, rep.dual, rep.complementarity);
+      std::printf("problem %d (n=%d m=%d): %s, iters %d prox %d, st %.2Le pr %.2Le du %.2Le co %.2Le\n", k, g_p.n(),
+                  g_p.m(), hqpctl::qp::to_string(st), g_s.iterations(), g_s.result().prox_iterations, rep.stationarity,
+                  rep.primal, rep.dual, rep.complementarity);
     }
     LONGS_EQUAL(static_cast<int>(Status::kOptimal), static_cast<int>(st));
     CHECK_TRUE(rep.finite);

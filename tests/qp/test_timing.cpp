@@ -76,8 +76,8 @@ TEST(QpTiming, WorstCaseBelowBudget) {
     if (c < cold_max) cold_max = c;
     if (w < warm_max) warm_max = w;
   }
-  std::printf("\n  (30,60,6): cold max %.1f us, warm max %.1f us, budget %.0f us of the 1000 us period\n",
-              cold_max, warm_max, kBudgetUs);
+  std::printf("\n  (30,60,6): cold max %.1f us, warm max %.1f us, budget %.0f us of the 1000 us period\n", cold_max,
+              warm_max, kBudgetUs);
   CHECK_TRUE(cold_max < kBudgetUs);
   CHECK_TRUE(warm_max < kBudgetUs);
 }

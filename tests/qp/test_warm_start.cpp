@@ -97,8 +97,8 @@ TEST(QpWarmStart, BoundsChangeKind) {
     if (a == hqpctl::qp::ActiveState::kLower) g_p.l(r) = -hqpctl::qp::kInfinity;
     if (a == hqpctl::qp::ActiveState::kUpper) g_p.u(r) = hqpctl::qp::kInfinity;
   }
-  g_p.l(5) = g_p.u(5) = 0.5 * (g_p.l(5) > -1e19 ? g_p.l(5) : g_p.u(5) - 1.0) +
-                        0.5 * (g_p.u(5) < 1e19 ? g_p.u(5) : g_p.l(5) + 1.0);
+  g_p.l(5) = g_p.u(5) =
+      0.5 * (g_p.l(5) > -1e19 ? g_p.l(5) : g_p.u(5) - 1.0) + 0.5 * (g_p.u(5) < 1e19 ? g_p.u(5) : g_p.l(5) + 1.0);
   const Status sw = g_warm.solve(g_p, Matrices::kUnchanged);
   g_cold.reset();
   const Status sc = g_cold.solve(g_p);

@@ -11,8 +11,8 @@ inline void count_one() { g_allocations.fetch_add(1, std::memory_order_relaxed);
 #if defined(__SANITIZE_ADDRESS__)
 // Declared here rather than through <sanitizer/allocator_interface.h>: GCC's libasan provides the
 // function, but Debian ships that header only on clang's include path.
-extern "C" int __sanitizer_install_malloc_and_free_hooks(
-    void (*malloc_hook)(const volatile void*, std::size_t), void (*free_hook)(const volatile void*));
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
 namespace {
 void on_malloc(const volatile void*, std::size_t) { count_one(); }
 void on_free(const volatile void*) {}

@@ -66,24 +66,30 @@ TEST(MjcfConvert, NamesAreEscapedInTheHeaderLiterals) {
 
 TEST(MjcfConvert, SitesOnTheWorldBodyAreRefused) {
   STRCMP_CONTAINS("on the world body", refusal(R"(<mujoco><worldbody><site name="target" pos="1 0 0"/>
-      <body name="link"><joint type="hinge"/><geom size="0.1"/></body></worldbody></mujoco>)").c_str());
+      <body name="link"><joint type="hinge"/><geom size="0.1"/></body></worldbody></mujoco>)")
+                                           .c_str());
   STRCMP_EQUAL("", refusal(R"(<mujoco><worldbody><body name="link"><joint type="hinge"/>
-      <geom size="0.1"/><site name="tip"/></body></worldbody></mujoco>)").c_str());
+      <geom size="0.1"/><site name="tip"/></body></worldbody></mujoco>)")
+                       .c_str());
 }
 
 TEST(MjcfConvert, KeyframesWithTheSameIdentifierAreRefused) {
   STRCMP_CONTAINS("both named kKey_a_b",
                   refusal(R"(<mujoco><worldbody><body><joint type="slide"/><geom size="0.1"/></body></worldbody>
-      <keyframe><key name="a-b" qpos="0.1"/><key name="a_b" qpos="0.2"/></keyframe></mujoco>)").c_str());
+      <keyframe><key name="a-b" qpos="0.1"/><key name="a_b" qpos="0.2"/></keyframe></mujoco>)")
+                      .c_str());
   // an unnamed key is kKey_key<index>: a key named like that collides too
   STRCMP_CONTAINS("both named kKey_key1",
                   refusal(R"(<mujoco><worldbody><body><joint type="slide"/><geom size="0.1"/></body></worldbody>
-      <keyframe><key name="key1" qpos="0.1"/><key qpos="0.2"/></keyframe></mujoco>)").c_str());
+      <keyframe><key name="key1" qpos="0.1"/><key qpos="0.2"/></keyframe></mujoco>)")
+                      .c_str());
 }
 
 TEST(MjcfConvert, NonFiniteMassOrInertiaIsRefused) {
   STRCMP_CONTAINS("body link: non-finite", refusal(R"(<mujoco><worldbody><body name="link">
-      <joint type="hinge"/><geom type="sphere" size="inf"/></body></worldbody></mujoco>)").c_str());
+      <joint type="hinge"/><geom type="sphere" size="inf"/></body></worldbody></mujoco>)")
+                                               .c_str());
   STRCMP_EQUAL("", refusal(R"(<mujoco><worldbody><body name="link"><joint type="hinge" limited="true" range="-1 1"/>
-      <geom type="sphere" size="0.1"/></body></worldbody></mujoco>)").c_str());
+      <geom type="sphere" size="0.1"/></body></worldbody></mujoco>)")
+                       .c_str());
 }

@@ -41,13 +41,13 @@ struct Problem {
 /// The torsion coefficient as documented in contact.h (derived again here from the pyramid).
 inline double torsion(const ContactSpec<double>& c) {
   if (c.mu_torsion >= 0) return c.mu_torsion;
-  return c.mu * (std::max(std::fabs(c.px_min), std::fabs(c.px_max)) +
-                 std::max(std::fabs(c.py_min), std::fabs(c.py_max)));
+  return c.mu *
+         (std::max(std::fabs(c.px_min), std::fabs(c.px_max)) + std::max(std::fabs(c.py_min), std::fabs(c.py_max)));
 }
 
 /// Xi is (6+n) x m (column-major as the API takes it), rest may be empty.
-inline Problem build(const std::vector<ContactSpec<double>>& cs, const std::vector<double>& act,
-                     const Mat& Xi, const Vec& rest, const Vec& wrench_u, const Vec& tau_max) {
+inline Problem build(const std::vector<ContactSpec<double>>& cs, const std::vector<double>& act, const Mat& Xi,
+                     const Vec& rest, const Vec& wrench_u, const Vec& tau_max) {
   const int m = static_cast<int>(Xi.cols());
   const int n = static_cast<int>(Xi.rows()) - 6;
   Problem p;
@@ -67,7 +67,11 @@ inline Problem build(const std::vector<ContactSpec<double>>& cs, const std::vect
       p.fd(o + i) = c.f_def[i];
     }
     const double a = act[k];
-    auto unit = [&](int i, double s) { Vec g = Vec::Zero(m); g(o + i) = s; return g; };
+    auto unit = [&](int i, double s) {
+      Vec g = Vec::Zero(m);
+      g(o + i) = s;
+      return g;
+    };
     const int z = fz_index(c.kind);
     p.add_le(unit(z, 1), a * c.fz_max);    // f_z <= a fz_max
     p.add_le(unit(z, -1), -a * c.fz_min);  // f_z >= a fz_min
@@ -81,13 +85,25 @@ inline Problem build(const std::vector<ContactSpec<double>>& cs, const std::vect
     }
     if (c.kind == ContactKind::kSurface) {
       // CoP p = (-tau_y / f_z, tau_x / f_z) in the box, multiplied by f_z >= 0.
-      Vec g = unit(4, -1); g(o + z) = -c.px_max; p.add_le(g, 0);  // -tau_y <= px_max f_z
-      g = unit(4, 1); g(o + z) = c.px_min; p.add_le(g, 0);        // -tau_y >= px_min f_z
-      g = unit(3, 1); g(o + z) = -c.py_max; p.add_le(g, 0);       // tau_x <= py_max f_z
-      g = unit(3, -1); g(o + z) = c.py_min; p.add_le(g, 0);       // tau_x >= py_min f_z
+      Vec g = unit(4, -1);
+      g(o + z) = -c.px_max;
+      p.add_le(g, 0);  // -tau_y <= px_max f_z
+      g = unit(4, 1);
+      g(o + z) = c.px_min;
+      p.add_le(g, 0);  // -tau_y >= px_min f_z
+      g = unit(3, 1);
+      g(o + z) = -c.py_max;
+      p.add_le(g, 0);  // tau_x <= py_max f_z
+      g = unit(3, -1);
+      g(o + z) = c.py_min;
+      p.add_le(g, 0);  // tau_x >= py_min f_z
       const double mt = torsion(c);
-      g = unit(5, 1); g(o + z) = -mt; p.add_le(g, 0);
-      g = unit(5, -1); g(o + z) = -mt; p.add_le(g, 0);
+      g = unit(5, 1);
+      g(o + z) = -mt;
+      p.add_le(g, 0);
+      g = unit(5, -1);
+      g(o + z) = -mt;
+      p.add_le(g, 0);
     }
     o += d;
   }
@@ -121,7 +137,10 @@ inline Vec nnls(const Mat& M, const Vec& d, int max_outer = 0) {
     int t = -1;
     double best = tol;
     for (int j = 0; j < p; ++j)
-      if (!passive[j] && wv(j) > best) { best = wv(j); t = j; }
+      if (!passive[j] && wv(j) > best) {
+        best = wv(j);
+        t = j;
+      }
     if (t < 0) break;
     passive[t] = true;
     Vec s;
@@ -133,7 +152,10 @@ inline Vec nnls(const Mat& M, const Vec& d, int max_outer = 0) {
       if (alpha > 1) break;
       z += alpha * (s - z);
       for (int j = 0; j < p; ++j)
-        if (passive[j] && z(j) <= 1e-300) { passive[j] = false; z(j) = 0; }
+        if (passive[j] && z(j) <= 1e-300) {
+          passive[j] = false;
+          z(j) = 0;
+        }
     }
     z = s;
     for (int j = 0; j < p; ++j)
@@ -143,11 +165,11 @@ inline Vec nnls(const Mat& M, const Vec& d, int max_outer = 0) {
 }
 
 struct Certificate {
-  double primal_rel = 0;      ///< max relative row violation
+  double primal_rel = 0;  ///< max relative row violation
   double stationarity_rel = 0;
-  double objective = 0;       ///< 1/2 (F - Fd)' W (F - Fd) at F
-  double dual = 0;            ///< Lagrange dual value of the NNLS multipliers (a lower bound)
-  double gap_rel = 0;         ///< (objective - dual) / scale
+  double objective = 0;  ///< 1/2 (F - Fd)' W (F - Fd) at F
+  double dual = 0;       ///< Lagrange dual value of the NNLS multipliers (a lower bound)
+  double gap_rel = 0;    ///< (objective - dual) / scale
   int active = 0;
 };
 
@@ -192,8 +214,8 @@ inline Certificate certify(const Problem& p, const Vec& F, double act_tol = 1e-7
   for (int j = 0; j < na; ++j) y(act[j]) = z(2 * ne + j);
   const Vec wv = p.E.transpose() * lambda + p.G.transpose() * y;
   const Vec r = grad + wv;
-  Vec sscale = grad.cwiseAbs() + p.E.transpose().cwiseAbs() * lambda.cwiseAbs() +
-               p.G.transpose().cwiseAbs() * y.cwiseAbs();
+  Vec sscale =
+      grad.cwiseAbs() + p.E.transpose().cwiseAbs() * lambda.cwiseAbs() + p.G.transpose().cwiseAbs() * y.cwiseAbs();
   for (int i = 0; i < r.size(); ++i)
     c.stationarity_rel = std::max(c.stationarity_rel, std::fabs(r(i)) / (sscale(i) + 1e-300));
   c.objective = p.objective(F);
@@ -203,8 +225,8 @@ inline Certificate certify(const Problem& p, const Vec& F, double act_tol = 1e-7
   const double t3 = lambda.dot(p.e);
   const double t4 = y.dot(p.h);
   c.dual = -t1 + t2 - t3 - t4;
-  const double scale = std::max({std::fabs(c.objective), std::fabs(t1), std::fabs(t2), std::fabs(t3),
-                                 std::fabs(t4), 1e-9});
+  const double scale =
+      std::max({std::fabs(c.objective), std::fabs(t1), std::fabs(t2), std::fabs(t3), std::fabs(t4), 1e-9});
   c.gap_rel = (c.objective - c.dual) / scale;
   return c;
 }

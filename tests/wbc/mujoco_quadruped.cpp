@@ -94,8 +94,7 @@ void MujocoQuadruped::set_state(const WbcState<double>& s) {
   mj_forward(m_, d_);
 }
 
-void MujocoQuadruped::site_jacobian(const mjData* d, int site,
-                                    Eigen::Matrix<double, 3, kNv>& J) const {
+void MujocoQuadruped::site_jacobian(const mjData* d, int site, Eigen::Matrix<double, 3, kNv>& J) const {
   double jacp[3 * kNv];
   mj_jacSite(m_, d, jacp, nullptr, site);
   for (int r = 0; r < 3; ++r)

@@ -136,9 +136,10 @@ std::unique_ptr<Estimator> make_estimator(const Rig& rig) {
 // Prints the errors and asserts issue 17's targets: tilt <= 0.2 deg, velocity RMS <= 0.02 m/s,
 // height <= 5 mm.
 void check_targets(const char* run, const Errors& e) {
-  std::printf("\n  estimate vs MuJoCo, %s (%ld samples): tilt max %.3f deg, height max %.2f mm (RMS %.2f),"
-              " velocity max %.4f m/s (RMS %.4f)\n",
-              run, e.n, e.max_tilt_deg, 1e3 * e.max_height, 1e3 * e.height_rms(), e.max_vel, e.vel_rms());
+  std::printf(
+      "\n  estimate vs MuJoCo, %s (%ld samples): tilt max %.3f deg, height max %.2f mm (RMS %.2f),"
+      " velocity max %.4f m/s (RMS %.4f)\n",
+      run, e.n, e.max_tilt_deg, 1e3 * e.max_height, 1e3 * e.height_rms(), e.max_vel, e.vel_rms());
   CHECK(e.max_tilt_deg <= 0.2);
   CHECK(e.vel_rms() <= 0.02);
   CHECK(e.max_height <= 0.005);
@@ -146,9 +147,10 @@ void check_targets(const char* run, const Errors& e) {
 
 }  // namespace
 
-TEST_GROUP(BaseEstimator) {
-  void setup() override { CHECK_TEXT(kPreloaded, "could not load " HQPCTL_QUADRUPED_XML); }
-};
+TEST_GROUP(BaseEstimator){void setup() override{CHECK_TEXT(kPreloaded, "could not load " HQPCTL_QUADRUPED_XML);
+}
+}
+;
 
 TEST(BaseEstimator, StandingAndPushedTheEstimateStaysWithinTheTargets) {
   Rig rig;
@@ -193,7 +195,8 @@ TEST(BaseEstimator, BadSamplesAreStatusesAndUpdateAllocatesNothing) {
   bad = in;
   bad.dt = 0;
   CHECK(e.update(bad) == estimation::EstimatorStatus::kInvalidInput);
-  CHECK(e.init(Eigen::Vector3f::Zero(), Eigen::Quaternionf(0, 0, 0, 0), in) == estimation::EstimatorStatus::kInvalidInput);
+  CHECK(e.init(Eigen::Vector3f::Zero(), Eigen::Quaternionf(0, 0, 0, 0), in) ==
+        estimation::EstimatorStatus::kInvalidInput);
   // A robot at rest, feet under the base: the estimate stays put (float).
   for (int k = 0; k < 4; ++k) in.foot_rel.col(k) = Eigen::Vector3f(k < 2 ? 0.2f : -0.2f, (k % 2) ? -0.1f : 0.1f, -0.3f);
   CHECK(e.init(Eigen::Vector3f(0, 0, 0.3f), Eigen::Quaternionf::Identity(), in) == estimation::EstimatorStatus::kOk);

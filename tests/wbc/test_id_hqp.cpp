@@ -169,9 +169,9 @@ StaticResult check_static(Controller& c, const HConfig& q, const HTangent& v, co
   const IdHqpStatus s = c.step(q, v, cmd);
   for (int l = 0; l < c.solver().num_levels(); ++l)
     if (c.solver().level(l).status != hqpctl::hqp::Status::kOptimal)
-      std::printf("  level %d: %s, path %s, qp %d, iterations %d\n", l, hqpctl::hqp::to_string(c.solver().level(l).status),
-                  hqpctl::hqp::to_string(c.solver().level(l).path), static_cast<int>(c.solver().level(l).qp_status),
-                  c.solver().level(l).iterations);
+      std::printf("  level %d: %s, path %s, qp %d, iterations %d\n", l,
+                  hqpctl::hqp::to_string(c.solver().level(l).status), hqpctl::hqp::to_string(c.solver().level(l).path),
+                  static_cast<int>(c.solver().level(l).qp_status), c.solver().level(l).iterations);
   CHECK_EQUAL(static_cast<int>(IdHqpStatus::kOk), static_cast<int>(s));
   StaticResult r;
   r.ne = newton_euler_residual(c, q, v);
@@ -189,9 +189,10 @@ StaticResult check_static(Controller& c, const HConfig& q, const HTangent& v, co
       std::printf("  %s contact %d: f_z %.2f N, CoP (%.4f, %.4f) m\n", label, k, c.contact_wrench(k)[2], px, py);
   }
   for (int j = 0; j < kHN; ++j) r.tau_viol = std::max(r.tau_viol, std::fabs(c.torques()(j)) - c.torque_limits()(j));
-  std::printf("%s: Newton-Euler residual %.2e m g, MuJoCo dynamics residual %.2e m g, worst contact row %.2e N, "
-              "worst |tau| - limit %.1f N m, sum f_z %.2f N, HQP iterations %d\n",
-              label, r.ne, r.dyn, r.contact_viol, r.tau_viol, r.fz_total, c.solver().total_iterations());
+  std::printf(
+      "%s: Newton-Euler residual %.2e m g, MuJoCo dynamics residual %.2e m g, worst contact row %.2e N, "
+      "worst |tau| - limit %.1f N m, sum f_z %.2f N, HQP iterations %d\n",
+      label, r.ne, r.dyn, r.contact_viol, r.tau_viol, r.fz_total, c.solver().total_iterations());
   return r;
 }
 
@@ -202,9 +203,10 @@ void setup_standing(Controller& c) {
 
 }  // namespace
 
-TEST_GROUP(IdHqpHumanoid) {
-  void setup() override { CHECK(g_model != nullptr); }
-};
+TEST_GROUP(IdHqpHumanoid){void setup() override{CHECK(g_model != nullptr);
+}
+}
+;
 
 TEST(IdHqpHumanoid, CapacitiesFollowFromTheSetup) {
   // 2 surface (6 + 6) + 4 normal (1 each) force columns; rows: 6 + 16 contact motion + CoM 3 +
@@ -357,12 +359,11 @@ TEST(IdHqpHumanoid, FloatControllerBalancesToo) {
 }
 
 TEST(IdHqpHumanoid, KneeActivationRampHasNoTorqueStep) {
-  // Both knee pads engaged with ContactActivation (T_r = 0.5 s; 0.05 s under sanitizers) at 1 kHz on the standing humanoid
-  // (static state). The bounds a fz_min <= f_z <= a fz_max and a F_def move by at most
-  // 1.5 dt / T_r per step, so with a solution that depends continuously on a, each torque moves per
-  // step by about |tau(a = 1) - tau(a = 0)| 1.5 dt / T_r; asserted with a factor 4 for the
-  // piecewise-linear dependence (active-set changes). The one-step switch (a: 0 -> 1) is shown to
-  // exceed that bound, so the assertion can fail.
+  // Both knee pads engaged with ContactActivation (T_r = 0.5 s; 0.05 s under sanitizers) at 1 kHz on the standing
+  // humanoid (static state). The bounds a fz_min <= f_z <= a fz_max and a F_def move by at most 1.5 dt / T_r per step,
+  // so with a solution that depends continuously on a, each torque moves per step by about |tau(a = 1) - tau(a =
+  // 0)| 1.5 dt / T_r; asserted with a factor 4 for the piecewise-linear dependence (active-set changes). The one-step
+  // switch (a: 0 -> 1) is shown to exceed that bound, so the assertion can fail.
   Controller& c = *g_ctrl;
   setup_standing(c);
   Controller::CommandsType cmd;
@@ -402,8 +403,10 @@ TEST(IdHqpHumanoid, KneeActivationRampHasNoTorqueStep) {
     prev = c.torques();
     prev_fz = c.contact_wrench(2)[0];
   }
-  std::printf("\nknee ramp %.2f s: switch jump %.2f N m, bound per ms %.3f N m, worst per-ms change %.3f N m, "
-              "worst knee f_z step %.3f N, lower-level-not-optimal %d\n", tr, jump, bound, worst, worst_knee_fz_step, lower);
+  std::printf(
+      "\nknee ramp %.2f s: switch jump %.2f N m, bound per ms %.3f N m, worst per-ms change %.3f N m, "
+      "worst knee f_z step %.3f N, lower-level-not-optimal %d\n",
+      tr, jump, bound, worst, worst_knee_fz_step, lower);
   CHECK(jump > bound);
   CHECK(worst <= bound);
   CHECK(std::fabs(prev_fz) >= c.contact(2).spec.fz_min - 1e-6);  // fully engaged at the end

@@ -47,9 +47,16 @@ mjModel* const g_model = load_model();
 HumanoidIdHqp<double>* const g_ctrl = new HumanoidIdHqp<double>;
 HumanoidIdHqp<float>* const g_ctrl_f = new HumanoidIdHqp<float>;
 
-template <class S> HumanoidIdHqp<S>& controller();
-template <> HumanoidIdHqp<double>& controller<double>() { return *g_ctrl; }
-template <> HumanoidIdHqp<float>& controller<float>() { return *g_ctrl_f; }
+template <class S>
+HumanoidIdHqp<S>& controller();
+template <>
+HumanoidIdHqp<double>& controller<double>() {
+  return *g_ctrl;
+}
+template <>
+HumanoidIdHqp<float>& controller<float>() {
+  return *g_ctrl_f;
+}
 
 struct Result {
   double max_tilt_deg = 0;
@@ -59,8 +66,8 @@ struct Result {
   double min_sole_fz = 1e9;  // commanded
   double peak_tilt_deg = 0;  // over the whole run (also before settle_from)
   double peak_com_err = 0;
-  int failed = 0;            // steps with the damping command
-  int lower = 0;             // kLowerLevelNotOptimal steps (valid commands)
+  int failed = 0;  // steps with the damping command
+  int lower = 0;   // kLowerLevelNotOptimal steps (valid commands)
   int steps = 0;
   bool base_touched_floor = false;
 };
@@ -139,7 +146,8 @@ Result simulate(Scenario sc) {
     }
     const double* R = d->xmat + 9 * pelvis;  // row-major: R[8] = body z . world z
     const double tilt = std::acos(std::min(1.0, std::max(-1.0, R[8]))) * 180.0 / M_PI;
-    const Eigen::Vector3d com(d->subtree_com[3 * pelvis], d->subtree_com[3 * pelvis + 1], d->subtree_com[3 * pelvis + 2]);
+    const Eigen::Vector3d com(d->subtree_com[3 * pelvis], d->subtree_com[3 * pelvis + 1],
+                              d->subtree_com[3 * pelvis + 2]);
     r.peak_tilt_deg = std::max(r.peak_tilt_deg, tilt);
     r.peak_com_err = std::max(r.peak_com_err, (com - com_ref).norm());
     if (d->time < sc.settle_from) continue;
@@ -153,17 +161,19 @@ Result simulate(Scenario sc) {
 }
 
 void report(const char* label, const Result& r) {
-  std::printf("\nid-hqp %s, %d ms: max tilt %.3f deg, max CoM error %.2f mm, final %.2f mm, max |tau|/limit %.2f, "
-              "min sole f_z %.1f N, failed steps %d, lower-level-not-optimal %d\n",
-              label, r.steps, r.max_tilt_deg, 1e3 * r.max_com_err, 1e3 * r.final_com_err, r.max_tau_ratio,
-              r.min_sole_fz, r.failed, r.lower);
+  std::printf(
+      "\nid-hqp %s, %d ms: max tilt %.3f deg, max CoM error %.2f mm, final %.2f mm, max |tau|/limit %.2f, "
+      "min sole f_z %.1f N, failed steps %d, lower-level-not-optimal %d\n",
+      label, r.steps, r.max_tilt_deg, 1e3 * r.max_com_err, 1e3 * r.final_com_err, r.max_tau_ratio, r.min_sole_fz,
+      r.failed, r.lower);
 }
 
 }  // namespace
 
-TEST_GROUP(IdHqpClosedLoop) {
-  void setup() override { CHECK(g_model != nullptr); }
-};
+TEST_GROUP(IdHqpClosedLoop){void setup() override{CHECK(g_model != nullptr);
+}
+}
+;
 
 TEST(IdHqpClosedLoop, HumanoidStandsOnBothSolesFiveSeconds) {
   const Result r = simulate<double>(Scenario{});

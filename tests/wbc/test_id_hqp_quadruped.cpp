@@ -99,8 +99,10 @@ struct ClosedLoop {
       gen.update(sim.time(), refs, contacts);
       apply_references();
       const IdHqpStatus st = ctrl->step(s.q, s.u, out);
-      if (st == IdHqpStatus::kLowerLevelNotOptimal) ++stats.degraded;
-      else if (st != IdHqpStatus::kOk) ++stats.failed;
+      if (st == IdHqpStatus::kLowerLevelNotOptimal)
+        ++stats.degraded;
+      else if (st != IdHqpStatus::kOk)
+        ++stats.failed;
       for (int j = 0; j < kNumJoints; ++j) cmd.joint[j] = out.joint[j];
       sim.step(cmd);
       const WbcState<double> after = sim.state();
@@ -114,18 +116,20 @@ struct ClosedLoop {
     }
   }
   void print(const char* name) const {
-    std::printf("\n  id-hqp quadruped, %s: %d steps, max |dz| %.2f mm, max |dxy| %.2f mm, max tilt %.3f deg, "
-                "max orientation error %.3f deg, failed %d, degraded %d\n",
-                name, stats.steps, 1e3 * stats.max_height_err, 1e3 * stats.max_xy_err, stats.max_tilt,
-                stats.max_orient_err, stats.failed, stats.degraded);
+    std::printf(
+        "\n  id-hqp quadruped, %s: %d steps, max |dz| %.2f mm, max |dxy| %.2f mm, max tilt %.3f deg, "
+        "max orientation error %.3f deg, failed %d, degraded %d\n",
+        name, stats.steps, 1e3 * stats.max_height_err, 1e3 * stats.max_xy_err, stats.max_tilt, stats.max_orient_err,
+        stats.failed, stats.degraded);
   }
 };
 
 }  // namespace
 
-TEST_GROUP(IdHqpQuadruped) {
-  void setup() override { CHECK_TEXT(kPreloaded, "could not load " HQPCTL_QUADRUPED_XML); }
-};
+TEST_GROUP(IdHqpQuadruped){void setup() override{CHECK_TEXT(kPreloaded, "could not load " HQPCTL_QUADRUPED_XML);
+}
+}
+;
 
 /// The short sanitizer-build run: true when the caller should stop.
 static bool short_run() {

@@ -47,17 +47,24 @@ mjModel* const g_model = load_model();
 HumanoidPassivity<double>* const g_ctrl = new HumanoidPassivity<double>;
 HumanoidPassivity<float>* const g_ctrl_f = new HumanoidPassivity<float>;
 
-template <class S> HumanoidPassivity<S>& controller();
-template <> HumanoidPassivity<double>& controller<double>() { return *g_ctrl; }
-template <> HumanoidPassivity<float>& controller<float>() { return *g_ctrl_f; }
+template <class S>
+HumanoidPassivity<S>& controller();
+template <>
+HumanoidPassivity<double>& controller<double>() {
+  return *g_ctrl;
+}
+template <>
+HumanoidPassivity<float>& controller<float>() {
+  return *g_ctrl_f;
+}
 
 struct Result {
   double max_tilt_deg = 0;
-  double max_com_err = 0;       // |CoM - reference| [m], MuJoCo's subtree CoM
+  double max_com_err = 0;  // |CoM - reference| [m], MuJoCo's subtree CoM
   double final_com_err = 0;
-  double peak_com_err = 0;      // over the whole run (also before settle_from)
+  double peak_com_err = 0;  // over the whole run (also before settle_from)
   double peak_tilt_deg = 0;
-  double max_tau_ratio = 0;     // |tau| / ctrlrange
+  double max_tau_ratio = 0;  // |tau| / ctrlrange
   int failed = 0;
   int steps = 0;
   bool base_touched_floor = false;
@@ -65,9 +72,9 @@ struct Result {
 
 struct Scenario {
   double seconds = 5.0;
-  Eigen::Vector3d push = Eigen::Vector3d::Zero();  ///< world force on the pelvis [N]
-  double push_t0 = 0, push_dur = 0;                ///< during [push_t0, push_t0 + push_dur)
-  double settle_from = 0;                          ///< errors are judged from this time on
+  Eigen::Vector3d push = Eigen::Vector3d::Zero();       ///< world force on the pelvis [N]
+  double push_t0 = 0, push_dur = 0;                     ///< during [push_t0, push_t0 + push_dur)
+  double settle_from = 0;                               ///< errors are judged from this time on
   Eigen::Vector3d com_shift = Eigen::Vector3d::Zero();  ///< CoM reference moves by this [m]
   double shift_t0 = 0, shift_T = 1;                     ///< smoothly (3x^2 - 2x^3) over shift_T
 };
@@ -131,7 +138,8 @@ Result simulate(Scenario sc) {
     }
     const double* R = d->xmat + 9 * pelvis;  // row-major: R[8] = body z . world z
     const double tilt = std::acos(std::min(1.0, std::max(-1.0, R[8]))) * 180.0 / M_PI;
-    const Eigen::Vector3d com(d->subtree_com[3 * pelvis], d->subtree_com[3 * pelvis + 1], d->subtree_com[3 * pelvis + 2]);
+    const Eigen::Vector3d com(d->subtree_com[3 * pelvis], d->subtree_com[3 * pelvis + 1],
+                              d->subtree_com[3 * pelvis + 2]);
     r.peak_com_err = std::max(r.peak_com_err, (com - com_ref).norm());
     r.peak_tilt_deg = std::max(r.peak_tilt_deg, tilt);
     if (d->time < sc.settle_from) continue;
@@ -146,15 +154,17 @@ Result simulate(Scenario sc) {
 
 }  // namespace
 
-TEST_GROUP(PassivityClosedLoop) {
-  void setup() override { CHECK(g_model != nullptr); }
-};
+TEST_GROUP(PassivityClosedLoop){void setup() override{CHECK(g_model != nullptr);
+}
+}
+;
 
 TEST(PassivityClosedLoop, HumanoidStandsOnBothSolesFiveSeconds) {
   const Result r = simulate<double>(Scenario{});
-  std::printf("\npassivity stand %d ms: max tilt %.3f deg, max CoM error %.2f mm, final %.2f mm, "
-              "max |tau|/limit %.2f, failed steps %d of %d\n",
-              r.steps, r.max_tilt_deg, 1e3 * r.max_com_err, 1e3 * r.final_com_err, r.max_tau_ratio, r.failed, r.steps);
+  std::printf(
+      "\npassivity stand %d ms: max tilt %.3f deg, max CoM error %.2f mm, final %.2f mm, "
+      "max |tau|/limit %.2f, failed steps %d of %d\n",
+      r.steps, r.max_tilt_deg, 1e3 * r.max_com_err, 1e3 * r.final_com_err, r.max_tau_ratio, r.failed, r.steps);
   LONGS_EQUAL(0, r.failed);
   CHECK(!r.base_touched_floor);
   if (!kFullLength) return;
@@ -170,10 +180,10 @@ TEST(PassivityClosedLoop, HumanoidRecoversFromAPushOnThePelvis) {
   sc.push_dur = 0.2;
   sc.settle_from = 3.0;
   const Result r = simulate<double>(sc);
-  std::printf("\npassivity push 60 N x 0.2 s: peak tilt %.3f deg, peak CoM error %.2f mm; from t = 3 s max tilt "
-              "%.3f deg, max CoM error %.2f mm, final %.2f mm, failed steps %d\n",
-              r.peak_tilt_deg, 1e3 * r.peak_com_err, r.max_tilt_deg, 1e3 * r.max_com_err, 1e3 * r.final_com_err,
-              r.failed);
+  std::printf(
+      "\npassivity push 60 N x 0.2 s: peak tilt %.3f deg, peak CoM error %.2f mm; from t = 3 s max tilt "
+      "%.3f deg, max CoM error %.2f mm, final %.2f mm, failed steps %d\n",
+      r.peak_tilt_deg, 1e3 * r.peak_com_err, r.max_tilt_deg, 1e3 * r.max_com_err, 1e3 * r.final_com_err, r.failed);
   LONGS_EQUAL(0, r.failed);
   CHECK(!r.base_touched_floor);
   if (!kFullLength) return;
@@ -189,9 +199,10 @@ TEST(PassivityClosedLoop, CoMFollowsAShiftedReference) {
   sc.shift_t0 = 0.5;
   sc.shift_T = 1.0;
   const Result r = simulate<double>(sc);
-  std::printf("\npassivity CoM shift (1, 3, 0) cm in 1 s: max tilt %.3f deg, max CoM error %.2f mm, final %.2f mm, "
-              "failed steps %d\n",
-              r.max_tilt_deg, 1e3 * r.max_com_err, 1e3 * r.final_com_err, r.failed);
+  std::printf(
+      "\npassivity CoM shift (1, 3, 0) cm in 1 s: max tilt %.3f deg, max CoM error %.2f mm, final %.2f mm, "
+      "failed steps %d\n",
+      r.max_tilt_deg, 1e3 * r.max_com_err, 1e3 * r.final_com_err, r.failed);
   LONGS_EQUAL(0, r.failed);
   CHECK(!r.base_touched_floor);
   if (!kFullLength) return;
@@ -205,8 +216,10 @@ TEST(PassivityClosedLoop, FloatControllerStandsOnBothSoles) {
   Scenario sc;
   sc.seconds = 2.0;
   const Result r = simulate<float>(sc);
-  std::printf("\npassivity stand, float controller, %d ms: max tilt %.3f deg, max CoM error %.2f mm, "
-              "failed steps %d\n", r.steps, r.max_tilt_deg, 1e3 * r.max_com_err, r.failed);
+  std::printf(
+      "\npassivity stand, float controller, %d ms: max tilt %.3f deg, max CoM error %.2f mm, "
+      "failed steps %d\n",
+      r.steps, r.max_tilt_deg, 1e3 * r.max_com_err, r.failed);
   LONGS_EQUAL(0, r.failed);
   CHECK(!r.base_touched_floor);
   if (!kFullLength) return;

@@ -94,7 +94,8 @@ TEST(PassivityController, StaticEquilibriumOnBothSolesSatisfiesTheFullDynamics) 
   HumanoidPassivity<double>& c = *g_ctrl;
   std::mt19937 rng(3);
   double worst = 0;
-  for (HierarchyPreset h : {HierarchyPreset::kIntOverCom, HierarchyPreset::kComOverInt, HierarchyPreset::kConfinedSpaces}) {
+  for (HierarchyPreset h :
+       {HierarchyPreset::kIntOverCom, HierarchyPreset::kComOverInt, HierarchyPreset::kConfinedSpaces}) {
     for (int trial = 0; trial < 5; ++trial) {
       LONGS_EQUAL(static_cast<int>(PassivityStatus::kOk), static_cast<int>(configure_humanoid(c, h)));
       const HConfig q = standing(rng, trial == 0 ? 0.0 : 0.4);
@@ -109,7 +110,8 @@ TEST(PassivityController, StaticEquilibriumOnBothSolesSatisfiesTheFullDynamics) 
       CHECK(r <= 1e-8);
       for (int k = 0; k < 2; ++k) check_contact_model(c, k, 1e-6);
       // Sanity: the soles carry the weight (not a trivially zero solution).
-      DOUBLES_EQUAL(Humanoid::kMass * 9.81, c.contact_wrench(0)[2] + c.contact_wrench(1)[2], 1e-6 * Humanoid::kMass * 9.81);
+      DOUBLES_EQUAL(Humanoid::kMass * 9.81, c.contact_wrench(0)[2] + c.contact_wrench(1)[2],
+                    1e-6 * Humanoid::kMass * 9.81);
       for (int j = 0; j < kHN; ++j) CHECK(std::fabs(c.torques()(j)) <= Humanoid::kJoints[j].torque_limit * (1 + 1e-9));
     }
   }
@@ -272,16 +274,21 @@ TEST(PassivityController, KneeEngagementTorqueSteps) {
     const bool engaged = c.activation(knee) > 0;
     if (i > 0) {
       const double d = (c.torques() - prev).cwiseAbs().maxCoeff();
-      if (engaged && !engaged_before) step_at_engage = d;
-      else if (engaged) max_ramp = std::max(max_ramp, d);
-      else max_before = std::max(max_before, d);
+      if (engaged && !engaged_before)
+        step_at_engage = d;
+      else if (engaged)
+        max_ramp = std::max(max_ramp, d);
+      else
+        max_before = std::max(max_before, d);
     }
     engaged_before = engaged;
     prev = c.torques();
   }
-  std::printf("\nknee engagement: max |dtau| per ms before %.2e, at the engagement step %.3f N m, "
-              "during the %.2f s ramp %.4f N m\n", max_before, step_at_engage, ramp, max_ramp);
-  DOUBLES_EQUAL(0.0, max_before, 1e-9);  // a static state gives the same torques every step
+  std::printf(
+      "\nknee engagement: max |dtau| per ms before %.2e, at the engagement step %.3f N m, "
+      "during the %.2f s ramp %.4f N m\n",
+      max_before, step_at_engage, ramp, max_ramp);
+  DOUBLES_EQUAL(0.0, max_before, 1e-9);             // a static state gives the same torques every step
   CHECK(c.contact_wrench(knee)[0] >= 50.0 - 1e-6);  // ramp finished: the knee carries fz_min
   if (!kFullLength) return;
   // Regression bounds, ~3x the measured 0.33 / 0.37 N m (the largest joint limit is 200 N m).

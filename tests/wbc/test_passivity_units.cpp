@@ -148,8 +148,7 @@ double check_hierarchy(Assembly& a, const Setup& s, std::mt19937& rng) {
       // The same wrench unprojected does accelerate the higher level: the check can fail.
       const double raw = (Jj * (Minv * w)).norm() / (Jj.norm() * Minv.norm() * w.norm() + 1e-300);
       CHECK(raw > 1e3 * rel);
-      if (rel > 1e-10)
-        std::printf("level %d -> level %d: |J_j M^-1 N_i J_i^T F| rel %.3e\n", i, j, rel);
+      if (rel > 1e-10) std::printf("level %d -> level %d: |J_j M^-1 N_i J_i^T F| rel %.3e\n", i, j, rel);
       CHECK(rel <= 1e-10);
     }
   }
@@ -161,9 +160,10 @@ double check_hierarchy(Assembly& a, const Setup& s, std::mt19937& rng) {
 // Created by a static initializer (before CppUTest's leak detector looks): the storage is large.
 Assembly* const g_assembly = new Assembly;
 
-TEST_GROUP(PassivityUnits) {
-  static Assembly& assembly() { return *g_assembly; }
-};
+TEST_GROUP(PassivityUnits){static Assembly & assembly(){return *g_assembly;
+}
+}
+;
 
 TEST(PassivityUnits, CoordinateChangeMatchesFiniteDifferencesAndGravityStructure) {
   Assembly& a = assembly();
@@ -222,7 +222,8 @@ TEST(PassivityUnits, NullSpacePropertyOnRandomConfigurationsForTableOneHierarchi
   Assembly& a = assembly();
   std::mt19937 rng(11);
   double worst = 0;
-  for (HierarchyPreset h : {HierarchyPreset::kIntOverCom, HierarchyPreset::kComOverInt, HierarchyPreset::kConfinedSpaces}) {
+  for (HierarchyPreset h :
+       {HierarchyPreset::kIntOverCom, HierarchyPreset::kComOverInt, HierarchyPreset::kConfinedSpaces}) {
     for (int trial = 0; trial < 15; ++trial) {
       const HConfig q = random_config(rng, 0.5);
       const HTangent v = random_velocity(rng, 0.5);

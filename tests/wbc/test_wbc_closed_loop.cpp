@@ -30,14 +30,14 @@ double tilt_deg(const WbcState<double>& s) {
 }
 
 struct Stats {
-  double max_height_err = 0;   // |z - z_ref| [m]
-  double max_xy_err = 0;       // horizontal base error [m]
-  double max_tilt = 0;         // [deg] base z axis vs world z
-  double max_orient_err = 0;   // [deg] angle between base orientation and its reference
-  double max_torque_ratio = 0; // |tau_ff| / tau_max
+  double max_height_err = 0;    // |z - z_ref| [m]
+  double max_xy_err = 0;        // horizontal base error [m]
+  double max_tilt = 0;          // [deg] base z axis vs world z
+  double max_orient_err = 0;    // [deg] angle between base orientation and its reference
+  double max_torque_ratio = 0;  // |tau_ff| / tau_max
   int steps = 0;
-  int failed = 0;              // steps with a status other than ok
-  int degraded = 0;            // kLowerLevelNotOptimal
+  int failed = 0;    // steps with a status other than ok
+  int degraded = 0;  // kLowerLevelNotOptimal
 };
 
 struct ClosedLoop {
@@ -70,33 +70,38 @@ struct ClosedLoop {
       CHECK(adapter->fill(s, model) == WbcStatus::kOk);
       gen.update(t, refs, contacts);
       const WbcStatus st = wbc->step(model, s, refs, contacts, cmd);
-      if (st == WbcStatus::kLowerLevelNotOptimal) ++stats.degraded;
-      else if (st != WbcStatus::kOk) ++stats.failed;
+      if (st == WbcStatus::kLowerLevelNotOptimal)
+        ++stats.degraded;
+      else if (st != WbcStatus::kOk)
+        ++stats.failed;
       sim.step(cmd);
       const WbcState<double> after = sim.state();
       stats.max_height_err = std::max(stats.max_height_err, std::abs(after.q(2) - refs.base.position.z()));
       stats.max_xy_err = std::max(stats.max_xy_err, (after.q.head<2>() - refs.base.position.head<2>()).norm());
       stats.max_tilt = std::max(stats.max_tilt, tilt_deg(after));
       const Eigen::Quaterniond qa(after.q(3), after.q(4), after.q(5), after.q(6));
-      stats.max_orient_err = std::max(stats.max_orient_err, qa.normalized().angularDistance(refs.base.orientation) * 180.0 / M_PI);
+      stats.max_orient_err =
+          std::max(stats.max_orient_err, qa.normalized().angularDistance(refs.base.orientation) * 180.0 / M_PI);
       for (int j = 0; j < kNumJoints; ++j)
         stats.max_torque_ratio = std::max(stats.max_torque_ratio, std::abs(cmd.joint[j].tau_ff) / options.tau_max(j));
       ++stats.steps;
     }
   }
   void print(const char* name) const {
-    std::printf("\n  %s: %d steps, max |dz| %.2f mm, max |dxy| %.2f mm, max tilt %.3f deg, max orientation error"
-                " %.3f deg, max |tau|/limit %.2f, failed %d, degraded %d\n", name, stats.steps,
-                1e3 * stats.max_height_err, 1e3 * stats.max_xy_err, stats.max_tilt, stats.max_orient_err,
-                stats.max_torque_ratio, stats.failed, stats.degraded);
+    std::printf(
+        "\n  %s: %d steps, max |dz| %.2f mm, max |dxy| %.2f mm, max tilt %.3f deg, max orientation error"
+        " %.3f deg, max |tau|/limit %.2f, failed %d, degraded %d\n",
+        name, stats.steps, 1e3 * stats.max_height_err, 1e3 * stats.max_xy_err, stats.max_tilt, stats.max_orient_err,
+        stats.max_torque_ratio, stats.failed, stats.degraded);
   }
 };
 
 }  // namespace
 
-TEST_GROUP(ClosedLoop) {
-  void setup() override { CHECK_TEXT(kPreloaded, "could not load " HQPCTL_QUADRUPED_XML); }
-};
+TEST_GROUP(ClosedLoop){void setup() override{CHECK_TEXT(kPreloaded, "could not load " HQPCTL_QUADRUPED_XML);
+}
+}
+;
 
 TEST(ClosedLoop, StandsFiveSecondsWithinOneCentimetreAndOneDegree) {
   ClosedLoop c;

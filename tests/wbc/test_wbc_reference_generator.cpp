@@ -207,8 +207,10 @@ TEST(ReferenceGenerator, BackToFourLegsFromEveryLiftPhaseLowersTheFootBeforeItBe
     Gen::Phase phase;
     double max_foot_z;  // how high the foot got: it never leaves the ground before the lift
   };
-  const Case cases[] = {{0.5, Gen::Phase::kShift, 0.02}, {1.15, Gen::Phase::kUnload, 0.02},
-                        {1.55, Gen::Phase::kLift, 0.08}, {2.2, Gen::Phase::kHold, 0.08}};
+  const Case cases[] = {{0.5, Gen::Phase::kShift, 0.02},
+                        {1.15, Gen::Phase::kUnload, 0.02},
+                        {1.55, Gen::Phase::kLift, 0.08},
+                        {2.2, Gen::Phase::kHold, 0.08}};
   for (const Case& k : cases) {
     Gen gen;
     Eigen::Matrix<double, kNq, 1> q;
@@ -223,7 +225,7 @@ TEST(ReferenceGenerator, BackToFourLegsFromEveryLiftPhaseLowersTheFootBeforeItBe
       if (!requested && t >= k.request_at - 1e-9) {
         LONGS_EQUAL(static_cast<int>(k.phase), static_cast<int>(gen.phase()));
         CHECK(gen.lower_foot(t));
-        CHECK(gen.lower_foot(t));  // asking again changes nothing
+        CHECK(gen.lower_foot(t));          // asking again changes nothing
         CHECK_FALSE(gen.lift_foot(t, 1));  // busy
         requested = true;
       } else if (requested && gen.phase() == Gen::Phase::kHold && k.phase != Gen::Phase::kHold) {

@@ -70,9 +70,10 @@ struct Standing {
 // Load the MJCF before the tests run (see MujocoQuadruped::preload).
 static const bool kPreloaded = MujocoQuadruped::preload(HQPCTL_QUADRUPED_XML);
 
-TEST_GROUP(Standing) {
-  void setup() override { CHECK_TEXT(kPreloaded, "could not load " HQPCTL_QUADRUPED_XML); }
-};
+TEST_GROUP(Standing){void setup() override{CHECK_TEXT(kPreloaded, "could not load " HQPCTL_QUADRUPED_XML);
+}
+}
+;
 
 TEST(Standing, ModelAdapterAgreesWithMujoco) {
   // core/model (through the adapter) and MuJoCo describe the same robot: a random moving state.
@@ -92,7 +93,8 @@ TEST(Standing, ModelAdapterAgreesWithMujoco) {
   for (int k = 0; k < kNumFeet; ++k) {
     CHECK((a.J_foot[k] - b.J_foot[k]).norm() < 1e-9);
     CHECK((a.foot_pos[k] - b.foot_pos[k]).norm() < 1e-9);
-    CHECK((a.Jdot_u_foot[k] - b.Jdot_u_foot[k]).norm() < 1e-6 * (1 + b.Jdot_u_foot[k].norm()));  // b: central difference
+    CHECK((a.Jdot_u_foot[k] - b.Jdot_u_foot[k]).norm() <
+          1e-6 * (1 + b.Jdot_u_foot[k].norm()));  // b: central difference
   }
 }
 

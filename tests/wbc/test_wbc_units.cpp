@@ -153,8 +153,8 @@ TEST(ContactRows, TorqueRowsBoundTheInverseDynamicsTorque) {
     Eigen::VectorXd x = Eigen::VectorXd::Zero(fx.in.nx);
     for (int i = 0; i < fx.in.nx; ++i) x(i) = (i < kNv ? 8.0 : 12.0) * u(rng);
     // tau = M_a u_dot + h_a - J_a^T f, computed independently of the rows
-    Eigen::Matrix<double, kNumJoints, 1> tau = fx.model.M.bottomRows<kNumJoints>() * x.head<kNv>() +
-                                               fx.model.h.tail<kNumJoints>();
+    Eigen::Matrix<double, kNumJoints, 1> tau =
+        fx.model.M.bottomRows<kNumJoints>() * x.head<kNv>() + fx.model.h.tail<kNumJoints>();
     for (int k = 0; k < kNumFeet; ++k)
       if (fx.in.force_col[k] >= 0)
         tau -= fx.model.J_foot[k].rightCols<kNumJoints>().transpose() * x.segment<3>(fx.in.force_col[k]);

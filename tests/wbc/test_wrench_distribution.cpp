@@ -68,14 +68,20 @@ ContactSpec<double> spec(ContactKind kind, int frame, double fz_min, double fz_m
 // Table II rows (weights: forces 1e-3, moments 1; hands 1/40).
 ContactSpec<double> foot_surface(int frame) {
   ContactSpec<double> c = spec(ContactKind::kSurface, frame, 50, 900, 0.4);
-  c.px_min = -0.07; c.px_max = 0.13; c.py_min = -0.045; c.py_max = 0.045;
+  c.px_min = -0.07;
+  c.px_max = 0.13;
+  c.py_min = -0.045;
+  c.py_max = 0.045;
   const double w[6] = {1e-3, 1e-3, 1e-3, 1, 1, 1};
   std::copy(w, w + 6, c.weight);
   return c;
 }
 ContactSpec<double> knee_surface(int frame) {
   ContactSpec<double> c = foot_surface(frame);
-  c.px_min = -0.15; c.px_max = 0.03; c.py_min = -0.015; c.py_max = 0.015;
+  c.px_min = -0.15;
+  c.px_max = 0.03;
+  c.py_min = -0.015;
+  c.py_max = 0.015;
   return c;
 }
 ContactSpec<double> knee_normal(int frame) {
@@ -100,9 +106,12 @@ Mat grasp_columns(const ContactSpec<double>& s, const Placement& pl, const Eigen
   Mat G(6, d);
   for (int i = 0; i < d; ++i) {
     Eigen::Vector3d fl = Eigen::Vector3d::Zero(), ml = Eigen::Vector3d::Zero();
-    if (s.kind == ContactKind::kNormal) fl.z() = 1;
-    else if (i < 3) fl(i) = 1;
-    else ml(i - 3) = 1;
+    if (s.kind == ContactKind::kNormal)
+      fl.z() = 1;
+    else if (i < 3)
+      fl(i) = 1;
+    else
+      ml(i - 3) = 1;
     const Eigen::Vector3d f = pl.R * fl;
     G.col(i) << f, (pl.p - c).cross(f) + pl.R * ml;
   }
@@ -110,9 +119,8 @@ Mat grasp_columns(const ContactSpec<double>& s, const Placement& pl, const Eigen
 }
 
 /// The world wrench [force; moment about c] of F_bal.
-Eigen::Matrix<double, 6, 1> total_wrench(const std::vector<ContactSpec<double>>& cs,
-                                         const std::vector<Placement>& pls, const Eigen::Vector3d& c,
-                                         const Vec& F) {
+Eigen::Matrix<double, 6, 1> total_wrench(const std::vector<ContactSpec<double>>& cs, const std::vector<Placement>& pls,
+                                         const Eigen::Vector3d& c, const Vec& F) {
   Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
   int o = 0;
   for (size_t k = 0; k < cs.size(); ++k) {
@@ -168,16 +176,14 @@ struct Robot {
     return p;
   }
   /// Columns of J^T (joint part) mapping each contact component to joint torques: n x m.
-  Mat joint_map(const std::vector<ContactSpec<double>>& cs, const std::vector<Placement>& pls,
-                Mat* base_part) {
+  Mat joint_map(const std::vector<ContactSpec<double>>& cs, const std::vector<Placement>& pls, Mat* base_part) {
     int m = 0;
     for (const auto& c : cs) m += balance_ref::dim(c.kind);
     Mat out(R::kNv, m);
     int o = 0;
     for (size_t k = 0; k < cs.size(); ++k) {
       Eigen::Matrix<double, 6, R::kNv> J;
-      CHECK(model::frame_jacobian(model, data, cs[k].frame, model::Ref::kWorldAligned, J) ==
-            model::Status::kOk);
+      CHECK(model::frame_jacobian(model, data, cs[k].frame, model::Ref::kWorldAligned, J) == model::Status::kOk);
       const Mat G = grasp_columns(cs[k], pls[k], pls[k].p);  // wrench about the frame origin
       out.middleCols(o, G.cols()) = J.transpose() * G;
       o += static_cast<int>(G.cols());
@@ -252,8 +258,7 @@ StaticProblem make_static(Robot<R>& robot, const StaticCase& sc, bool torque_row
 /// Newton-Euler about the CoM (from the placements, not from Xi), the base rows of the static
 /// equation g(q) = J^T F (core/model's gravity), torque limits and the contact inequalities, all
 /// to the relative tolerance tol.
-void check_static(const StaticProblem& sp, const Vec& F, double tol,
-                  const std::vector<double>* act = nullptr) {
+void check_static(const StaticProblem& sp, const Vec& F, double tol, const std::vector<double>* act = nullptr) {
   const Eigen::Matrix<double, 6, 1> w = total_wrench(sp.contacts, sp.pls, sp.com, F);
   CHECK(std::fabs(w(2) - sp.mg) <= tol * sp.mg);
   CHECK(w.head(2).norm() <= tol * sp.mg);
@@ -289,28 +294,41 @@ TEST_GROUP(ContactSpecs){};
 TEST(ContactSpecs, ValidateNamesEachFault) {
   ContactSpec<double> c = foot_surface(1);
   CHECK(validate(c) == ContactSpecStatus::kOk);
-  ContactSpec<double> b = c; b.kind = static_cast<ContactKind>(9);
+  ContactSpec<double> b = c;
+  b.kind = static_cast<ContactKind>(9);
   CHECK(validate(b) == ContactSpecStatus::kUnknownKind);
-  b = c; b.mu = std::nan("");
+  b = c;
+  b.mu = std::nan("");
   CHECK(validate(b) == ContactSpecStatus::kNonFinite);
-  b = c; b.weight[5] = kInf;
+  b = c;
+  b.weight[5] = kInf;
   CHECK(validate(b) == ContactSpecStatus::kNonFinite);
-  b = c; b.frame = -1;
+  b = c;
+  b.frame = -1;
   CHECK(validate(b) == ContactSpecStatus::kBadFrame);
-  b = c; b.fz_min = 1000;
+  b = c;
+  b.fz_min = 1000;
   CHECK(validate(b) == ContactSpecStatus::kBadForceBounds);
-  b = c; b.fz_min = -1;
+  b = c;
+  b.fz_min = -1;
   CHECK(validate(b) == ContactSpecStatus::kBadForceBounds);
-  b = c; b.mu = -0.1;
+  b = c;
+  b.mu = -0.1;
   CHECK(validate(b) == ContactSpecStatus::kBadFriction);
-  b = c; b.px_min = 0.2;
+  b = c;
+  b.px_min = 0.2;
   CHECK(validate(b) == ContactSpecStatus::kBadCopArea);
-  b = c; b.weight[3] = 0;
+  b = c;
+  b.weight[3] = 0;
   CHECK(validate(b) == ContactSpecStatus::kBadWeight);
-  b = c; b.transition_time = -1;
+  b = c;
+  b.transition_time = -1;
   CHECK(validate(b) == ContactSpecStatus::kBadTransitionTime);
   // Fields a kind does not use are not judged: kNormal ignores mu, the CoP box and weight[1..5].
-  b = knee_normal(1); b.mu = -1; b.px_min = 1; b.weight[4] = 0;
+  b = knee_normal(1);
+  b.mu = -1;
+  b.px_min = 1;
+  b.weight[4] = 0;
   CHECK(validate(b) == ContactSpecStatus::kOk);
   // The derived torsion coefficient: mu * (max |px| + max |py|).
   DOUBLES_EQUAL(0.4 * (0.13 + 0.045), torsion_coefficient(c), 1e-15);
@@ -365,13 +383,16 @@ TEST(WrenchDistributionStatic, HumanoidNewtonEulerAndContactModel) {
   // press against something in front as in Experiment I, whose normal forces (>= 50 N each) push
   // the robot back; upright, their moment would need the soles' CoP at or behind the heel edge.
   h->pose(Humanoid::kKey_stand);
-  h->q[3] = std::cos(0.03); h->q[5] = std::sin(0.03);
+  h->q[3] = std::cos(0.03);
+  h->q[5] = std::sin(0.03);
   h->update();
   const std::vector<StaticCase> stand = {
       {"soles kSurface", {foot_surface(ls), foot_surface(rs)}, {Axes::kFloor, Axes::kFloor}},
-      {"soles + knees kNormal", {foot_surface(ls), foot_surface(rs), knee_normal(lk), knee_normal(rk)},
+      {"soles + knees kNormal",
+       {foot_surface(ls), foot_surface(rs), knee_normal(lk), knee_normal(rk)},
        {Axes::kFloor, Axes::kFloor, Axes::kFlipped, Axes::kFlipped}},
-      {"soles + hands kNormal", {foot_surface(ls), foot_surface(rs), hand_normal(lh), hand_normal(rh)},
+      {"soles + hands kNormal",
+       {foot_surface(ls), foot_surface(rs), hand_normal(lh), hand_normal(rh)},
        {Axes::kFloor, Axes::kFloor, Axes::kFlipped, Axes::kFlipped}},
   };
   for (const StaticCase& sc : stand) {
@@ -381,9 +402,13 @@ TEST(WrenchDistributionStatic, HumanoidNewtonEulerAndContactModel) {
   // Kneeling (Experiment IV): thighs vertical, shanks horizontal (knee pi/2), pads facing down
   // onto the floor; contact z (flipped site z) points up into the robot.
   h->pose(Humanoid::kKey_stand);
-  h->q[9] = 0; h->q[10] = M_PI / 2; h->q[15] = 0; h->q[16] = M_PI / 2;
+  h->q[9] = 0;
+  h->q[10] = M_PI / 2;
+  h->q[15] = 0;
+  h->q[16] = M_PI / 2;
   h->update();
-  const StaticCase knees = {"knees-only kSurface", {knee_surface(lk), knee_surface(rk)}, {Axes::kFlipped, Axes::kFlipped}};
+  const StaticCase knees = {
+      "knees-only kSurface", {knee_surface(lk), knee_surface(rk)}, {Axes::kFlipped, Axes::kFlipped}};
   const Placement pk = h->place(lk, Axes::kFlipped);
   CHECK(pk.R.col(2).z() > 0.999);  // the pose is what the comment says
   run_static(*h, knees, false, *dist);
@@ -397,14 +422,19 @@ TEST(WrenchDistributionStatic, QuadrupedFourAndThreeFeet) {
   constexpr int rl = find_frame<Quadruped>("RL_foot"), rr = find_frame<Quadruped>("RR_foot");
   r->pose(Quadruped::kKey_stand);
   r->update();
-  const StaticCase four = {"4 feet", {foot_point(fl), foot_point(fr), foot_point(rl), foot_point(rr)},
+  const StaticCase four = {"4 feet",
+                           {foot_point(fl), foot_point(fr), foot_point(rl), foot_point(rr)},
                            {Axes::kFloor, Axes::kFloor, Axes::kFloor, Axes::kFloor}};
   run_static(*r, four, false, *dist);
   run_static(*r, four, true, *dist);
   // Three feet: the CoM must be inside the triangle FL-FR-RR; the RR-FL diagonal passes near the
   // centre at the stand pose, so the test shifts the CoM towards the front by pitching the legs.
-  const StaticCase three = {"3 feet", {foot_point(fl), foot_point(fr), foot_point(rr)}, {Axes::kFloor, Axes::kFloor, Axes::kFloor}};
-  r->q[8] += 0.25; r->q[11] += 0.25; r->q[14] += 0.25; r->q[17] += 0.25;  // hip flex: feet back
+  const StaticCase three = {
+      "3 feet", {foot_point(fl), foot_point(fr), foot_point(rr)}, {Axes::kFloor, Axes::kFloor, Axes::kFloor}};
+  r->q[8] += 0.25;
+  r->q[11] += 0.25;
+  r->q[14] += 0.25;
+  r->q[17] += 0.25;  // hip flex: feet back
   r->update();
   run_static(*r, three, false, *dist);
   run_static(*r, three, true, *dist);
@@ -463,9 +493,14 @@ ContactSpec<double> random_spec(Rng& r) {
   c.fz_min = r.i(0, 3) == 0 ? 0 : r.u(0, 60);
   c.fz_max = c.fz_min + r.u(20, 900);
   c.mu = r.u(0.1, 1.0);
-  c.px_min = -r.u(0.01, 0.15); c.px_max = r.u(0.01, 0.15);
-  c.py_min = -r.u(0.01, 0.06); c.py_max = r.u(0.01, 0.06);
-  if (r.i(0, 9) == 0) { c.px_min = 0.02; c.px_max = 0.08; }  // area not containing the origin
+  c.px_min = -r.u(0.01, 0.15);
+  c.px_max = r.u(0.01, 0.15);
+  c.py_min = -r.u(0.01, 0.06);
+  c.py_max = r.u(0.01, 0.06);
+  if (r.i(0, 9) == 0) {
+    c.px_min = 0.02;
+    c.px_max = 0.08;
+  }  // area not containing the origin
   if (r.i(0, 4) == 0) c.mu_torsion = r.u(0, 0.05);
   const bool force_cheap = r.i(0, 1) == 0;  // Table II style: forces 1e-3, moments 1
   for (int i = 0; i < 6; ++i) {
@@ -480,7 +515,10 @@ ContactSpec<double> random_spec(Rng& r) {
 /// A wrench inside the contact model scaled by a.
 void feasible_wrench(Rng& r, const ContactSpec<double>& c, double a, double* f) {
   const double fz = a * (c.fz_min + r.u(0, 1) * (c.fz_max - c.fz_min));
-  if (c.kind == ContactKind::kNormal) { f[0] = fz; return; }
+  if (c.kind == ContactKind::kNormal) {
+    f[0] = fz;
+    return;
+  }
   f[0] = c.mu * fz * r.u(-1, 1);
   f[1] = c.mu * fz * r.u(-1, 1);
   f[2] = fz;
@@ -577,8 +615,9 @@ void check_random_solution(const RandomSet& s, const Vec& F, const Dist& dist, i
   // core/qp's objective 1/2 F'QF - F_def'QF = the reference's minus 1/2 F_def'Q F_def.
   const double shift = 0.5 * p.fd.cwiseProduct(p.w).dot(p.fd);
   const bool qp_ran = dist.qp_status() != qp::Status::kNotSolved;  // not: every contact released
-  const double objdiff = !qp_ran ? 0 : std::fabs(dist.qp_objective() + shift - c.objective) /
-                                           std::max({std::fabs(c.objective), shift, 1e-9});
+  const double objdiff =
+      !qp_ran ? 0
+              : std::fabs(dist.qp_objective() + shift - c.objective) / std::max({std::fabs(c.objective), shift, 1e-9});
   w->objdiff = std::max(w->objdiff, objdiff);
   if (c.primal_rel > 1e-8 || c.stationarity_rel > 1e-6 || c.gap_rel > 1e-6 || objdiff > 1e-6)
     std::printf("set %d: primal %.2e stat %.2e gap %.2e objective %.2e (active %d)\n", t, c.primal_rel,
@@ -644,12 +683,13 @@ TEST(WrenchDistributionRandom, KktCertificateOnRandomContactSets) {
     rankdef += s.rank_deficient;
     check_random_solution(s, F, *dist, t, &worst);
   }
-  std::printf("\nrandom sets: %d feasible solved (%d with duplicated frames, %d dense rank-deficient, "
-              "%d with a torque row at its limit), %d/%d infeasible-by-construction reported infeasible\n"
-              "iterations median %.0f max %d; worst primal %.1e stationarity %.1e gap %.1e objective %.1e\n",
-              static_cast<int>(iters.size()), dup, rankdef, worst.torque_active, infeasible_reported,
-              infeasible_built, median(iters), iters.empty() ? 0 : *std::max_element(iters.begin(), iters.end()),
-              worst.primal, worst.stat, worst.gap, worst.objdiff);
+  std::printf(
+      "\nrandom sets: %d feasible solved (%d with duplicated frames, %d dense rank-deficient, "
+      "%d with a torque row at its limit), %d/%d infeasible-by-construction reported infeasible\n"
+      "iterations median %.0f max %d; worst primal %.1e stationarity %.1e gap %.1e objective %.1e\n",
+      static_cast<int>(iters.size()), dup, rankdef, worst.torque_active, infeasible_reported, infeasible_built,
+      median(iters), iters.empty() ? 0 : *std::max_element(iters.begin(), iters.end()), worst.primal, worst.stat,
+      worst.gap, worst.objdiff);
   CHECK(test::heap_counting_active());
   LONGS_EQUAL(0, heap);
   LONGS_EQUAL(kSets - infeasible_built, static_cast<int>(iters.size()));
@@ -667,9 +707,11 @@ StaticProblem humanoid_soles_knees(Robot<Humanoid>& h, bool torque_rows) {
   constexpr int ls = find_frame<Humanoid>("l_sole"), rs = find_frame<Humanoid>("r_sole");
   constexpr int lk = find_frame<Humanoid>("l_knee_pad"), rk = find_frame<Humanoid>("r_knee_pad");
   h.pose(Humanoid::kKey_stand);
-  h.q[3] = std::cos(0.03); h.q[5] = std::sin(0.03);
+  h.q[3] = std::cos(0.03);
+  h.q[5] = std::sin(0.03);
   h.update();
-  const StaticCase sc = {"soles + knees", {foot_surface(ls), foot_surface(rs), knee_normal(lk), knee_normal(rk)},
+  const StaticCase sc = {"soles + knees",
+                         {foot_surface(ls), foot_surface(rs), knee_normal(lk), knee_normal(rk)},
                          {Axes::kFloor, Axes::kFloor, Axes::kFlipped, Axes::kFlipped}};
   return make_static(h, sc, torque_rows);
 }
@@ -764,10 +806,11 @@ TEST(WrenchDistributionRamp, PerMillisecondChangeBelowDerivedBound) {
   act[2] = act[3] = 1;
   CHECK(dist->solve(in, F1.data()) == DistributionStatus::kOk);
   const double step_ratio = ((F1 - F0).cwiseAbs().cwiseQuotient(bound)).maxCoeff();
-  std::printf("\nramp: knee f_z %.1f N when active, max change %.3f N/ms (bound %.3f); worst component "
-              "change / bound %.3f (components with bound > 1e-6); largest torque change %.3f N m/ms; "
-              "a one-step switch would be %.0fx the bound\n", plateau,
-              std::max(max_change(12), max_change(13)), bound(12), worst, max_tau_change.maxCoeff(), step_ratio);
+  std::printf(
+      "\nramp: knee f_z %.1f N when active, max change %.3f N/ms (bound %.3f); worst component "
+      "change / bound %.3f (components with bound > 1e-6); largest torque change %.3f N m/ms; "
+      "a one-step switch would be %.0fx the bound\n",
+      plateau, std::max(max_change(12), max_change(13)), bound(12), worst, max_tau_change.maxCoeff(), step_ratio);
   CHECK(step_ratio > 10);
 }
 
@@ -782,8 +825,16 @@ TEST(WrenchDistributionApi, MatricesUnchangedOnlyWhenBitIdentical) {
   std::vector<double> P(kV * kV), q(kV), A(kR * kV), l(kR), u(kR);
   std::vector<int> map(kV);
   DistributionStorage<double> st;
-  st.max_contacts = 6; st.max_joints = 0; st.max_vars = kV; st.max_rows = kR;
-  st.P = P.data(); st.q = q.data(); st.A = A.data(); st.l = l.data(); st.u = u.data(); st.var_map = map.data();
+  st.max_contacts = 6;
+  st.max_joints = 0;
+  st.max_vars = kV;
+  st.max_rows = kR;
+  st.P = P.data();
+  st.q = q.data();
+  st.A = A.data();
+  st.l = l.data();
+  st.u = u.data();
+  st.var_map = map.data();
   WrenchDistributionCore<double> core(st);
   std::vector<double> act = {1, 1, 0.3, 0.3};
   DistributionInput<double> in = sp.input();
@@ -832,19 +883,26 @@ TEST(WrenchDistributionApi, BadInputGivesStatusesAndNoNaN) {
   StaticProblem sp = base;
   sp.Xi(2, 3) = std::nan("");
   CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
-  sp = base; sp.wu(1) = kInf;
+  sp = base;
+  sp.wu(1) = kInf;
   CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
-  sp = base; sp.rest(8) = std::nan("");
+  sp = base;
+  sp.rest(8) = std::nan("");
   CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
-  sp = base; sp.tau_max(3) = -1;
+  sp = base;
+  sp.tau_max(3) = -1;
   CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
-  sp = base; sp.tau_max(3) = std::nan("");
+  sp = base;
+  sp.tau_max(3) = std::nan("");
   CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
-  sp = base; sp.contacts[1].fz_min = 1000;  // inverted bounds
+  sp = base;
+  sp.contacts[1].fz_min = 1000;  // inverted bounds
   CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
-  sp = base; sp.contacts[0].px_max = -0.1;  // inverted CoP box
+  sp = base;
+  sp.contacts[0].px_max = -0.1;  // inverted CoP box
   CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
-  sp = base; sp.contacts[2].kind = static_cast<ContactKind>(5);
+  sp = base;
+  sp.contacts[2].kind = static_cast<ContactKind>(5);
   CHECK(run(sp, nullptr, -1, -1) == DistributionStatus::kInvalidInput);
   const std::vector<double> bad_act = {1, 1, 1.5, 1};
   CHECK(run(base, &bad_act, -1, -1) == DistributionStatus::kInvalidInput);
@@ -896,7 +954,8 @@ TEST(WrenchDistributionFloat, StaticCasesToFloatTolerance) {
   constexpr int rl = find_frame<Quadruped>("RL_foot"), rr = find_frame<Quadruped>("RR_foot");
   r->pose(Quadruped::kKey_stand);
   r->update();
-  const StaticCase four = {"4 feet", {foot_point(fl), foot_point(fr), foot_point(rl), foot_point(rr)},
+  const StaticCase four = {"4 feet",
+                           {foot_point(fl), foot_point(fr), foot_point(rl), foot_point(rr)},
                            {Axes::kFloor, Axes::kFloor, Axes::kFloor, Axes::kFloor}};
   const std::vector<StaticProblem> cases = {humanoid_soles_knees(*h, false), humanoid_soles_knees(*h, true),
                                             make_static(*r, four, true)};
@@ -906,11 +965,15 @@ TEST(WrenchDistributionFloat, StaticCasesToFloatTolerance) {
     std::vector<ContactSpec<float>> cf;
     for (const auto& c : sp.contacts) {
       ContactSpec<float> f;
-      f.kind = c.kind; f.frame = c.frame;
-      f.fz_min = static_cast<float>(c.fz_min); f.fz_max = static_cast<float>(c.fz_max);
+      f.kind = c.kind;
+      f.frame = c.frame;
+      f.fz_min = static_cast<float>(c.fz_min);
+      f.fz_max = static_cast<float>(c.fz_max);
       f.mu = static_cast<float>(c.mu);
-      f.px_min = static_cast<float>(c.px_min); f.px_max = static_cast<float>(c.px_max);
-      f.py_min = static_cast<float>(c.py_min); f.py_max = static_cast<float>(c.py_max);
+      f.px_min = static_cast<float>(c.px_min);
+      f.px_max = static_cast<float>(c.px_max);
+      f.py_min = static_cast<float>(c.py_min);
+      f.py_max = static_cast<float>(c.py_max);
       for (int i = 0; i < 6; ++i) {
         f.weight[i] = static_cast<float>(c.weight[i]);
         f.f_def[i] = static_cast<float>(c.f_def[i]);

@@ -43,15 +43,15 @@ constexpr int contact_num_rows(ContactKind kind) {
 template <class T>
 struct ContactSpec {
   ContactKind kind = ContactKind::kPoint;
-  int frame = 0;                    ///< frame index in the robot description (core/model)
-  T fz_min = T(0);                  ///< N, >= 0: unilaterality with a minimum normal force
-  T fz_max = T(0);                  ///< N, >= fz_min
-  T mu = T(0);                      ///< friction pyramid |f_x|, |f_y| <= mu f_z (paper's mu tilde)
-  T px_min = T(0), px_max = T(0);   ///< CoP area in the contact frame, m (kSurface only):
-  T py_min = T(0), py_max = T(0);   ///< px_min f_z <= -tau_y <= px_max f_z, py_min f_z <= tau_x <= py_max f_z
+  int frame = 0;                   ///< frame index in the robot description (core/model)
+  T fz_min = T(0);                 ///< N, >= 0: unilaterality with a minimum normal force
+  T fz_max = T(0);                 ///< N, >= fz_min
+  T mu = T(0);                     ///< friction pyramid |f_x|, |f_y| <= mu f_z (paper's mu tilde)
+  T px_min = T(0), px_max = T(0);  ///< CoP area in the contact frame, m (kSurface only):
+  T py_min = T(0), py_max = T(0);  ///< px_min f_z <= -tau_y <= px_max f_z, py_min f_z <= tau_x <= py_max f_z
   T weight[6] = {T(1), T(1), T(1), T(1), T(1), T(1)};  ///< diagonal of Q (> 0), kind's order
   T f_def[6] = {T(0), T(0), T(0), T(0), T(0), T(0)};   ///< default wrench F_def, kind's order
-  T transition_time = T(0);         ///< s, >= 0: activation/release ramp duration (0 = step)
+  T transition_time = T(0);                            ///< s, >= 0: activation/release ramp duration (0 = step)
   /// kSurface only: torsion row |tau_z| <= mu_torsion f_z (m). Negative (the default): derived
   /// from the pyramid and the CoP box, mu * (max(|px_min|, |px_max|) + max(|py_min|, |py_max|)),
   /// the largest torsion point forces inside the box obeying the pyramid can produce. The paper's
@@ -62,13 +62,13 @@ struct ContactSpec {
 enum class ContactSpecStatus : std::uint8_t {
   kOk = 0,
   kUnknownKind = 1,
-  kNonFinite = 2,         ///< a parameter is NaN or infinite
-  kBadFrame = 3,          ///< frame < 0
-  kBadForceBounds = 4,    ///< fz_min < 0 or fz_min > fz_max
-  kBadFriction = 5,       ///< mu < 0 (kPoint, kSurface)
-  kBadCopArea = 6,        ///< px_min > px_max or py_min > py_max (kSurface)
-  kBadWeight = 7,         ///< a weight of the kind's components <= 0
-  kBadTransitionTime = 8, ///< transition_time < 0
+  kNonFinite = 2,          ///< a parameter is NaN or infinite
+  kBadFrame = 3,           ///< frame < 0
+  kBadForceBounds = 4,     ///< fz_min < 0 or fz_min > fz_max
+  kBadFriction = 5,        ///< mu < 0 (kPoint, kSurface)
+  kBadCopArea = 6,         ///< px_min > px_max or py_min > py_max (kSurface)
+  kBadWeight = 7,          ///< a weight of the kind's components <= 0
+  kBadTransitionTime = 8,  ///< transition_time < 0
 };
 
 /// One inequality row of the contact model (6): lo <= c1 F[j1] + c2 F[j2] <= hi, with j1, j2

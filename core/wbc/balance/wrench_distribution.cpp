@@ -10,11 +10,16 @@ namespace hqpctl::wbc {
 
 const char* to_string(DistributionStatus s) {
   switch (s) {
-    case DistributionStatus::kOk: return "ok";
-    case DistributionStatus::kInvalidInput: return "invalid_input";
-    case DistributionStatus::kCapacityExceeded: return "capacity_exceeded";
-    case DistributionStatus::kInfeasible: return "infeasible";
-    case DistributionStatus::kSolverFailed: return "solver_failed";
+    case DistributionStatus::kOk:
+      return "ok";
+    case DistributionStatus::kInvalidInput:
+      return "invalid_input";
+    case DistributionStatus::kCapacityExceeded:
+      return "capacity_exceeded";
+    case DistributionStatus::kInfeasible:
+      return "infeasible";
+    case DistributionStatus::kSolverFailed:
+      return "solver_failed";
   }
   return "unknown";
 }
@@ -105,9 +110,9 @@ int contact_model_rows(const ContactSpec<T>& c, T a, ContactRow<T>* rows) {
   };
   put(iz, T(1), -1, T(0), a * c.fz_min, a * c.fz_max);  // a fz_min <= f_z <= a fz_max
   if (c.kind == ContactKind::kNormal) return n;
-  for (int t = 0; t < 2; ++t) {            // |f_t| <= mu f_z as two one-sided rows each
-    put(t, T(1), iz, -c.mu, -inf, T(0));   // f_t - mu f_z <= 0
-    put(t, T(1), iz, c.mu, T(0), inf);     // f_t + mu f_z >= 0
+  for (int t = 0; t < 2; ++t) {           // |f_t| <= mu f_z as two one-sided rows each
+    put(t, T(1), iz, -c.mu, -inf, T(0));  // f_t - mu f_z <= 0
+    put(t, T(1), iz, c.mu, T(0), inf);    // f_t + mu f_z >= 0
   }
   if (c.kind != ContactKind::kSurface) return n;
   // p_x = -tau_y / f_z in [px_min, px_max]  <=>  px_min f_z <= -tau_y <= px_max f_z (f_z >= 0)
@@ -126,8 +131,7 @@ template <class T>
 ContactSpecStatus validate(const ContactSpec<T>& s) {
   const int dim = contact_dim(s.kind);
   if (dim == 0) return ContactSpecStatus::kUnknownKind;
-  const T vals[] = {s.fz_min, s.fz_max, s.mu, s.px_min, s.px_max, s.py_min, s.py_max,
-                    s.transition_time, s.mu_torsion};
+  const T vals[] = {s.fz_min, s.fz_max, s.mu, s.px_min, s.px_max, s.py_min, s.py_max, s.transition_time, s.mu_torsion};
   if (!all_finite(vals, 9) || !all_finite(s.weight, dim) || !all_finite(s.f_def, dim))
     return ContactSpecStatus::kNonFinite;
   if (s.frame < 0) return ContactSpecStatus::kBadFrame;
@@ -160,12 +164,10 @@ int balancing_dim(const ContactSpec<T>* contacts, int num_contacts) {
 }
 
 template <class T>
-DistributionStatus WrenchDistributionCore<T>::validate_input(const DistributionInput<T>& in,
-                                                             int* m_bal) const {
-  if (in.num_contacts > s_.max_contacts || in.n > s_.max_joints)
-    return DistributionStatus::kCapacityExceeded;
-  if (in.contacts == nullptr || in.num_contacts <= 0 || in.n < 0 || in.xi_bal == nullptr ||
-      in.wrench_u == nullptr || (in.n > 0 && in.tau_max == nullptr))
+DistributionStatus WrenchDistributionCore<T>::validate_input(const DistributionInput<T>& in, int* m_bal) const {
+  if (in.num_contacts > s_.max_contacts || in.n > s_.max_joints) return DistributionStatus::kCapacityExceeded;
+  if (in.contacts == nullptr || in.num_contacts <= 0 || in.n < 0 || in.xi_bal == nullptr || in.wrench_u == nullptr ||
+      (in.n > 0 && in.tau_max == nullptr))
     return DistributionStatus::kInvalidInput;
   for (int k = 0; k < in.num_contacts; ++k) {
     if (validate(in.contacts[k]) != ContactSpecStatus::kOk) return DistributionStatus::kInvalidInput;
@@ -261,8 +263,7 @@ void WrenchDistributionCore<T>::write_bounds(const DistributionInput<T>& in) {
 }
 
 template <class T>
-DistributionStatus WrenchDistributionCore<T>::build(const DistributionInput<T>& in,
-                                                    qp::ProblemView<T>* view,
+DistributionStatus WrenchDistributionCore<T>::build(const DistributionInput<T>& in, qp::ProblemView<T>* view,
                                                     qp::Matrices* matrices) {
   int m = 0;
   const DistributionStatus st = validate_input(in, &m);
@@ -276,8 +277,7 @@ DistributionStatus WrenchDistributionCore<T>::build(const DistributionInput<T>& 
     have_prev_ = false;
     return check_zero_solution(in);
   }
-  *matrices = (have_prev_ && !changed && old_nr == nr_) ? qp::Matrices::kUnchanged
-                                                        : qp::Matrices::kChanged;
+  *matrices = (have_prev_ && !changed && old_nr == nr_) ? qp::Matrices::kUnchanged : qp::Matrices::kChanged;
   have_prev_ = true;
   view->n = nv_;
   view->m = nr_;

@@ -59,11 +59,11 @@ struct DistributionStorage {
   int max_joints = 0;
   int max_vars = 0;  ///< leading dimension of P and A (row-major, as core/qp)
   int max_rows = 0;
-  T* P = nullptr;  ///< max_vars x max_vars
-  T* q = nullptr;  ///< max_vars
-  T* A = nullptr;  ///< max_rows x max_vars
-  T* l = nullptr;  ///< max_rows
-  T* u = nullptr;  ///< max_rows
+  T* P = nullptr;          ///< max_vars x max_vars
+  T* q = nullptr;          ///< max_vars
+  T* A = nullptr;          ///< max_rows x max_vars
+  T* l = nullptr;          ///< max_rows
+  T* u = nullptr;          ///< max_rows
   int* var_map = nullptr;  ///< max_vars: F_bal index of each QP variable (released contacts have none)
 };
 
@@ -79,8 +79,7 @@ class WrenchDistributionCore {
   /// contact released view->n is 0 and no QP runs: kOk if (5) and (7) hold at F_bal = 0 (to
   /// the relative tolerance max(1e-9, 64 eps)), else kInfeasible (no variable can change the
   /// residual: it is its own certificate).
-  DistributionStatus build(const DistributionInput<T>& in, qp::ProblemView<T>* view,
-                           qp::Matrices* matrices);
+  DistributionStatus build(const DistributionInput<T>& in, qp::ProblemView<T>* view, qp::Matrices* matrices);
   /// Maps the QP status; writes the m_bal solution (zeros unless kOk; released contacts 0).
   DistributionStatus finish(qp::Status qp_status, const T* x, T* f_bal_out);
   /// Writes m zeros; m = the last build's m_bal (used after a failed build).
@@ -128,8 +127,7 @@ class WrenchDistribution {
   DistributionStatus solve(const DistributionInput<T>& in, T* f_bal_out) {
     qp::ProblemView<T> view;
     qp::Matrices matrices = qp::Matrices::kChanged;
-    status_ = f_bal_out == nullptr ? DistributionStatus::kInvalidInput
-                                   : core_.build(in, &view, &matrices);
+    status_ = f_bal_out == nullptr ? DistributionStatus::kInvalidInput : core_.build(in, &view, &matrices);
     // Not built, or built with every contact released (view.n == 0: F_bal = 0, status from
     // build): no QP runs.
     if (status_ != DistributionStatus::kOk || view.n == 0) {
@@ -146,7 +144,7 @@ class WrenchDistribution {
 
   DistributionStatus status() const { return status_; }
   qp::Status qp_status() const { return qp_status_; }  ///< kNotSolved if the QP did not run
-  int iterations() const { return iterations_; }        ///< core/qp active-set steps
+  int iterations() const { return iterations_; }       ///< core/qp active-set steps
   /// core/qp's objective 1/2 x'Px + q'x of the last QP that ran (P = Q, q = -Q F_def: half of
   /// (5)'s objective minus the constant 1/2 F_def'Q F_def).
   T qp_objective() const { return solver_.objective(); }

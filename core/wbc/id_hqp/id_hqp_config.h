@@ -45,11 +45,11 @@ enum class ContactAxes : std::uint8_t {
 
 enum class IdHqpStatus : std::uint8_t {
   kOk = 0,
-  kInvalidInput = 1,       ///< NaN/Inf in q, v, references or gains; bad quaternion; bad frame
-  kNotConfigured = 2,      ///< no task or contact configuration installed
-  kCapacityExceeded = 3,   ///< the configuration needs more rows/columns than the capacities
-  kModelFailed = 4,        ///< core/model returned an error
-  kSolverFailed = 5,       ///< the HQP's first level is not optimal, or a non-finite solution
+  kInvalidInput = 1,      ///< NaN/Inf in q, v, references or gains; bad quaternion; bad frame
+  kNotConfigured = 2,     ///< no task or contact configuration installed
+  kCapacityExceeded = 3,  ///< the configuration needs more rows/columns than the capacities
+  kModelFailed = 4,       ///< core/model returned an error
+  kSolverFailed = 5,      ///< the HQP's first level is not optimal, or a non-finite solution
   /// Commands ARE valid: a level below the first did not reach its optimum; x is the optimum of
   /// the levels above it, so dynamics, torque limits and the contact model still hold.
   kLowerLevelNotOptimal = 6,
@@ -71,7 +71,7 @@ struct Task {
   TaskKind kind = TaskKind::kRegularization;
   int level = 1;
   bool active = true;  ///< an inactive task writes no rows (e.g. a swing-foot task during stance)
-  int frame = -1;  ///< kFramePosition / kFrameOrientation / kFramePose: frame index
+  int frame = -1;      ///< kFramePosition / kFrameOrientation / kFramePose: frame index
   T weight = T(1);
   Eigen::Matrix<T, 3, 1> kp_lin = Eigen::Matrix<T, 3, 1>::Zero();
   Eigen::Matrix<T, 3, 1> kd_lin = Eigen::Matrix<T, 3, 1>::Zero();
@@ -122,10 +122,10 @@ struct Capacity {
   int contact_rows = 0;  ///< sum of contact_num_rows (inequalities (6))
   int nx = 0;            ///< nv + force_cols
   int tasks = 0;
-  int task_rows = 0;     ///< sum of task_rows (with nx for the regularization)
-  int levels = 0;        ///< 1 (dynamics, torques, contacts) + one per task at most
-  int eq_rows = 0;       ///< 6 dynamics + force_cols contact motion + task_rows
-  int ineq_rows = 0;     ///< n torque limits + contact_rows
+  int task_rows = 0;  ///< sum of task_rows (with nx for the regularization)
+  int levels = 0;     ///< 1 (dynamics, torques, contacts) + one per task at most
+  int eq_rows = 0;    ///< 6 dynamics + force_cols contact motion + task_rows
+  int ineq_rows = 0;  ///< n torque limits + contact_rows
   bool valid = false;
 };
 

@@ -101,8 +101,8 @@ class IdHqpController {
     for (int t = 0; t < num; ++t) {
       const Task<T>& k = tasks[t];
       const int r = task_rows(k.kind, kN, kNx);
-      const bool frame_task = k.kind == TaskKind::kFramePosition || k.kind == TaskKind::kFrameOrientation ||
-                              k.kind == TaskKind::kFramePose;
+      const bool frame_task =
+          k.kind == TaskKind::kFramePosition || k.kind == TaskKind::kFrameOrientation || k.kind == TaskKind::kFramePose;
       if (r < 0 || k.level < 1 || k.level >= kCap.levels || !(k.weight > T(0)) ||
           (frame_task && (k.frame < 0 || k.frame >= Robot::kNumFrames)))
         return IdHqpStatus::kInvalidInput;

@@ -10,13 +10,20 @@ namespace hqpctl::wbc::id_hqp {
 
 const char* to_string(IdHqpStatus s) {
   switch (s) {
-    case IdHqpStatus::kOk: return "ok";
-    case IdHqpStatus::kInvalidInput: return "invalid_input";
-    case IdHqpStatus::kNotConfigured: return "not_configured";
-    case IdHqpStatus::kCapacityExceeded: return "capacity_exceeded";
-    case IdHqpStatus::kModelFailed: return "model_failed";
-    case IdHqpStatus::kSolverFailed: return "solver_failed";
-    case IdHqpStatus::kLowerLevelNotOptimal: return "lower_level_not_optimal";
+    case IdHqpStatus::kOk:
+      return "ok";
+    case IdHqpStatus::kInvalidInput:
+      return "invalid_input";
+    case IdHqpStatus::kNotConfigured:
+      return "not_configured";
+    case IdHqpStatus::kCapacityExceeded:
+      return "capacity_exceeded";
+    case IdHqpStatus::kModelFailed:
+      return "model_failed";
+    case IdHqpStatus::kSolverFailed:
+      return "solver_failed";
+    case IdHqpStatus::kLowerLevelNotOptimal:
+      return "lower_level_not_optimal";
   }
   return "unknown";
 }

@@ -21,24 +21,24 @@ namespace hqpctl::wbc::id_hqp {
 /// Pointers into the controller's fixed-size storage, with their capacities.
 template <class T>
 struct CoreStorage {
-  int nx_max = 0;        ///< leading dimension of A and C (row-major)
-  int nl_max = 0;        ///< levels
-  int me_max = 0;        ///< equality rows
-  int mi_max = 0;        ///< inequality rows
-  int force_max = 0;     ///< force columns
-  int n = 0;             ///< actuated joints
+  int nx_max = 0;                 ///< leading dimension of A and C (row-major)
+  int nl_max = 0;                 ///< levels
+  int me_max = 0;                 ///< equality rows
+  int mi_max = 0;                 ///< inequality rows
+  int force_max = 0;              ///< force columns
+  int n = 0;                      ///< actuated joints
   const int* joint_iv = nullptr;  ///< n: velocity index of actuated joint j
   const int* joint_iq = nullptr;  ///< n: position index of actuated joint j
-  T* A = nullptr;        ///< me_max x nx_max
+  T* A = nullptr;                 ///< me_max x nx_max
   T* b = nullptr;
-  T* C = nullptr;        ///< mi_max x nx_max
+  T* C = nullptr;  ///< mi_max x nx_max
   T* lo = nullptr;
   T* hi = nullptr;
   int* eq_begin = nullptr;  ///< nl_max + 1
   int* in_begin = nullptr;
-  T* Jc = nullptr;       ///< force_max x nv, row-major: the contact Jacobians in contact axes
-  T* cbias = nullptr;    ///< force_max: Jdot_c v of the contact rows (contact axes)
-  T* J6 = nullptr;       ///< 6 x nv, column-major scratch (frame Jacobians)
+  T* Jc = nullptr;             ///< force_max x nv, row-major: the contact Jacobians in contact axes
+  T* cbias = nullptr;          ///< force_max: Jdot_c v of the contact rows (contact axes)
+  T* J6 = nullptr;             ///< 6 x nv, column-major scratch (frame Jacobians)
   int* contact_col = nullptr;  ///< per configured contact: first force column in F, -1 released
 };
 
@@ -87,8 +87,7 @@ TaskWriter<T> task_writer(TaskKind kind);
 template <class T>
 class IdHqpCore {
  public:
-  IdHqpCore(const model::ModelView<T>& m, const model::DataView<T>& d, const CoreStorage<T>& s)
-      : m_(m), d_(d), s_(s) {}
+  IdHqpCore(const model::ModelView<T>& m, const model::DataView<T>& d, const CoreStorage<T>& s) : m_(m), d_(d), s_(s) {}
 
   /// Validates the input, runs core/model at (q, v), writes every level's rows and fills *view.
   IdHqpStatus assemble(const CoreInput<T>& in, hqp::StackView<T>* view);

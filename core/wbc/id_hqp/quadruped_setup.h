@@ -17,9 +17,8 @@ struct QuadrupedSetup {
   using Robot = model::robots::Quadruped;
   static constexpr ContactKind kContacts[] = {ContactKind::kPoint, ContactKind::kPoint, ContactKind::kPoint,
                                               ContactKind::kPoint};
-  static constexpr TaskKind kTasks[] = {TaskKind::kFramePosition, TaskKind::kFramePosition,
-                                        TaskKind::kFramePosition, TaskKind::kFramePosition,
-                                        TaskKind::kFramePose,     TaskKind::kPosture,
+  static constexpr TaskKind kTasks[] = {TaskKind::kFramePosition, TaskKind::kFramePosition, TaskKind::kFramePosition,
+                                        TaskKind::kFramePosition, TaskKind::kFramePose,     TaskKind::kPosture,
                                         TaskKind::kRegularization};
 };
 

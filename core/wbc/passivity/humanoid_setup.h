@@ -22,7 +22,7 @@ ContactSpec<T> humanoid_contact_spec(HumanoidContact c) {
   using model::find_frame;
   using R = model::robots::Humanoid;
   ContactSpec<T> s;
-  const int frames[6] = {find_frame<R>("l_sole"), find_frame<R>("r_sole"), find_frame<R>("l_knee_pad"),
+  const int frames[6] = {find_frame<R>("l_sole"),     find_frame<R>("r_sole"), find_frame<R>("l_knee_pad"),
                          find_frame<R>("r_knee_pad"), find_frame<R>("l_hand"), find_frame<R>("r_hand")};
   s.frame = frames[static_cast<int>(c)];
   if (c == HumanoidContact::kLSole || c == HumanoidContact::kRSole) {

@@ -39,15 +39,23 @@ struct Hierarchy {
     const std::uint8_t in = task_bit(TaskKind::kInteraction), pose = task_bit(TaskKind::kPosture);
     switch (p) {
       case HierarchyPreset::kIntOverCom:
-        h.num_levels = 4; h.level_tasks[0] = bal; h.level_tasks[1] = in; h.level_tasks[2] = com;
+        h.num_levels = 4;
+        h.level_tasks[0] = bal;
+        h.level_tasks[1] = in;
+        h.level_tasks[2] = com;
         h.level_tasks[3] = pose;
         break;
       case HierarchyPreset::kComOverInt:
-        h.num_levels = 4; h.level_tasks[0] = bal; h.level_tasks[1] = com; h.level_tasks[2] = in;
+        h.num_levels = 4;
+        h.level_tasks[0] = bal;
+        h.level_tasks[1] = com;
+        h.level_tasks[2] = in;
         h.level_tasks[3] = pose;
         break;
       case HierarchyPreset::kConfinedSpaces:
-        h.num_levels = 3; h.level_tasks[0] = bal; h.level_tasks[1] = static_cast<std::uint8_t>(com | in);
+        h.num_levels = 3;
+        h.level_tasks[0] = bal;
+        h.level_tasks[1] = static_cast<std::uint8_t>(com | in);
         h.level_tasks[2] = pose;
         break;
     }

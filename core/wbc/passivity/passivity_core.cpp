@@ -14,21 +14,30 @@ namespace hqpctl::wbc::passivity {
 
 const char* to_string(PassivityStatus s) {
   switch (s) {
-    case PassivityStatus::kOk: return "ok";
-    case PassivityStatus::kNotConfigured: return "not configured";
-    case PassivityStatus::kInvalidInput: return "invalid input";
-    case PassivityStatus::kCapacityExceeded: return "capacity exceeded";
-    case PassivityStatus::kModelFailed: return "model failed";
-    case PassivityStatus::kSingular: return "singular projected inertia";
-    case PassivityStatus::kDistributionFailed: return "wrench distribution failed";
+    case PassivityStatus::kOk:
+      return "ok";
+    case PassivityStatus::kNotConfigured:
+      return "not configured";
+    case PassivityStatus::kInvalidInput:
+      return "invalid input";
+    case PassivityStatus::kCapacityExceeded:
+      return "capacity exceeded";
+    case PassivityStatus::kModelFailed:
+      return "model failed";
+    case PassivityStatus::kSingular:
+      return "singular projected inertia";
+    case PassivityStatus::kDistributionFailed:
+      return "wrench distribution failed";
   }
   return "unknown";
 }
 
 namespace {
 
-template <class T> using V3 = Eigen::Matrix<T, 3, 1>;
-template <class T> using M3 = Eigen::Matrix<T, 3, 3>;
+template <class T>
+using V3 = Eigen::Matrix<T, 3, 1>;
+template <class T>
+using M3 = Eigen::Matrix<T, 3, 3>;
 
 template <class T>
 bool all_finite(const T* x, int n) {
@@ -122,8 +131,8 @@ PassivityStatus balance_rows(const model::ModelView<T>& m, const model::DataView
 }
 
 template <class T>
-PassivityStatus interaction_rows(const model::ModelView<T>& m, const model::DataView<T>& d,
-                                 const CoreWorkspace<T>& ws, const CoreInput<T>& in, int* rows) {
+PassivityStatus interaction_rows(const model::ModelView<T>& m, const model::DataView<T>& d, const CoreWorkspace<T>& ws,
+                                 const CoreInput<T>& in, int* rows) {
   static constexpr int kAll[6] = {0, 1, 2, 3, 4, 5};
   const int nv = ws.nv;
   for (int k = 0; k < in.num_interactions; ++k) {
@@ -271,8 +280,8 @@ int next_basis(const CoreWorkspace<T>& ws, int l, int rows, int k, T tol, int* r
 
 template <class T>
 PassivityStatus check_input(const model::ModelView<T>& m, const CoreWorkspace<T>& ws, const CoreInput<T>& in) {
-  if (in.options == nullptr || in.com_ref == nullptr || in.q == nullptr || in.v == nullptr ||
-      in.q_posture == nullptr || !in.hierarchy.valid())
+  if (in.options == nullptr || in.com_ref == nullptr || in.q == nullptr || in.v == nullptr || in.q_posture == nullptr ||
+      !in.hierarchy.valid())
     return PassivityStatus::kNotConfigured;
   if (m.nb < 1 || m.nodes[0].joint != model::JointType::kFree || m.nodes[0].iv != 0 || m.nv != ws.nv)
     return PassivityStatus::kInvalidInput;
@@ -333,7 +342,8 @@ void row_to_nu(const model::DataView<T>& d, int nv, const T* jv, T* out) {
   const M3<T>& R = d.nodes[0].oMi.R;
   const T j0[3] = {jv[0], jv[1], jv[2]};
   T t1[3];
-  for (int c = 0; c < 3; ++c) t1[c] = jv[3 + c] - (j0[0] * J[3 * (3 + c)] + j0[1] * J[1 + 3 * (3 + c)] + j0[2] * J[2 + 3 * (3 + c)]);
+  for (int c = 0; c < 3; ++c)
+    t1[c] = jv[3 + c] - (j0[0] * J[3 * (3 + c)] + j0[1] * J[1 + 3 * (3 + c)] + j0[2] * J[2 + 3 * (3 + c)]);
   for (int j = 6; j < nv; ++j) out[j] = jv[j] - (j0[0] * J[3 * j] + j0[1] * J[1 + 3 * j] + j0[2] * J[2 + 3 * j]);
   for (int c = 0; c < 3; ++c) out[3 + c] = t1[0] * R(c, 0) + t1[1] * R(c, 1) + t1[2] * R(c, 2);
   for (int c = 0; c < 3; ++c) out[c] = j0[c];

@@ -16,12 +16,12 @@ namespace hqpctl::wbc::passivity {
 
 enum class PassivityStatus : std::uint8_t {
   kOk = 0,
-  kNotConfigured = 1,      ///< no valid hierarchy / contacts set yet
-  kInvalidInput = 2,       ///< NaN/Inf in q, v or references, bad frame index, bad hierarchy
-  kCapacityExceeded = 3,   ///< more contacts / interaction tasks / rows than the storage holds
-  kModelFailed = 4,        ///< core/model returned an error (e.g. zero quaternion)
-  kSingular = 5,           ///< Z_l M Z_l^T not positive definite (cannot happen with M > 0)
-  kDistributionFailed = 6, ///< the balancing-wrench QP (5)-(7) gave no solution
+  kNotConfigured = 1,       ///< no valid hierarchy / contacts set yet
+  kInvalidInput = 2,        ///< NaN/Inf in q, v or references, bad frame index, bad hierarchy
+  kCapacityExceeded = 3,    ///< more contacts / interaction tasks / rows than the storage holds
+  kModelFailed = 4,         ///< core/model returned an error (e.g. zero quaternion)
+  kSingular = 5,            ///< Z_l M Z_l^T not positive definite (cannot happen with M > 0)
+  kDistributionFailed = 6,  ///< the balancing-wrench QP (5)-(7) gave no solution
 };
 const char* to_string(PassivityStatus s);
 
@@ -84,13 +84,13 @@ struct CoreInfo {
   T com[3] = {T(0), T(0), T(0)};
   T com_wrench[6] = {T(0), T(0), T(0), T(0), T(0), T(0)};  ///< F_c^cpl
   T mass = T(0);
-  T wrench_u[6] = {T(0), T(0), T(0), T(0), T(0), T(0)};    ///< m g0 (what Xi_u F must equal)
+  T wrench_u[6] = {T(0), T(0), T(0), T(0), T(0), T(0)};  ///< m g0 (what Xi_u F must equal)
 };
 
 /// The assembly of one step (see file comment). On a non-Ok status the workspace is partial.
 template <class T>
-PassivityStatus assemble(const model::ModelView<T>& m, const model::DataView<T>& d,
-                         const CoreWorkspace<T>& ws, const CoreInput<T>& in, CoreInfo<T>* info);
+PassivityStatus assemble(const model::ModelView<T>& m, const model::DataView<T>& d, const CoreWorkspace<T>& ws,
+                         const CoreInput<T>& in, CoreInfo<T>* info);
 
 /// out = N_l w (nv vectors) with the projector of level l from the last assemble (l = 0: I).
 template <class T>

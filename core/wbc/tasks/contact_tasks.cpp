@@ -38,8 +38,7 @@ WbcStatus write_dynamics(const TaskInput<Scalar>& in, Scalar sqrt_w, StackRows<S
 }
 
 template <typename Scalar>
-WbcStatus write_torque_limits(const TaskInput<Scalar>& in, Scalar sqrt_w,
-                              StackRows<Scalar>& rows) {
+WbcStatus write_torque_limits(const TaskInput<Scalar>& in, Scalar sqrt_w, StackRows<Scalar>& rows) {
   const int r = rows.add_ineq(kNumJoints);
   if (r < 0) return WbcStatus::kCapacityExceeded;
   const auto& m = *in.model;
@@ -47,8 +46,7 @@ WbcStatus write_torque_limits(const TaskInput<Scalar>& in, Scalar sqrt_w,
   for (int k = 0; k < kNumFeet; ++k) {
     const int c = in.force_col[k];
     if (c < 0) continue;
-    rows.C.template block<kNumJoints, 3>(r, c) =
-        -sqrt_w * m.J_foot[k].template rightCols<kNumJoints>().transpose();
+    rows.C.template block<kNumJoints, 3>(r, c) = -sqrt_w * m.J_foot[k].template rightCols<kNumJoints>().transpose();
   }
   const auto h_a = m.h.template tail<kNumJoints>();
   rows.lower.template segment<kNumJoints>(r) = sqrt_w * (-in.options->tau_max - h_a);
@@ -85,10 +83,10 @@ WbcStatus write_friction(const TaskInput<Scalar>& in, Scalar sqrt_w, StackRows<S
   return WbcStatus::kOk;
 }
 
-#define HQPCTL_WBC_INSTANTIATE(S)                                                              \
-  template Eigen::Matrix<S, 3, 3> contact_frame<S>(const Eigen::Matrix<S, 3, 1>&);            \
-  template WbcStatus write_dynamics<S>(const TaskInput<S>&, S, StackRows<S>&);                \
-  template WbcStatus write_torque_limits<S>(const TaskInput<S>&, S, StackRows<S>&);           \
+#define HQPCTL_WBC_INSTANTIATE(S)                                                   \
+  template Eigen::Matrix<S, 3, 3> contact_frame<S>(const Eigen::Matrix<S, 3, 1>&);  \
+  template WbcStatus write_dynamics<S>(const TaskInput<S>&, S, StackRows<S>&);      \
+  template WbcStatus write_torque_limits<S>(const TaskInput<S>&, S, StackRows<S>&); \
   template WbcStatus write_friction<S>(const TaskInput<S>&, S, StackRows<S>&);
 HQPCTL_WBC_INSTANTIATE(float)
 HQPCTL_WBC_INSTANTIATE(double)

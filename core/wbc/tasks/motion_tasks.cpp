@@ -13,8 +13,7 @@ WbcStatus write_stance_feet(const TaskInput<Scalar>& in, Scalar sqrt_w, StackRow
     if (r < 0) return WbcStatus::kCapacityExceeded;
     // r'' = J u_dot + Jdot u = -kd r'  (r' = J u; kd = 0: the rigid-contact ideal r'' = 0)
     rows.A.template block<3, kNv>(r, 0) = sqrt_w * m.J_foot[k];
-    rows.b.template segment<3>(r) =
-        -sqrt_w * (m.Jdot_u_foot[k] + in.options->stance_kd * (m.J_foot[k] * in.state->u));
+    rows.b.template segment<3>(r) = -sqrt_w * (m.Jdot_u_foot[k] + in.options->stance_kd * (m.J_foot[k] * in.state->u));
   }
   return WbcStatus::kOk;
 }
@@ -30,8 +29,8 @@ WbcStatus write_swing_feet(const TaskInput<Scalar>& in, Scalar sqrt_w, StackRows
     const auto& ref = in.refs->feet[k];
     const Eigen::Matrix<Scalar, 3, 1> vel = m.J_foot[k] * in.state->u;
     // r'' = J u_dot + Jdot u (differentiate r' = J u): the slides' "- Jdot u" has the wrong sign.
-    const Eigen::Matrix<Scalar, 3, 1> acc_cmd = ref.acceleration + o.swing_kd * (ref.velocity - vel) +
-                                                o.swing_kp * (ref.position - m.foot_pos[k]);
+    const Eigen::Matrix<Scalar, 3, 1> acc_cmd =
+        ref.acceleration + o.swing_kd * (ref.velocity - vel) + o.swing_kp * (ref.position - m.foot_pos[k]);
     rows.A.template block<3, kNv>(r, 0) = sqrt_w * m.J_foot[k];
     rows.b.template segment<3>(r) = sqrt_w * (acc_cmd - m.Jdot_u_foot[k]);
   }
@@ -39,8 +38,7 @@ WbcStatus write_swing_feet(const TaskInput<Scalar>& in, Scalar sqrt_w, StackRows
 }
 
 template <typename Scalar>
-WbcStatus write_base_position(const TaskInput<Scalar>& in, Scalar sqrt_w,
-                              StackRows<Scalar>& rows) {
+WbcStatus write_base_position(const TaskInput<Scalar>& in, Scalar sqrt_w, StackRows<Scalar>& rows) {
   const int r = rows.add_eq(3);
   if (r < 0) return WbcStatus::kCapacityExceeded;
   const auto& o = *in.options;
@@ -48,17 +46,15 @@ WbcStatus write_base_position(const TaskInput<Scalar>& in, Scalar sqrt_w,
   // q[0:3] integrates u[0:3] (world-frame velocity of the base origin), so p'' = u_dot[0:3].
   const Eigen::Matrix<Scalar, 3, 1> p = in.state->q.template head<3>();
   const Eigen::Matrix<Scalar, 3, 1> v = in.state->u.template head<3>();
-  const Eigen::Matrix<Scalar, 3, 1> acc =
-      ref.acceleration + o.base_position_kd.cwiseProduct(ref.velocity - v) +
-      o.base_position_kp.cwiseProduct(ref.position - p);
+  const Eigen::Matrix<Scalar, 3, 1> acc = ref.acceleration + o.base_position_kd.cwiseProduct(ref.velocity - v) +
+                                          o.base_position_kp.cwiseProduct(ref.position - p);
   for (int i = 0; i < 3; ++i) rows.A(r + i, i) = sqrt_w;
   rows.b.template segment<3>(r) = sqrt_w * acc;
   return WbcStatus::kOk;
 }
 
 template <typename Scalar>
-WbcStatus write_base_orientation(const TaskInput<Scalar>& in, Scalar sqrt_w,
-                                 StackRows<Scalar>& rows) {
+WbcStatus write_base_orientation(const TaskInput<Scalar>& in, Scalar sqrt_w, StackRows<Scalar>& rows) {
   const int r = rows.add_eq(3);
   if (r < 0) return WbcStatus::kCapacityExceeded;
   const auto& o = *in.options;
@@ -69,9 +65,9 @@ WbcStatus write_base_orientation(const TaskInput<Scalar>& in, Scalar sqrt_w,
   const Eigen::Matrix<Scalar, 3, 1> w = in.state->u.template segment<3>(3);
   const Eigen::Matrix<Scalar, 3, 1> e =
       orientation_error_body<Scalar>(in.base_orientation, ref.orientation.normalized());
-  const Eigen::Matrix<Scalar, 3, 1> acc =
-      Rt * ref.angular_acceleration + o.base_orientation_kd.cwiseProduct(Rt * ref.angular_velocity - w) +
-      o.base_orientation_kp.cwiseProduct(e);
+  const Eigen::Matrix<Scalar, 3, 1> acc = Rt * ref.angular_acceleration +
+                                          o.base_orientation_kd.cwiseProduct(Rt * ref.angular_velocity - w) +
+                                          o.base_orientation_kp.cwiseProduct(e);
   for (int i = 0; i < 3; ++i) rows.A(r + i, 3 + i) = sqrt_w;
   rows.b.template segment<3>(r) = sqrt_w * acc;
   return WbcStatus::kOk;
@@ -86,14 +82,12 @@ WbcStatus write_posture(const TaskInput<Scalar>& in, Scalar sqrt_w, StackRows<Sc
   const auto qd = in.state->u.template tail<kNumJoints>();
   for (int i = 0; i < kNumJoints; ++i) rows.A(r + i, 6 + i) = sqrt_w;
   rows.b.template segment<kNumJoints>(r) =
-      sqrt_w * (o.posture_kp * (in.refs->joint_position - q) +
-                o.posture_kd * (in.refs->joint_velocity - qd));
+      sqrt_w * (o.posture_kp * (in.refs->joint_position - q) + o.posture_kd * (in.refs->joint_velocity - qd));
   return WbcStatus::kOk;
 }
 
 template <typename Scalar>
-WbcStatus write_regularization(const TaskInput<Scalar>& in, Scalar sqrt_w,
-                               StackRows<Scalar>& rows) {
+WbcStatus write_regularization(const TaskInput<Scalar>& in, Scalar sqrt_w, StackRows<Scalar>& rows) {
   const int n = in.nx;
   const int r = rows.add_eq(n);
   if (r < 0) return WbcStatus::kCapacityExceeded;
@@ -103,22 +97,39 @@ WbcStatus write_regularization(const TaskInput<Scalar>& in, Scalar sqrt_w,
 }
 
 template <typename Scalar>
-WbcStatus write_task(TaskKind kind, const TaskInput<Scalar>& in, Scalar sqrt_w,
-                     StackRows<Scalar>& rows) {
+WbcStatus write_task(TaskKind kind, const TaskInput<Scalar>& in, Scalar sqrt_w, StackRows<Scalar>& rows) {
   const int k = static_cast<int>(kind);
   const int eq0 = rows.num_eq;
   const int in0 = rows.num_ineq;
   WbcStatus s = WbcStatus::kInvalidStack;
   switch (kind) {
-    case TaskKind::kDynamics: s = write_dynamics(in, sqrt_w, rows); break;
-    case TaskKind::kTorqueLimits: s = write_torque_limits(in, sqrt_w, rows); break;
-    case TaskKind::kFriction: s = write_friction(in, sqrt_w, rows); break;
-    case TaskKind::kStanceFeet: s = write_stance_feet(in, sqrt_w, rows); break;
-    case TaskKind::kSwingFeet: s = write_swing_feet(in, sqrt_w, rows); break;
-    case TaskKind::kBasePosition: s = write_base_position(in, sqrt_w, rows); break;
-    case TaskKind::kBaseOrientation: s = write_base_orientation(in, sqrt_w, rows); break;
-    case TaskKind::kPosture: s = write_posture(in, sqrt_w, rows); break;
-    case TaskKind::kRegularization: s = write_regularization(in, sqrt_w, rows); break;
+    case TaskKind::kDynamics:
+      s = write_dynamics(in, sqrt_w, rows);
+      break;
+    case TaskKind::kTorqueLimits:
+      s = write_torque_limits(in, sqrt_w, rows);
+      break;
+    case TaskKind::kFriction:
+      s = write_friction(in, sqrt_w, rows);
+      break;
+    case TaskKind::kStanceFeet:
+      s = write_stance_feet(in, sqrt_w, rows);
+      break;
+    case TaskKind::kSwingFeet:
+      s = write_swing_feet(in, sqrt_w, rows);
+      break;
+    case TaskKind::kBasePosition:
+      s = write_base_position(in, sqrt_w, rows);
+      break;
+    case TaskKind::kBaseOrientation:
+      s = write_base_orientation(in, sqrt_w, rows);
+      break;
+    case TaskKind::kPosture:
+      s = write_posture(in, sqrt_w, rows);
+      break;
+    case TaskKind::kRegularization:
+      s = write_regularization(in, sqrt_w, rows);
+      break;
   }
   if (k >= 0 && k < kNumTaskKinds) {
     rows.eq_task_begin[k] = eq0;
@@ -129,13 +140,13 @@ WbcStatus write_task(TaskKind kind, const TaskInput<Scalar>& in, Scalar sqrt_w,
   return s;
 }
 
-#define HQPCTL_WBC_INSTANTIATE(S)                                                        \
-  template WbcStatus write_stance_feet<S>(const TaskInput<S>&, S, StackRows<S>&);       \
-  template WbcStatus write_swing_feet<S>(const TaskInput<S>&, S, StackRows<S>&);        \
-  template WbcStatus write_base_position<S>(const TaskInput<S>&, S, StackRows<S>&);     \
-  template WbcStatus write_base_orientation<S>(const TaskInput<S>&, S, StackRows<S>&);  \
-  template WbcStatus write_posture<S>(const TaskInput<S>&, S, StackRows<S>&);           \
-  template WbcStatus write_regularization<S>(const TaskInput<S>&, S, StackRows<S>&);    \
+#define HQPCTL_WBC_INSTANTIATE(S)                                                      \
+  template WbcStatus write_stance_feet<S>(const TaskInput<S>&, S, StackRows<S>&);      \
+  template WbcStatus write_swing_feet<S>(const TaskInput<S>&, S, StackRows<S>&);       \
+  template WbcStatus write_base_position<S>(const TaskInput<S>&, S, StackRows<S>&);    \
+  template WbcStatus write_base_orientation<S>(const TaskInput<S>&, S, StackRows<S>&); \
+  template WbcStatus write_posture<S>(const TaskInput<S>&, S, StackRows<S>&);          \
+  template WbcStatus write_regularization<S>(const TaskInput<S>&, S, StackRows<S>&);   \
   template WbcStatus write_task<S>(TaskKind, const TaskInput<S>&, S, StackRows<S>&);
 HQPCTL_WBC_INSTANTIATE(float)
 HQPCTL_WBC_INSTANTIATE(double)

@@ -36,8 +36,7 @@ WbcStatus write_base_position(const TaskInput<Scalar>& in, Scalar sqrt_w, StackR
 /// Base orientation in the body frame: w_B' = R^T alpha_des + kd (R^T w_des - w_B)
 /// + kp log(R^T R_des) (3 equalities on u_dot[3:6]).
 template <typename Scalar>
-WbcStatus write_base_orientation(const TaskInput<Scalar>& in, Scalar sqrt_w,
-                                 StackRows<Scalar>& rows);
+WbcStatus write_base_orientation(const TaskInput<Scalar>& in, Scalar sqrt_w, StackRows<Scalar>& rows);
 
 /// Joint posture: q_j'' = kp (q_des - q) + kd (qd_des - qd) (12 equalities).
 template <typename Scalar>
@@ -45,13 +44,11 @@ WbcStatus write_posture(const TaskInput<Scalar>& in, Scalar sqrt_w, StackRows<Sc
 
 /// Regularization: u_dot = 0 and s f = 0 (s = force_regularization_scale).
 template <typename Scalar>
-WbcStatus write_regularization(const TaskInput<Scalar>& in, Scalar sqrt_w,
-                               StackRows<Scalar>& rows);
+WbcStatus write_regularization(const TaskInput<Scalar>& in, Scalar sqrt_w, StackRows<Scalar>& rows);
 
 /// Dispatch by kind; records which rows the task wrote in rows.*_task_*.
 template <typename Scalar>
-WbcStatus write_task(TaskKind kind, const TaskInput<Scalar>& in, Scalar sqrt_w,
-                     StackRows<Scalar>& rows);
+WbcStatus write_task(TaskKind kind, const TaskInput<Scalar>& in, Scalar sqrt_w, StackRows<Scalar>& rows);
 
 /// Orthonormal contact frame (t1, t2, n) from a normal (need not be unit): columns of the result.
 template <typename Scalar>

@@ -37,7 +37,8 @@ void HeldRobotLink::before_step(std::uint32_t) {
 void HeldRobotLink::kick_tx() {
   hal::CanFrame f;
   while (system().bus.isr_next_tx(f)) {
-    if (!f.extended() && f.id >= 1 && f.id <= static_cast<std::uint32_t>(kNumJoints)) reply_pending_ |= 1u << (f.id - 1);
+    if (!f.extended() && f.id >= 1 && f.id <= static_cast<std::uint32_t>(kNumJoints))
+      reply_pending_ |= 1u << (f.id - 1);
   }
 }
 
@@ -63,7 +64,9 @@ int HeldRobotLink::finish() {
   stats_.close();
   stats_.print();
   Console out;
-  out.text("held robot: running from step ").integer(verdict_.first_running).text(", first step not running cleanly ")
+  out.text("held robot: running from step ")
+      .integer(verdict_.first_running)
+      .text(", first step not running cleanly ")
       .integer(verdict_.first_bad);
   if (verdict_.first_bad >= 0) out.text(" (faults ").hex(verdict_.bad_faults).text(")");
   out.newline();

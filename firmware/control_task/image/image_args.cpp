@@ -37,16 +37,22 @@ bool copy_path(const char* s, std::size_t n, char (&out)[kPathChars]) {
   return true;
 }
 
-bool is(const char* key, std::size_t n, const char* name) { return std::strlen(name) == n && std::memcmp(key, name, n) == 0; }
+bool is(const char* key, std::size_t n, const char* name) {
+  return std::strlen(name) == n && std::memcmp(key, name, n) == 0;
+}
 
 // One key=value option.
 bool parse_option(const char* key, std::size_t nk, const char* v, std::size_t nv, ImageArgs* a) {
   replay::CommandTolerance& t = a->tolerance;
   if (is(key, nk, "mode")) {
-    if (nv == 4 && std::memcmp(v, "held", 4) == 0) a->mode = RunMode::kHeld;
-    else if (nv == 6 && std::memcmp(v, "replay", 6) == 0) a->mode = RunMode::kReplay;
-    else if (nv == 3 && std::memcmp(v, "pil", 3) == 0) a->mode = RunMode::kPil;
-    else return false;
+    if (nv == 4 && std::memcmp(v, "held", 4) == 0)
+      a->mode = RunMode::kHeld;
+    else if (nv == 6 && std::memcmp(v, "replay", 6) == 0)
+      a->mode = RunMode::kReplay;
+    else if (nv == 3 && std::memcmp(v, "pil", 3) == 0)
+      a->mode = RunMode::kPil;
+    else
+      return false;
     return true;
   }
   if (is(key, nk, "file")) return copy_path(v, nv, a->file);

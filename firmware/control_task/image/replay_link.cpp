@@ -13,10 +13,14 @@ namespace {
 
 std::uint8_t g_bytes[(quadruped::kRxRingFrames + quadruped::kTxRingFrames) * replay::kFrameBytes];
 
-bool read_exact(int file, void* buf, unsigned long n) { return n == 0 || semihost_read(file, buf, n) == static_cast<long>(n); }
+bool read_exact(int file, void* buf, unsigned long n) {
+  return n == 0 || semihost_read(file, buf, n) == static_cast<long>(n);
+}
 
 // Joint of a command frame's id (quadruped_config.h: motor id = joint + 1), or -1.
-int joint_of(std::uint32_t id) { return id >= 1 && id <= static_cast<std::uint32_t>(kNumJoints) ? static_cast<int>(id) - 1 : -1; }
+int joint_of(std::uint32_t id) {
+  return id >= 1 && id <= static_cast<std::uint32_t>(kNumJoints) ? static_cast<int>(id) - 1 : -1;
+}
 
 // The codes of the damping command of joint j (what hal::apply_action sends on kDamp).
 hal::MitCommandCodes damping_codes(int j, float damping_kd) {
@@ -39,13 +43,26 @@ int ReplayLink::begin(const ImageArgs& args) {
     out.text("replay: cannot read a recording from ").text(args.file).newline();
     return static_cast<int>(ImageExit::kBadRecording);
   }
-  out.text("replay: ").text(header_.scenario).text(", ").unsigned_integer(header_.cycles).text(" cycles, recorded with a ")
-      .unsigned_integer(header_.scalar_bits).text("-bit controller, seed ").unsigned_integer(header_.seed).newline();
+  out.text("replay: ")
+      .text(header_.scenario)
+      .text(", ")
+      .unsigned_integer(header_.cycles)
+      .text(" cycles, recorded with a ")
+      .unsigned_integer(header_.scalar_bits)
+      .text("-bit controller, seed ")
+      .unsigned_integer(header_.seed)
+      .newline();
   // The same configuration, or the comparison would test nothing but the difference.
   if (header_.stand_height_m != quadruped::kStandHeight || header_.period_s != quadruped::Robot::kTimestep) {
-    out.text("replay: recorded with stand height ").scalar(header_.stand_height_m, 17).text(", period ")
-        .scalar(header_.period_s, 17).text(": the image is configured with ").scalar(quadruped::kStandHeight, 17)
-        .text(", ").scalar(quadruped::Robot::kTimestep, 17).newline();
+    out.text("replay: recorded with stand height ")
+        .scalar(header_.stand_height_m, 17)
+        .text(", period ")
+        .scalar(header_.period_s, 17)
+        .text(": the image is configured with ")
+        .scalar(quadruped::kStandHeight, 17)
+        .text(", ")
+        .scalar(quadruped::Robot::kTimestep, 17)
+        .newline();
     return static_cast<int>(ImageExit::kBadRecording);
   }
   cycles_ = header_.cycles;
@@ -62,13 +79,21 @@ bool ReplayLink::stage(std::uint32_t cycle) {
   if (!read_exact(file_, h, sizeof(h))) return false;
   s.head = replay::decode_cycle_header(h);
   if (s.head.received > kMaxReceived || s.head.sent > kMaxSent) {
-    Console().text("replay: cycle ").unsigned_integer(cycle).text(" has ").unsigned_integer(s.head.received)
-        .text(" received / ").unsigned_integer(s.head.sent).text(" sent frames: more than the rings hold").newline();
+    Console()
+        .text("replay: cycle ")
+        .unsigned_integer(cycle)
+        .text(" has ")
+        .unsigned_integer(s.head.received)
+        .text(" received / ")
+        .unsigned_integer(s.head.sent)
+        .text(" sent frames: more than the rings hold")
+        .newline();
     return false;
   }
   const unsigned long n = static_cast<unsigned long>(s.head.received + s.head.sent) * replay::kFrameBytes;
   if (!read_exact(file_, g_bytes, n)) return false;
-  for (std::uint32_t i = 0; i < s.head.received; ++i) s.received[i] = replay::decode_frame(g_bytes + i * replay::kFrameBytes);
+  for (std::uint32_t i = 0; i < s.head.received; ++i)
+    s.received[i] = replay::decode_frame(g_bytes + i * replay::kFrameBytes);
   for (std::uint32_t i = 0; i < s.head.sent; ++i) {
     s.expected[i] = replay::decode_frame(g_bytes + (s.head.received + i) * replay::kFrameBytes);
   }
@@ -141,7 +166,8 @@ void ReplayLink::check(std::uint32_t step) {
 void ReplayLink::check_comparison(std::uint32_t step, const Slot& s) {
   ++compared_;
   replay::CycleDiff d = replay::compare_sent_frames(s.sent, s.n_sent, s.expected, s.head.sent, args_.tolerance);
-  if (s.sent_overflow && d.status < replay::CompareStatus::kCountDiffers) d.status = replay::CompareStatus::kCountDiffers;
+  if (s.sent_overflow && d.status < replay::CompareStatus::kCountDiffers)
+    d.status = replay::CompareStatus::kCountDiffers;
   if (d.max_abs.p > max_abs_.p) max_abs_.p = d.max_abs.p;
   if (d.max_abs.v > max_abs_.v) max_abs_.v = d.max_abs.v;
   if (d.max_abs.kp > max_abs_.kp) max_abs_.kp = d.max_abs.kp;
@@ -190,10 +216,21 @@ int ReplayLink::overrun_verdict() const {
   const std::int64_t limit = static_cast<std::int64_t>(t.options().overrun_limit);
   const std::int64_t disabled_at = stop + 1 + static_cast<std::int64_t>(sup.damping_cycles + sup.disable_repeats);
   Console out;
-  out.text("overrun path: first late step ").integer(first_late_).text(", stop at step ").integer(stop)
-      .text(" (expected ").integer(first_late_ + limit - 1).text("), damping to every drive at step ").integer(stop_checked_)
-      .text(stop_step_ok_ ? ": yes" : ": NO").text(", disabled from step ").integer(first_disabled_).text(" (expected ")
-      .integer(disabled_at).text(")").newline();
+  out.text("overrun path: first late step ")
+      .integer(first_late_)
+      .text(", stop at step ")
+      .integer(stop)
+      .text(" (expected ")
+      .integer(first_late_ + limit - 1)
+      .text("), damping to every drive at step ")
+      .integer(stop_checked_)
+      .text(stop_step_ok_ ? ": yes" : ": NO")
+      .text(", disabled from step ")
+      .integer(first_disabled_)
+      .text(" (expected ")
+      .integer(disabled_at)
+      .text(")")
+      .newline();
   const bool ok = first_late_ >= static_cast<std::int64_t>(args_.slow_from) && stop == first_late_ + limit - 1 &&
                   stop_checked_ == stop + 1 && stop_step_ok_ && first_disabled_ == disabled_at;
   return ok ? 0 : static_cast<int>(ImageExit::kOverrunPath);
@@ -211,8 +248,12 @@ int ReplayLink::finish() {
   if (args_.expect_overrun_stop) return overrun_verdict();
   if (t.missed_ticks() != 0) return static_cast<int>(ImageExit::kOverrun);
   if (args_.budget != 0 && stats_.max_total() > args_.budget) {
-    Console().text("replay: max step ").unsigned_integer(stats_.max_total()).text(" instructions > budget ")
-        .unsigned_integer(args_.budget).newline();
+    Console()
+        .text("replay: max step ")
+        .unsigned_integer(stats_.max_total())
+        .text(" instructions > budget ")
+        .unsigned_integer(args_.budget)
+        .newline();
     return static_cast<int>(ImageExit::kOverBudget);
   }
   Console().text("replay: pass").newline();
@@ -221,25 +262,71 @@ int ReplayLink::finish() {
 
 void ReplayLink::print_summary() const {
   Console out;
-  out.text("replay: ").unsigned_integer(compared_).text(" cycles compared: ").unsigned_integer(equal_).text(" bit-equal, ")
-      .unsigned_integer(within_).text(" within tolerance, ").unsigned_integer(beyond_)
-      .text(" beyond (allowed ").unsigned_integer(args_.allow_beyond).text("); late feeds ")
-      .unsigned_integer(late_feeds_).newline();
-  out.text("largest |difference| in codes: q_des ").unsigned_integer(max_abs_.p).text(", qd_des ").unsigned_integer(max_abs_.v)
-      .text(", kp ").unsigned_integer(max_abs_.kp).text(", kd ").unsigned_integer(max_abs_.kd).text(", tau_ff ")
-      .unsigned_integer(max_abs_.t).text(" (tolerance ").unsigned_integer(args_.tolerance.p).text("/")
-      .unsigned_integer(args_.tolerance.v).text("/").unsigned_integer(args_.tolerance.kp).text("/")
-      .unsigned_integer(args_.tolerance.kd).text("/").unsigned_integer(args_.tolerance.t).text(")").newline();
+  out.text("replay: ")
+      .unsigned_integer(compared_)
+      .text(" cycles compared: ")
+      .unsigned_integer(equal_)
+      .text(" bit-equal, ")
+      .unsigned_integer(within_)
+      .text(" within tolerance, ")
+      .unsigned_integer(beyond_)
+      .text(" beyond (allowed ")
+      .unsigned_integer(args_.allow_beyond)
+      .text("); late feeds ")
+      .unsigned_integer(late_feeds_)
+      .newline();
+  out.text("largest |difference| in codes: q_des ")
+      .unsigned_integer(max_abs_.p)
+      .text(", qd_des ")
+      .unsigned_integer(max_abs_.v)
+      .text(", kp ")
+      .unsigned_integer(max_abs_.kp)
+      .text(", kd ")
+      .unsigned_integer(max_abs_.kd)
+      .text(", tau_ff ")
+      .unsigned_integer(max_abs_.t)
+      .text(" (tolerance ")
+      .unsigned_integer(args_.tolerance.p)
+      .text("/")
+      .unsigned_integer(args_.tolerance.v)
+      .text("/")
+      .unsigned_integer(args_.tolerance.kp)
+      .text("/")
+      .unsigned_integer(args_.tolerance.kd)
+      .text("/")
+      .unsigned_integer(args_.tolerance.t)
+      .text(")")
+      .newline();
   if (first_beyond_ >= 0) {
-    out.text("first difference beyond tolerance: cycle ").integer(first_beyond_).text(", frame ").integer(first_diff_.frame)
-        .text(" (id ").hex(first_diff_.id).text(", joint ").integer(joint_of(first_diff_.id)).text("): ")
-        .text(replay::to_string(first_diff_.status)).text(", field ").text(replay::to_string(first_diff_.field))
-        .text(", ").integer(first_diff_.code_diff).text(" codes").newline();
+    out.text("first difference beyond tolerance: cycle ")
+        .integer(first_beyond_)
+        .text(", frame ")
+        .integer(first_diff_.frame)
+        .text(" (id ")
+        .hex(first_diff_.id)
+        .text(", joint ")
+        .integer(joint_of(first_diff_.id))
+        .text("): ")
+        .text(replay::to_string(first_diff_.status))
+        .text(", field ")
+        .text(replay::to_string(first_diff_.field))
+        .text(", ")
+        .integer(first_diff_.code_diff)
+        .text(" codes")
+        .newline();
   }
   if (first_phase_diff_ >= 0) {
-    out.text("first phase/fault difference: cycle ").integer(first_phase_diff_).text(": phase ")
-        .unsigned_integer(static_cast<unsigned>(phase_got_.phase)).text(" faults ").hex(phase_got_.faults).text(", host phase ")
-        .unsigned_integer(phase_want_.phase).text(" faults ").hex(phase_want_.faults).newline();
+    out.text("first phase/fault difference: cycle ")
+        .integer(first_phase_diff_)
+        .text(": phase ")
+        .unsigned_integer(static_cast<unsigned>(phase_got_.phase))
+        .text(" faults ")
+        .hex(phase_got_.faults)
+        .text(", host phase ")
+        .unsigned_integer(phase_want_.phase)
+        .text(" faults ")
+        .hex(phase_want_.faults)
+        .newline();
   }
 }
 

@@ -140,12 +140,24 @@ int SerialLink::finish() {
   stats_.close();
   stats_.print();
   Console out;
-  out.text("pil: steps ").unsigned_integer(system().task.steps()).text(", frames decoded ")
-      .unsigned_integer(decoder_.frames()).text(", SLCAN errors ").unsigned_integer(decoder_.errors())
-      .text(", out of step ").unsigned_integer(out_of_step_).text(", receive ring full ")
-      .unsigned_integer(rx_dropped_).text(", transmit bytes full ").unsigned_integer(tx_dropped_)
-      .text(", other commands ").unsigned_integer(other_commands_).newline();
-  out.text("pil: running from step ").integer(verdict_.first_running).text(", first step not running cleanly ")
+  out.text("pil: steps ")
+      .unsigned_integer(system().task.steps())
+      .text(", frames decoded ")
+      .unsigned_integer(decoder_.frames())
+      .text(", SLCAN errors ")
+      .unsigned_integer(decoder_.errors())
+      .text(", out of step ")
+      .unsigned_integer(out_of_step_)
+      .text(", receive ring full ")
+      .unsigned_integer(rx_dropped_)
+      .text(", transmit bytes full ")
+      .unsigned_integer(tx_dropped_)
+      .text(", other commands ")
+      .unsigned_integer(other_commands_)
+      .newline();
+  out.text("pil: running from step ")
+      .integer(verdict_.first_running)
+      .text(", first step not running cleanly ")
       .integer(verdict_.first_bad);
   if (verdict_.first_bad >= 0) out.text(" (faults ").hex(verdict_.bad_faults).text(")");
   out.newline();

@@ -2,8 +2,8 @@
 // Run mode "pil" (processor in the loop): the other end of the bus is the host's simulation
 // (hqp_sim --controller-on qemu-m7|qemu-m4f) behind UART 0, CAN frames in SLCAN framing
 // (hal/can/slcan.h), one line per frame. The closed loop runs in lockstep on simulated time
-// with the lockstep frames (firmware/control_task/lockstep_frames.h; protocol: host_sim/sim/lockstep.h), the image in the controller's role (as the
-// host's LockstepControllerBus plays it):
+// with the lockstep frames (firmware/control_task/lockstep_frames.h; protocol: host_sim/sim/lockstep.h), the image in
+// the controller's role (as the host's LockstepControllerBus plays it):
 //
 //   image step k: drain the receive ring (the robot side's replies and IMU set of cycle k-1),
 //                 control step, commands into the transmit ring
@@ -63,7 +63,7 @@ class SerialLink final : public Link {
   hal::SlcanDecoder decoder_;
   hal::SpscRing<std::uint8_t, kTxBytes> tx_;
   volatile bool tx_busy_ = false;
-  volatile bool step_armed_ = false;     // STEP_DONE of the last step came (or: step 0)
+  volatile bool step_armed_ = false;      // STEP_DONE of the last step came (or: step 0)
   volatile std::int64_t step_done_ = -1;  // last step that left after_step
   std::int64_t step_sent_ = -1;           // last step whose frames and SYNC are queued
   std::uint32_t next_step_ = 0;           // the step the next STEP_DONE arms

@@ -72,10 +72,21 @@ void StepStats::close() {
 
 void StepStats::print() const {
   Console out;
-  out.text("steps ").unsigned_integer(steps_).text(", controller steps ").unsigned_integer(controller_steps_)
-      .text(", late ").unsigned_integer(late_).text(", profiles lost ").unsigned_integer(lost_).newline();
-  out.text("max instructions per step: ").unsigned_integer(max_total_).text(" (step ").unsigned_integer(max_total_step_)
-      .text(")").newline();
+  out.text("steps ")
+      .unsigned_integer(steps_)
+      .text(", controller steps ")
+      .unsigned_integer(controller_steps_)
+      .text(", late ")
+      .unsigned_integer(late_)
+      .text(", profiles lost ")
+      .unsigned_integer(lost_)
+      .newline();
+  out.text("max instructions per step: ")
+      .unsigned_integer(max_total_)
+      .text(" (step ")
+      .unsigned_integer(max_total_step_)
+      .text(")")
+      .newline();
   out.text("max per phase:");
   for (int i = 0; i < kNumStepPhases; ++i) {
     out.text(" ").text(to_string(static_cast<StepPhase>(i))).text(" ").unsigned_integer(max_phase_[i]);
@@ -86,24 +97,53 @@ void StepStats::print() const {
 void print_run_header(unsigned shift, std::uint32_t timer_clocks) {
   Console out;
   const std::uint64_t ns = static_cast<std::uint64_t>(timer_clocks) * 40u;
-  out.text("fw_control: ").text(HQPCTL_CORE_NAME).text(", ").text(sizeof(Scalar) == 8 ? "double" : "float")
-      .text(", -icount shift=").unsigned_integer(shift).text(" (").unsigned_integer(1000u >> shift)
-      .text(" M instructions per virtual second), tick every ").unsigned_integer(ns / 1000u).text(" us = ")
-      .unsigned_integer(ns >> shift).text(" instructions").newline();
-  out.text("sizeof: system ").unsigned_integer(sizeof(System)).text(", wbc controller ")
-      .unsigned_integer(sizeof(WbcStandController<Scalar>)).text(", control loop ")
-      .unsigned_integer(sizeof(ControlLoop<Scalar>)).text(", bus ").unsigned_integer(sizeof(Bus)).newline();
+  out.text("fw_control: ")
+      .text(HQPCTL_CORE_NAME)
+      .text(", ")
+      .text(sizeof(Scalar) == 8 ? "double" : "float")
+      .text(", -icount shift=")
+      .unsigned_integer(shift)
+      .text(" (")
+      .unsigned_integer(1000u >> shift)
+      .text(" M instructions per virtual second), tick every ")
+      .unsigned_integer(ns / 1000u)
+      .text(" us = ")
+      .unsigned_integer(ns >> shift)
+      .text(" instructions")
+      .newline();
+  out.text("sizeof: system ")
+      .unsigned_integer(sizeof(System))
+      .text(", wbc controller ")
+      .unsigned_integer(sizeof(WbcStandController<Scalar>))
+      .text(", control loop ")
+      .unsigned_integer(sizeof(ControlLoop<Scalar>))
+      .text(", bus ")
+      .unsigned_integer(sizeof(Bus))
+      .newline();
 }
 
 void print_task_counters() {
   const ControlTask<Scalar>& t = system().task;
   Console out;
-  out.text("ticks ").unsigned_integer(t.ticks()).text(", steps ").unsigned_integer(t.steps()).text(", missed ticks (overruns) ")
-      .unsigned_integer(t.missed_ticks()).text(", late steps ").unsigned_integer(t.late_steps())
-      .text(", most consecutive late ").unsigned_integer(t.max_consecutive_late()).text(", overrun stop at step ")
-      .integer(t.overrun_stop_step()).newline();
-  out.text("stack high-water mark ").unsigned_integer(stack_high_water()).text(" of ").unsigned_integer(stack_size())
-      .text(" bytes").newline();
+  out.text("ticks ")
+      .unsigned_integer(t.ticks())
+      .text(", steps ")
+      .unsigned_integer(t.steps())
+      .text(", missed ticks (overruns) ")
+      .unsigned_integer(t.missed_ticks())
+      .text(", late steps ")
+      .unsigned_integer(t.late_steps())
+      .text(", most consecutive late ")
+      .unsigned_integer(t.max_consecutive_late())
+      .text(", overrun stop at step ")
+      .integer(t.overrun_stop_step())
+      .newline();
+  out.text("stack high-water mark ")
+      .unsigned_integer(stack_high_water())
+      .text(" of ")
+      .unsigned_integer(stack_size())
+      .text(" bytes")
+      .newline();
 }
 
 }  // namespace hqpctl::firmware::image

@@ -47,7 +47,8 @@ void bench(const char* name, F&& op) {
 int main() {
   const MitLimits lim = mit_limits_for(MitDriveModel::kAk80_6_V2);
   std::printf("hal per-frame cost, ns/op (thread CPU time; min / median / max of 15 runs x 200k ops)\n\n");
-  std::printf("| %-44s | %8s | %8s | %8s | %6s |\n", "operation", "min", "median", "max", "allocs");  // allocations during all 3M ops
+  std::printf("| %-44s | %8s | %8s | %8s | %6s |\n", "operation", "min", "median", "max",
+              "allocs");  // allocations during all 3M ops
   std::printf("|%s|----------|----------|----------|--------|\n", std::string(46, '-').c_str());
 
   JointCommand c;
@@ -126,7 +127,8 @@ int main() {
   JointAction act[12];
   JointFeedbackLimits limits[12];
   for (int j = 0; j < 12; ++j) {
-    limits[j] = j % 3 == 2 ? JointFeedbackLimits{-2.7f, -0.5f, 76.0f, 18.0f} : JointFeedbackLimits{-1.6f, 3.0f, 76.0f, 12.0f};
+    limits[j] =
+        j % 3 == 2 ? JointFeedbackLimits{-2.7f, -0.5f, 76.0f, 18.0f} : JointFeedbackLimits{-1.6f, 3.0f, 76.0f, 12.0f};
     obs[j].reply = true;
     obs[j].replies = 1;
     obs[j].q = j % 3 == 2 ? -1.6f : 0.5f;

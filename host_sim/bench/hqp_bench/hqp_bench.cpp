@@ -61,18 +61,18 @@ void record(const Solver& s, double us, Stats& st) {
 }
 
 void print(const char* name, const Stats& st) {
-  std::printf("%-22s median %7.1f us  p99 %7.1f us  max %7.1f us  (%zu solves, %ld not optimal, "
-              "%.2f allocations/solve)\n",
-              name, percentile(st.us, 0.5), percentile(st.us, 0.99), percentile(st.us, 1.0),
-              st.us.size(), st.failures,
-              st.us.empty() ? 0.0 : static_cast<double>(st.allocations) / st.us.size());
+  std::printf(
+      "%-22s median %7.1f us  p99 %7.1f us  max %7.1f us  (%zu solves, %ld not optimal, "
+      "%.2f allocations/solve)\n",
+      name, percentile(st.us, 0.5), percentile(st.us, 0.99), percentile(st.us, 1.0), st.us.size(), st.failures,
+      st.us.empty() ? 0.0 : static_cast<double>(st.allocations) / st.us.size());
   for (int p = 0; p < 4; ++p) {
     if (st.iters[p].empty()) continue;
-    std::printf("    level %d: iterations median %4.0f max %4.0f | paths: closed %ld, feas-QP %ld, "
-                "slack-QP %ld, skipped %ld, weighted %ld, kept previous %ld\n",
-                p + 1, percentile(st.iters[p], 0.5), percentile(st.iters[p], 1.0),
-                st.path_count[p][1], st.path_count[p][2], st.path_count[p][3], st.path_count[p][0],
-                st.path_count[p][4], st.path_count[p][5]);
+    std::printf(
+        "    level %d: iterations median %4.0f max %4.0f | paths: closed %ld, feas-QP %ld, "
+        "slack-QP %ld, skipped %ld, weighted %ld, kept previous %ld\n",
+        p + 1, percentile(st.iters[p], 0.5), percentile(st.iters[p], 1.0), st.path_count[p][1], st.path_count[p][2],
+        st.path_count[p][3], st.path_count[p][0], st.path_count[p][4], st.path_count[p][5]);
   }
 }
 
@@ -154,8 +154,7 @@ void same_case(Stack& stack, Solver& solver, int solves, Stats& st) {
 // Replayed: every case re-run 3 times from the same state, minimum kept (the work is
 // deterministic; the minimum is its cost, the spread is interference of other processes).
 template <typename Stack, typename Solver>
-void replay(Stack& stack, Solver& solver, int solves, std::vector<double>& cold,
-            std::vector<double>& warm) {
+void replay(Stack& stack, Solver& solver, int solves, std::vector<double>& cold, std::vector<double>& warm) {
   test::QuadrupedData prev, data;
   for (int i = 0; i < solves / 4; ++i) {
     test::QuadrupedGenerator g(static_cast<std::uint32_t>(i + 1));
@@ -202,10 +201,11 @@ void run(const char* label, hqp::Mode mode, const Bench& b) {
   if (b.only == Case::kAll) {
     std::vector<double> replay_cold, replay_warm;
     replay(*stack, *solver, b.solves, replay_cold, replay_warm);
-    std::printf("%-22s replayed (min of 3 per case): cold median %.1f max %.1f us, warm median "
-                "%.1f max %.1f us\n",
-                label, percentile(replay_cold, 0.5), percentile(replay_cold, 1.0),
-                percentile(replay_warm, 0.5), percentile(replay_warm, 1.0));
+    std::printf(
+        "%-22s replayed (min of 3 per case): cold median %.1f max %.1f us, warm median "
+        "%.1f max %.1f us\n",
+        label, percentile(replay_cold, 0.5), percentile(replay_cold, 1.0), percentile(replay_warm, 0.5),
+        percentile(replay_warm, 1.0));
   }
   const struct {
     const char* what;
@@ -241,16 +241,16 @@ int main(int argc, char** argv) {
         }
       if (!known) return 2;
     } else {
-      std::fprintf(stderr, "usage: hqp_bench [--solves N] [--mode hierarchical|weighted] "
-                           "[--case all|cold|drift|same|rhs]\n");
+      std::fprintf(stderr,
+                   "usage: hqp_bench [--solves N] [--mode hierarchical|weighted] "
+                   "[--case all|cold|drift|same|rhs]\n");
       return 2;
     }
   }
   if (b.solves < 20) b.solves = 20;
   std::printf("hqp_bench: quadruped-shaped stack, 30 variables, 4 levels (thread CPU time)\n");
   if (!only_weighted) run<QStack, QSolver>("hierarchical double", hqp::Mode::kHierarchical, b);
-  if (!only_weighted && !only_hier)
-    run<QStackF, QSolverF>("hierarchical float", hqp::Mode::kHierarchical, b);
+  if (!only_weighted && !only_hier) run<QStackF, QSolverF>("hierarchical float", hqp::Mode::kHierarchical, b);
   if (!only_hier) run<QStack, QSolver>("weighted double", hqp::Mode::kWeighted, b);
   return 0;
 }

@@ -54,7 +54,10 @@ void bench(const char* robot, const char* scalar, int iters) {
     for (int i = 0; i < Robot::kNv; ++i) vs[s][i] = static_cast<T>(u(rng));
     // free base quaternion: random unit
     T n = 0;
-    for (int i = 3; i < 7; ++i) { qs[s][i] = static_cast<T>(u(rng)); n += qs[s][i] * qs[s][i]; }
+    for (int i = 3; i < 7; ++i) {
+      qs[s][i] = static_cast<T>(u(rng));
+      n += qs[s][i] * qs[s][i];
+    }
     for (int i = 3; i < 7; ++i) qs[s][i] /= std::sqrt(n);
     for (int j = 0; j < Robot::kNumJoints; ++j) {
       const JointDesc& jd = Robot::kJoints[j];
@@ -103,7 +106,8 @@ void bench(const char* robot, const char* scalar, int iters) {
     batch.push_back(us(t0, t1, kBatch));
     t0 = thread_cpu_time_ns();
     for (int k = 0; k < kBatch; ++k)
-      bad += forward_kinematics(*model, *data, qs[(b * kBatch + k) % kStates], vs[(b * kBatch + k) % kStates]) != Status::kOk;
+      bad += forward_kinematics(*model, *data, qs[(b * kBatch + k) % kStates], vs[(b * kBatch + k) % kStates]) !=
+             Status::kOk;
     t1 = thread_cpu_time_ns();
     fk.push_back(us(t0, t1, kBatch));
     t0 = thread_cpu_time_ns();
@@ -122,9 +126,9 @@ void bench(const char* robot, const char* scalar, int iters) {
   const long long allocs = counter.allocations();
   const Stats s = stats(total);
   std::printf("| %-9s | %-6s | %2d | %2d | %7.2f | %7.2f | %7.2f | %6.2f | %6.2f | %6.2f | %6.2f | %5.2f | %lld | %s\n",
-              robot, scalar, Robot::kNv, Robot::kNumContactFrames, stats(batch).median, s.p99, s.max,
-              stats(fk).median, stats(crb).median, stats(nle).median, stats(jac).median, stats(timer).median,
-              allocs, bad ? "ERRORS" : "ok");
+              robot, scalar, Robot::kNv, Robot::kNumContactFrames, stats(batch).median, s.p99, s.max, stats(fk).median,
+              stats(crb).median, stats(nle).median, stats(jac).median, stats(timer).median, allocs,
+              bad ? "ERRORS" : "ok");
   if (!std::isfinite(static_cast<double>(sink))) std::printf("non-finite result\n");
   delete data;
   delete model;
@@ -135,8 +139,12 @@ void bench(const char* robot, const char* scalar, int iters) {
 int main(int argc, char** argv) {
   const int iters = argc > 1 ? std::atoi(argv[1]) : 20000;
   std::printf("model_bench: FK + M + h + all contact-frame Jacobians and J̇v, %d calls, thread CPU time [µs]\n", iters);
-  std::printf("| robot     | scalar | nv | nc |  median | p99 (1) | max (1) |     FK |   CRBA |   RNEA |  J+J̇v | timer | heap allocs | status\n");
-  std::printf("|-----------|--------|----|----|---------|---------|---------|--------|--------|--------|--------|-------|---|---\n");
+  std::printf(
+      "| robot     | scalar | nv | nc |  median | p99 (1) | max (1) |     FK |   CRBA |   RNEA |  J+J̇v | timer | heap "
+      "allocs | status\n");
+  std::printf(
+      "|-----------|--------|----|----|---------|---------|---------|--------|--------|--------|--------|-------|---|--"
+      "-\n");
   bench<double, robots::Quadruped>("quadruped", "double", iters);
   bench<float, robots::Quadruped>("quadruped", "float", iters);
 #ifdef HQPCTL_HAVE_HUMANOID

@@ -49,8 +49,8 @@ struct Stats {
 };
 
 // per_step[s][r]: time of step s in repetition r.
-Stats summarize(const std::vector<std::vector<double>>& per_step, const std::vector<double>& iterations,
-                long allocs, size_t first) {
+Stats summarize(const std::vector<std::vector<double>>& per_step, const std::vector<double>& iterations, long allocs,
+                size_t first) {
   Stats st;
   std::vector<double> best;
   for (size_t s = first; s < per_step.size(); ++s) {
@@ -149,8 +149,8 @@ void ipm_row() {
         err = std::max(err, std::fabs(m->u0()[i] - b.u0_exact[static_cast<size_t>(s)][static_cast<size_t>(i)]));
     }
   const Stats st = summarize(t, it, allocs, 0);
-  std::printf("| %d | %.1f | %.1f | %.0f / %.0f | %.1e | %zu | %g |\n", NH, st.med, st.max_replayed, st.it_med, st.it_max,
-              err, sizeof(*m), st.allocs / (100.0 * reps));
+  std::printf("| %d | %.1f | %.1f | %.0f / %.0f | %.1e | %zu | %g |\n", NH, st.med, st.max_replayed, st.it_med,
+              st.it_max, err, sizeof(*m), st.allocs / (100.0 * reps));
 }
 
 template <int P>
@@ -269,8 +269,10 @@ void fleet_row(int reps) {
 int main(int argc, char** argv) {
   std::string only;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--reps") && i + 1 < argc) g_reps = std::max(1, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
+    if (!std::strcmp(argv[i], "--reps") && i + 1 < argc)
+      g_reps = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--only") && i + 1 < argc)
+      only = argv[++i];
     else {
       std::fprintf(stderr, "usage: mpc_bench [--reps N] [--only benchmark|horizon|fleet]\n");
       return 2;
@@ -284,15 +286,22 @@ int main(int argc, char** argv) {
   std::printf("mpc_bench: thread CPU time, %d repetitions per closed loop; timer pair %.2f us (in every sample)\n\n",
               g_reps, median(pair));
   if (only.empty() || only == "benchmark") {
-    std::printf("quadrotor benchmark (tests/data/mpc_quadrotor, 100 measured states, warm, step 0 cold), factored form\n\n");
-    std::printf("| NH | variables | warm median us | warm max (replayed) | warm max (raw) | cold step 0 us | QP steps med / max |"
-                " shortcut steps | max abs(u0 - u0_exact) | allocs/step | DAQP / TinyMPC / OSQP median us |\n");
+    std::printf(
+        "quadrotor benchmark (tests/data/mpc_quadrotor, 100 measured states, warm, step 0 cold), factored form\n\n");
+    std::printf(
+        "| NH | variables | warm median us | warm max (replayed) | warm max (raw) | cold step 0 us | QP steps med / "
+        "max |"
+        " shortcut steps | max abs(u0 - u0_exact) | allocs/step | DAQP / TinyMPC / OSQP median us |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
     benchmark_row<10>();
     benchmark_row<20>();
     benchmark_row<30>();
-    std::printf("\nthe same by the multiple-shooting QP with linear memory (RiccatiMpc: Riccati interior point, no warm start)\n\n");
-    std::printf("| NH | step median us | max (replayed) | iterations med / max | max abs(u0 - u0_exact) | object bytes | allocs/step |\n");
+    std::printf(
+        "\nthe same by the multiple-shooting QP with linear memory (RiccatiMpc: Riccati interior point, no warm "
+        "start)\n\n");
+    std::printf(
+        "| NH | step median us | max (replayed) | iterations med / max | max abs(u0 - u0_exact) | object bytes | "
+        "allocs/step |\n");
     std::printf("|---|---|---|---|---|---|---|\n");
     ipm_row<10>();
     ipm_row<20>();
@@ -301,10 +310,12 @@ int main(int argc, char** argv) {
   }
   if (only.empty() || only == "horizon") {
     const test::QuadrotorBenchmark b = test::load_quadrotor(HQPCTL_MPC_DATA, 10);
-    std::printf("quadrotor against the horizon P (closed loop of the linear model from X0, 100 steps); build: LTI\n"
-                "condensing once; LTV: the same model stage by stage, rebuilt (what every LTV period pays)\n\n");
-    std::printf("| P | variables | step median us | max (replayed) | max (raw) | QP steps med / max | allocs/step |"
-                " LTI build us | LTV build us | LTV step after it us |\n");
+    std::printf(
+        "quadrotor against the horizon P (closed loop of the linear model from X0, 100 steps); build: LTI\n"
+        "condensing once; LTV: the same model stage by stage, rebuilt (what every LTV period pays)\n\n");
+    std::printf(
+        "| P | variables | step median us | max (replayed) | max (raw) | QP steps med / max | allocs/step |"
+        " LTI build us | LTV build us | LTV step after it us |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
     horizon_row<5>(b);
     horizon_row<10>(b);
@@ -315,8 +326,9 @@ int main(int argc, char** argv) {
   if (only.empty() || only == "fleet") {
     const int reps = std::max(1, g_reps / 5);
     std::printf("unicycle fleet (HQP-MPC, horizon 10, 100 steps, %d repetitions)\n\n", reps);
-    std::printf("| N | HQP variables | step median ms | max (replayed) | max (raw) | QP steps med / max | not optimal |"
-                " allocs/step |\n");
+    std::printf(
+        "| N | HQP variables | step median ms | max (replayed) | max (raw) | QP steps med / max | not optimal |"
+        " allocs/step |\n");
     std::printf("|---|---|---|---|---|---|---|---|\n");
     fleet_row<2>(reps);
     fleet_row<5>(reps);

@@ -148,8 +148,8 @@ void bench(int problems, int steps) {
         gen.write(prob, s, false);
         hqpctl::test::AllocationCounter c;
         const double t0 = now_us();
-        const auto st = solver.solve(prob, mode == 0 ? hqpctl::qp::Matrices::kUnchanged
-                                                     : hqpctl::qp::Matrices::kChanged);
+        const auto st =
+            solver.solve(prob, mode == 0 ? hqpctl::qp::Matrices::kUnchanged : hqpctl::qp::Matrices::kChanged);
         const double dt = now_us() - t0;
         allocs += c.allocations();
         if (st != hqpctl::qp::Status::kOptimal) ++fails;
@@ -196,8 +196,8 @@ void bench(int problems, int steps) {
     const Stats& s = *rows[r];
     char rep[16] = "        -";
     if (r == 0) std::snprintf(rep, sizeof rep, "%9.2f", s.rep_median);
-    std::printf("| (%d,%d,%d) | %-13s | %9.2f | %9.2f | %s | %9.2f | %9.2f | %5.0f | %5.0f | %6.2f | %4d |\n", N,
-                MI, ME, names[r], s.median, s.net_median, rep, s.batch_mean, s.max, s.it_median, s.it_max,
+    std::printf("| (%d,%d,%d) | %-13s | %9.2f | %9.2f | %s | %9.2f | %9.2f | %5.0f | %5.0f | %6.2f | %4d |\n", N, MI,
+                ME, names[r], s.median, s.net_median, rep, s.batch_mean, s.max, s.it_median, s.it_max,
                 s.allocs_per_solve, s.failures);
   }
 }
@@ -212,12 +212,15 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--steps") == 0) steps = std::max(1, std::atoi(argv[i + 1]));
     if (std::strcmp(argv[i], "--only") == 0) {
       const char* v = argv[i + 1];
-      g_only = std::strcmp(v, "cold") == 0 ? 0 : std::strcmp(v, "warm") == 0 ? 1 : std::strcmp(v, "refactor") == 0 ? 2 : -1;
+      g_only = std::strcmp(v, "cold") == 0       ? 0
+               : std::strcmp(v, "warm") == 0     ? 1
+               : std::strcmp(v, "refactor") == 0 ? 2
+                                                 : -1;
     }
   }
   if (!hqpctl::test::heap_counting_active()) std::printf("warning: heap counting inactive in this build\n");
-  std::printf("qp_bench: %d cold problems per size; warm: %d sequences x %d steps (thread CPU time, us)\n",
-              problems, std::max(1, problems / 20), steps);
+  std::printf("qp_bench: %d cold problems per size; warm: %d sequences x %d steps (thread CPU time, us)\n", problems,
+              std::max(1, problems / 20), steps);
   {
     std::vector<double> ov;
     for (int i = 0; i < 5001; ++i) {

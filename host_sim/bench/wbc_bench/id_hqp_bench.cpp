@@ -123,9 +123,10 @@ void run_quadruped(int steps, const char* scalar) {
     q.template segment<4>(3) << r.w(), r.x(), r.y(), r.z();
     q.template tail<QRobot::kNumJoints>() += v.template tail<QRobot::kNumJoints>() * dt;
   }
-  std::printf("| quadruped ID-HQP, stand, drifting base | %s | %d | %d | %.1f / %.1f / %.1f | %.0f / %.0f | %d | %d | %lld |\n",
-              scalar, steps, c.stack().nx, med(us), pct99(us), vmax(us), med(it), vmax(it), failed, lower,
-              static_cast<long long>(allocs));
+  std::printf(
+      "| quadruped ID-HQP, stand, drifting base | %s | %d | %d | %.1f / %.1f / %.1f | %.0f / %.0f | %d | %d | %lld |\n",
+      scalar, steps, c.stack().nx, med(us), pct99(us), vmax(us), med(it), vmax(it), failed, lower,
+      static_cast<long long>(allocs));
 }
 
 }  // namespace
@@ -133,7 +134,9 @@ void run_quadruped(int steps, const char* scalar) {
 void run_id_hqp_bench(int steps, bool with_float) {
   std::printf("\nwbc_bench: generic inverse-dynamics HQP (core/wbc/id_hqp), full step (model + rows + HQP)\n");
   std::printf("target: humanoid (6 contacts configured) full median <= 250 us (thread CPU time)\n\n");
-  std::printf("| scenario | scalar | steps | nx | full med / p99 / max us | HQP iters med/max | failed | lower-level | heap allocs |\n");
+  std::printf(
+      "| scenario | scalar | steps | nx | full med / p99 / max us | HQP iters med/max | failed | lower-level | heap "
+      "allocs |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   run_case<double>(steps, "double");
   if (with_float) run_case<float>(steps, "float");

@@ -87,7 +87,8 @@ void run_case(bool knees, int steps, const char* scalar) {
 void run_passivity_bench(int steps, bool with_float) {
   std::printf("\nwbc_bench: humanoid passivity controller (6 contacts configured), full step\n");
   std::printf("target: full median <= 100 us (thread CPU time)\n\n");
-  std::printf("| scenario | scalar | steps | m_bal | full med / p99 / max us | QP iters med/max | failed | heap allocs |\n");
+  std::printf(
+      "| scenario | scalar | steps | m_bal | full med / p99 / max us | QP iters med/max | failed | heap allocs |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   run_case<double>(false, steps, "double");
   run_case<double>(true, steps, "double");

@@ -123,12 +123,14 @@ void run(const Scenario& sc, int steps, bool header, const char* scalar) {
     it.push_back(x.iterations);
   }
   if (header) {
-    std::printf("| scenario | scalar | steps | model med/max us | step med/max us | full med / p99 / max us | HQP iters med/max | failed | heap allocs |\n");
+    std::printf(
+        "| scenario | scalar | steps | model med/max us | step med/max us | full med / p99 / max us | HQP iters "
+        "med/max | failed | heap allocs |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|\n");
   }
-  std::printf("| %s | %s | %d | %.1f / %.1f | %.1f / %.1f | %.1f / %.1f / %.1f | %.0f / %.0f | %d | %lld |\n", sc.name, scalar, steps,
-              median(mu), maximum(mu), median(su), maximum(su), median(fu), p99(fu), maximum(fu), median(it), maximum(it),
-              failures, static_cast<long long>(allocations));
+  std::printf("| %s | %s | %d | %.1f / %.1f | %.1f / %.1f | %.1f / %.1f / %.1f | %.0f / %.0f | %d | %lld |\n", sc.name,
+              scalar, steps, median(mu), maximum(mu), median(su), maximum(su), median(fu), p99(fu), maximum(fu),
+              median(it), maximum(it), failures, static_cast<long long>(allocations));
 }
 
 }  // namespace

@@ -91,8 +91,8 @@ struct Sample {
   std::vector<double> q, u;
 };
 
-void write_gif_script(const Args& a, const std::vector<Sample>& log, const std::string& csv,
-                      const std::string& gif, const std::string& strip, const std::string& file) {
+void write_gif_script(const Args& a, const std::vector<Sample>& log, const std::string& csv, const std::string& gif,
+                      const std::string& strip, const std::string& file) {
   FILE* f = std::fopen(file.c_str(), "w");
   if (!f) return;
   double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
@@ -112,15 +112,16 @@ void write_gif_script(const Args& a, const std::vector<Sample>& log, const std::
     const size_t row = r + 1;
     std::fprintf(f, "set title 't = %.1f s'\n", s.t);
     std::fprintf(f, "set object 1 circle at %g,%g size %g fc rgb 'gray' dt 2\n", s.c[0], s.c[1], a.radius);
-    std::fprintf(f, "plot for [i=1:%d] '%s' every ::1::%zu using (column(xc(i))):(column(yc(i))) with lines lw 1 lc i, \\\n",
-                 a.n, csv.c_str(), row);
-    std::fprintf(f, "     for [i=1:%d] '%s' every ::%zu::%zu using (column(xc(i))):(column(yc(i))):"
-                    "(0.15*cos(column(hc(i)))):(0.15*sin(column(hc(i)))) with vectors lw 2 lc i, \\\n",
+    std::fprintf(
+        f, "plot for [i=1:%d] '%s' every ::1::%zu using (column(xc(i))):(column(yc(i))) with lines lw 1 lc i, \\\n",
+        a.n, csv.c_str(), row);
+    std::fprintf(f,
+                 "     for [i=1:%d] '%s' every ::%zu::%zu using (column(xc(i))):(column(yc(i))):"
+                 "(0.15*cos(column(hc(i)))):(0.15*sin(column(hc(i)))) with vectors lw 2 lc i, \\\n",
                  a.n, csv.c_str(), row, row);
-    std::fprintf(f, "     '%s' every ::%zu::%zu using 4:5 with points pt 7 lc rgb 'black', \\\n",
-                 csv.c_str(), row, row);
-    std::fprintf(f, "     '%s' every ::%zu::%zu using 2:3 with points pt 3 lc rgb 'red'\n",
-                 csv.c_str(), row, row);
+    std::fprintf(f, "     '%s' every ::%zu::%zu using 4:5 with points pt 7 lc rgb 'black', \\\n", csv.c_str(), row,
+                 row);
+    std::fprintf(f, "     '%s' every ::%zu::%zu using 2:3 with points pt 3 lc rgb 'red'\n", csv.c_str(), row, row);
   };
   std::fprintf(f, "set terminal gif animate delay 8 size 600,600\nset output '%s'\n", gif.c_str());
   const size_t stride = std::max<size_t>(1, log.size() / 75);
@@ -140,11 +141,12 @@ bool write_csv(const Args& a, const std::vector<Sample>& log, const std::string&
   for (int i = 1; i <= a.n; ++i) std::fprintf(f, ",x%d,y%d,th%d,v%d,w%d", i, i, i, i, i);
   std::fprintf(f, "\n");
   for (const Sample& s2 : log) {
-    std::fprintf(f, "%.3f,%.9g,%.9g,%.9g,%.9g,%.6e,%.6e,%.6e,%.4f,%d", s2.t, s2.cref[0], s2.cref[1], s2.c[0],
-                 s2.c[1], s2.centroid_err, s2.radius_err, s2.min_dist, s2.ms, s2.iterations);
+    std::fprintf(f, "%.3f,%.9g,%.9g,%.9g,%.9g,%.6e,%.6e,%.6e,%.4f,%d", s2.t, s2.cref[0], s2.cref[1], s2.c[0], s2.c[1],
+                 s2.centroid_err, s2.radius_err, s2.min_dist, s2.ms, s2.iterations);
     for (int i = 0; i < a.n; ++i)
-      std::fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g", s2.q[static_cast<size_t>(3 * i)], s2.q[static_cast<size_t>(3 * i + 1)],
-                   s2.q[static_cast<size_t>(3 * i + 2)], s2.u[static_cast<size_t>(2 * i)], s2.u[static_cast<size_t>(2 * i + 1)]);
+      std::fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g", s2.q[static_cast<size_t>(3 * i)],
+                   s2.q[static_cast<size_t>(3 * i + 1)], s2.q[static_cast<size_t>(3 * i + 2)],
+                   s2.u[static_cast<size_t>(2 * i)], s2.u[static_cast<size_t>(2 * i + 1)]);
     std::fprintf(f, "\n");
   }
   std::fclose(f);
@@ -190,9 +192,9 @@ int run(const Args& a) {
       q[static_cast<size_t>(3 * i + 1)] = U(g);
       bool ok = true;
       for (int j = 0; j < i; ++j)
-        ok = ok && std::hypot(q[static_cast<size_t>(3 * i)] - q[static_cast<size_t>(3 * j)],
-                              q[static_cast<size_t>(3 * i + 1)] - q[static_cast<size_t>(3 * j + 1)]) >
-                       2 * a.min_distance;
+        ok = ok &&
+             std::hypot(q[static_cast<size_t>(3 * i)] - q[static_cast<size_t>(3 * j)],
+                        q[static_cast<size_t>(3 * i + 1)] - q[static_cast<size_t>(3 * j + 1)]) > 2 * a.min_distance;
       if (ok) break;
     }
     q[static_cast<size_t>(3 * i + 2)] = H(g);
@@ -240,8 +242,8 @@ int run(const Args& a) {
     log.push_back(smp);
     for (int i = 0; i < a.n; ++i)
       for (int sub = 0; sub < 10; ++sub)
-        rk4(&q[static_cast<size_t>(3 * i)], smp.u[static_cast<size_t>(2 * i)],
-            smp.u[static_cast<size_t>(2 * i + 1)], a.dt / 10);
+        rk4(&q[static_cast<size_t>(3 * i)], smp.u[static_cast<size_t>(2 * i)], smp.u[static_cast<size_t>(2 * i + 1)],
+            a.dt / 10);
   }
   // formation reached: first time from which every later sample is within the tolerance
   double reached = -1;
@@ -284,21 +286,36 @@ bool parse(int argc, char** argv, Args* a) {
     char* end = nullptr;
     const double d = std::strtod(v, &end);
     const bool num = end && *end == '\0';
-    if (k == "--n" && num) a->n = static_cast<int>(d);
-    else if (k == "--horizon" && num) a->horizon = static_cast<int>(d);
-    else if (k == "--radius" && num && d > 0) a->radius = d;
-    else if (k == "--path") a->path = v;
-    else if (k == "--speed" && num) a->speed = d;
-    else if (k == "--v-max" && num && d > 0) a->v_max = d;
-    else if (k == "--omega-max" && num && d > 0) a->omega_max = d;
-    else if (k == "--min-distance" && num && d >= 0) a->min_distance = d;
-    else if (k == "--seed" && num) a->seed = static_cast<unsigned>(d);
-    else if (k == "--duration" && num && d > 0) a->duration = d;
-    else if (k == "--deadline" && num && d > 0) a->deadline = d;
-    else if (k == "--tolerance" && num && d > 0) a->tolerance = d;
-    else if (k == "--dt" && num && d > 0) a->dt = d;
-    else if (k == "--out") a->out = v;
-    else return false;
+    if (k == "--n" && num)
+      a->n = static_cast<int>(d);
+    else if (k == "--horizon" && num)
+      a->horizon = static_cast<int>(d);
+    else if (k == "--radius" && num && d > 0)
+      a->radius = d;
+    else if (k == "--path")
+      a->path = v;
+    else if (k == "--speed" && num)
+      a->speed = d;
+    else if (k == "--v-max" && num && d > 0)
+      a->v_max = d;
+    else if (k == "--omega-max" && num && d > 0)
+      a->omega_max = d;
+    else if (k == "--min-distance" && num && d >= 0)
+      a->min_distance = d;
+    else if (k == "--seed" && num)
+      a->seed = static_cast<unsigned>(d);
+    else if (k == "--duration" && num && d > 0)
+      a->duration = d;
+    else if (k == "--deadline" && num && d > 0)
+      a->deadline = d;
+    else if (k == "--tolerance" && num && d > 0)
+      a->tolerance = d;
+    else if (k == "--dt" && num && d > 0)
+      a->dt = d;
+    else if (k == "--out")
+      a->out = v;
+    else
+      return false;
   }
   return a->path == "static" || a->path == "line" || a->path == "circle";
 }

@@ -53,8 +53,7 @@ std::vector<double> vec_of(const nlohmann::json& lev, const char* key, const std
   return out;
 }
 
-std::vector<std::vector<double>> mat_of(const nlohmann::json& lev, const char* key,
-                                        const std::string& where) {
+std::vector<std::vector<double>> mat_of(const nlohmann::json& lev, const char* key, const std::string& where) {
   const nlohmann::json& v = lev.at(key);
   if (!v.is_array()) throw HqpInputError(where + key + ": expected an array of rows");
   std::vector<std::vector<double>> out;
@@ -67,9 +66,7 @@ std::vector<std::vector<double>> mat_of(const nlohmann::json& lev, const char* k
   return out;
 }
 
-double clamp_bound(double v) {
-  return std::max(-hqp::kInfinity, std::min(hqp::kInfinity, v));
-}
+double clamp_bound(double v) { return std::max(-hqp::kInfinity, std::min(hqp::kInfinity, v)); }
 
 }  // namespace
 
@@ -80,11 +77,9 @@ void load_hqp(const nlohmann::json& doc, HostHqpStack& stack) {
   int nx = -1;
   if (doc.contains("nx")) {
     const nlohmann::json& v = doc.at("nx");
-    if (!v.is_number_integer() || v.get<long long>() < 1)
-      throw HqpInputError("nx: expected a positive integer");
+    if (!v.is_number_integer() || v.get<long long>() < 1) throw HqpInputError("nx: expected a positive integer");
     if (v.get<long long>() > kNx)
-      throw HqpInputError("nx: " + std::to_string(v.get<long long>()) + " above capacity " +
-                          std::to_string(kNx));
+      throw HqpInputError("nx: " + std::to_string(v.get<long long>()) + " above capacity " + std::to_string(kNx));
     nx = static_cast<int>(v.get<long long>());
   }
   // first pass: parse everything (so nx can be implied by any row)
@@ -121,20 +116,22 @@ void load_hqp(const nlohmann::json& doc, HostHqpStack& stack) {
     const std::string where = "levels[" + std::to_string(p) + "].";
     const size_t me = P.A.size(), mi = P.C.size();
     for (const auto& r : P.A)
-      if (static_cast<int>(r.size()) != nx) throw HqpInputError(where + "A: expected " + std::to_string(nx) + " columns");
+      if (static_cast<int>(r.size()) != nx)
+        throw HqpInputError(where + "A: expected " + std::to_string(nx) + " columns");
     for (const auto& r : P.C)
-      if (static_cast<int>(r.size()) != nx) throw HqpInputError(where + "C: expected " + std::to_string(nx) + " columns");
+      if (static_cast<int>(r.size()) != nx)
+        throw HqpInputError(where + "C: expected " + std::to_string(nx) + " columns");
     if (P.has_b && P.b.size() != me) throw HqpInputError(where + "b: expected " + std::to_string(me) + " entries");
     if (P.has_d && P.d.size() != mi) throw HqpInputError(where + "d: expected " + std::to_string(mi) + " entries");
     if (P.has_dl && P.dl.size() != mi) throw HqpInputError(where + "dl: expected " + std::to_string(mi) + " entries");
     if (P.has_w && P.w.size() != me && P.w.size() != me + mi)
-      throw HqpInputError(where + "weights: expected " + std::to_string(me) + " or " +
-                          std::to_string(me + mi) + " entries");
+      throw HqpInputError(where + "weights: expected " + std::to_string(me) + " or " + std::to_string(me + mi) +
+                          " entries");
     total_eq += static_cast<int>(me);
     total_in += static_cast<int>(mi);
     if (total_eq > kMe || total_in > kMi)
-      throw HqpInputError("too many rows: capacity " + std::to_string(kMe) + " equality and " +
-                          std::to_string(kMi) + " inequality rows");
+      throw HqpInputError("too many rows: capacity " + std::to_string(kMe) + " equality and " + std::to_string(kMi) +
+                          " inequality rows");
     stack.add_level();
     for (size_t i = 0; i < me; ++i) {
       for (double v : P.A[i])

@@ -24,9 +24,9 @@ struct HqpInputError : std::runtime_error {
 };
 
 struct ToolOptions {
-  std::string path;        ///< the FILE.json argument (or the --sequence file)
-  int repeat = 0;          ///< --repeat N (0: not given)
-  bool sequence = false;   ///< true when called per line of --sequence FILE.jsonl
+  std::string path;                   ///< the FILE.json argument (or the --sequence file)
+  int repeat = 0;                     ///< --repeat N (0: not given)
+  bool sequence = false;              ///< true when called per line of --sequence FILE.jsonl
   std::string mode = "hierarchical";  ///< --mode hierarchical|weighted|nullspace (HQP files)
 };
 

@@ -38,9 +38,9 @@ __attribute__((weak)) int run_hqp_file(const nlohmann::json& /*doc*/, const Tool
 
 namespace {
 
-using hqpctl::tools::ToolOptions;
 using hqpctl::tools::InputError;
 using hqpctl::tools::QpLoaded;
+using hqpctl::tools::ToolOptions;
 using HostSolver = hqpctl::qp::Solver<double, hqpctl::tools::kQpMaxN, hqpctl::tools::kQpMaxM>;
 
 // Large: static storage, never the stack.
@@ -139,8 +139,8 @@ int run_sequence(const ToolOptions& opts) {
       }
       const QpLoaded L = hqpctl::tools::load_qp(doc, g_problem);
       if (n0 >= 0 && (L.n != n0 || L.m != m0)) {
-        throw InputError("sizes differ from the first line (n=" + std::to_string(n0) +
-                         ", m=" + std::to_string(m0) + ")");
+        throw InputError("sizes differ from the first line (n=" + std::to_string(n0) + ", m=" + std::to_string(m0) +
+                         ")");
       }
       n0 = L.n;
       m0 = L.m;
@@ -166,8 +166,9 @@ int run_sequence(const ToolOptions& opts) {
 }
 
 void usage() {
-  std::fprintf(stderr, "usage: hqp_solve FILE.json [--repeat N] [--mode hierarchical|weighted|nullspace] | "
-                       "hqp_solve --sequence FILE.jsonl\n");
+  std::fprintf(stderr,
+               "usage: hqp_solve FILE.json [--repeat N] [--mode hierarchical|weighted|nullspace] | "
+               "hqp_solve --sequence FILE.jsonl\n");
 }
 
 }  // namespace

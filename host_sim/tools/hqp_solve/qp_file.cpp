@@ -60,9 +60,12 @@ QpLoaded load_qp(const nlohmann::json& doc, HostQpProblem& out) {
   if (doc.contains("u")) u = vec(doc, "u");
   if (doc.contains("r")) L.r = number(doc.at("r"), "r");
   int n = -1;
-  if (has_q) n = static_cast<int>(q.size());
-  else if (has_P) n = static_cast<int>(P.size());
-  else if (has_A && !A.empty()) n = static_cast<int>(A[0].size());
+  if (has_q)
+    n = static_cast<int>(q.size());
+  else if (has_P)
+    n = static_cast<int>(P.size());
+  else if (has_A && !A.empty())
+    n = static_cast<int>(A[0].size());
   if (n <= 0) throw InputError("cannot determine a positive number of variables (q, P or A)");
   const int m = has_A ? static_cast<int>(A.size()) : 0;
   if (!has_q) q.assign(static_cast<size_t>(n), 0.0);
@@ -78,8 +81,8 @@ QpLoaded load_qp(const nlohmann::json& doc, HostQpProblem& out) {
   if (static_cast<int>(l.size()) != m) throw InputError("l: expected " + std::to_string(m) + " entries");
   if (static_cast<int>(u.size()) != m) throw InputError("u: expected " + std::to_string(m) + " entries");
   if (n > kQpMaxN || m > kQpMaxM) {
-    throw InputError("problem too large: n=" + std::to_string(n) + ", m=" + std::to_string(m) +
-                     " (capacity " + std::to_string(kQpMaxN) + " x " + std::to_string(kQpMaxM) + ")");
+    throw InputError("problem too large: n=" + std::to_string(n) + ", m=" + std::to_string(m) + " (capacity " +
+                     std::to_string(kQpMaxN) + " x " + std::to_string(kQpMaxM) + ")");
   }
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(q[static_cast<size_t>(i)])) throw InputError("q: non-finite value");

@@ -70,7 +70,6 @@ struct MjcfDescription {
 MjcfDescription describe_mjcf(const mjModel* m);
 
 /// The generated header for `d` (struct `struct_name`, comment naming `display` as source).
-std::string description_header(const MjcfDescription& d, const std::string& struct_name,
-                               const std::string& display);
+std::string description_header(const MjcfDescription& d, const std::string& struct_name, const std::string& display);
 
 }  // namespace hqpctl::tools

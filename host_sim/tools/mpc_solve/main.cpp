@@ -85,8 +85,8 @@ int get_int(const json& doc, const char* key, int def, int lo, int hi) {
   if (!v.is_number_integer()) throw InputError(std::string("\"") + key + "\": expected an integer");
   const int k = v.get<int>();
   if (k < lo || k > hi)
-    throw InputError(std::string("\"") + key + "\": " + std::to_string(k) + " outside [" + std::to_string(lo) +
-                     ", " + std::to_string(hi) + "]");
+    throw InputError(std::string("\"") + key + "\": " + std::to_string(k) + " outside [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "]");
   return k;
 }
 
@@ -121,15 +121,18 @@ void load_model(const json& doc, const Dims& d, Mpc& m) {
         static_cast<int>(l.at("A").size()) != d.N || static_cast<int>(l.at("B").size()) != d.N)
       throw InputError("\"ltv\": expected A and B lists of N matrices");
     for (int k = 0; k < d.N; ++k) {
-      fill([&](int i, int j) -> double& { return m.A(k, i, j); }, mat(l.at("A")[static_cast<size_t>(k)], d.nx, d.nx, "ltv.A"), d.nx, d.nx);
-      fill([&](int i, int j) -> double& { return m.B(k, i, j); }, mat(l.at("B")[static_cast<size_t>(k)], d.nx, d.nu, "ltv.B"), d.nx, d.nu);
+      fill([&](int i, int j) -> double& { return m.A(k, i, j); },
+           mat(l.at("A")[static_cast<size_t>(k)], d.nx, d.nx, "ltv.A"), d.nx, d.nx);
+      fill([&](int i, int j) -> double& { return m.B(k, i, j); },
+           mat(l.at("B")[static_cast<size_t>(k)], d.nx, d.nu, "ltv.B"), d.nx, d.nu);
       if (l.contains("c")) {
         if (!l.at("c").is_array() || static_cast<int>(l.at("c").size()) != d.N)
           throw InputError("\"ltv.c\": expected N vectors");
         const std::vector<double> c = vec(json{{"c", l.at("c")[static_cast<size_t>(k)]}}, "c", d.nx, true);
         for (int i = 0; i < d.nx; ++i) m.c(k, i) = c[static_cast<size_t>(i)];
       }
-      if (doc.contains("C")) fill([&](int i, int j) -> double& { return m.C(k, i, j); }, mat(doc.at("C"), d.ny, d.nx, "C"), d.ny, d.nx);
+      if (doc.contains("C"))
+        fill([&](int i, int j) -> double& { return m.C(k, i, j); }, mat(doc.at("C"), d.ny, d.nx, "C"), d.ny, d.nx);
     }
   } else {
     if (!doc.contains("A") || !doc.contains("B")) throw InputError("missing \"A\" or \"B\" (or \"ltv\")");
@@ -139,7 +142,8 @@ void load_model(const json& doc, const Dims& d, Mpc& m) {
       const std::vector<double> c = vec(doc, "c", d.nx, true);
       for (int i = 0; i < d.nx; ++i) m.c(i) = c[static_cast<size_t>(i)];
     }
-    if (doc.contains("C")) fill([&](int i, int j) -> double& { return m.C(i, j); }, mat(doc.at("C"), d.ny, d.nx, "C"), d.ny, d.nx);
+    if (doc.contains("C"))
+      fill([&](int i, int j) -> double& { return m.C(i, j); }, mat(doc.at("C"), d.ny, d.nx, "C"), d.ny, d.nx);
   }
   if (!doc.contains("C") && d.ny != d.nx) throw InputError("\"C\" is required when ny != nx");
 }
@@ -153,7 +157,8 @@ void load_weights_and_bounds(const json& doc, const Dims& d, Mpc& m) {
   const char* pkey = doc.contains("P") ? "P" : "Pf";
   if (!doc.contains(pkey)) throw InputError("missing \"P\" (terminal weight)");
   fill([&](int i, int j) -> double& { return m.Pf(i, j); }, mat(doc.at(pkey), d.nx, d.nx, pkey), d.nx, d.nx);
-  if (doc.contains("S")) fill([&](int i, int j) -> double& { return m.S(i, j); }, mat(doc.at("S"), d.nu, d.nu, "S"), d.nu, d.nu);
+  if (doc.contains("S"))
+    fill([&](int i, int j) -> double& { return m.S(i, j); }, mat(doc.at("S"), d.nu, d.nu, "S"), d.nu, d.nu);
   if (!doc.contains("bounds")) return;
   const json& b = doc.at("bounds");
   if (!b.is_object()) throw InputError("\"bounds\": expected an object");
@@ -209,7 +214,8 @@ void load_references_and_options(const json& doc, const Dims& d, Mpc& m) {
   }
   if (doc.contains("soft_state_constraints")) o.soft_state_constraints = doc.at("soft_state_constraints").get<bool>();
   if (doc.contains("slack_weight")) o.slack_weight = num(doc.at("slack_weight"), "slack_weight");
-  if (doc.contains("slack_linear_weight")) o.slack_linear_weight = num(doc.at("slack_linear_weight"), "slack_linear_weight");
+  if (doc.contains("slack_linear_weight"))
+    o.slack_linear_weight = num(doc.at("slack_linear_weight"), "slack_linear_weight");
 }
 
 template <typename Mpc>

@@ -24,16 +24,26 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has = i + 1 < argc;
-    if (a == "--can" && has) iface = argv[++i];
-    else if (a == "--scenario" && has) scenario = argv[++i];
-    else if (a == "--model" && has) model = argv[++i];
-    else if (a == "--seed" && has) ro.seed = std::strtoull(argv[++i], nullptr, 10);
-    else if (a == "--noise-q" && has) ro.noise_q = std::atof(argv[++i]);
-    else if (a == "--noise-qd" && has) ro.noise_qd = std::atof(argv[++i]);
-    else if (a == "--reply-delay" && has) ro.reply_delay_cycles = static_cast<std::uint32_t>(std::atoi(argv[++i]));
-    else if (a == "--duration" && has) duration = std::atof(argv[++i]);
-    else if (a == "--timeout-ms" && has) timeout_ms = static_cast<unsigned>(std::atoi(argv[++i]));
-    else if (a == "--first-timeout-ms" && has) first_timeout_ms = static_cast<unsigned>(std::atoi(argv[++i]));
+    if (a == "--can" && has)
+      iface = argv[++i];
+    else if (a == "--scenario" && has)
+      scenario = argv[++i];
+    else if (a == "--model" && has)
+      model = argv[++i];
+    else if (a == "--seed" && has)
+      ro.seed = std::strtoull(argv[++i], nullptr, 10);
+    else if (a == "--noise-q" && has)
+      ro.noise_q = std::atof(argv[++i]);
+    else if (a == "--noise-qd" && has)
+      ro.noise_qd = std::atof(argv[++i]);
+    else if (a == "--reply-delay" && has)
+      ro.reply_delay_cycles = static_cast<std::uint32_t>(std::atoi(argv[++i]));
+    else if (a == "--duration" && has)
+      duration = std::atof(argv[++i]);
+    else if (a == "--timeout-ms" && has)
+      timeout_ms = static_cast<unsigned>(std::atoi(argv[++i]));
+    else if (a == "--first-timeout-ms" && has)
+      first_timeout_ms = static_cast<unsigned>(std::atoi(argv[++i]));
     else {
       std::fprintf(stderr,
                    "usage: sim_drives --can IFACE [--scenario NAME] [--duration S] [--seed N] [--noise-q RAD]\n"

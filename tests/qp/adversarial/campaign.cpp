@@ -27,9 +27,7 @@ struct Shared {
   CampaignResult result;
 };
 
-bool failing(Verdict v, bool inaccurate) {
-  return v != Verdict::kAgree && (inaccurate || v != Verdict::kInaccurate);
-}
+bool failing(Verdict v, bool inaccurate) { return v != Verdict::kAgree && (inaccurate || v != Verdict::kInaccurate); }
 
 std::string base_name(const Case& c, Verdict v) {
   return std::string(family_name(c.family)) + "_" + verdict_name(v) + "_" + std::to_string(c.index);
@@ -128,10 +126,9 @@ std::string smallest_report(const CampaignResult& r) {
   for (const auto& [key, f] : r.smallest) {
     const long count = r.tally.family.count(key.first) ? r.tally.family.at(key.first)[key.second] : 0;
     s += std::string(family_name(static_cast<Family>(key.first))) + " " +
-         verdict_name(static_cast<Verdict>(key.second)) + ": " + std::to_string(count) +
-         " (smallest: index " + std::to_string(f.index) + ", n " + std::to_string(f.n) + ", m " +
-         std::to_string(f.m) + ", " + f.variant + (f.path.empty() ? "" : ", " + f.path) + ")\n    " +
-         f.detail + "\n";
+         verdict_name(static_cast<Verdict>(key.second)) + ": " + std::to_string(count) + " (smallest: index " +
+         std::to_string(f.index) + ", n " + std::to_string(f.n) + ", m " + std::to_string(f.m) + ", " + f.variant +
+         (f.path.empty() ? "" : ", " + f.path) + ")\n    " + f.detail + "\n";
   }
   return s;
 }

@@ -14,12 +14,12 @@ namespace hqpctl::qp_adv {
 
 struct CampaignOptions {
   std::uint64_t seed = 1;
-  long cases_per_family = 1000;   ///< family 9: solves (kWarmSteps per sequence)
-  long first_index = 0;           ///< index of the first case of every family
-  std::vector<Family> families;   ///< empty: all nine
+  long cases_per_family = 1000;  ///< family 9: solves (kWarmSteps per sequence)
+  long first_index = 0;          ///< index of the first case of every family
+  std::vector<Family> families;  ///< empty: all nine
   int threads = 1;
-  std::string dump_dir;           ///< empty: no dumps
-  int max_dumps_per_kind = 10;    ///< per (family, verdict), besides the smallest
+  std::string dump_dir;         ///< empty: no dumps
+  int max_dumps_per_kind = 10;  ///< per (family, verdict), besides the smallest
   bool dump_inaccurate = true;
 };
 

@@ -40,18 +40,18 @@ enum class Truth : int {
   kNonconvex = 3,   ///< the reduced Hessian on the equalities' null space has a clearly
                     ///< negative eigenvalue (direction known)
   kInvalidInput = 4,
-  kUnknown = 5,     ///< feasibility unknown to the generator: the feasibility oracle decides
+  kUnknown = 5,  ///< feasibility unknown to the generator: the feasibility oracle decides
 };
 const char* truth_name(Truth t);
 
 /// Garbage warm-start action taken before a solve (family 9). Only legal API sequences.
 enum class WarmAction : int {
   kNone = 0,
-  kSetWorkingSet = 1,      ///< set_working_set(random states, m)
-  kFromPointNaN = 2,       ///< set_working_set_from_point(view, NaN x, tol)
-  kFromPointHuge = 3,      ///< ... x = +-1e300
-  kFromPointRandom = 4,    ///< ... a random x, tol up to 1e300 (every row "near" a bound)
-  kReset = 5,              ///< reset(): the next solve is cold
+  kSetWorkingSet = 1,    ///< set_working_set(random states, m)
+  kFromPointNaN = 2,     ///< set_working_set_from_point(view, NaN x, tol)
+  kFromPointHuge = 3,    ///< ... x = +-1e300
+  kFromPointRandom = 4,  ///< ... a random x, tol up to 1e300 (every row "near" a bound)
+  kReset = 5,            ///< reset(): the next solve is cold
 };
 
 struct Case {
@@ -73,18 +73,18 @@ struct Case {
   // Invalid-input cases: what the solver is given may differ from the data's sizes.
   struct View {
     static constexpr int kData = -1000000;  ///< use Case::n, Case::m
-    int n = kData, m = kData;  ///< sizes given to the solver (zero / negative on purpose)
+    int n = kData, m = kData;               ///< sizes given to the solver (zero / negative on purpose)
     bool null_P = false, null_q = false, null_A = false, null_l = false, null_u = false;
     bool over_capacity = false;  ///< sizes exceed the (small) solver's capacity on purpose
   } view;
 
   // Warm-start sequences (family 9): step within the sequence and how it is solved.
-  int step = -1;                  ///< -1: not part of a sequence
-  bool matrices_changed = true;   ///< P or A differ from the previous step (kChanged needed)
-  bool pass_unchanged = false;    ///< solve with Matrices::kUnchanged (only if !matrices_changed)
+  int step = -1;                 ///< -1: not part of a sequence
+  bool matrices_changed = true;  ///< P or A differ from the previous step (kChanged needed)
+  bool pass_unchanged = false;   ///< solve with Matrices::kUnchanged (only if !matrices_changed)
   WarmAction action = WarmAction::kNone;
-  std::vector<std::uint8_t> ws;   ///< m states (0..3 as qp::ActiveState) for kSetWorkingSet
-  std::vector<double> ws_x;       ///< n entries for kFromPoint*
+  std::vector<std::uint8_t> ws;  ///< m states (0..3 as qp::ActiveState) for kSetWorkingSet
+  std::vector<double> ws_x;      ///< n entries for kFromPoint*
   double ws_tol = 0.0;
 };
 

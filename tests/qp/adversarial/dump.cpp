@@ -56,12 +56,18 @@ std::string quoted(const std::string& t) {
 
 const char* expected_status(Truth t) {
   switch (t) {
-    case Truth::kOptimal: return "optimal";
-    case Truth::kInfeasible: return "infeasible";
-    case Truth::kUnbounded: return "unbounded";
-    case Truth::kNonconvex: return "nonconvex";
-    case Truth::kInvalidInput: return "invalid_input";
-    case Truth::kUnknown: return "unknown";
+    case Truth::kOptimal:
+      return "optimal";
+    case Truth::kInfeasible:
+      return "infeasible";
+    case Truth::kUnbounded:
+      return "unbounded";
+    case Truth::kNonconvex:
+      return "nonconvex";
+    case Truth::kInvalidInput:
+      return "invalid_input";
+    case Truth::kUnknown:
+      return "unknown";
   }
   return "unknown";
 }
@@ -85,14 +91,15 @@ void expected(std::string& s, const Case& c, const Outcome& o, std::uint64_t cam
   if (c.view.n != Case::View::kData || c.view.m != Case::View::kData || c.view.null_P || c.view.null_q ||
       c.view.null_A || c.view.null_l || c.view.null_u || c.view.over_capacity) {
     s += ",\"view\":{\"n\":" + std::to_string(c.view.n == Case::View::kData ? c.n : c.view.n) +
-         ",\"m\":" + std::to_string(c.view.m == Case::View::kData ? c.m : c.view.m) +
-         ",\"null\":" + quoted(std::string(c.view.null_P ? "P" : "") + (c.view.null_q ? "q" : "") +
-                               (c.view.null_A ? "A" : "") + (c.view.null_l ? "l" : "") + (c.view.null_u ? "u" : "")) +
+         ",\"m\":" + std::to_string(c.view.m == Case::View::kData ? c.m : c.view.m) + ",\"null\":" +
+         quoted(std::string(c.view.null_P ? "P" : "") + (c.view.null_q ? "q" : "") + (c.view.null_A ? "A" : "") +
+                (c.view.null_l ? "l" : "") + (c.view.null_u ? "u" : "")) +
          ",\"over_capacity\":" + (c.view.over_capacity ? "true" : "false") + "}";
   }
   if (c.step >= 0) {
-    s += ",\"warm\":{\"step\":" + std::to_string(c.step) + ",\"matrices_changed\":" +
-         (c.matrices_changed ? "true" : "false") + ",\"pass_unchanged\":" + (c.pass_unchanged ? "true" : "false") +
+    s += ",\"warm\":{\"step\":" + std::to_string(c.step) +
+         ",\"matrices_changed\":" + (c.matrices_changed ? "true" : "false") +
+         ",\"pass_unchanged\":" + (c.pass_unchanged ? "true" : "false") +
          ",\"action\":" + std::to_string(static_cast<int>(c.action)) + "}";
   }
   field(s, "x_star", c.xstar);

@@ -20,14 +20,14 @@ namespace {
 enum class Side { kUpper, kLower, kEquality };
 
 struct Tableau {
-  int rows = 0, cols = 0;           // cols excludes the right-hand side
-  std::vector<LD> t;                // rows x (cols + 1), row-major
-  std::vector<LD> cost, reduced;    // cols
-  std::vector<int> basis;           // rows
-  std::vector<int> con_row;         // problem row of each tableau row
+  int rows = 0, cols = 0;         // cols excludes the right-hand side
+  std::vector<LD> t;              // rows x (cols + 1), row-major
+  std::vector<LD> cost, reduced;  // cols
+  std::vector<int> basis;         // rows
+  std::vector<int> con_row;       // problem row of each tableau row
   std::vector<Side> side;
-  std::vector<int> flip;            // +1 / -1
-  std::vector<int> start_col;       // the column basic at the start (unit after the flip)
+  std::vector<int> flip;       // +1 / -1
+  std::vector<int> start_col;  // the column basic at the start (unit after the flip)
   LD& at(int r, int c) { return t[static_cast<size_t>(r) * (cols + 1) + c]; }
 };
 

@@ -100,8 +100,8 @@ std::vector<RowPlan> plan_rows(int m, int meq, int n_active, Rng& rng, LD yscale
   return plan;
 }
 
-void set_gaps(std::vector<RowPlan>& plan, const std::vector<double>& A, int n,
-              const std::vector<double>& xstar, LD xs, Rng& rng, double glo, double ghi) {
+void set_gaps(std::vector<RowPlan>& plan, const std::vector<double>& A, int n, const std::vector<double>& xstar, LD xs,
+              Rng& rng, double glo, double ghi) {
   for (size_t i = 0; i < plan.size(); ++i) {
     LD s = 0;
     for (int j = 0; j < n; ++j) s += labs(A[i * n + j]) * (labs(xstar[j]) + xs);
@@ -123,7 +123,9 @@ void build_from_kkt(Case& c, const std::vector<RowPlan>& plan, const std::vector
     const bool lo = r.kind == Kind::kBoth || r.kind == Kind::kLowerOnly;
     const bool hi = r.kind == Kind::kBoth || r.kind == Kind::kUpperOnly;
     switch (r.role) {
-      case Role::kEquality: c.l[i] = c.u[i] = static_cast<double>(s); break;
+      case Role::kEquality:
+        c.l[i] = c.u[i] = static_cast<double>(s);
+        break;
       case Role::kUpper:
         c.u[i] = static_cast<double>(s);
         if (lo) c.l[i] = static_cast<double>(s - r.gap);
@@ -152,8 +154,7 @@ void build_from_kkt(Case& c, const std::vector<RowPlan>& plan, const std::vector
   c.truth = Truth::kOptimal;
 }
 
-void project_support(std::vector<double>& A, int n, const std::vector<int>& support,
-                     const std::vector<LD>& y) {
+void project_support(std::vector<double>& A, int n, const std::vector<int>& support, const std::vector<LD>& y) {
   LD yy = 0;
   for (int i : support) yy += y[i] * y[i];
   std::vector<LD> w(static_cast<size_t>(n), 0);
@@ -168,8 +169,7 @@ void project_support(std::vector<double>& A, int n, const std::vector<int>& supp
   }
 }
 
-void build_farkas(Case& c, const std::vector<int>& support, const std::vector<double>& x0,
-                  LD eps, Rng& rng) {
+void build_farkas(Case& c, const std::vector<int>& support, const std::vector<double>& x0, LD eps, Rng& rng) {
   const int n = c.n, m = c.m;
   std::vector<LD> y(static_cast<size_t>(m), 0);
   for (int i : support) y[i] = rng.sign() * rng.log_uniform(-1, 1);
@@ -222,7 +222,8 @@ bool rescale(Case& c, const std::vector<LD>& D, const std::vector<LD>& S) {
   auto normal_or_zero = [](LD v) { return v == 0 || (labs(v) >= DBL_MIN && labs(v) <= DBL_MAX / 16); };
   for (int i = 0; i < m; ++i) {
     for (double b : {c.l[i], c.u[i]}) {
-      if (std::isfinite(b) && labs(b) < kInf && (labs(S[i] * b) >= kInf / 10 || !normal_or_zero(S[i] * b))) return false;
+      if (std::isfinite(b) && labs(b) < kInf && (labs(S[i] * b) >= kInf / 10 || !normal_or_zero(S[i] * b)))
+        return false;
     }
     for (int j = 0; j < n; ++j) {
       if (!normal_or_zero(S[i] * c.A[static_cast<size_t>(i) * n + j] * D[j])) return false;
@@ -272,7 +273,8 @@ void permute_rows(Case& c, Rng& rng) {
     if (v.empty()) return;
     std::vector<double> w(v.size());
     for (int i = 0; i < m; ++i) {
-      for (int j = 0; j < width; ++j) w[static_cast<size_t>(i) * width + j] = v[static_cast<size_t>(perm[i]) * width + j];
+      for (int j = 0; j < width; ++j)
+        w[static_cast<size_t>(i) * width + j] = v[static_cast<size_t>(perm[i]) * width + j];
     }
     v.swap(w);
   };

@@ -43,28 +43,26 @@ enum class Kind { kBoth, kLowerOnly, kUpperOnly, kFree };
 struct RowPlan {
   Role role = Role::kInactive;
   Kind kind = Kind::kBoth;
-  LD y = 0;       ///< multiplier (sign follows the role: >= 0 upper, <= 0 lower)
-  LD gap = 1;     ///< distance of the inactive bounds (and of the far bound of an active row)
+  LD y = 0;    ///< multiplier (sign follows the role: >= 0 upper, <= 0 lower)
+  LD gap = 1;  ///< distance of the inactive bounds (and of the far bound of an active row)
 };
 
 /// Random plan: the first meq rows equalities, n_active of the others active (random side,
 /// a fraction weak_frac of them with y = 0), the rest inactive with random bound kinds.
 /// Multipliers log-uniform in [1e-2, 10] * yscale.
-std::vector<RowPlan> plan_rows(int m, int meq, int n_active, Rng& rng, LD yscale = 1,
-                               double weak_frac = 0.1);
+std::vector<RowPlan> plan_rows(int m, int meq, int n_active, Rng& rng, LD yscale = 1, double weak_frac = 0.1);
 
 /// Gaps of the plan: gap_i = factor_i * (sum_j |a_ij| (|x*_j| + xs)), factor log-uniform in
 /// [10^glo, 10^ghi].
-void set_gaps(std::vector<RowPlan>& plan, const std::vector<double>& A, int n,
-              const std::vector<double>& xstar, LD xs, Rng& rng, double glo = -2, double ghi = 0);
+void set_gaps(std::vector<RowPlan>& plan, const std::vector<double>& A, int n, const std::vector<double>& xstar, LD xs,
+              Rng& rng, double glo = -2, double ghi = 0);
 
 /// KKT construction: with c.P, c.A, c.n, c.m set, sets l, u from s = A x*, q = -P x* - A'y*,
 /// c.xstar, c.ystar, c.x0 = x*, truth kOptimal.
 void build_from_kkt(Case& c, const std::vector<RowPlan>& plan, const std::vector<double>& xstar);
 
 /// Projects the rows of `support` so that sum_{i in support} y_i a_i = 0 (long double).
-void project_support(std::vector<double>& A, int n, const std::vector<int>& support,
-                     const std::vector<LD>& y);
+void project_support(std::vector<double>& A, int n, const std::vector<int>& support, const std::vector<LD>& y);
 
 /// Infeasible by construction (Farkas): picks a support S (k rows, k >= 2) among rows whose
 /// plan is set, makes sum_{i in S} y_i a_i = 0 by projecting the rows of S, and sets the
@@ -73,8 +71,7 @@ void project_support(std::vector<double>& A, int n, const std::vector<int>& supp
 /// slack |eps| relative). Rows outside S get bounds containing s. Sets c.farkas (eps > 0)
 /// or c.x0 (eps < 0), q = random, truth kInfeasible or kOptimal (the caller's P must make
 /// the problem bounded). `support` lists the rows of S.
-void build_farkas(Case& c, const std::vector<int>& support, const std::vector<double>& x0,
-                  LD eps, Rng& rng);
+void build_farkas(Case& c, const std::vector<int>& support, const std::vector<double>& x0, LD eps, Rng& rng);
 
 /// Appends the n rows e_j' (box rows x_j in [l_j, u_j], planned like any other row) to A.
 void append_identity_rows(std::vector<double>& A, int n, int* m);

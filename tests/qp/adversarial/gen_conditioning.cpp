@@ -21,14 +21,14 @@ std::vector<LD> ill_spectrum(int n, LD lmax, LD ratio, Rng& rng) {
   std::vector<LD> l(static_cast<size_t>(n));
   for (auto& v : l) v = lmax * static_cast<LD>(rng.uniform(0.1, 1.0));
   const int tiny = rng.integer(1, n < 3 ? n : 3);
-  for (int k = 0; k < tiny; ++k) l[static_cast<size_t>(n - 1 - k)] = lmax * ratio * static_cast<LD>(rng.uniform(1.0, 10.0));
+  for (int k = 0; k < tiny; ++k)
+    l[static_cast<size_t>(n - 1 - k)] = lmax * ratio * static_cast<LD>(rng.uniform(1.0, 10.0));
   return l;
 }
 
 /// Generic KKT-built problem on given P: m rows (Gaussian, a few exact duplicates), meq
 /// equalities, nact active rows, x* = xstar.
-void kkt_problem(Case& c, int m, int meq, int nact, const std::vector<double>& xstar, Rng& rng,
-                 bool duplicates) {
+void kkt_problem(Case& c, int m, int meq, int nact, const std::vector<double>& xstar, Rng& rng, bool duplicates) {
   c.m = m;
   c.A = gaussian_matrix(m, c.n, rng);
   if (duplicates) {

@@ -73,7 +73,8 @@ void klee_minty_eps(Case& c, int n, double eps) {
     c.ystar[0] = 1.0;  // x_0 <= 1 active (row 0 upper)
   } else {
     c.ystar[2 * (n - 1)] = 1.0;
-    for (int j = 1; j <= n - 2; ++j) c.ystar[2 * j - 1] = -static_cast<double>(std::pow(static_cast<LD>(eps), n - 1 - j));
+    for (int j = 1; j <= n - 2; ++j)
+      c.ystar[2 * j - 1] = -static_cast<double>(std::pow(static_cast<LD>(eps), n - 1 - j));
     c.ystar[0] = -static_cast<double>(std::pow(static_cast<LD>(eps), n - 1));
   }
   c.xstar.assign(static_cast<size_t>(n), 0.0);
@@ -92,8 +93,7 @@ void beale(Case& c) {
   c.m = 7;
   c.P.assign(16, 0.0);
   c.q = {-0.75, 20.0, -0.5, 6.0};
-  c.A = {0.25, -8, -1, 9,  0.5, -12, -0.5, 3,  0, 0, 1, 0,
-         1, 0, 0, 0,  0, 1, 0, 0,  0, 0, 1, 0,  0, 0, 0, 1};
+  c.A = {0.25, -8, -1, 9, 0.5, -12, -0.5, 3, 0, 0, 1, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
   c.l = {-kInf, -kInf, -kInf, 0, 0, 0, 0};
   c.u = {0, 0, 1, kInf, kInf, kInf, kInf};
   c.xstar = {1, 0, 1, 0};
@@ -131,7 +131,8 @@ void degenerate_vertex(Case& c, Rng& rng, bool qp) {
   const int nonzero = rng.integer(1, n);
   for (int i = 0; i < c.m; ++i) {
     RowPlan& p = plan[i];
-    p.kind = i < k + extra ? (rng.chance(0.5) ? Kind::kBoth : (rng.chance(0.5) ? Kind::kLowerOnly : Kind::kUpperOnly)) : Kind::kBoth;
+    p.kind = i < k + extra ? (rng.chance(0.5) ? Kind::kBoth : (rng.chance(0.5) ? Kind::kLowerOnly : Kind::kUpperOnly))
+                           : Kind::kBoth;
     if (i < k) {
       const bool upper = p.kind == Kind::kUpperOnly || (p.kind == Kind::kBoth && rng.chance(0.5));
       p.role = upper ? Role::kUpper : Role::kLower;

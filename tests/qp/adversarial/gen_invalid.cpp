@@ -11,11 +11,17 @@
 namespace hqpctl::qp_adv {
 namespace {
 
-constexpr const char* kVariants[] = {
-    "nan_P", "inf_P", "nan_q", "inf_q", "nan_A", "inf_A", "nan_l", "nan_u",
-    "l_gt_u", "l_gt_u_ulp", "l_pinf_u_minf", "n_zero", "n_negative", "m_negative",
-    "n_over_capacity", "m_over_capacity", "null_P", "null_q", "null_A", "null_l", "null_u",
-    "ieee_inf_bounds_valid"};
+constexpr const char* kVariants[] = {"nan_P",           "inf_P",
+                                     "nan_q",           "inf_q",
+                                     "nan_A",           "inf_A",
+                                     "nan_l",           "nan_u",
+                                     "l_gt_u",          "l_gt_u_ulp",
+                                     "l_pinf_u_minf",   "n_zero",
+                                     "n_negative",      "m_negative",
+                                     "n_over_capacity", "m_over_capacity",
+                                     "null_P",          "null_q",
+                                     "null_A",          "null_l",
+                                     "null_u",          "ieee_inf_bounds_valid"};
 constexpr int kVariantCount = static_cast<int>(sizeof(kVariants) / sizeof(kVariants[0]));
 
 /// Small capacities of the campaign's solver (judge.h): the over-capacity sizes exceed them.

@@ -47,7 +47,7 @@ void gen_nonconvex(Case& c, Rng& rng) {
   c.n = n;
   const bool with_eq = r < 0.75;
   const int k = with_eq ? rng.integer(1, n - 1) : 0;  // equalities
-  const int nz = n - k;                                // null-space dimension
+  const int nz = n - k;                               // null-space dimension
   const bool convex = r < 0.45;
   const bool zero_b22 = convex && r >= 0.35;
   c.variant = convex ? (zero_b22 ? "indefinite_lp_on_eq" : "indefinite_convex_on_eq")

@@ -33,8 +33,8 @@ void base_case(Case& c, Rng& rng, int kind) {
     c.P = random_definite(n, rng.log_uniform(-1, 1), rng.log_uniform(1, 3), rng);
   }
   const std::vector<double> xstar = random_point(n, 1.0, rng);
-  std::vector<RowPlan> plan = plan_rows(c.m, rng.integer(0, std::min(n - 1, c.m / 4)),
-                                        kind == 1 ? n : rng.integer(0, n), rng);
+  std::vector<RowPlan> plan =
+      plan_rows(c.m, rng.integer(0, std::min(n - 1, c.m / 4)), kind == 1 ? n : rng.integer(0, n), rng);
   if (kind == 1) {
     for (int i = c.m - n; i < c.m; ++i) plan[i].kind = Kind::kBoth;
   }

@@ -18,9 +18,12 @@ void fix_row(double* a, int n, const std::vector<LD>& v, const RowPlan& p) {
   LD t = 0;
   for (int j = 0; j < n; ++j) t += static_cast<LD>(a[j]) * v[j];
   LD f = 0;
-  if (p.role == Role::kEquality || p.kind == Kind::kBoth) f = t;
-  else if (p.kind == Kind::kUpperOnly && t > 0) f = 2 * t;
-  else if (p.kind == Kind::kLowerOnly && t < 0) f = 2 * t;
+  if (p.role == Role::kEquality || p.kind == Kind::kBoth)
+    f = t;
+  else if (p.kind == Kind::kUpperOnly && t > 0)
+    f = 2 * t;
+  else if (p.kind == Kind::kLowerOnly && t < 0)
+    f = 2 * t;
   for (int j = 0; j < n; ++j) a[j] = static_cast<double>(a[j] - f * v[j]);
 }
 

@@ -13,10 +13,18 @@ using SmallSolver = qp::Solver<double, kSmallN, kSmallM>;
 using LargeSolver = qp::Solver<double, kLargeN, kLargeM>;
 
 const char* verdict_name(Verdict v) {
-  static const char* const names[kVerdictCount] = {
-      "agree", "wrong-optimal", "false-infeasible", "false-unbounded", "false-nonconvex",
-      "missing-certificate", "invalid-certificate", "crash-or-NaN", "over-iteration-bound",
-      "inaccurate", "other", "no-truth"};
+  static const char* const names[kVerdictCount] = {"agree",
+                                                   "wrong-optimal",
+                                                   "false-infeasible",
+                                                   "false-unbounded",
+                                                   "false-nonconvex",
+                                                   "missing-certificate",
+                                                   "invalid-certificate",
+                                                   "crash-or-NaN",
+                                                   "over-iteration-bound",
+                                                   "inaccurate",
+                                                   "other",
+                                                   "no-truth"};
   const int i = static_cast<int>(v);
   return i >= 0 && i < kVerdictCount ? names[i] : "?";
 }
@@ -31,7 +39,8 @@ Truth resolve_truth(const Case& c, const ProblemRef& p, const Equilibration& eq,
     return v <= tol.feasible_point;
   };
   switch (c.truth) {
-    case Truth::kInvalidInput: return Truth::kInvalidInput;
+    case Truth::kInvalidInput:
+      return Truth::kInvalidInput;
     case Truth::kOptimal:
       if (!c.xstar.empty()) {
         const KktMeasures k = kkt_measures(p, eq, c.xstar.data(), c.ystar.data());
@@ -111,9 +120,8 @@ std::string fixed2(double v) {
 }
 
 std::string kkt_text(const KktMeasures& k) {
-  return "stat " + sci(static_cast<double>(k.stationarity)) + " primal " +
-         sci(static_cast<double>(k.primal)) + " dual " + sci(static_cast<double>(k.dual)) +
-         " compl " + sci(static_cast<double>(k.complementarity));
+  return "stat " + sci(static_cast<double>(k.stationarity)) + " primal " + sci(static_cast<double>(k.primal)) +
+         " dual " + sci(static_cast<double>(k.dual)) + " compl " + sci(static_cast<double>(k.complementarity));
 }
 
 struct Verdictor {
@@ -133,8 +141,8 @@ struct Verdictor {
     o.has_kkt = true;
     const char* f = kkt_failure(o.kkt, tol);
     if (f) {
-      set(Verdict::kWrongOptimal, std::string("KKT fails (") + f + "), truth " + truth_name(o.truth) + ": " +
-                                      kkt_text(o.kkt));
+      set(Verdict::kWrongOptimal,
+          std::string("KKT fails (") + f + "), truth " + truth_name(o.truth) + ": " + kkt_text(o.kkt));
     } else if (o.truth == Truth::kOptimal) {
       set(Verdict::kAgree, kkt_text(o.kkt));
     } else if (o.truth == Truth::kNonconvex) {
@@ -143,8 +151,8 @@ struct Verdictor {
       for (int i = 0; r.active && i < p.m; ++i) in_w[i] = r.active[i] != qp::ActiveState::kInactive;
       const LD ev = reduced_hessian_min_eigenvalue(p, in_w.data());
       if (ev >= -tol.certificate) {
-        set(Verdict::kAgree, "local minimizer (reduced Hessian on W: min eigenvalue " +
-                                 sci(static_cast<double>(ev)) + " relative): " + kkt_text(o.kkt));
+        set(Verdict::kAgree, "local minimizer (reduced Hessian on W: min eigenvalue " + sci(static_cast<double>(ev)) +
+                                 " relative): " + kkt_text(o.kkt));
       } else {
         set(Verdict::kOther, "optimal at a KKT point with negative curvature on its working set (" +
                                  sci(static_cast<double>(ev)) + " relative): " + kkt_text(o.kkt));
@@ -167,13 +175,13 @@ struct Verdictor {
     set(Verdict::kAgree, std::string(what) + " checked");
   }
   void infeasible_claim() {
-    if (o.truth != Truth::kInfeasible) return set(Verdict::kFalseInfeasible, std::string("truth ") + truth_name(o.truth));
+    if (o.truth != Truth::kInfeasible)
+      return set(Verdict::kFalseInfeasible, std::string("truth ") + truth_name(o.truth));
     certificate("farkas", r.farkas, check_farkas(p, eq, r.farkas, tol.certificate));
   }
   void unbounded_claim() {
-    const bool ok_truth = o.truth == Truth::kUnbounded ||
-                          (o.truth == Truth::kNonconvex && r.direction &&
-                           check_unbounded(p, eq, r.direction, tol.certificate).ok);
+    const bool ok_truth = o.truth == Truth::kUnbounded || (o.truth == Truth::kNonconvex && r.direction &&
+                                                           check_unbounded(p, eq, r.direction, tol.certificate).ok);
     if (!ok_truth) return set(Verdict::kFalseUnbounded, std::string("truth ") + truth_name(o.truth));
     certificate("direction", r.direction, check_unbounded(p, eq, r.direction, tol.certificate));
   }
@@ -193,16 +201,22 @@ struct Verdictor {
     if (st == qp::Status::kInvalidInput) return set(Verdict::kOther, "valid input rejected");
     if (st == qp::Status::kNumericalError) return set(Verdict::kCrashOrNaN, "numerical_error");
     if (r.iterations > iteration_bound(c.n, c.m) || r.prox_iterations > kProxIterationBound) {
-      return set(Verdict::kOverIterationBound, "iterations " + std::to_string(r.iterations) + ", prox " +
-                                                   std::to_string(r.prox_iterations));
+      return set(Verdict::kOverIterationBound,
+                 "iterations " + std::to_string(r.iterations) + ", prox " + std::to_string(r.prox_iterations));
     }
     switch (st) {
-      case qp::Status::kOptimal: return optimal_claim();
-      case qp::Status::kInfeasible: return infeasible_claim();
-      case qp::Status::kUnbounded: return unbounded_claim();
-      case qp::Status::kNonconvex: return nonconvex_claim();
-      case qp::Status::kInaccurate: return set(Verdict::kInaccurate, "");
-      default: return set(Verdict::kOther, qp::to_string(st));
+      case qp::Status::kOptimal:
+        return optimal_claim();
+      case qp::Status::kInfeasible:
+        return infeasible_claim();
+      case qp::Status::kUnbounded:
+        return unbounded_claim();
+      case qp::Status::kNonconvex:
+        return nonconvex_claim();
+      case qp::Status::kInaccurate:
+        return set(Verdict::kInaccurate, "");
+      default:
+        return set(Verdict::kOther, qp::to_string(st));
     }
   }
 };
@@ -242,7 +256,8 @@ Outcome judge(const Case& c, const qp::ResultView<double>& r, int n_cap, int m_c
 template <typename S>
 void apply_action(S& s, const Case& c, const qp::ProblemView<double>& v) {
   switch (c.action) {
-    case WarmAction::kNone: break;
+    case WarmAction::kNone:
+      break;
     case WarmAction::kSetWorkingSet: {
       std::vector<qp::ActiveState> ws(c.ws.size());
       for (size_t i = 0; i < ws.size(); ++i) ws[i] = static_cast<qp::ActiveState>(c.ws[i]);
@@ -251,8 +266,12 @@ void apply_action(S& s, const Case& c, const qp::ProblemView<double>& v) {
     }
     case WarmAction::kFromPointNaN:
     case WarmAction::kFromPointHuge:
-    case WarmAction::kFromPointRandom: s.set_working_set_from_point(v, c.ws_x.data(), c.ws_tol); break;
-    case WarmAction::kReset: s.reset(); break;
+    case WarmAction::kFromPointRandom:
+      s.set_working_set_from_point(v, c.ws_x.data(), c.ws_tol);
+      break;
+    case WarmAction::kReset:
+      s.reset();
+      break;
   }
 }
 

@@ -14,9 +14,7 @@ LD labs(LD v) { return v < 0 ? -v : v; }
 bool lfinite(LD v) { return std::isfinite(v); }
 LD inf_ld() { return std::numeric_limits<LD>::infinity(); }
 
-LD Pij(const ProblemRef& p, int i, int j) {
-  return p.P ? static_cast<LD>(p.P[static_cast<long>(i) * p.n + j]) : LD(0);
-}
+LD Pij(const ProblemRef& p, int i, int j) { return p.P ? static_cast<LD>(p.P[static_cast<long>(i) * p.n + j]) : LD(0); }
 LD Aij(const ProblemRef& p, int i, int j) { return p.A[static_cast<long>(i) * p.n + j]; }
 
 /// a / b with 0 / 0 = 0 and a / 0 = inf for a > 0.
@@ -76,8 +74,7 @@ void row_activity(const ProblemRef& p, int i, const double* x, LD* s, LD* t) {
   *t = b;
 }
 
-void stationarity(const ProblemRef& p, const Weights& w, LD Z, LD Y, const double* x,
-                  const double* y, KktMeasures* k) {
+void stationarity(const ProblemRef& p, const Weights& w, LD Z, LD Y, const double* x, const double* y, KktMeasures* k) {
   std::vector<LD> g(static_cast<size_t>(p.n)), S(static_cast<size_t>(p.n));
   for (int j = 0; j < p.n; ++j) {
     LD a = p.q[j], b = labs(static_cast<LD>(p.q[j]));
@@ -158,12 +155,11 @@ Tolerances tolerances(int n, int m) {
   t.dual = LD(1e-9) + gamma;             // sign errors, same relative level
   t.complementarity = LD(1e-9) + gamma;  // same relative level
   t.certificate = LD(1e-9) + gamma;
-  t.feasible_point = LD(1e-12);          // 1000x below primal_tol: unambiguous
+  t.feasible_point = LD(1e-12);  // 1000x below primal_tol: unambiguous
   return t;
 }
 
-KktMeasures kkt_measures(const ProblemRef& p, const Equilibration& eq, const double* x,
-                         const double* y) {
+KktMeasures kkt_measures(const ProblemRef& p, const Equilibration& eq, const double* x, const double* y) {
   KktMeasures k;
   if (!all_finite(x, p.n) || !all_finite(y, p.m)) {
     k.finite = false;
@@ -394,8 +390,7 @@ namespace {
 
 /// Largest relative |a_i d| over rows that must hold a_i d = 0 (want_zero), or the recession
 /// cone violation a_i d > 0 for finite u_i, a_i d < 0 for finite l_i.
-LD row_direction_violation(const ProblemRef& p, const Weights& w, LD Zd, const double* d, int i,
-                           bool want_zero) {
+LD row_direction_violation(const ProblemRef& p, const Weights& w, LD Zd, const double* d, int i, bool want_zero) {
   LD t = 0, s = 0;
   row_activity(p, i, d, &t, &s);
   const LD scale = s + Zd * w.rowA[i];

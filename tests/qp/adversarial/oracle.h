@@ -57,8 +57,7 @@ struct KktMeasures {
   bool finite = true;
   int worst_row = -1;  ///< row (or variable, for stationarity) of the largest measure
 };
-KktMeasures kkt_measures(const ProblemRef& p, const Equilibration& eq, const double* x,
-                         const double* y);
+KktMeasures kkt_measures(const ProblemRef& p, const Equilibration& eq, const double* x, const double* y);
 /// Which of the four measures fails (nullptr: none).
 const char* kkt_failure(const KktMeasures& k, const Tolerances& t);
 

@@ -57,8 +57,8 @@ int run_one(const CampaignOptions& opt, long index) {
     o = runner.run(c);
   }
   std::printf("%s\n", case_json(c, o, opt.seed).c_str());
-  std::fprintf(stderr, "%s/%s index %ld n %d m %d: %s (%s) %s\n", family_name(f), c.variant.c_str(), index,
-               c.n, c.m, verdict_name(o.verdict), o.status_name, o.detail.c_str());
+  std::fprintf(stderr, "%s/%s index %ld n %d m %d: %s (%s) %s\n", family_name(f), c.variant.c_str(), index, c.n, c.m,
+               verdict_name(o.verdict), o.status_name, o.detail.c_str());
   return 0;
 }
 
@@ -111,8 +111,9 @@ int main(int argc, char** argv) {
   std::printf("qp_campaign --seed %llu: %ld cases, %d thread(s), %.1f s\n\n%s\n%s",
               static_cast<unsigned long long>(opt.seed), r.tally.cases(), opt.threads, r.seconds,
               r.tally.table(by_variant).c_str(), smallest_report(r).c_str());
-  const bool targets = r.tally.total(Verdict::kWrongOptimal) == 0 && r.tally.total(Verdict::kFalseInfeasible) == 0 &&
-                       r.tally.total(Verdict::kCrashOrNaN) == 0 && r.tally.total(Verdict::kOverIterationBound) == 0 &&
-                       static_cast<double>(r.tally.total(Verdict::kAgree)) >= 0.999 * static_cast<double>(r.tally.cases());
+  const bool targets =
+      r.tally.total(Verdict::kWrongOptimal) == 0 && r.tally.total(Verdict::kFalseInfeasible) == 0 &&
+      r.tally.total(Verdict::kCrashOrNaN) == 0 && r.tally.total(Verdict::kOverIterationBound) == 0 &&
+      static_cast<double>(r.tally.total(Verdict::kAgree)) >= 0.999 * static_cast<double>(r.tally.cases());
   return targets ? 0 : 1;
 }

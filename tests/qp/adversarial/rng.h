@@ -23,9 +23,7 @@ class Rng {
   /// Uniform in [a, b).
   double uniform(double a, double b) { return a + (b - a) * unit(); }
   /// Uniform integer in [a, b] (inclusive).
-  int integer(int a, int b) {
-    return a + static_cast<int>(next() % static_cast<std::uint64_t>(b - a + 1));
-  }
+  int integer(int a, int b) { return a + static_cast<int>(next() % static_cast<std::uint64_t>(b - a + 1)); }
   /// True with probability p.
   bool chance(double p) { return unit() < p; }
   /// Standard normal (Box-Muller; one value per call, the second is discarded for simplicity).

@@ -88,7 +88,8 @@ TEST(AdversarialHarness, EveryGroundTruthVerifies) {
       std::vector<double> y;
       const Truth t = resolve_truth(c, p, eq, &why, &y);
       if (t == Truth::kUnknown) {
-        std::printf("\nunverified truth: %s/%s index %ld: %s\n", family_name(c.family), c.variant.c_str(), c.index, why.c_str());
+        std::printf("\nunverified truth: %s/%s index %ld: %s\n", family_name(c.family), c.variant.c_str(), c.index,
+                    why.c_str());
       }
       CHECK_TRUE(t != Truth::kUnknown);
       ++verified;
@@ -233,7 +234,8 @@ TEST(AdversarialHarness, GeneratedHessiansHaveTheClaimedCurvature) {
       LD amax = 0;
       for (int i = 0; i < c.m; ++i) {
         if (c.l[i] != c.u[i]) continue;
-        for (int j = 0; j < c.n; ++j) amax = std::fmax(amax, std::fabs(static_cast<LD>(c.A[static_cast<size_t>(i) * c.n + j])));
+        for (int j = 0; j < c.n; ++j)
+          amax = std::fmax(amax, std::fabs(static_cast<LD>(c.A[static_cast<size_t>(i) * c.n + j])));
       }
       const LD mu = 1e8L * pmax / (amax * amax);
       for (int i = 0; i < c.m; ++i) {
@@ -269,9 +271,12 @@ TEST(AdversarialHarness, JsonDumpRoundTrips) {
       }
     }
     for (int r = 0; c.m > 0 && r < c.m; ++r) {
-      const double l = j["l"][static_cast<size_t>(r)].is_null() ? std::nan("") : j["l"][static_cast<size_t>(r)].get<double>();
-      if (lower_finite(c.l[r])) CHECK_TRUE(l == c.l[r]);
-      else if (!std::isnan(c.l[r])) CHECK_TRUE(l <= -kInf);
+      const double l =
+          j["l"][static_cast<size_t>(r)].is_null() ? std::nan("") : j["l"][static_cast<size_t>(r)].get<double>();
+      if (lower_finite(c.l[r]))
+        CHECK_TRUE(l == c.l[r]);
+      else if (!std::isnan(c.l[r]))
+        CHECK_TRUE(l <= -kInf);
       for (int k = 0; k < c.n; ++k) {
         const double v = c.A[static_cast<size_t>(r) * c.n + k];
         if (std::isfinite(v)) CHECK_TRUE(j["A"][static_cast<size_t>(r)][static_cast<size_t>(k)].get<double>() == v);
@@ -288,8 +293,8 @@ TEST(QpCampaign, CiCampaign) {
   opt.cases_per_family = HQPCTL_QP_CAMPAIGN_CI_CASES;
   const CampaignResult r = run_campaign(opt);
   std::printf("\nqp campaign (seed %llu, %ld cases per family, %.1f s):\n%s\n%s",
-              static_cast<unsigned long long>(opt.seed), opt.cases_per_family, r.seconds,
-              r.tally.table(false).c_str(), smallest_report(r).c_str());
+              static_cast<unsigned long long>(opt.seed), opt.cases_per_family, r.seconds, r.tally.table(false).c_str(),
+              smallest_report(r).c_str());
   CHECK_TRUE(r.tally.cases() >= 9 * opt.cases_per_family);
   LONGS_EQUAL(0, r.tally.total(Verdict::kNoTruth));  // the harness's own truth always verifies
   // Every status is a promise: none of these may occur, strict or not.
@@ -313,8 +318,8 @@ TEST(QpCampaign, CiCampaign) {
     for (const auto& [family, row] : r.tally.family) {
       long cases = 0;
       for (long v : row) cases += v;
-      const double agree = 100.0 * static_cast<double>(row[static_cast<int>(Verdict::kAgree)]) /
-                           static_cast<double>(cases);
+      const double agree =
+          100.0 * static_cast<double>(row[static_cast<int>(Verdict::kAgree)]) / static_cast<double>(cases);
       if (family >= 1 && family <= 9 && agree < kMinAgree[family - 1]) {
         std::printf("family %d: agree %.2f%% below its floor %.2f%%\n", family, agree, kMinAgree[family - 1]);
         FAIL("a family's agreement fell below its floor");

@@ -6,8 +6,8 @@
 namespace hqpctl::wbc::id_hqp {
 
 template <class T>
-IdHqpStatus write_com_task(const TaskContext<T>& ctx, const Task<T>& task, const TaskReference<T>& ref, T sqrt_w,
-                           T* A, int lda, T* b) {
+IdHqpStatus write_com_task(const TaskContext<T>& ctx, const Task<T>& task, const TaskReference<T>& ref, T sqrt_w, T* A,
+                           int lda, T* b) {
   const int nv = ctx.nv;
   model::Vec6<T> hdot;
   if (model::centroidal_bias<T>(ctx.m, ctx.d, &hdot) != model::Status::kOk || !(ctx.m.mass > T(0)))

@@ -11,8 +11,8 @@
 namespace hqpctl::wbc::id_hqp {
 
 template <class T>
-IdHqpStatus write_frame_task(const TaskContext<T>& ctx, const Task<T>& task, const TaskReference<T>& ref,
-                             T sqrt_w, T* A, int lda, T* b) {
+IdHqpStatus write_frame_task(const TaskContext<T>& ctx, const Task<T>& task, const TaskReference<T>& ref, T sqrt_w,
+                             T* A, int lda, T* b) {
   if (task.frame < 0 || task.frame >= ctx.m.nf) return IdHqpStatus::kInvalidInput;
   const int nv = ctx.nv;
   const model::MatRef<T> J{ctx.J6, 6, nv, 6};
@@ -51,8 +51,8 @@ IdHqpStatus write_frame_task(const TaskContext<T>& ctx, const Task<T>& task, con
   return IdHqpStatus::kOk;
 }
 
-template IdHqpStatus write_frame_task<float>(const TaskContext<float>&, const Task<float>&,
-                                             const TaskReference<float>&, float, float*, int, float*);
+template IdHqpStatus write_frame_task<float>(const TaskContext<float>&, const Task<float>&, const TaskReference<float>&,
+                                             float, float*, int, float*);
 template IdHqpStatus write_frame_task<double>(const TaskContext<double>&, const Task<double>&,
                                               const TaskReference<double>&, double, double*, int, double*);
 

@@ -5,8 +5,8 @@
 namespace hqpctl::wbc::id_hqp {
 
 template <class T>
-IdHqpStatus write_posture_task(const TaskContext<T>& ctx, const Task<T>& task, const TaskReference<T>& ref,
-                               T sqrt_w, T* A, int lda, T* b) {
+IdHqpStatus write_posture_task(const TaskContext<T>& ctx, const Task<T>& task, const TaskReference<T>& ref, T sqrt_w,
+                               T* A, int lda, T* b) {
   (void)ref;
   const T kp = task.kp_lin(0);
   const T kd = task.kd_lin(0);

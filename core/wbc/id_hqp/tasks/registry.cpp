@@ -8,10 +8,14 @@ TaskWriter<T> task_writer(TaskKind kind) {
   switch (kind) {
     case TaskKind::kFramePosition:
     case TaskKind::kFrameOrientation:
-    case TaskKind::kFramePose: return &write_frame_task<T>;
-    case TaskKind::kCom: return &write_com_task<T>;
-    case TaskKind::kPosture: return &write_posture_task<T>;
-    case TaskKind::kRegularization: return &write_regularization_task<T>;
+    case TaskKind::kFramePose:
+      return &write_frame_task<T>;
+    case TaskKind::kCom:
+      return &write_com_task<T>;
+    case TaskKind::kPosture:
+      return &write_posture_task<T>;
+    case TaskKind::kRegularization:
+      return &write_regularization_task<T>;
   }
   return nullptr;
 }

@@ -10,14 +10,14 @@
 namespace hqpctl::wbc::id_hqp {
 
 template <class T>
-IdHqpStatus write_frame_task(const TaskContext<T>& ctx, const Task<T>& task, const TaskReference<T>& ref,
-                             T sqrt_w, T* A, int lda, T* b);
+IdHqpStatus write_frame_task(const TaskContext<T>& ctx, const Task<T>& task, const TaskReference<T>& ref, T sqrt_w,
+                             T* A, int lda, T* b);
 template <class T>
-IdHqpStatus write_com_task(const TaskContext<T>& ctx, const Task<T>& task, const TaskReference<T>& ref, T sqrt_w,
-                           T* A, int lda, T* b);
+IdHqpStatus write_com_task(const TaskContext<T>& ctx, const Task<T>& task, const TaskReference<T>& ref, T sqrt_w, T* A,
+                           int lda, T* b);
 template <class T>
-IdHqpStatus write_posture_task(const TaskContext<T>& ctx, const Task<T>& task, const TaskReference<T>& ref,
-                               T sqrt_w, T* A, int lda, T* b);
+IdHqpStatus write_posture_task(const TaskContext<T>& ctx, const Task<T>& task, const TaskReference<T>& ref, T sqrt_w,
+                               T* A, int lda, T* b);
 template <class T>
 IdHqpStatus write_regularization_task(const TaskContext<T>& ctx, const Task<T>& task, const TaskReference<T>& ref,
                                       T sqrt_w, T* A, int lda, T* b);
