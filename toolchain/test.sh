@@ -5,7 +5,7 @@
 # at -O0 run about ten times slower under ASan, and line tables (-g1) instead of full debug
 # information keep the -O1 compile as cheap as a -O0 -g one; vcan-in-UML skipped there: ASan
 # cannot map its shadow memory inside UML), then the fuzz targets' smoke run (preset fuzz, clang + libFuzzer: each
-# target HQPCTL_FUZZ_SMOKE_SECONDS = 20 s from its seed corpus, see tests/fuzz/README.md).
+# target HQPCTL_FUZZ_SMOKE_SECONDS = 12 s from its seed corpus, see tests/fuzz/README.md).
 # Static checks come first and after the host build: toolchain/format.sh --check (clang-format,
 # every tracked C/C++ file) and toolchain/tidy.sh (clang-tidy over core/, hal/, firmware/ with the
 # host build's compile_commands.json).

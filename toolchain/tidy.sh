@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # clang-tidy (.clang-tidy: bugprone, performance, clang-analyzer) over every translation unit of
 # core/, hal/ and firmware/ in a host build's compile_commands.json (default build/host, which
-# toolchain/test.sh configures first). Exit status non-zero on any finding.
+# toolchain/test.sh configures first). Exit status non-zero on any finding. core/qp's
+# solver_core_avx2.cpp is skipped: it compiles solver_core_impl.h a second time (the host's AVX2
+# copy, the same source as solver_core.cpp), so it would only double the analysis time.
 #   toolchain/tidy.sh [build-dir]     HQPCTL_JOBS=N parallel runs (default 2)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,7 +17,8 @@ seen = set()
 for e in json.load(open(sys.argv[1])):
     f = e["file"]
     rel = f[len(root):] if f.startswith(root) else None
-    if rel and rel.split("/")[0] in ("core", "hal", "firmware") and rel not in seen:
+    skip = rel == "core/qp/solver_core_avx2.cpp"
+    if rel and not skip and rel.split("/")[0] in ("core", "hal", "firmware") and rel not in seen:
         seen.add(rel)
         print(rel)
 PY

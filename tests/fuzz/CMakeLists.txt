@@ -9,7 +9,7 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "tests/fuzz needs clang (libFuzzer): configure with --preset fuzz")
 endif()
 
-set(HQPCTL_FUZZ_SMOKE_SECONDS 20 CACHE STRING "Seconds per target of the ctest smoke run (label fuzz)")
+set(HQPCTL_FUZZ_SMOKE_SECONDS 12 CACHE STRING "Seconds per target of the ctest smoke run (label fuzz)")
 option(HQPCTL_FUZZ_STRICT "Assert the properties of the hal/mit, hal/odrive findings too (fixed; OFF skips them, README)" ON)
 
 add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all

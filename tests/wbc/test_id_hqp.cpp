@@ -19,6 +19,7 @@
 #include "core/model/centroidal.h"
 #include "core/model/kinematics.h"
 #include "core/wbc/id_hqp/humanoid_setup.h"
+#include "humanoid_mujoco.h"
 #include "passivity_test_util.h"
 
 #include <CppUTest/TestHarness.h>
@@ -30,21 +31,8 @@ namespace model = hqpctl::model;
 
 namespace {
 
-void mujoco_error(const char* msg) {
-  std::fprintf(stderr, "MuJoCo error: %s\n", msg);
-  std::abort();
-}
-
-mjModel* load_model() {
-  mju_user_error = mujoco_error;
-  char err[1000] = "";
-  mjModel* m = mj_loadXML(HQPCTL_HUMANOID_XML, nullptr, err, sizeof(err));
-  if (m == nullptr) std::fprintf(stderr, "mj_loadXML: %s\n", err);
-  return m;
-}
-
 // Static: MuJoCo's compiler and the large controllers must not count as test leaks.
-mjModel* const g_model = load_model();
+mjModel* const g_model = load_humanoid_model();
 HumanoidIdHqp<double>* const g_ctrl = new HumanoidIdHqp<double>;
 HumanoidIdHqp<float>* const g_ctrl_f = new HumanoidIdHqp<float>;
 HumanoidIdHqp<double>* const g_unconfigured = new HumanoidIdHqp<double>;

@@ -10,6 +10,7 @@
 #include <cstdlib>
 
 #include "core/wbc/id_hqp/humanoid_setup.h"
+#include "humanoid_mujoco.h"
 #include "passivity_test_util.h"
 
 #include <CppUTest/TestHarness.h>
@@ -20,30 +21,8 @@ using namespace hqpctl::wbc::test;
 
 namespace {
 
-// Unoptimized / sanitizer builds (host-debug: -O1, ASan + UBSan) are several times slower: there
-// every scenario runs its first 0.1 s only, for the memory and UB checks; the balance criteria
-// (tilt, CoM) are asserted on the full length in optimized builds.
-#if defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)
-constexpr bool kFullLength = true;
-#else
-constexpr bool kFullLength = false;
-#endif
-
-void mujoco_error(const char* msg) {
-  std::fprintf(stderr, "MuJoCo error: %s\n", msg);
-  std::abort();
-}
-
-mjModel* load_model() {
-  mju_user_error = mujoco_error;
-  char err[1000] = "";
-  mjModel* m = mj_loadXML(HQPCTL_HUMANOID_XML, nullptr, err, sizeof(err));
-  if (m == nullptr) std::fprintf(stderr, "mj_loadXML: %s\n", err);
-  return m;
-}
-
 // Static: MuJoCo's compiler and the large controllers must not count as test leaks.
-mjModel* const g_model = load_model();
+mjModel* const g_model = load_humanoid_model();
 HumanoidIdHqp<double>* const g_ctrl = new HumanoidIdHqp<double>;
 HumanoidIdHqp<float>* const g_ctrl_f = new HumanoidIdHqp<float>;
 

@@ -9,6 +9,7 @@
 #include <cstdlib>
 
 #include "core/wbc/passivity/humanoid_setup.h"
+#include "humanoid_mujoco.h"
 #include "passivity_test_util.h"
 
 #include <CppUTest/TestHarness.h>
@@ -19,31 +20,9 @@ using namespace hqpctl::wbc::test;
 
 namespace {
 
-// Unoptimized / sanitizer builds (host-debug) are ~50x slower (fixed-size Eigen at -O0): there
-// every scenario runs its first 0.05 s only, for the memory and UB checks; the balance criteria
-// (tilt, CoM) are asserted on the full 5 s in optimized builds.
-#if defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)
-constexpr bool kFullLength = true;
-#else
-constexpr bool kFullLength = false;
-#endif
-
-void mujoco_error(const char* msg) {
-  std::fprintf(stderr, "MuJoCo error: %s\n", msg);
-  std::abort();
-}
-
-mjModel* load_model() {
-  mju_user_error = mujoco_error;
-  char err[1000] = "";
-  mjModel* m = mj_loadXML(HQPCTL_HUMANOID_XML, nullptr, err, sizeof(err));
-  if (m == nullptr) std::fprintf(stderr, "mj_loadXML: %s\n", err);
-  return m;
-}
-
 // Loaded and allocated by static initializers: MuJoCo's compiler keeps some heap, and the
 // controllers are large; CppUTest's leak detector must not blame the first test.
-mjModel* const g_model = load_model();
+mjModel* const g_model = load_humanoid_model();
 HumanoidPassivity<double>* const g_ctrl = new HumanoidPassivity<double>;
 HumanoidPassivity<float>* const g_ctrl_f = new HumanoidPassivity<float>;
 

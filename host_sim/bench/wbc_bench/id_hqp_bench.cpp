@@ -13,6 +13,7 @@
 #include "core/wbc/id_hqp/humanoid_setup.h"
 #include "core/wbc/id_hqp/quadruped_setup.h"
 #include "cpu_time.h"
+#include "humanoid_sway.h"
 #include "id_hqp_bench.h"
 
 namespace {
@@ -21,15 +22,10 @@ using namespace hqpctl::wbc;
 using namespace hqpctl::wbc::id_hqp;
 using HRobot = hqpctl::model::robots::Humanoid;
 
-double med(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
-double pct99(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[(v.size() * 99) / 100];
-}
-double vmax(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
+using hqpctl::bench::humanoid_sway;
+using hqpctl::bench::max_of;
+using hqpctl::bench::median_of;
+using hqpctl::bench::p99_of;
 
 template <class S>
 void run_case(int steps, const char* scalar) {
@@ -51,14 +47,7 @@ void run_case(int steps, const char* scalar) {
   const int warm = 20;
   for (int i = 0; i < steps + warm; ++i) {
     const S t = static_cast<S>(i) * S(1e-3);
-    q(1) = q0(1) + S(0.01) * std::sin(S(1.3) * t);
-    v(1) = S(0.013) * std::cos(S(1.3) * t);
-    q(2) = q0(2) + S(0.005) * std::sin(S(2) * t);
-    v(2) = S(0.01) * std::cos(S(2) * t);
-    for (int j : {9, 10, 15, 16, 20, 26}) {
-      q(j + 1) = q0(j + 1) + S(0.03) * std::sin(S(1.7) * t + S(j));
-      v(j) = S(0.051) * std::cos(S(1.7) * t + S(j));
-    }
+    humanoid_sway(q0, t, q, v);
     hqpctl::test::AllocationCounter counter;
     const std::int64_t t0 = hqpctl::test::thread_cpu_time_ns();
     const IdHqpStatus s = c.step(q, v, cmd);
@@ -72,8 +61,8 @@ void run_case(int steps, const char* scalar) {
     }
   }
   std::printf("| humanoid ID-HQP, soles active | %s | %d | %d | %.1f / %.1f / %.1f | %.0f / %.0f | %d | %d | %lld |\n",
-              scalar, steps, c.stack().nx, med(us), pct99(us), vmax(us), med(it), vmax(it), failed, lower,
-              static_cast<long long>(allocs));
+              scalar, steps, c.stack().nx, median_of(us), p99_of(us), max_of(us), median_of(it), max_of(it), failed,
+              lower, static_cast<long long>(allocs));
 }
 
 /// The quadruped on the generic controller, standing with a drifting base: the ideal plant
@@ -125,7 +114,7 @@ void run_quadruped(int steps, const char* scalar) {
   }
   std::printf(
       "| quadruped ID-HQP, stand, drifting base | %s | %d | %d | %.1f / %.1f / %.1f | %.0f / %.0f | %d | %d | %lld |\n",
-      scalar, steps, c.stack().nx, med(us), pct99(us), vmax(us), med(it), vmax(it), failed, lower,
+      scalar, steps, c.stack().nx, median_of(us), p99_of(us), max_of(us), median_of(it), max_of(it), failed, lower,
       static_cast<long long>(allocs));
 }
 

@@ -15,6 +15,7 @@
 #include "alloc_counter.h"
 #include "core/wbc/passivity/humanoid_setup.h"
 #include "cpu_time.h"
+#include "humanoid_sway.h"
 #include "passivity_bench.h"
 
 namespace {
@@ -23,15 +24,10 @@ using namespace hqpctl::wbc;
 using namespace hqpctl::wbc::passivity;
 using HRobot = hqpctl::model::robots::Humanoid;
 
-double med(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
-double pct99(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[(v.size() * 99) / 100];
-}
-double vmax(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
+using hqpctl::bench::humanoid_sway;
+using hqpctl::bench::max_of;
+using hqpctl::bench::median_of;
+using hqpctl::bench::p99_of;
 
 template <class S>
 void run_case(bool knees, int steps, const char* scalar) {
@@ -57,15 +53,7 @@ void run_case(bool knees, int steps, const char* scalar) {
   const int warm = 20;
   for (int i = 0; i < steps + warm; ++i) {
     const S t = static_cast<S>(i) * S(1e-3);
-    // Sway: base height and sideways shift, hip/knee/arm joints, with consistent velocities.
-    q(1) = q0(1) + S(0.01) * std::sin(S(1.3) * t);
-    v(1) = S(0.013) * std::cos(S(1.3) * t);
-    q(2) = q0(2) + S(0.005) * std::sin(S(2) * t);
-    v(2) = S(0.01) * std::cos(S(2) * t);
-    for (int j : {9, 10, 15, 16, 20, 26}) {
-      q(j + 1) = q0(j + 1) + S(0.03) * std::sin(S(1.7) * t + S(j));
-      v(j) = S(0.051) * std::cos(S(1.7) * t + S(j));
-    }
+    humanoid_sway(q0, t, q, v);
     hqpctl::test::AllocationCounter counter;
     const std::int64_t t0 = hqpctl::test::thread_cpu_time_ns();
     const PassivityStatus s = c.step(q, v, cmd);
@@ -78,8 +66,8 @@ void run_case(bool knees, int steps, const char* scalar) {
     }
   }
   std::printf("| humanoid passivity, %s | %s | %d | %d | %.1f / %.1f / %.1f | %.0f / %.0f | %d | %lld |\n",
-              knees ? "soles + knees active" : "soles active", scalar, steps, c.assembly().info().m_bal, med(us),
-              pct99(us), vmax(us), med(it), vmax(it), failed, static_cast<long long>(allocs));
+              knees ? "soles + knees active" : "soles active", scalar, steps, c.assembly().info().m_bal, median_of(us),
+              p99_of(us), max_of(us), median_of(it), max_of(it), failed, static_cast<long long>(allocs));
 }
 
 }  // namespace
